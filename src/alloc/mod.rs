@@ -1,0 +1,308 @@
+//! Thruster allocation: turning a geometry-frame wrench into continuous thrusts `0 <= u_i <= u_max`
+//! (thesis section 2.3), followed by the dead-zone handling each method defines.
+//!
+//! One trait, [`Allocator`], and one file per method family:
+//! - `pinv`: `pinv` (eq. 2.5, clipped), `pinv_shift` (PI1, eq. 2.10), `pinv_double` (PI2,
+//!   eq. 2.11), `ipi` (redistributed pseudoinverse, Algorithm 1);
+//! - `lp`: `lp` (LP1, eq. 2.12), `lp_round` (LP2, eq. 2.13), `lp_counter` (LP3, eqs. 2.34-2.37);
+//! - `milp`: `milp` (MILP1, eqs. 2.14-2.32), `milp_band` (MILP2, eq. 2.33), `milp_tol` (MILP3,
+//!   eq. 2.19 with tolerances);
+//! - `qp`: `qp` (eqs. 2.41-2.42), also the sign-preserving fallback of LP and MILP methods
+//!   outside the controllability envelope.
+//!
+//! Every method reports an [`AllocStatus`] instead of failing, and takes a mask of available
+//! thrusters (unavailable ones get zero thrust).
+
+pub mod lp;
+pub mod milp;
+pub mod pinv;
+pub mod qp;
+
+use crate::geometry::Geometry;
+use crate::settings::{AllocSettings, SettingsError, TmfSettings};
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// Allocation methods. The snake_case names and the order (FMU enumeration) are the interface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    Pinv,
+    PinvShift,
+    PinvDouble,
+    Ipi,
+    Lp,
+    LpRound,
+    LpCounter,
+    Milp,
+    MilpBand,
+    MilpTol,
+    Qp,
+}
+
+impl Method {
+    /// All methods in interface order.
+    pub const ALL: [Method; 11] = [
+        Method::Pinv,
+        Method::PinvShift,
+        Method::PinvDouble,
+        Method::Ipi,
+        Method::Lp,
+        Method::LpRound,
+        Method::LpCounter,
+        Method::Milp,
+        Method::MilpBand,
+        Method::MilpTol,
+        Method::Qp,
+    ];
+
+    /// The interface name (`pinv_shift`, `milp`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Pinv => "pinv",
+            Method::PinvShift => "pinv_shift",
+            Method::PinvDouble => "pinv_double",
+            Method::Ipi => "ipi",
+            Method::Lp => "lp",
+            Method::LpRound => "lp_round",
+            Method::LpCounter => "lp_counter",
+            Method::Milp => "milp",
+            Method::MilpBand => "milp_band",
+            Method::MilpTol => "milp_tol",
+            Method::Qp => "qp",
+        }
+    }
+
+    /// The thesis' label (Table 2.1 rows).
+    pub fn thesis_label(self) -> &'static str {
+        match self {
+            Method::Pinv => "PI",
+            Method::PinvShift => "PI1",
+            Method::PinvDouble => "PI2",
+            Method::Ipi => "IPI",
+            Method::Lp => "LP1",
+            Method::LpRound => "LP2",
+            Method::LpCounter => "LP3",
+            Method::Milp => "MILP1",
+            Method::MilpBand => "MILP2",
+            Method::MilpTol => "MILP3",
+            Method::Qp => "QP",
+        }
+    }
+
+    /// Position in [`Method::ALL`] (the FMU enumeration value minus one).
+    pub fn index(self) -> usize {
+        Method::ALL
+            .iter()
+            .position(|m| *m == self)
+            .expect("ALL lists every method")
+    }
+
+    /// True for the LP- and MILP-type methods that fall back to the QP outside the envelope.
+    pub fn is_optimization(self) -> bool {
+        matches!(
+            self,
+            Method::Lp
+                | Method::LpRound
+                | Method::LpCounter
+                | Method::Milp
+                | Method::MilpBand
+                | Method::MilpTol
+        )
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Method::ALL
+            .iter()
+            .copied()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<_> = Method::ALL.iter().map(|m| m.name()).collect();
+                format!(
+                    "unknown allocation method '{s}' (one of: {})",
+                    names.join(", ")
+                )
+            })
+    }
+}
+
+/// Outcome of one allocation. The numeric values are the FMU's `status` output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum AllocStatus {
+    /// The method's solution was used as it is.
+    #[default]
+    Ok = 0,
+    /// Dead-zone handling changed the assignment (cut, rounding or counter-thrust).
+    DeadZoneCorrected = 1,
+    /// The wrench is outside the controllability envelope; the sign-preserving QP was used.
+    OutsideEnvelope = 2,
+    /// The wrench was NaN or infinite: all thrusters off.
+    InvalidInput = 3,
+    /// The solver failed numerically; a fallback produced the assignment.
+    SolverFallback = 4,
+}
+
+impl AllocStatus {
+    /// Short name as printed in CSV files.
+    pub fn name(self) -> &'static str {
+        match self {
+            AllocStatus::Ok => "ok",
+            AllocStatus::DeadZoneCorrected => "dead_zone_corrected",
+            AllocStatus::OutsideEnvelope => "outside_envelope",
+            AllocStatus::InvalidInput => "invalid_input",
+            AllocStatus::SolverFallback => "solver_fallback",
+        }
+    }
+}
+
+/// Everything an allocator needs to know, fixed at construction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AllocContext {
+    /// `B` over the controlled axes, geometry frame (m x n).
+    pub b: DMatrix<f64>,
+    /// Controlled axes (indices into Fx..Tz) of the rows of `b`.
+    pub axes: Vec<usize>,
+    /// Layout name (for error messages).
+    pub layout: String,
+    /// Nominal thrust [N].
+    pub u_max: f64,
+    /// Dead-zone limit u_dead (eq. 2.50) [N].
+    pub u_dead: f64,
+    /// PWM resolution u_disc (eq. 2.53) [N].
+    pub u_disc: f64,
+    pub settings: AllocSettings,
+}
+
+impl AllocContext {
+    /// Context for a geometry and TMF settings.
+    pub fn new(geometry: &Geometry, settings: &TmfSettings) -> AllocContext {
+        AllocContext {
+            b: geometry.b.clone(),
+            axes: geometry.axes.clone(),
+            layout: geometry.name.clone(),
+            u_max: settings.u_max,
+            u_dead: settings.u_dead(),
+            u_disc: settings.u_disc(),
+            settings: settings.alloc.clone(),
+        }
+    }
+
+    /// Number of thrusters n.
+    pub fn n(&self) -> usize {
+        self.b.ncols()
+    }
+
+    /// Number of controlled axes m.
+    pub fn m(&self) -> usize {
+        self.b.nrows()
+    }
+
+    /// c_num of eq. 2.23: a small fraction of u_disc, below u_dead.
+    pub fn c_num(&self) -> f64 {
+        let c = self.settings.c_num_fraction * self.u_disc;
+        if self.u_dead > 0.0 {
+            c.min(0.5 * self.u_dead)
+        } else {
+            c
+        }
+    }
+}
+
+/// Result of one allocation, written in place (buffers sized once, reused every tick).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Allocation {
+    /// Final assignment after dead-zone handling: what the modulator receives [N].
+    pub u: Vec<f64>,
+    /// The method's continuous solution before dead-zone handling [N].
+    pub u_raw: Vec<f64>,
+    pub status: AllocStatus,
+    /// Thrust removed or added by dead-zone handling, sum over thrusters (Table 2.6) [N].
+    pub corrected: f64,
+}
+
+impl Allocation {
+    /// Buffers for n thrusters.
+    pub fn new(n: usize) -> Allocation {
+        Allocation {
+            u: vec![0.0; n],
+            u_raw: vec![0.0; n],
+            status: AllocStatus::Ok,
+            corrected: 0.0,
+        }
+    }
+
+    /// All thrusters off with the given status.
+    pub fn set_zero(&mut self, status: AllocStatus) {
+        self.u.fill(0.0);
+        self.u_raw.fill(0.0);
+        self.status = status;
+        self.corrected = 0.0;
+    }
+}
+
+/// An allocation method. Implementations keep their workspaces so that `solve` allocates no
+/// memory after construction (for a fixed availability mask).
+pub trait Allocator: Send {
+    /// Which method this is.
+    fn method(&self) -> Method;
+
+    /// Allocates the finite geometry-frame wrench `t` (length m, controlled axes) among the
+    /// thrusters with `available[i] == true`, writing `out` (buffers of length n). Must not
+    /// panic; unavailable thrusters get exactly zero.
+    fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation);
+
+    /// Validates the input, then calls [`Allocator::solve`]. A NaN or infinite wrench gives all
+    /// thrusters off and [`AllocStatus::InvalidInput`].
+    fn allocate(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {
+        if t.iter().any(|v| !v.is_finite()) {
+            out.set_zero(AllocStatus::InvalidInput);
+            return;
+        }
+        self.solve(t, available, out);
+    }
+}
+
+/// Builds the allocator for `method`. Fails when the layout does not support it (e.g. no
+/// antagonistic pairs for `lp_counter`).
+pub fn build(method: Method, ctx: &AllocContext) -> Result<Box<dyn Allocator>, SettingsError> {
+    Ok(match method {
+        Method::Pinv | Method::PinvShift | Method::PinvDouble | Method::Ipi => {
+            Box::new(pinv::PinvAllocator::new(method, ctx)?)
+        }
+        Method::Lp | Method::LpRound | Method::LpCounter => {
+            Box::new(lp::LpAllocator::new(method, ctx)?)
+        }
+        Method::Milp | Method::MilpBand | Method::MilpTol => {
+            Box::new(milp::MilpAllocator::new(method, ctx)?)
+        }
+        Method::Qp => Box::new(qp::QpAllocator::new(ctx)?),
+    })
+}
+
+/// Plain dead-zone cut used by methods without their own notion of it: clips to `[0, u_max]`
+/// and sets assignments below `u_dead` to zero. Returns the corrected thrust (cut part only).
+pub fn clip_and_cut(u_raw: &[f64], u: &mut [f64], u_max: f64, u_dead: f64) -> f64 {
+    let mut corrected = 0.0;
+    for (out, &raw) in u.iter_mut().zip(u_raw) {
+        let clipped = raw.clamp(0.0, u_max);
+        if clipped > 0.0 && clipped < u_dead {
+            corrected += clipped;
+            *out = 0.0;
+        } else {
+            *out = clipped;
+        }
+    }
+    corrected
+}

@@ -1,0 +1,214 @@
+//! Thruster geometry: the mapping matrix `B` (eq. 2.3) and the body/geometry frame change (eq. 2.4).
+//!
+//! Allocation happens in the geometry frame G, as in the thesis: a body-frame command `T^B` is
+//! mapped to `T^G = ((Ad_B^G)^T)^{-1} T^B`, the allocators solve `B u = T^G`, and the delivered
+//! wrench is mapped back with `T^B = (Ad_B^G)^T T^G`. A layout may control fewer than six axes
+//! (`line2` controls only `Fx`); then `B` keeps only the controlled rows and the other components
+//! of a command are ignored.
+
+use crate::config::{ConfigError, Layout, WRENCH_AXES};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
+
+/// A 6-D wrench `[Fx, Fy, Fz, Tx, Ty, Tz]`.
+pub type Wrench = Vector6<f64>;
+
+/// Relative singular-value threshold used for the rank test.
+const RANK_TOLERANCE: f64 = 1e-9;
+
+/// The validated geometry of a layout.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Geometry {
+    /// Layout name.
+    pub name: String,
+    /// Thruster names in column order.
+    pub thruster_names: Vec<String>,
+    /// Full 6 x n mapping matrix in the geometry frame (eq. 2.3), per newton of thrust.
+    pub b_full: DMatrix<f64>,
+    /// Controlled wrench axes (indices into `Fx..Tz`), sorted.
+    pub axes: Vec<usize>,
+    /// `B` restricted to the controlled axes (m x n, m = `axes.len()`): what allocators use.
+    pub b: DMatrix<f64>,
+    /// `(Ad_B^G)^T` of eq. 2.4 (plus the optional centre-of-mass shift): maps G wrenches to body.
+    pub geometry_to_body: Matrix6<f64>,
+    /// Its inverse: maps body-frame commands to the geometry frame.
+    pub body_to_geometry: Matrix6<f64>,
+}
+
+impl Geometry {
+    /// Builds and validates the geometry of a layout (eqs. 2.1-2.4), rejecting rank-deficient `B`.
+    pub fn from_layout(layout: &Layout) -> Result<Geometry, ConfigError> {
+        let columns = layout.columns()?;
+        let frame = layout.frame_or_default()?;
+        let axes = layout.controlled_axes()?;
+        let n = columns.len();
+        let b_full = DMatrix::from_fn(6, n, |row, col| columns[col][row]);
+        let b = DMatrix::from_fn(axes.len(), n, |row, col| b_full[(axes[row], col)]);
+        let rank = b
+            .clone()
+            .svd(false, false)
+            .rank(RANK_TOLERANCE * b.amax().max(1.0));
+        if rank < axes.len() {
+            return Err(ConfigError::RankDeficient {
+                rank,
+                needed: axes.len(),
+                axes: axes.iter().map(|&a| WRENCH_AXES[a].to_string()).collect(),
+            });
+        }
+        let rotation = Matrix3::from_fn(|i, j| frame.rotation[i][j]);
+        let origin = Vector3::from(frame.body_origin);
+        let mut geometry_to_body = adjoint_transpose(&rotation, &origin);
+        if let Some(com) = layout.center_of_mass {
+            geometry_to_body = moment_shift(&Vector3::from(com)) * geometry_to_body;
+        }
+        let body_to_geometry = geometry_to_body
+            .try_inverse()
+            .expect("an adjoint of a rotation and a shift is always invertible");
+        Ok(Geometry {
+            name: layout.name.clone(),
+            thruster_names: layout.thrusters.iter().map(|t| t.name.clone()).collect(),
+            b_full,
+            axes,
+            b,
+            geometry_to_body,
+            body_to_geometry,
+        })
+    }
+
+    /// Geometry of a built-in layout or a layout file.
+    pub fn load(name_or_path: &str) -> Result<Geometry, ConfigError> {
+        Geometry::from_layout(&Layout::load(name_or_path)?)
+    }
+
+    /// Number of thrusters n.
+    pub fn n_thrusters(&self) -> usize {
+        self.b.ncols()
+    }
+
+    /// Number of controlled axes m (rows of `b`).
+    pub fn n_axes(&self) -> usize {
+        self.axes.len()
+    }
+
+    /// Maps a body-frame command to the geometry frame and keeps the controlled axes, writing
+    /// into `out` (length m) without allocating.
+    pub fn command_to_geometry(&self, body: &Wrench, out: &mut DVector<f64>) {
+        let g = self.body_to_geometry * body;
+        for (row, &axis) in self.axes.iter().enumerate() {
+            out[row] = g[axis];
+        }
+    }
+
+    /// The body-frame wrench that thrusts `u` (newtons, length n) produce: `(Ad)^T B u`.
+    pub fn wrench_of(&self, u: &[f64]) -> Wrench {
+        let mut g = Wrench::zeros();
+        for (col, &thrust) in u.iter().enumerate() {
+            if thrust != 0.0 {
+                for row in 0..6 {
+                    g[row] += self.b_full[(row, col)] * thrust;
+                }
+            }
+        }
+        self.geometry_to_body * g
+    }
+
+    /// The geometry-frame wrench over the controlled axes that thrusts `u` produce (`B u`).
+    pub fn controlled_wrench_of(&self, u: &[f64], out: &mut DVector<f64>) {
+        out.fill(0.0);
+        for (col, &thrust) in u.iter().enumerate() {
+            if thrust != 0.0 {
+                for row in 0..self.b.nrows() {
+                    out[row] += self.b[(row, col)] * thrust;
+                }
+            }
+        }
+    }
+}
+
+/// `(Ad_B^G)^T = [[R, 0], [-R p^, R]]` of eq. 2.4 with `R = R_G^B` and `p = p_B^G`.
+pub fn adjoint_transpose(rotation: &Matrix3<f64>, body_origin: &Vector3<f64>) -> Matrix6<f64> {
+    let mut m = Matrix6::zeros();
+    let lower_left = -rotation * body_origin.cross_matrix();
+    m.fixed_view_mut::<3, 3>(0, 0).copy_from(rotation);
+    m.fixed_view_mut::<3, 3>(3, 3).copy_from(rotation);
+    m.fixed_view_mut::<3, 3>(3, 0).copy_from(&lower_left);
+    m
+}
+
+/// Moves the torque reference point of a body-frame wrench to `c` (torque about c = tau - c x F).
+fn moment_shift(c: &Vector3<f64>) -> Matrix6<f64> {
+    adjoint_transpose(&Matrix3::identity(), c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn adjoint_takes_torques_about_the_body_origin() {
+        // One thruster at r = (1, 0, 0) pushing +y: tau about the G origin is (0, 0, 1).
+        // Body origin at p = (1, 0, 0): no lever arm, no torque.
+        let layout = Layout::from_json(
+            r#"{"name":"t","axes":["Fy"],"frame":{"body_origin":[1,0,0]},
+                "thrusters":[{"name":"A","position":[1,0,0],"direction":[0,1,0]}]}"#,
+        )
+        .unwrap();
+        let g = Geometry::from_layout(&layout).unwrap();
+        let w = g.wrench_of(&[2.0]);
+        assert!(
+            (w - Wrench::new(0.0, 2.0, 0.0, 0.0, 0.0, 0.0)).norm() < 1e-12,
+            "{w}"
+        );
+    }
+
+    #[test]
+    fn rotation_maps_geometry_to_body() {
+        // R_G^B rotates G vectors by +90 deg about z: G x-axis becomes body y-axis.
+        let layout = Layout::from_json(
+            r#"{"name":"t","axes":["Fx"],"frame":{"rotation":[[0,-1,0],[1,0,0],[0,0,1]]},
+                "thrusters":[{"name":"A","position":[0,0,0],"direction":[1,0,0]}]}"#,
+        )
+        .unwrap();
+        let g = Geometry::from_layout(&layout).unwrap();
+        let w = g.wrench_of(&[1.0]);
+        assert!(
+            (w - Wrench::new(0.0, 1.0, 0.0, 0.0, 0.0, 0.0)).norm() < 1e-12,
+            "{w}"
+        );
+        let mut back = DVector::zeros(1);
+        g.command_to_geometry(&w, &mut back);
+        assert!((back[0] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn ref24_is_symmetric_and_full_rank() {
+        let g = Geometry::load("ref24").unwrap();
+        assert_eq!(g.b.shape(), (6, 24));
+        let ones = DVector::from_element(24, 1.0);
+        assert!(
+            (&g.b * ones).amax() < 1e-12,
+            "all-ones must be in the null space"
+        );
+        // Thesis section 2.5.2 with the documented typo fixed: Tx of columns 9-12 = +d, -d, -d, +d.
+        let d = 0.5;
+        for (col, tx) in [(8, d), (9, -d), (10, -d), (11, d)] {
+            assert_eq!(g.b[(3, col)], tx, "column {}", col + 1);
+        }
+    }
+
+    #[test]
+    fn rank_deficient_layouts_are_rejected() {
+        let layout = Layout::from_json(
+            r#"{"name":"t","thrusters":[{"name":"A","column":[1,0,0,0,0,0]},{"name":"B","column":[-1,0,0,0,0,0]}]}"#,
+        )
+        .unwrap();
+        assert!(matches!(
+            Geometry::from_layout(&layout),
+            Err(ConfigError::RankDeficient {
+                rank: 1,
+                needed: 6,
+                ..
+            })
+        ));
+        assert_eq!(Geometry::load("line2").unwrap().b.shape(), (1, 2));
+    }
+}

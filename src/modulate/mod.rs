@@ -1,0 +1,169 @@
+//! Signal modulation: turning the assignment of one control interval into valve pulses on the
+//! PWM slot clock `f_pwm` (thesis section 2.4).
+//!
+//! One trait, [`Modulator`], and one file per modulator:
+//! - `ideal`: no modulation, the assignment is the delivered mean thrust;
+//! - `bang_bang`: full-interval firing above the cut-off `u_cut` (eq. 2.49);
+//! - `pwm`: centred pulse of `floor(n_disc u / u_max)` slots (eqs. 2.50-2.54);
+//! - `pwpf`: pulse-width pulse-frequency modulator with Schmitt trigger (section 2.4.3);
+//! - `sigma_delta`: first-order sigma-delta modulator (section 2.4.4).
+//!
+//! Every modulator guarantees that no on-pulse is shorter than `t_mib`, also across control
+//! intervals, and carries its internal state from one interval to the next.
+
+pub mod bang_bang;
+pub mod ideal;
+pub mod pwm;
+pub mod pwpf;
+pub mod sigma_delta;
+
+use crate::settings::{SettingsError, TmfSettings};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// Modulators. The snake_case names and the order (FMU enumeration) are the interface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModulatorKind {
+    Ideal,
+    BangBang,
+    Pwm,
+    Pwpf,
+    SigmaDelta,
+}
+
+impl ModulatorKind {
+    /// All modulators in interface order.
+    pub const ALL: [ModulatorKind; 5] = [
+        ModulatorKind::Ideal,
+        ModulatorKind::BangBang,
+        ModulatorKind::Pwm,
+        ModulatorKind::Pwpf,
+        ModulatorKind::SigmaDelta,
+    ];
+
+    /// The interface name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModulatorKind::Ideal => "ideal",
+            ModulatorKind::BangBang => "bang_bang",
+            ModulatorKind::Pwm => "pwm",
+            ModulatorKind::Pwpf => "pwpf",
+            ModulatorKind::SigmaDelta => "sigma_delta",
+        }
+    }
+
+    /// Position in [`ModulatorKind::ALL`] (the FMU enumeration value minus one).
+    pub fn index(self) -> usize {
+        ModulatorKind::ALL
+            .iter()
+            .position(|m| *m == self)
+            .expect("ALL lists every modulator")
+    }
+}
+
+impl fmt::Display for ModulatorKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for ModulatorKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        ModulatorKind::ALL
+            .iter()
+            .copied()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<_> = ModulatorKind::ALL.iter().map(|m| m.name()).collect();
+                format!("unknown modulator '{s}' (one of: {})", names.join(", "))
+            })
+    }
+}
+
+/// The valve schedule of one control interval: `n_disc` slots of `1 / f_pwm` for `n` thrusters.
+/// `level(slot, i)` is the open fraction of thruster `i` during `slot`: 0 or 1 for real valves,
+/// anything in `[0, 1]` for the `ideal` modulator.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SlotPlan {
+    n: usize,
+    n_disc: usize,
+    levels: Vec<f64>,
+}
+
+impl SlotPlan {
+    /// An all-off plan (allocated once, at initialisation).
+    pub fn new(n: usize, n_disc: usize) -> SlotPlan {
+        SlotPlan {
+            n,
+            n_disc,
+            levels: vec![0.0; n * n_disc],
+        }
+    }
+    /// Thrusters.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+    /// Slots per control interval.
+    pub fn n_disc(&self) -> usize {
+        self.n_disc
+    }
+    /// Open fraction of thruster `i` in `slot`.
+    pub fn level(&self, slot: usize, i: usize) -> f64 {
+        self.levels[slot * self.n + i]
+    }
+    /// Sets the open fraction of thruster `i` in `slot`.
+    pub fn set(&mut self, slot: usize, i: usize, level: f64) {
+        self.levels[slot * self.n + i] = level;
+    }
+    /// Open fractions of all thrusters in `slot`.
+    pub fn slot(&self, slot: usize) -> &[f64] {
+        &self.levels[slot * self.n..(slot + 1) * self.n]
+    }
+    /// All off.
+    pub fn clear(&mut self) {
+        self.levels.fill(0.0);
+    }
+    /// Mean thrust of thruster `i` over the interval, as a fraction of u_max (eq. 2.46).
+    pub fn mean_level(&self, i: usize) -> f64 {
+        (0..self.n_disc).map(|s| self.level(s, i)).sum::<f64>() / self.n_disc as f64
+    }
+}
+
+/// A modulator for n thrusters on the slot clock. Holds its state between intervals and
+/// allocates no memory in `plan`.
+pub trait Modulator: Send {
+    /// Which modulator this is.
+    fn kind(&self) -> ModulatorKind;
+
+    /// Plans the next control interval for the assignment `u` (after dead-zone handling, newtons,
+    /// length n), continuing from the internal state, and overwrites `plan` completely.
+    fn plan(&mut self, u: &[f64], plan: &mut SlotPlan);
+
+    /// Back to the state after construction.
+    fn reset(&mut self);
+
+    /// Appends the internal state as numbers (for FMU state save/serialize).
+    fn save_state(&self, out: &mut Vec<f64>);
+
+    /// Restores a state written by `save_state`; false when `state` does not fit.
+    fn load_state(&mut self, state: &[f64]) -> bool;
+}
+
+/// Builds the modulator `kind` for `n` thrusters. Settings must be validated already; checks
+/// that only concern one modulator are done here and name the setting.
+pub fn build(
+    kind: ModulatorKind,
+    settings: &TmfSettings,
+    n: usize,
+) -> Result<Box<dyn Modulator>, SettingsError> {
+    Ok(match kind {
+        ModulatorKind::Ideal => Box::new(ideal::Ideal::new(settings, n)?),
+        ModulatorKind::BangBang => Box::new(bang_bang::BangBang::new(settings, n)?),
+        ModulatorKind::Pwm => Box::new(pwm::Pwm::new(settings, n)?),
+        ModulatorKind::Pwpf => Box::new(pwpf::Pwpf::new(settings, n)?),
+        ModulatorKind::SigmaDelta => Box::new(sigma_delta::SigmaDelta::new(settings, n)?),
+    })
+}

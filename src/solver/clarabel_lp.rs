@@ -1,0 +1,170 @@
+//! Clarabel (interior point) backend of [`LpSolver`]: the reference the simplex kernel is tested
+//! against, and the solver for analysis LPs where only objective values matter.
+//!
+//! Interior-point solutions of degenerate LPs lie inside the optimal face (not at a vertex), so
+//! allocation methods that need sparse assignments (LP1's behaviour in Table 2.10) use the
+//! simplex kernel instead.
+
+use super::{LpOutcome, LpProblem, LpSolver, LpStatus};
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+
+/// Interior-point LP backend. Builds a Clarabel problem per solve (allocates).
+#[derive(Debug, Clone)]
+pub struct ClarabelLp {
+    settings: DefaultSettings<f64>,
+}
+
+impl Default for ClarabelLp {
+    fn default() -> Self {
+        ClarabelLp::new()
+    }
+}
+
+impl ClarabelLp {
+    /// Backend with tight tolerances (1e-9), as the thesis' solver settings (section 2.5.1).
+    pub fn new() -> ClarabelLp {
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .tol_gap_abs(1e-10)
+            .tol_gap_rel(1e-10)
+            .tol_feas(1e-10)
+            .max_iter(200)
+            .build()
+            .expect("static clarabel settings are valid");
+        ClarabelLp { settings }
+    }
+}
+
+/// Builds `[A; I; -I]` in CSC form with the right-hand side `[b; hi; -lo]` and the cones
+/// `Zero(m) x Nonneg(2n)`.
+fn assemble(p: &LpProblem<'_>) -> (CscMatrix<f64>, Vec<f64>, Vec<SupportedConeT<f64>>) {
+    let (m, n) = (p.m(), p.n());
+    let mut colptr = Vec::with_capacity(n + 1);
+    let mut rowval = Vec::new();
+    let mut nzval = Vec::new();
+    colptr.push(0);
+    for j in 0..n {
+        for i in 0..m {
+            let v = p.a[(i, j)];
+            if v != 0.0 {
+                rowval.push(i);
+                nzval.push(v);
+            }
+        }
+        rowval.push(m + j);
+        nzval.push(1.0);
+        rowval.push(m + n + j);
+        nzval.push(-1.0);
+        colptr.push(rowval.len());
+    }
+    let a = CscMatrix::new(m + 2 * n, n, colptr, rowval, nzval);
+    let mut rhs = Vec::with_capacity(m + 2 * n);
+    rhs.extend_from_slice(p.b);
+    rhs.extend_from_slice(p.hi);
+    rhs.extend(p.lo.iter().map(|v| -v));
+    let cones = vec![
+        SupportedConeT::ZeroConeT(m),
+        SupportedConeT::NonnegativeConeT(2 * n),
+    ];
+    (a, rhs, cones)
+}
+
+impl LpSolver for ClarabelLp {
+    fn solve(&mut self, problem: &LpProblem<'_>, x: &mut [f64]) -> LpOutcome {
+        let n = problem.n();
+        let failed = LpOutcome {
+            status: LpStatus::Failed,
+            objective: f64::NAN,
+            iterations: 0,
+        };
+        if problem.lo.iter().zip(problem.hi).any(|(l, h)| l > h) {
+            return LpOutcome {
+                status: LpStatus::Infeasible,
+                ..failed
+            };
+        }
+        let p = CscMatrix::<f64>::zeros((n, n));
+        let (a, rhs, cones) = assemble(problem);
+        let Ok(mut solver) =
+            DefaultSolver::new(&p, problem.c, &a, &rhs, &cones, self.settings.clone())
+        else {
+            return failed;
+        };
+        solver.solve();
+        let iterations = solver.info.iterations as usize;
+        match solver.solution.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {
+                for (xi, (&s, (&lo, &hi))) in x.iter_mut().zip(
+                    solver
+                        .solution
+                        .x
+                        .iter()
+                        .zip(problem.lo.iter().zip(problem.hi)),
+                ) {
+                    *xi = s.clamp(lo, hi);
+                }
+                let objective = problem.c.iter().zip(x.iter()).map(|(c, v)| c * v).sum();
+                LpOutcome {
+                    status: LpStatus::Optimal,
+                    objective,
+                    iterations,
+                }
+            }
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => LpOutcome {
+                status: LpStatus::Infeasible,
+                objective: f64::NAN,
+                iterations,
+            },
+            _ => LpOutcome {
+                iterations,
+                ..failed
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+
+    #[test]
+    fn solves_a_small_lp() {
+        // min x1 + 2 x2  s.t.  x1 - x2 = 1,  0 <= x <= 5  ->  x = (1, 0), objective 1
+        let a = DMatrix::from_row_slice(1, 2, &[1.0, -1.0]);
+        let problem = LpProblem {
+            a: &a,
+            b: &[1.0],
+            c: &[1.0, 2.0],
+            lo: &[0.0, 0.0],
+            hi: &[5.0, 5.0],
+        };
+        let mut x = [0.0; 2];
+        let out = ClarabelLp::new().solve(&problem, &mut x);
+        assert_eq!(out.status, LpStatus::Optimal);
+        assert!(
+            (out.objective - 1.0).abs() < 1e-7 && (x[0] - 1.0).abs() < 1e-7,
+            "{x:?}"
+        );
+    }
+
+    #[test]
+    fn reports_infeasibility() {
+        let a = DMatrix::from_row_slice(1, 2, &[1.0, 1.0]);
+        let problem = LpProblem {
+            a: &a,
+            b: &[20.0],
+            c: &[1.0, 1.0],
+            lo: &[0.0, 0.0],
+            hi: &[5.0, 5.0],
+        };
+        let mut x = [0.0; 2];
+        assert_eq!(
+            ClarabelLp::new().solve(&problem, &mut x).status,
+            LpStatus::Infeasible
+        );
+    }
+}

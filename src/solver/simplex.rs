@@ -1,0 +1,1 @@
+//! PLACEHOLDER — dense bounded simplex kernel, being implemented (see helper task).
