@@ -18,9 +18,11 @@ pub mod geometry;
 pub mod modulate;
 pub mod settings;
 pub mod solver;
+pub mod tmf;
 
 pub use alloc::{AllocStatus, Allocation, Allocator, Method};
 pub use config::{ConfigError, Layout};
 pub use geometry::{Geometry, Wrench};
 pub use modulate::{Modulator, ModulatorKind, SlotPlan};
 pub use settings::{SettingsError, TmfSettings};
+pub use tmf::{Outputs, Tmf};

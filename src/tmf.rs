@@ -1,0 +1,661 @@
+//! The TMF pipeline: command sampling, allocation, modulation and the slot-exact bookkeeping of
+//! what the valves delivered. This is the pure-Rust core the FMU (`fmi`) wraps; it knows nothing
+//! about FMI.
+//!
+//! # Time semantics (thesis section 2.4)
+//!
+//! - Control ticks happen at `k / f_ctrl` (k = 0, 1, ...). Each control interval holds
+//!   `n_disc = f_pwm / f_ctrl` PWM slots of `1 / f_pwm` (eq. 2.52). All timing comes from integer
+//!   counters (completed slots plus the fraction of the current slot), never from summed step
+//!   sizes; a target time is converted to a slot position `s = t f_pwm` and snapped to the nearest
+//!   integer when it lies within [`SLOT_SNAP_TOLERANCE`] slots of it, because importers accumulate
+//!   their communication points as `t += h`.
+//! - Tick k is processed lazily, when the simulation advances *from* the instant `k / f_ctrl`, so
+//!   it samples the command in effect at that instant (zero-order hold: the master sets inputs,
+//!   then steps). Processing maps the body command to the geometry frame (eq. 2.4), allocates
+//!   with the availability mask (section 2.3, dead-zone handling with `u_dead` of eq. 2.50) and
+//!   lets the modulator plan the interval's slots (section 2.4, e.g. eq. 2.54 for the PWM).
+//! - A NaN or infinite command switches all thrusters off for that interval with status
+//!   [`AllocStatus::InvalidInput`]; the step report counts it and the simulation continues.
+//! - Thrust is piecewise constant per slot, so the impulse is exact: per thruster the sum of the
+//!   levels of completed slots (exact integers for on/off valves) plus level x fraction of the
+//!   current slot, times `u_max / f_pwm`. The mean thrust over an interval is eq. 2.46.
+//!
+//! # Outputs
+//!
+//! `on`, `thrust` and `n_on` describe the valves just before the communication point (the last
+//! slot segment traversed); `assigned`, `planned`, `status` and `solve_time_us` belong to the
+//! interval of the last processed tick; `impulse`, `fuel` and `valve_openings` are cumulative;
+//! `applied` is the mean body-frame wrench over the last `advance_to` step. `solve_time_us` is
+//! measured with [`std::time::Instant`] and is the only output that is not deterministic.
+//!
+//! After [`Tmf::new`] nothing in [`Tmf::advance_to`] allocates memory.
+
+use crate::alloc::{self, AllocContext, AllocStatus, Allocation, Allocator};
+use crate::config::ConfigError;
+use crate::geometry::{Geometry, Wrench};
+use crate::modulate::{self, Modulator, SlotPlan};
+use crate::settings::{SettingsError, TmfSettings};
+use nalgebra::DVector;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+use thiserror::Error;
+
+/// A slot position within this many slots of an integer is taken to be that integer.
+pub const SLOT_SNAP_TOLERANCE: f64 = 1e-6;
+
+/// A target this many slots before the current position counts as "now" rather than as a
+/// time reversal (rounding of the importer's `t + h`).
+const REVERSAL_TOLERANCE: f64 = 1e-9;
+
+/// Errors of the pipeline. Each names the offending setting, field or value.
+#[derive(Debug, Error)]
+pub enum TmfError {
+    #[error("invalid TMF settings: {0}")]
+    Settings(#[from] SettingsError),
+    #[error("invalid thruster layout: {0}")]
+    Config(#[from] ConfigError),
+    #[error("time reversal: cannot advance from t = {from} s back to t = {to} s")]
+    TimeReversal { from: f64, to: f64 },
+    #[error("{field} = {value} is not a finite number")]
+    NotFinite { field: &'static str, value: f64 },
+    #[error("cannot restore TMF state: {0}")]
+    BadState(String),
+}
+
+/// What the TMF outputs after each step (see the module documentation for their timing).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Outputs {
+    /// Valve open (level > 0) in the last slot segment traversed.
+    pub on: Vec<bool>,
+    /// Thrust in the last slot segment traversed, `level x u_max` [N].
+    pub thrust: Vec<f64>,
+    /// Assignment of the current interval after dead-zone handling [N].
+    pub assigned: Vec<f64>,
+    /// Cumulative impulse per thruster [N s].
+    pub impulse: Vec<f64>,
+    /// Mean body-frame wrench over the last `advance_to` step.
+    pub applied: Wrench,
+    /// Mean body-frame wrench the current interval's plan delivers (eq. 2.46).
+    pub planned: Wrench,
+    /// Fuel used, the sum of the impulses [N s].
+    pub fuel: f64,
+    /// Number of open valves in the last slot segment traversed.
+    pub n_on: u32,
+    /// Cumulative off-to-on switches over all thrusters.
+    pub valve_openings: u64,
+    /// Status of the current interval's allocation.
+    pub status: AllocStatus,
+    /// Wall-clock time of the current interval's allocation [us] (not deterministic).
+    pub solve_time_us: f64,
+}
+
+/// Summary of one [`Tmf::advance_to`] call.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepReport {
+    /// Control ticks processed during the step.
+    pub ticks: u64,
+    /// Of those, ticks whose command was NaN or infinite.
+    pub invalid_input_ticks: u64,
+    /// Time of the first such tick [s].
+    pub first_invalid_tick_time: Option<f64>,
+}
+
+/// Everything needed to resume a [`Tmf`] bit-identically. Floats are stored as their IEEE bit
+/// patterns, so the JSON round trip is exact and NaN commands survive it.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct TmfState {
+    /// The settings as JSON, to reject a state from a differently configured instance.
+    settings_json: String,
+    geometry_name: String,
+    #[serde(with = "float_bits")]
+    b_full: Vec<f64>,
+    #[serde(with = "float_bits")]
+    geometry_to_body: Vec<f64>,
+    slots_done: u64,
+    #[serde(with = "float_bits")]
+    slot_fraction: Vec<f64>,
+    ticks_processed: u64,
+    #[serde(with = "float_bits")]
+    level_sums: Vec<f64>,
+    #[serde(with = "float_bits")]
+    entered_levels: Vec<f64>,
+    valve_openings: u64,
+    #[serde(with = "float_bits")]
+    command: Vec<f64>,
+    pending_available: Vec<bool>,
+    active_available: Vec<bool>,
+    #[serde(with = "float_bits")]
+    plan_levels: Vec<f64>,
+    #[serde(with = "float_bits")]
+    assigned: Vec<f64>,
+    #[serde(with = "float_bits")]
+    assigned_raw: Vec<f64>,
+    #[serde(with = "float_bits")]
+    corrected: Vec<f64>,
+    status: AllocStatus,
+    #[serde(with = "float_bits")]
+    applied: Vec<f64>,
+    #[serde(with = "float_bits")]
+    solve_time_us: Vec<f64>,
+    #[serde(with = "float_bits")]
+    modulator: Vec<f64>,
+}
+
+/// Serializes `Vec<f64>` as the `u64` bit patterns of its elements.
+mod float_bits {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(values: &[f64], serializer: S) -> Result<S::Ok, S::Error> {
+        let bits: Vec<u64> = values.iter().map(|v| v.to_bits()).collect();
+        bits.serialize(serializer)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Vec<f64>, D::Error> {
+        let bits = Vec::<u64>::deserialize(deserializer)?;
+        Ok(bits.into_iter().map(f64::from_bits).collect())
+    }
+}
+
+/// Position on the slot clock: completed slots plus the fraction of the current one.
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
+struct SlotPosition {
+    slots: u64,
+    fraction: f64,
+}
+
+impl SlotPosition {
+    const START: SlotPosition = SlotPosition {
+        slots: 0,
+        fraction: 0.0,
+    };
+
+    /// Slots from `earlier` to `self` (as a float, for durations).
+    fn slots_since(self, earlier: SlotPosition) -> f64 {
+        (self.slots - earlier.slots) as f64 + (self.fraction - earlier.fraction)
+    }
+}
+
+/// The Thruster Management Function: allocation plus modulation with slot-exact bookkeeping.
+pub struct Tmf {
+    geometry: Geometry,
+    settings: TmfSettings,
+    allocator: Box<dyn Allocator>,
+    modulator: Box<dyn Modulator>,
+    n_disc: u64,
+    f_pwm: f64,
+    u_max: f64,
+    // --- state ---
+    position: SlotPosition,
+    ticks_processed: u64,
+    /// Per thruster: sum of the levels of all completed slots.
+    level_sums: Vec<f64>,
+    /// Per thruster: level of the most recently entered slot (for counting openings).
+    entered_levels: Vec<f64>,
+    valve_openings: u64,
+    command: Wrench,
+    /// Availability as last set; copied to `active_available` at each tick.
+    pending_available: Vec<bool>,
+    active_available: Vec<bool>,
+    plan: SlotPlan,
+    allocation: Allocation,
+    applied: Wrench,
+    solve_time_us: f64,
+    // --- buffers ---
+    command_geometry: DVector<f64>,
+    impulse_before: Vec<f64>,
+    thrust_scratch: Vec<f64>,
+    outputs: Outputs,
+}
+
+impl Tmf {
+    /// Validates the settings, builds the allocator and the modulator and sizes every buffer.
+    pub fn new(geometry: Geometry, settings: TmfSettings) -> Result<Tmf, TmfError> {
+        settings.validate()?;
+        let context = AllocContext::new(&geometry, &settings);
+        let allocator = alloc::build(settings.method, &context)?;
+        let n = geometry.n_thrusters();
+        let modulator = modulate::build(settings.modulator, &settings, n)?;
+        Ok(Tmf::from_parts(geometry, settings, allocator, modulator))
+    }
+
+    /// Assembles a pipeline from an already built allocator and modulator (settings validated).
+    fn from_parts(
+        geometry: Geometry,
+        settings: TmfSettings,
+        allocator: Box<dyn Allocator>,
+        modulator: Box<dyn Modulator>,
+    ) -> Tmf {
+        let n = geometry.n_thrusters();
+        let n_disc = settings.n_disc();
+        let outputs = Outputs {
+            on: vec![false; n],
+            thrust: vec![0.0; n],
+            assigned: vec![0.0; n],
+            impulse: vec![0.0; n],
+            ..Outputs::default()
+        };
+        let mut tmf = Tmf {
+            command_geometry: DVector::zeros(geometry.n_axes()),
+            n_disc,
+            f_pwm: settings.f_pwm,
+            u_max: settings.u_max,
+            position: SlotPosition::START,
+            ticks_processed: 0,
+            level_sums: vec![0.0; n],
+            entered_levels: vec![0.0; n],
+            valve_openings: 0,
+            command: Wrench::zeros(),
+            pending_available: vec![true; n],
+            active_available: vec![true; n],
+            plan: SlotPlan::new(n, n_disc as usize),
+            allocation: Allocation::new(n),
+            applied: Wrench::zeros(),
+            solve_time_us: 0.0,
+            impulse_before: vec![0.0; n],
+            thrust_scratch: vec![0.0; n],
+            outputs,
+            geometry,
+            settings,
+            allocator,
+            modulator,
+        };
+        tmf.reset();
+        tmf
+    }
+
+    /// The thruster geometry.
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+
+    /// The (validated) settings.
+    pub fn settings(&self) -> &TmfSettings {
+        &self.settings
+    }
+
+    /// Sets the body-frame wrench command. It is held (zero-order hold) and sampled at each
+    /// control tick; NaN or infinite components are accepted here and handled at the tick.
+    pub fn set_command(&mut self, body_wrench: &Wrench) {
+        self.command = *body_wrench;
+    }
+
+    /// Marks a thruster as available or not, from the next control tick on. Indices outside
+    /// `0..n` are ignored (the caller validates them).
+    pub fn set_available(&mut self, thruster: usize, available: bool) {
+        if let Some(flag) = self.pending_available.get_mut(thruster) {
+            *flag = available;
+        }
+    }
+
+    /// Simulation time [s], derived from the slot counters.
+    pub fn time(&self) -> f64 {
+        (self.position.slots as f64 + self.position.fraction) / self.f_pwm
+    }
+
+    /// The outputs after the last step.
+    pub fn outputs(&self) -> &Outputs {
+        &self.outputs
+    }
+
+    /// Back to the state right after [`Tmf::new`].
+    pub fn reset(&mut self) {
+        self.position = SlotPosition::START;
+        self.ticks_processed = 0;
+        self.level_sums.fill(0.0);
+        self.entered_levels.fill(0.0);
+        self.valve_openings = 0;
+        self.command = Wrench::zeros();
+        self.pending_available.fill(true);
+        self.active_available.fill(true);
+        self.plan.clear();
+        self.allocation.set_zero(AllocStatus::Ok);
+        self.applied = Wrench::zeros();
+        self.solve_time_us = 0.0;
+        self.modulator.reset();
+        self.refresh_outputs();
+    }
+
+    /// Advances the simulation to `t` seconds since the start (`t >= time()`), processing every
+    /// control tick the step starts from or crosses. Allocates no memory.
+    pub fn advance_to(&mut self, t: f64) -> Result<StepReport, TmfError> {
+        let target = self.slot_position_of(t)?;
+        let mut report = StepReport::default();
+        if target <= self.position {
+            return Ok(report);
+        }
+        let start = self.position;
+        self.impulse_before.copy_from_slice(&self.outputs.impulse);
+        while self.position < target {
+            if self.position.fraction == 0.0 {
+                if self.position.slots == self.ticks_processed * self.n_disc {
+                    self.process_tick(&mut report);
+                }
+                self.enter_slot();
+            }
+            if target.slots > self.position.slots {
+                self.complete_slot();
+            } else {
+                self.position.fraction = target.fraction;
+            }
+        }
+        let step_seconds = target.slots_since(start) / self.f_pwm;
+        self.refresh_outputs();
+        self.update_applied(step_seconds);
+        Ok(report)
+    }
+
+    /// Converts `t` to a slot position, snapping to whole slots within the tolerance and
+    /// rejecting non-finite times and time reversal.
+    fn slot_position_of(&self, t: f64) -> Result<SlotPosition, TmfError> {
+        if !t.is_finite() {
+            return Err(TmfError::NotFinite {
+                field: "t",
+                value: t,
+            });
+        }
+        let mut s = t * self.f_pwm;
+        if (s - s.round()).abs() <= SLOT_SNAP_TOLERANCE {
+            s = s.round();
+        }
+        let current = self.position.slots as f64 + self.position.fraction;
+        if s < current - REVERSAL_TOLERANCE || s < 0.0 {
+            return Err(TmfError::TimeReversal {
+                from: self.time(),
+                to: t,
+            });
+        }
+        if s <= current {
+            return Ok(self.position);
+        }
+        let slots = s.floor();
+        Ok(SlotPosition {
+            slots: slots as u64,
+            fraction: s - slots,
+        })
+    }
+
+    /// Tick `ticks_processed`: sample the held command, allocate, plan the interval's slots.
+    fn process_tick(&mut self, report: &mut StepReport) {
+        let tick = self.ticks_processed;
+        self.ticks_processed += 1;
+        report.ticks += 1;
+        self.active_available
+            .copy_from_slice(&self.pending_available);
+        let started = Instant::now();
+        let command_is_finite = self.command.iter().all(|v| v.is_finite());
+        if command_is_finite {
+            self.geometry
+                .command_to_geometry(&self.command, &mut self.command_geometry);
+            self.allocator.allocate(
+                &self.command_geometry,
+                &self.active_available,
+                &mut self.allocation,
+            );
+        } else {
+            self.allocation.set_zero(AllocStatus::InvalidInput);
+        }
+        self.solve_time_us = started.elapsed().as_secs_f64() * 1e6;
+        // The modulator also sees the (zero) assignment of an invalid interval, so that its
+        // internal state keeps step with the clock; its plan is then overridden to all-off.
+        self.modulator.plan(&self.allocation.u, &mut self.plan);
+        if !command_is_finite {
+            self.plan.clear();
+            report.invalid_input_ticks += 1;
+            if report.first_invalid_tick_time.is_none() {
+                report.first_invalid_tick_time = Some(self.tick_time(tick));
+            }
+        }
+        self.update_planned();
+    }
+
+    /// Time of control tick `k` [s].
+    fn tick_time(&self, k: u64) -> f64 {
+        (k * self.n_disc) as f64 / self.f_pwm
+    }
+
+    /// Index in the current plan of slot number `slot` (counted from the start).
+    fn plan_index(&self, slot: u64) -> usize {
+        (slot - (self.ticks_processed - 1) * self.n_disc) as usize
+    }
+
+    /// The valves take the state of the slot starting now; counts off-to-on switches.
+    fn enter_slot(&mut self) {
+        let levels = self.plan.slot(self.plan_index(self.position.slots));
+        for (entered, &level) in self.entered_levels.iter_mut().zip(levels) {
+            if *entered == 0.0 && level > 0.0 {
+                self.valve_openings += 1;
+            }
+            *entered = level;
+        }
+    }
+
+    /// Finishes the current slot: its full levels join the exact sums.
+    fn complete_slot(&mut self) {
+        let levels = self.plan.slot(self.plan_index(self.position.slots));
+        for (sum, &level) in self.level_sums.iter_mut().zip(levels) {
+            *sum += level;
+        }
+        self.position.slots += 1;
+        self.position.fraction = 0.0;
+    }
+
+    /// Recomputes every output that follows from the state (all but `applied`).
+    fn refresh_outputs(&mut self) {
+        let scale = self.u_max / self.f_pwm;
+        let fraction = self.position.fraction;
+        let current = self.current_slot_index();
+        let last = self.last_segment_index();
+        let mut fuel = 0.0;
+        let mut n_on = 0;
+        for i in 0..self.level_sums.len() {
+            let partial_level = current.map_or(0.0, |slot| self.plan.level(slot, i));
+            let impulse = (self.level_sums[i] + partial_level * fraction) * scale;
+            self.outputs.impulse[i] = impulse;
+            fuel += impulse;
+            let level = last.map_or(0.0, |slot| self.plan.level(slot, i));
+            self.outputs.on[i] = level > 0.0;
+            self.outputs.thrust[i] = level * self.u_max;
+            n_on += u32::from(level > 0.0);
+        }
+        self.outputs.fuel = fuel;
+        self.outputs.n_on = n_on;
+        self.outputs.assigned.copy_from_slice(&self.allocation.u);
+        self.outputs.status = self.allocation.status;
+        self.outputs.solve_time_us = self.solve_time_us;
+        self.outputs.valve_openings = self.valve_openings;
+        self.outputs.applied = self.applied;
+        self.update_planned();
+    }
+
+    /// Plan index of the partially traversed current slot, if the position is inside one.
+    fn current_slot_index(&self) -> Option<usize> {
+        (self.position.fraction > 0.0).then(|| self.plan_index(self.position.slots))
+    }
+
+    /// Plan index of the last slot segment traversed (none at the start).
+    fn last_segment_index(&self) -> Option<usize> {
+        if self.position.fraction > 0.0 {
+            return self.current_slot_index();
+        }
+        let previous = self.position.slots.checked_sub(1)?;
+        Some(self.plan_index(previous))
+    }
+
+    /// `planned` = body wrench of the plan's mean levels (eq. 2.46).
+    fn update_planned(&mut self) {
+        for (i, thrust) in self.thrust_scratch.iter_mut().enumerate() {
+            *thrust = self.plan.mean_level(i) * self.u_max;
+        }
+        self.outputs.planned = self.geometry.wrench_of(&self.thrust_scratch);
+    }
+
+    /// `applied` = body wrench of the impulse delivered during the step, divided by its length.
+    fn update_applied(&mut self, step_seconds: f64) {
+        for ((delta, &now), &before) in self
+            .thrust_scratch
+            .iter_mut()
+            .zip(&self.outputs.impulse)
+            .zip(&self.impulse_before)
+        {
+            *delta = now - before;
+        }
+        self.applied = self.geometry.wrench_of(&self.thrust_scratch) / step_seconds;
+        self.outputs.applied = self.applied;
+    }
+
+    /// Captures everything needed to resume later, also in another instance with the same
+    /// geometry and settings.
+    pub fn save_state(&self) -> TmfState {
+        let n = self.level_sums.len();
+        let n_disc = self.n_disc as usize;
+        let mut plan_levels = Vec::with_capacity(n * n_disc);
+        for slot in 0..n_disc {
+            plan_levels.extend_from_slice(self.plan.slot(slot));
+        }
+        let mut modulator = Vec::new();
+        self.modulator.save_state(&mut modulator);
+        TmfState {
+            settings_json: settings_fingerprint(&self.settings),
+            geometry_name: self.geometry.name.clone(),
+            b_full: self.geometry.b_full.as_slice().to_vec(),
+            geometry_to_body: self.geometry.geometry_to_body.as_slice().to_vec(),
+            slots_done: self.position.slots,
+            slot_fraction: vec![self.position.fraction],
+            ticks_processed: self.ticks_processed,
+            level_sums: self.level_sums.clone(),
+            entered_levels: self.entered_levels.clone(),
+            valve_openings: self.valve_openings,
+            command: self.command.as_slice().to_vec(),
+            pending_available: self.pending_available.clone(),
+            active_available: self.active_available.clone(),
+            plan_levels,
+            assigned: self.allocation.u.clone(),
+            assigned_raw: self.allocation.u_raw.clone(),
+            corrected: vec![self.allocation.corrected],
+            status: self.allocation.status,
+            applied: self.applied.as_slice().to_vec(),
+            solve_time_us: vec![self.solve_time_us],
+            modulator,
+        }
+    }
+
+    /// Restores a state from [`Tmf::save_state`]. A state of a different geometry or settings,
+    /// or an inconsistent one, is rejected with [`TmfError::BadState`] and changes nothing.
+    pub fn restore_state(&mut self, state: &TmfState) -> Result<(), TmfError> {
+        self.check_state(state)?;
+        let mut previous_modulator = Vec::new();
+        self.modulator.save_state(&mut previous_modulator);
+        if !self.modulator.load_state(&state.modulator) {
+            self.modulator.load_state(&previous_modulator);
+            return Err(bad_state("the modulator state does not fit this modulator"));
+        }
+        self.position = SlotPosition {
+            slots: state.slots_done,
+            fraction: state.slot_fraction[0],
+        };
+        self.ticks_processed = state.ticks_processed;
+        self.level_sums.copy_from_slice(&state.level_sums);
+        self.entered_levels.copy_from_slice(&state.entered_levels);
+        self.valve_openings = state.valve_openings;
+        self.command = Wrench::from_column_slice(&state.command);
+        self.pending_available
+            .copy_from_slice(&state.pending_available);
+        self.active_available
+            .copy_from_slice(&state.active_available);
+        let n = self.level_sums.len();
+        for (index, &level) in state.plan_levels.iter().enumerate() {
+            self.plan.set(index / n, index % n, level);
+        }
+        self.allocation.u.copy_from_slice(&state.assigned);
+        self.allocation.u_raw.copy_from_slice(&state.assigned_raw);
+        self.allocation.corrected = state.corrected[0];
+        self.allocation.status = state.status;
+        self.applied = Wrench::from_column_slice(&state.applied);
+        self.solve_time_us = state.solve_time_us[0];
+        self.refresh_outputs();
+        Ok(())
+    }
+
+    /// Checks that a state belongs to this configuration and is internally consistent.
+    fn check_state(&self, state: &TmfState) -> Result<(), TmfError> {
+        if state.settings_json != settings_fingerprint(&self.settings) {
+            return Err(bad_state("it was saved with different settings"));
+        }
+        if state.geometry_name != self.geometry.name
+            || !same_bits(&state.b_full, self.geometry.b_full.as_slice())
+            || !same_bits(
+                &state.geometry_to_body,
+                self.geometry.geometry_to_body.as_slice(),
+            )
+        {
+            return Err(bad_state(&format!(
+                "it was saved for layout '{}', this instance uses a different geometry ('{}')",
+                state.geometry_name, self.geometry.name
+            )));
+        }
+        let n = self.level_sums.len();
+        let lengths = [
+            ("level_sums", state.level_sums.len(), n),
+            ("entered_levels", state.entered_levels.len(), n),
+            ("pending_available", state.pending_available.len(), n),
+            ("active_available", state.active_available.len(), n),
+            ("assigned", state.assigned.len(), n),
+            ("assigned_raw", state.assigned_raw.len(), n),
+            (
+                "plan_levels",
+                state.plan_levels.len(),
+                n * self.n_disc as usize,
+            ),
+            ("command", state.command.len(), 6),
+            ("applied", state.applied.len(), 6),
+            ("slot_fraction", state.slot_fraction.len(), 1),
+            ("corrected", state.corrected.len(), 1),
+            ("solve_time_us", state.solve_time_us.len(), 1),
+        ];
+        for (field, found, expected) in lengths {
+            if found != expected {
+                return Err(bad_state(&format!(
+                    "field '{field}' has {found} entries, expected {expected}"
+                )));
+            }
+        }
+        let fraction = state.slot_fraction[0];
+        if !(0.0..1.0).contains(&fraction) {
+            return Err(bad_state(&format!(
+                "slot_fraction = {fraction} is outside [0, 1)"
+            )));
+        }
+        let expected_ticks = ticks_for_position(state.slots_done, fraction, self.n_disc);
+        if state.ticks_processed != expected_ticks {
+            return Err(bad_state(&format!(
+                "ticks_processed = {} does not match slot {} (expected {expected_ticks})",
+                state.ticks_processed, state.slots_done
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Number of ticks processed once the clock stands at `slots + fraction`: every tick whose
+/// instant lies strictly before the position.
+fn ticks_for_position(slots: u64, fraction: f64, n_disc: u64) -> u64 {
+    let last_slot_touched = if fraction > 0.0 {
+        Some(slots)
+    } else {
+        slots.checked_sub(1)
+    };
+    last_slot_touched.map_or(0, |slot| slot / n_disc + 1)
+}
+
+fn settings_fingerprint(settings: &TmfSettings) -> String {
+    serde_json::to_string(settings).unwrap_or_default()
+}
+
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+fn bad_state(reason: &str) -> TmfError {
+    TmfError::BadState(reason.to_string())
+}
