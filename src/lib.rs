@@ -15,9 +15,11 @@
 pub mod alloc;
 pub mod config;
 pub mod geometry;
+pub mod metrics;
 pub mod modulate;
 pub mod settings;
 pub mod solver;
+pub mod sweep;
 pub mod tmf;
 
 pub use alloc::{AllocStatus, Allocation, Allocator, Method};

@@ -2,6 +2,7 @@
 
 pub mod allocate;
 pub mod analyze;
+pub mod common;
 pub mod fmu;
 pub mod sweep;
 

@@ -1,10 +1,105 @@
-//! `tmf sweep` (PLACEHOLDER, being implemented).
+//! `tmf sweep`: the static comparison of thesis section 2.5 on any layout, printed as the thesis'
+//! tables (markdown) and optionally written as JSON.
+
+use super::common::{LayoutArg, PhysicalArgs};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::PathBuf;
+use tmf::sweep::{self, Scenario, SweepConfig, Variant};
+use tmf::Method;
 
 /// Arguments of `tmf sweep`.
-#[derive(Debug, clap::Args)]
-pub struct SweepArgs {}
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub layout: LayoutArg,
+    /// Scenario of section 2.5.1: 1 = uniform +/-40, 2 = uniform +/-1, 3 = 10 N force sphere,
+    /// 4 = 10 N m torque sphere.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4))]
+    pub scenario: u32,
+    /// Wrenches inside the controllability envelope to evaluate.
+    #[arg(long, default_value_t = 2000)]
+    pub samples: usize,
+    /// Random seed (runs are reproducible).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Table rows: method names (lp, qp, qp:0.001, ...) or thesis labels (LP1, QP2, MILP3, ...).
+    /// Default: the eleven rows of the thesis.
+    #[arg(long, num_args = 1.., value_delimiter = ',')]
+    pub methods: Vec<String>,
+    /// Control frequencies [Hz]. Default: 1/(60, 20, 10, 5 t_mib) = 1.11, 3.33, 6.67, 13.33 Hz.
+    #[arg(long, num_args = 1.., value_delimiter = ',')]
+    pub f_ctrl: Vec<f64>,
+    /// PWM frequencies [Hz]. Default: 5/t_mib and 500/t_mib = 333.3 Hz and 33.3 kHz.
+    #[arg(long, num_args = 1.., value_delimiter = ',')]
+    pub f_pwm: Vec<f64>,
+    /// Also write the full result as JSON.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub physical: PhysicalArgs,
+}
 
 /// Runs `tmf sweep`.
-pub fn run(_args: SweepArgs) -> Result<(), String> {
-    Err("not implemented yet".into())
+pub fn run(args: SweepArgs) -> Result<(), String> {
+    let geometry = args.layout.geometry()?;
+    let base = args
+        .physical
+        .to_settings(Method::Lp, 10.0 / 3.0, 1000.0 / 3.0)?;
+    let variants = if args.methods.is_empty() {
+        sweep::thesis_variants()
+    } else {
+        args.methods
+            .iter()
+            .map(|m| Variant::parse(m))
+            .collect::<Result<_, _>>()?
+    };
+    let f_ctrl = if args.f_ctrl.is_empty() {
+        sweep::thesis_control_frequencies(base.t_mib)
+    } else {
+        args.f_ctrl.clone()
+    };
+    let f_pwm = if args.f_pwm.is_empty() {
+        sweep::thesis_pwm_frequencies(base.t_mib)
+    } else {
+        args.f_pwm.clone()
+    };
+    let config = SweepConfig {
+        scenario: Scenario::from_number(args.scenario).expect("clap restricts the range"),
+        samples: args.samples,
+        seed: args.seed,
+        variants,
+        f_ctrl,
+        f_pwm,
+        base,
+    };
+    let total =
+        (config.samples * config.variants.len() * config.f_ctrl.len() * config.f_pwm.len()) as u64;
+    let bar = ProgressBar::new(total);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} allocations ({eta} left)",
+        )
+        .expect("static template")
+        .progress_chars("=> "),
+    );
+    let result = sweep::run(&geometry, &config, &|k| bar.inc(k)).map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    if result
+        .cells
+        .first()
+        .is_some_and(|c| c.samples < config.samples)
+    {
+        eprintln!(
+            "tmf: warning: only {} of {} requested wrenches were inside the envelope",
+            result.cells[0].samples, config.samples
+        );
+    }
+    print!("{}", sweep::markdown(&result));
+    if let Some(path) = &args.json {
+        let text = serde_json::to_string_pretty(&result).map_err(|e| e.to_string())?;
+        std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        eprintln!("tmf: wrote {}", path.display());
+    }
+    Ok(())
 }

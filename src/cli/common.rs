@@ -1,0 +1,109 @@
+//! Arguments shared by several subcommands: the layout and the TMF settings.
+
+use clap::Args;
+use tmf::{Geometry, Method, ModulatorKind, TmfSettings};
+
+/// `--layout NAME|FILE`.
+#[derive(Debug, Args)]
+pub struct LayoutArg {
+    /// Built-in layout name (ref24, cube8, cube8b, pyth12, cube16, cube16b, cube24, cube24b,
+    /// line2) or the path of a layout JSON file.
+    #[arg(long, default_value = "ref24")]
+    pub layout: String,
+}
+
+impl LayoutArg {
+    /// Loads and validates the layout.
+    pub fn geometry(&self) -> Result<Geometry, String> {
+        Geometry::load(&self.layout).map_err(|e| format!("layout '{}': {e}", self.layout))
+    }
+}
+
+/// Thruster properties, modulator and method tuning (defaults as `TmfSettings::default()`).
+#[derive(Debug, Args)]
+pub struct PhysicalArgs {
+    /// Nominal thrust u_max [N].
+    #[arg(long, default_value_t = 10.0)]
+    pub u_max: f64,
+    /// Minimal valve-open time t_mib [s].
+    #[arg(long, default_value_t = 0.015)]
+    pub t_mib: f64,
+    /// Modulator: ideal, bang_bang, pwm, pwpf, sigma_delta.
+    #[arg(long, default_value = "pwm")]
+    pub modulator: ModulatorKind,
+    /// Fuel weight k1 per newton (eqs. 2.12, 2.16).
+    #[arg(long, default_value_t = 1.0)]
+    pub k1: f64,
+    /// MILP weight k2 per active thruster (eq. 2.16).
+    #[arg(long, default_value_t = 0.01)]
+    pub k2: f64,
+    /// QP fuel weight k (eq. 2.41): 0.01 is QP1, 0.001 is QP2.
+    #[arg(long, default_value_t = 0.01)]
+    pub qp_k: f64,
+    /// MILP3 tolerated force deviation toward smaller magnitude [N] (eq. 2.19).
+    #[arg(long, default_value_t = 0.1)]
+    pub milp_tol_force: f64,
+    /// MILP3 tolerated torque deviation toward smaller magnitude [N m] (eq. 2.19).
+    #[arg(long, default_value_t = 0.1)]
+    pub milp_tol_torque: f64,
+    /// Bang-bang cut-off u_cut [N] (eq. 2.49).
+    #[arg(long, default_value_t = 0.0)]
+    pub u_cut: f64,
+    /// PWPF minimal input r_min as a fraction of u_max (eq. 2.64).
+    #[arg(long, default_value_t = 0.1)]
+    pub r_min: f64,
+}
+
+impl PhysicalArgs {
+    /// Settings with the given method and frequencies, validated.
+    pub fn to_settings(
+        &self,
+        method: Method,
+        f_ctrl: f64,
+        f_pwm: f64,
+    ) -> Result<TmfSettings, String> {
+        let mut s = TmfSettings {
+            u_max: self.u_max,
+            t_mib: self.t_mib,
+            f_ctrl,
+            f_pwm,
+            method,
+            modulator: self.modulator,
+            ..TmfSettings::default()
+        };
+        s.alloc.k1 = self.k1;
+        s.alloc.k2 = self.k2;
+        s.alloc.qp_k = self.qp_k;
+        s.alloc.milp_tol_force = self.milp_tol_force;
+        s.alloc.milp_tol_torque = self.milp_tol_torque;
+        s.modulation.u_cut = self.u_cut;
+        s.modulation.r_min = self.r_min;
+        s.validate().map_err(|e| e.to_string())?;
+        Ok(s)
+    }
+}
+
+/// Settings of `tmf allocate`: physical arguments plus method and frequencies.
+#[derive(Debug, Args)]
+pub struct SettingsArgs {
+    /// Allocation method: pinv, pinv_shift, pinv_double, ipi, lp, lp_round, lp_counter, milp,
+    /// milp_band, milp_tol, qp.
+    #[arg(long)]
+    pub method: Method,
+    /// Control frequency f_ctrl [Hz] (default 10/3).
+    #[arg(long, default_value_t = 10.0 / 3.0)]
+    pub f_ctrl: f64,
+    /// PWM slot frequency f_pwm [Hz], a whole multiple of f_ctrl (default 1000/3).
+    #[arg(long, default_value_t = 1000.0 / 3.0)]
+    pub f_pwm: f64,
+    #[command(flatten)]
+    pub physical: PhysicalArgs,
+}
+
+impl SettingsArgs {
+    /// Validated settings.
+    pub fn to_settings(&self) -> Result<TmfSettings, String> {
+        self.physical
+            .to_settings(self.method, self.f_ctrl, self.f_pwm)
+    }
+}
