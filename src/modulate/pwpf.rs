@@ -1,14 +1,149 @@
-//! PLACEHOLDER — being implemented (see helper task). Do not rely on it.
+//! Pulse-width pulse-frequency modulator (thesis section 2.4.3), one per thruster, stepped on
+//! the PWM slot clock (`t_act = 1 / f_pwm`).
+//!
+//! Structure (Fig. 2.5/2.8): the error `e = r - U` between the input `r = u / u_max` and the
+//! fed-back output `U` drives the first-order pre-filter `K_m / (tau_m s + 1)` (eq. 2.55) whose
+//! value `f` feeds a Schmitt trigger: on when `f > d`, off when `f < d - h`.
+//!
+//! Tuning (one parameter, `r_min`):
+//! - `U_m = 1` for inputs `r` in `[0, 1]`;
+//! - `K_m = 1`, so `d = K_m r_min = r_min` (eq. 2.56);
+//! - `h = d` (eq. 2.63): the off threshold is 0 and `r_max = U_m` (eq. 2.57);
+//! - `tau_m = -t_mib / ln(1 - h / (K_m U_m))` (eq. 2.62), so the shortest static pulse (at
+//!   `r_c -> r_min`) lasts exactly `t_mib`; static on/off times then follow eq. 2.64.
+//!
+//! The filter is discretised with Tustin (eq. 2.65) at `t_act`:
+//! `f_k = a f_(k-1) + b (e_k + e_(k-1))`, `a = (c - 1)/(c + 1)`, `b = K_m/(c + 1)`,
+//! `c = 2 tau_m / t_act`. The error of slot `k` uses the output of slot `k-1` (the valve state
+//! that was actually applied), which breaks the algebraic loop.
+//!
+//! Dynamic interlock (section 2.4.3, "Dynamic PWPF Modulator"): after a rising edge the output
+//! stays on for at least `n_mib = ceil(t_mib f_pwm)` slots even if the off condition is met
+//! earlier, so changing inputs cannot produce pulses shorter than `t_mib`.
+//!
+//! State per thruster (filter value, previous error, output, slots on since the rising edge)
+//! carries across control intervals; it starts at rest (`f = 0`, off), which with `d = h` is
+//! already the tuned-in state of eq. 2.59.
+
+use super::ideal::thrust_fraction;
 use super::{Modulator, ModulatorKind, SlotPlan};
 use crate::settings::{SettingsError, TmfSettings};
 
-/// Placeholder.
-pub struct Pwpf;
+/// Pre-filter gain `K_m` (our choice, see module doc).
+pub const FILTER_GAIN: f64 = 1.0;
+/// Trigger output `U_m` when on (inputs are fractions of `u_max`).
+pub const OUTPUT_ON: f64 = 1.0;
+
+/// Numbers saved per thruster by `save_state`.
+const STATE_PER_THRUSTER: usize = 4;
+
+/// State of one thruster's modulator.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Channel {
+    filter: f64,
+    previous_error: f64,
+    on: bool,
+    /// Slots on since the rising edge, saturating at `n_mib`.
+    slots_on: usize,
+}
+
+/// Discrete pre-filter and Schmitt trigger with interlock, shared by all thrusters.
+#[derive(Debug, Clone)]
+struct Trigger {
+    n_mib: usize,
+    switch_on: f64,
+    switch_off: f64,
+    pole: f64,
+    input_gain: f64,
+}
+
+/// PWPF modulators for n thrusters.
+#[derive(Debug, Clone)]
+pub struct Pwpf {
+    u_max: f64,
+    trigger: Trigger,
+    channels: Vec<Channel>,
+}
 
 impl Pwpf {
-    /// Placeholder constructor.
-    pub fn new(_settings: &TmfSettings, _n: usize) -> Result<Self, SettingsError> {
-        Ok(Pwpf)
+    /// PWPF with `d = h = r_min`, `K_m = 1`, `tau_m` from eq. 2.62. Fails with `r_min` named when
+    /// the Tustin pole would be negative (`tau_m < t_act / 2`): the discrete filter would ring
+    /// instead of approximating eq. 2.55.
+    pub fn new(settings: &TmfSettings, n: usize) -> Result<Self, SettingsError> {
+        let r_min = settings.modulation.r_min;
+        let switch_on = FILTER_GAIN * r_min;
+        let hysteresis = switch_on;
+        let tau_m = Self::time_constant(settings.t_mib, hysteresis);
+        let t_act = 1.0 / settings.f_pwm;
+        let c = 2.0 * tau_m / t_act;
+        if !(c.is_finite() && c >= 1.0) {
+            return Err(SettingsError::Invalid {
+                name: "r_min",
+                value: r_min,
+                reason: format!(
+                    "gives tau_m = {tau_m} s (eq. 2.62), below half the slot period 1/f_pwm = {t_act} s: \
+                     lower r_min or raise f_pwm"
+                ),
+            });
+        }
+        Ok(Pwpf {
+            u_max: settings.u_max,
+            trigger: Trigger {
+                n_mib: settings.n_mib() as usize,
+                switch_on,
+                switch_off: switch_on - hysteresis,
+                pole: (c - 1.0) / (c + 1.0),
+                input_gain: FILTER_GAIN / (c + 1.0),
+            },
+            channels: vec![Channel::default(); n],
+        })
+    }
+
+    /// `tau_m = -t_mib / ln(1 - h / (K_m U_m))` (eq. 2.62).
+    pub fn time_constant(t_mib: f64, hysteresis: f64) -> f64 {
+        -t_mib / (1.0 - hysteresis / (FILTER_GAIN * OUTPUT_ON)).ln()
+    }
+}
+
+impl Trigger {
+    /// Advances one thruster by one slot with input `r`; returns whether its valve is open.
+    fn step(&self, channel: &mut Channel, r: f64) -> bool {
+        let applied = if channel.on { OUTPUT_ON } else { 0.0 };
+        let error = r - applied;
+        channel.filter =
+            self.pole * channel.filter + self.input_gain * (error + channel.previous_error);
+        channel.previous_error = error;
+        if channel.on {
+            let interlocked = channel.slots_on < self.n_mib;
+            if !interlocked && channel.filter < self.switch_off {
+                channel.on = false;
+                channel.slots_on = 0;
+            } else {
+                channel.slots_on = (channel.slots_on + 1).min(self.n_mib);
+            }
+        } else if channel.filter > self.switch_on {
+            channel.on = true;
+            channel.slots_on = 1;
+        }
+        channel.on
+    }
+
+    /// A channel from the numbers `save_state` wrote, or `None` when they are not a valid state.
+    fn channel_from(&self, numbers: &[f64]) -> Option<Channel> {
+        let [filter, previous_error, on, slots_on] = numbers else {
+            return None;
+        };
+        let valid = filter.is_finite()
+            && previous_error.is_finite()
+            && (*on == 0.0 || *on == 1.0)
+            && slots_on.fract() == 0.0
+            && (0.0..=self.n_mib as f64).contains(slots_on);
+        valid.then_some(Channel {
+            filter: *filter,
+            previous_error: *previous_error,
+            on: *on == 1.0,
+            slots_on: *slots_on as usize,
+        })
     }
 }
 
@@ -16,12 +151,51 @@ impl Modulator for Pwpf {
     fn kind(&self) -> ModulatorKind {
         ModulatorKind::Pwpf
     }
-    fn plan(&mut self, _u: &[f64], plan: &mut SlotPlan) {
+
+    fn plan(&mut self, u: &[f64], plan: &mut SlotPlan) {
         plan.clear();
+        for (i, channel) in self.channels.iter_mut().enumerate() {
+            let r = u
+                .get(i)
+                .map_or(0.0, |&u_i| thrust_fraction(u_i, self.u_max));
+            for slot in 0..plan.n_disc() {
+                if self.trigger.step(channel, r) && i < plan.n() {
+                    plan.set(slot, i, 1.0);
+                }
+            }
+        }
     }
-    fn reset(&mut self) {}
-    fn save_state(&self, _out: &mut Vec<f64>) {}
-    fn load_state(&mut self, _state: &[f64]) -> bool {
-        true
+
+    fn reset(&mut self) {
+        self.channels.fill(Channel::default());
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        for channel in &self.channels {
+            let on = if channel.on { 1.0 } else { 0.0 };
+            out.extend_from_slice(&[
+                channel.filter,
+                channel.previous_error,
+                on,
+                channel.slots_on as f64,
+            ]);
+        }
+    }
+
+    fn load_state(&mut self, state: &[f64]) -> bool {
+        if state.len() != STATE_PER_THRUSTER * self.channels.len() {
+            return false;
+        }
+        let parsed: Option<Vec<Channel>> = state
+            .chunks_exact(STATE_PER_THRUSTER)
+            .map(|numbers| self.trigger.channel_from(numbers))
+            .collect();
+        match parsed {
+            Some(channels) => {
+                self.channels.copy_from_slice(&channels);
+                true
+            }
+            None => false,
+        }
     }
 }
