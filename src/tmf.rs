@@ -659,3 +659,129 @@ fn same_bits(a: &[f64], b: &[f64]) -> bool {
 fn bad_state(reason: &str) -> TmfError {
     TmfError::BadState(reason.to_string())
 }
+
+#[cfg(test)]
+mod tests {
+    //! Pipeline bookkeeping with stand-in components whose behaviour is known exactly, so that
+    //! the clock and the sums are checked independently of the real allocators and modulators.
+    use super::*;
+    use crate::alloc::Method;
+    use crate::modulate::ModulatorKind;
+
+    /// Assigns `|t_0|` newtons to thruster 0 when available, nothing to the others.
+    struct FirstThruster;
+
+    impl Allocator for FirstThruster {
+        fn method(&self) -> Method {
+            Method::Pinv
+        }
+        fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {
+            out.set_zero(AllocStatus::Ok);
+            if available[0] {
+                out.u[0] = t[0].abs();
+                out.u_raw[0] = t[0].abs();
+            }
+        }
+    }
+
+    /// Opens thruster i for the first `u_i` slots (u in newtons read as a slot count) and
+    /// remembers how many intervals it planned (to exercise modulator state).
+    struct LeadingSlots {
+        intervals: f64,
+    }
+
+    impl Modulator for LeadingSlots {
+        fn kind(&self) -> ModulatorKind {
+            ModulatorKind::Pwm
+        }
+        fn plan(&mut self, u: &[f64], plan: &mut SlotPlan) {
+            plan.clear();
+            self.intervals += 1.0;
+            for (i, &u_i) in u.iter().enumerate() {
+                for slot in 0..(u_i as usize).min(plan.n_disc()) {
+                    plan.set(slot, i, 1.0);
+                }
+            }
+        }
+        fn reset(&mut self) {
+            self.intervals = 0.0;
+        }
+        fn save_state(&self, out: &mut Vec<f64>) {
+            out.push(self.intervals);
+        }
+        fn load_state(&mut self, state: &[f64]) -> bool {
+            match state {
+                [intervals] => {
+                    self.intervals = *intervals;
+                    true
+                }
+                _ => false,
+            }
+        }
+    }
+
+    /// line2 with f_ctrl = 10 Hz and f_pwm = 100 Hz: 10 slots of 10 ms per interval.
+    fn stand_in() -> Tmf {
+        let settings = TmfSettings {
+            f_ctrl: 10.0,
+            f_pwm: 100.0,
+            ..TmfSettings::default()
+        };
+        Tmf::from_parts(
+            Geometry::load("line2").unwrap(),
+            settings,
+            Box::new(FirstThruster),
+            Box::new(LeadingSlots { intervals: 0.0 }),
+        )
+    }
+
+    #[test]
+    fn ticks_are_processed_when_the_clock_leaves_their_instant() {
+        assert_eq!(ticks_for_position(0, 0.0, 10), 0);
+        assert_eq!(ticks_for_position(0, 0.5, 10), 1);
+        assert_eq!(ticks_for_position(10, 0.0, 10), 1);
+        assert_eq!(ticks_for_position(10, 1e-9, 10), 2);
+        assert_eq!(ticks_for_position(25, 0.0, 10), 3);
+    }
+
+    #[test]
+    fn leading_pulses_are_integrated_slot_by_slot() {
+        let mut tmf = stand_in();
+        tmf.set_command(&Wrench::new(3.0, 0.0, 0.0, 0.0, 0.0, 0.0));
+        // 2.5 slots: slots 0, 1 on, half of slot 2 on -> 2.5 slots x 10 N / 100 Hz.
+        let report = tmf.advance_to(0.025).unwrap();
+        assert_eq!(report.ticks, 1);
+        assert!((tmf.outputs().impulse[0] - 0.25).abs() < 1e-15);
+        assert!(tmf.outputs().on[0]);
+        // End of slot 3: slots 0-2 were on, slot 3 is off.
+        tmf.advance_to(0.04).unwrap();
+        assert_eq!(tmf.outputs().impulse[0], 0.3);
+        assert!(!tmf.outputs().on[0]);
+        assert_eq!(tmf.outputs().valve_openings, 1);
+        // Mean over [0.025, 0.04]: 0.5 slot on out of 1.5 -> 10 N / 3.
+        assert!((tmf.outputs().applied[0] - 10.0 / 3.0).abs() < 1e-12);
+        assert!((tmf.outputs().planned[0] - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn modulator_state_travels_with_the_tmf_state() {
+        let mut tmf = stand_in();
+        tmf.advance_to(0.35).unwrap();
+        let state = tmf.save_state();
+        assert_eq!(state.modulator, vec![4.0]);
+        let mut other = stand_in();
+        other.restore_state(&state).unwrap();
+        assert_eq!(other.save_state(), state);
+        let mut broken = state.clone();
+        broken.modulator.clear();
+        assert!(matches!(
+            other.restore_state(&broken),
+            Err(TmfError::BadState(_))
+        ));
+        assert_eq!(
+            other.save_state(),
+            state,
+            "a rejected state changes nothing"
+        );
+    }
+}
