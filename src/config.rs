@@ -153,6 +153,13 @@ fn builtin_json(name: &str) -> Option<&'static str> {
     Some(match name {
         "ref24" => include_str!("../layouts/ref24.json"),
         "line2" => include_str!("../layouts/line2.json"),
+        "cube8" => include_str!("../layouts/cube8.json"),
+        "cube8b" => include_str!("../layouts/cube8b.json"),
+        "pyth12" => include_str!("../layouts/pyth12.json"),
+        "cube16" => include_str!("../layouts/cube16.json"),
+        "cube16b" => include_str!("../layouts/cube16b.json"),
+        "cube24" => include_str!("../layouts/cube24.json"),
+        "cube24b" => include_str!("../layouts/cube24b.json"),
         _ => return None,
     })
 }
