@@ -18,7 +18,7 @@ use crate::geometry::{Geometry, Wrench};
 use crate::metrics::{self, WrenchMetrics};
 use crate::modulate::{self, SlotPlan};
 use crate::settings::{SettingsError, TmfSettings};
-use crate::solver::clarabel_lp::ClarabelLp;
+use crate::solver::simplex::Simplex;
 use crate::solver::{LpProblem, LpSolver, LpStatus};
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
@@ -253,7 +253,7 @@ pub struct SweepResult {
 
 /// LP1 feasibility (eq. 2.12b-c) of a geometry-frame wrench: is it inside the envelope?
 pub struct EnvelopeTest {
-    solver: Box<dyn LpSolver>,
+    solver: Simplex,
     b: nalgebra::DMatrix<f64>,
     cost: Vec<f64>,
     lo: Vec<f64>,
@@ -267,7 +267,7 @@ impl EnvelopeTest {
     pub fn new(geometry: &Geometry, u_max: f64) -> EnvelopeTest {
         let n = geometry.n_thrusters();
         EnvelopeTest {
-            solver: Box::new(ClarabelLp::new()),
+            solver: Simplex::new(geometry.n_axes(), n),
             b: geometry.b.clone(),
             cost: vec![1.0; n],
             lo: vec![0.0; n],
