@@ -1,17 +1,183 @@
-//! PLACEHOLDER — being implemented (see helper task). Do not rely on it.
-use super::{AllocContext, AllocStatus, Allocation, Allocator, Method};
-use crate::settings::SettingsError;
-use nalgebra::DVector;
+//! Linear-programming allocation (thesis sections 2.3.2 and 2.3.4), solved by the vertex simplex.
+//!
+//! - `lp` (LP1, eq. 2.12): `min k1 1^T u  s.t.  B u = T,  0 <= u_i <= u_max`, then the plain
+//!   dead-zone cut;
+//! - `lp_round` (LP2): LP1 followed by the rounding of eq. 2.13 (below `u_dead / 2` to zero,
+//!   above it up to `u_dead`);
+//! - `lp_counter` (LP3): LP1 followed by the counter-thrust notion of eqs. 2.34-2.37: an
+//!   assignment with `u_disc < u_i < u_dead` gets `u_dead` added to itself and to its antagonist,
+//!   which keeps the wrench and lifts both out of the dead zone.
+//!
+//! Unavailable thrusters get the upper bound 0. Outside the controllability envelope (LP1
+//! infeasible) the sign-preserving QP of eqs. 2.41-2.42 takes over ([`AllocStatus::OutsideEnvelope`]);
+//! if the simplex fails numerically the QP is used too ([`AllocStatus::SolverFallback`]). The
+//! method's dead-zone handling is applied to whichever solution is used.
+//!
+//! `Allocation::corrected` follows Table 2.6: the thrust of assignments still inside the dead zone
+//! `0 < u_i < u_dead` after the method's own handling, which the final cut removes. LP2's rounding
+//! and LP3's counter-thrust are part of the assignment (Table 2.6 lists LP2 with zero corrected
+//! thrust).
 
-/// Placeholder.
+use super::qp::SignPreservingQp;
+use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
+use crate::settings::SettingsError;
+use crate::solver::simplex::Simplex;
+use crate::solver::{LpProblem, LpSolver, LpStatus};
+use nalgebra::{DMatrix, DVector};
+
+/// Relative tolerance (of the column norm) for two columns to be antagonists.
+const ANTAGONIST_TOLERANCE: f64 = 1e-9;
+
+/// Pairs every thruster with an antagonist (a column with `b_j = -b_i` within
+/// [`ANTAGONIST_TOLERANCE`] of the column norm), greedily in column order so that the pairing is
+/// one-to-one (eq. 2.34). `Err(i)` names the first thruster without an unpaired antagonist.
+pub(crate) fn antagonist_pairs(b: &DMatrix<f64>) -> Result<Vec<usize>, usize> {
+    let n = b.ncols();
+    let mut partner: Vec<Option<usize>> = vec![None; n];
+    for i in 0..n {
+        if partner[i].is_some() {
+            continue;
+        }
+        let column = b.column(i);
+        let tolerance = ANTAGONIST_TOLERANCE * column.norm();
+        let found = (0..n).find(|&j| {
+            j != i && partner[j].is_none() && (b.column(j) + column).amax() <= tolerance
+        });
+        let j = found.ok_or(i)?;
+        partner[i] = Some(j);
+        partner[j] = Some(i);
+    }
+    Ok(partner
+        .into_iter()
+        .map(|p| p.unwrap_or(usize::MAX))
+        .collect())
+}
+
+/// LP1 / LP2 / LP3 allocator with preallocated LP data and the QP fallback.
 pub struct LpAllocator {
     method: Method,
+    b: DMatrix<f64>,
+    simplex: Simplex,
+    /// `k1 1` (eq. 2.12a).
+    cost: Vec<f64>,
+    lower: Vec<f64>,
+    /// `u_max`, or 0 for unavailable thrusters.
+    upper: Vec<f64>,
+    rhs: Vec<f64>,
+    /// Antagonist of each thruster (LP3 only).
+    antagonist: Vec<usize>,
+    /// The assignment during dead-zone handling, length n.
+    handled: Vec<f64>,
+    qp: SignPreservingQp,
+    u_max: f64,
+    u_dead: f64,
+    u_disc: f64,
 }
 
 impl LpAllocator {
-    /// Placeholder constructor.
-    pub fn new(method: Method, _ctx: &AllocContext) -> Result<Self, SettingsError> {
-        Ok(LpAllocator { method })
+    /// Allocator for `lp`, `lp_round` or `lp_counter`. `lp_counter` fails with
+    /// [`SettingsError::NoAntagonist`] when some thruster has no antagonist.
+    pub fn new(method: Method, ctx: &AllocContext) -> Result<Self, SettingsError> {
+        let (m, n) = (ctx.m(), ctx.n());
+        let antagonist = if method == Method::LpCounter {
+            antagonist_pairs(&ctx.b).map_err(|i| no_antagonist("lp_counter", ctx, i))?
+        } else {
+            Vec::new()
+        };
+        Ok(LpAllocator {
+            method,
+            b: ctx.b.clone(),
+            simplex: Simplex::new(m, n),
+            cost: vec![ctx.settings.k1; n],
+            lower: vec![0.0; n],
+            upper: vec![ctx.u_max; n],
+            rhs: vec![0.0; m],
+            antagonist,
+            handled: vec![0.0; n],
+            qp: SignPreservingQp::new(ctx, ctx.settings.qp_k),
+            u_max: ctx.u_max,
+            u_dead: ctx.u_dead,
+            u_disc: ctx.u_disc,
+        })
+    }
+
+    /// Solves LP1 (eq. 2.12) into `u`.
+    fn solve_lp1(&mut self, t: &DVector<f64>, available: &[bool], u: &mut [f64]) -> LpStatus {
+        for (upper, &on) in self.upper.iter_mut().zip(available) {
+            *upper = if on { self.u_max } else { 0.0 };
+        }
+        self.rhs.copy_from_slice(t.as_slice());
+        let problem = LpProblem {
+            a: &self.b,
+            b: &self.rhs,
+            c: &self.cost,
+            lo: &self.lower,
+            hi: &self.upper,
+        };
+        self.simplex.solve(&problem, u).status
+    }
+
+    /// The method's dead-zone handling on `out.u_raw`, then the final clip and cut into `out.u`.
+    /// Returns true when the final assignment differs from the LP (or QP) solution.
+    fn handle_dead_zone(&mut self, available: &[bool], out: &mut Allocation) -> bool {
+        self.handled.copy_from_slice(&out.u_raw);
+        match self.method {
+            Method::LpRound => round_dead_zone(&mut self.handled, self.u_dead),
+            Method::LpCounter => add_counter_thrust(
+                &self.antagonist,
+                available,
+                (self.u_disc, self.u_dead),
+                &out.u_raw,
+                &mut self.handled,
+            ),
+            _ => {}
+        }
+        out.corrected = clip_and_cut(&self.handled, &mut out.u, self.u_max, self.u_dead);
+        out.u.iter().zip(&out.u_raw).any(|(a, b)| a != b)
+    }
+}
+
+/// Eqs. 2.35-2.37: `u_add = u_dead` where `u_disc < u_i < u_dead`, applied to the thruster and its
+/// antagonist (`u_new = u_old + B_count u_add`, eq. 2.36). Without an available antagonist
+/// nothing is added.
+fn add_counter_thrust(
+    antagonist: &[usize],
+    available: &[bool],
+    (u_disc, u_dead): (f64, f64),
+    u_old: &[f64],
+    u: &mut [f64],
+) {
+    for (i, &old) in u_old.iter().enumerate() {
+        let partner = antagonist[i];
+        if old > u_disc && old < u_dead && available[partner] {
+            u[i] += u_dead;
+            u[partner] += u_dead;
+        }
+    }
+}
+
+/// Eq. 2.13: below `u_dead / 2` to zero, from `u_dead / 2` up to `u_dead`, the rest unchanged.
+fn round_dead_zone(u: &mut [f64], u_dead: f64) {
+    for ui in u.iter_mut() {
+        if *ui < 0.5 * u_dead {
+            *ui = 0.0;
+        } else if *ui < u_dead {
+            *ui = u_dead;
+        }
+    }
+}
+
+/// True when the allocation buffers have length n.
+pub(crate) fn has_buffers_for(out: &Allocation, n: usize) -> bool {
+    out.u.len() == n && out.u_raw.len() == n
+}
+
+/// The error for a layout without antagonistic pairs.
+pub(crate) fn no_antagonist(method: &'static str, ctx: &AllocContext, i: usize) -> SettingsError {
+    SettingsError::NoAntagonist {
+        method,
+        layout: ctx.layout.clone(),
+        thruster: format!("#{} (column {})", i + 1, i + 1),
     }
 }
 
@@ -19,7 +185,49 @@ impl Allocator for LpAllocator {
     fn method(&self) -> Method {
         self.method
     }
-    fn solve(&mut self, _t: &DVector<f64>, _available: &[bool], out: &mut Allocation) {
-        out.set_zero(AllocStatus::SolverFallback);
+
+    fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {
+        let n = self.b.ncols();
+        if t.len() != self.b.nrows() || available.len() != n || !has_buffers_for(out, n) {
+            out.set_zero(AllocStatus::InvalidInput);
+            return;
+        }
+        let status = match self.solve_lp1(t, available, &mut out.u_raw) {
+            LpStatus::Optimal => AllocStatus::Ok,
+            LpStatus::Infeasible => AllocStatus::OutsideEnvelope,
+            LpStatus::Failed => AllocStatus::SolverFallback,
+        };
+        if status != AllocStatus::Ok && !self.qp.solve(t, available, &mut out.u_raw) {
+            out.set_zero(AllocStatus::SolverFallback);
+            return;
+        }
+        let changed = self.handle_dead_zone(available, out);
+        out.status = match status {
+            AllocStatus::Ok if changed => AllocStatus::DeadZoneCorrected,
+            other => other,
+        };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ref24_pairs_every_thruster_with_its_opposite() {
+        let g = crate::Geometry::load("ref24").unwrap();
+        let pairs = antagonist_pairs(&g.b).unwrap();
+        for (i, &j) in pairs.iter().enumerate() {
+            assert_eq!(pairs[j], i);
+            assert!((g.b.column(i) + g.b.column(j)).amax() < 1e-12);
+        }
+        // Thruster 1 (-x at (d, d, d)) is cancelled by thruster 4 (+x at (-d, d, d)).
+        assert_eq!(pairs[0], 3);
+    }
+
+    #[test]
+    fn a_lone_thruster_has_no_antagonist() {
+        let b = DMatrix::from_row_slice(1, 3, &[1.0, -1.0, 1.0]);
+        assert_eq!(antagonist_pairs(&b), Err(2));
     }
 }

@@ -1,25 +1,308 @@
-//! PLACEHOLDER — being implemented (see helper task). Do not rely on it.
-use super::{AllocContext, AllocStatus, Allocation, Allocator, Method};
-use crate::settings::SettingsError;
-use nalgebra::DVector;
+//! Pseudoinverse allocation (thesis section 2.3.1).
+//!
+//! - `pinv` (PI): `u = B^+ T` (eq. 2.5) with the Moore-Penrose inverse from the SVD (eq. 2.8);
+//! - `pinv_shift` (PI1): `u = B^+ T + u_low 1`, `u_low = |min(B^+ T)|` (eqs. 2.9-2.10); needs a
+//!   symmetric layout (all-ones in the null space of B) so that the shift does not change the wrench;
+//! - `pinv_double` (PI2): `u = 2 B^+ T` with negative entries clipped (eq. 2.11); needs antagonistic
+//!   pairs, whose assignments are equal and opposite, so dropping the negative half keeps the wrench;
+//! - `ipi`: the redistributed pseudoinverse of Algorithm 1: saturated thrusters are fixed at
+//!   `u_max` and removed, the rest re-solved; negative ones are only removed in an iteration where
+//!   none exceeds `u_max`.
+//!
+//! Every result is clipped to `[0, u_max]` (that is `Allocation::u_raw`) and cut below `u_dead`.
+//! An unavailable thruster has its column removed: B^+ is recomputed when the availability mask
+//! changes (a reconfiguration, allowed to allocate). With thrusters missing, PI1 shifts along the
+//! projection of the all-ones vector onto the null space of the reduced B (all-ones itself when
+//! every thruster is available); if that projection is not strictly positive, no shift is applied.
+//! IPI computes its per-iteration pseudoinverses as `B^T (B B^T)^+` (eq. 2.6 with eps = 0, valid for
+//! any rank) on a stack-allocated 6 x 6 eigendecomposition, so it does not allocate either.
 
-/// Placeholder.
+use super::lp::{antagonist_pairs, has_buffers_for, no_antagonist};
+use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
+use crate::settings::SettingsError;
+use nalgebra::{DMatrix, DVector, Matrix6, SymmetricEigen, Vector6};
+
+/// Singular values (and Gram eigenvalues) below this fraction of the largest count as zero.
+const RANK_TOLERANCE: f64 = 1e-10;
+/// Largest allowed `|B 1|` relative to `max |B|` for a layout to count as symmetric (PI1).
+const SYMMETRY_TOLERANCE: f64 = 1e-9;
+/// A null-space shift direction must exceed this on every available thruster (PI1).
+const MIN_SHIFT_COMPONENT: f64 = 1e-9;
+
+/// The four pseudoinverse methods.
 pub struct PinvAllocator {
     method: Method,
+    b: DMatrix<f64>,
+    /// Moore-Penrose inverse of B with the columns of unavailable thrusters removed (n x m).
+    pinv: DMatrix<f64>,
+    /// Availability mask `pinv` and `shift_direction` were computed for.
+    mask: Vec<bool>,
+    /// PI1 null-space direction (eq. 2.10: all-ones when every thruster is available).
+    shift_direction: DVector<f64>,
+    /// Thrust before clipping, length n.
+    unclipped: Vec<f64>,
+    ipi: IpiWorkspace,
+    u_max: f64,
+    u_dead: f64,
+}
+
+/// Buffers of Algorithm 1.
+struct IpiWorkspace {
+    /// `B_clip`: B with the columns of removed thrusters zeroed.
+    b_clip: DMatrix<f64>,
+    /// Whether a column of `b_clip` is still in use.
+    active: Vec<bool>,
+    /// Thrusters fixed at `u_max`.
+    u_full: Vec<f64>,
+    /// `T - B u_full`.
+    residual: Vector6<f64>,
 }
 
 impl PinvAllocator {
-    /// Placeholder constructor.
-    pub fn new(method: Method, _ctx: &AllocContext) -> Result<Self, SettingsError> {
-        Ok(PinvAllocator { method })
+    /// Allocator for `pinv`, `pinv_shift`, `pinv_double` or `ipi`. `pinv_shift` rejects layouts
+    /// whose all-ones vector is not in the null space of B, `pinv_double` layouts without
+    /// antagonistic pairs.
+    pub fn new(method: Method, ctx: &AllocContext) -> Result<Self, SettingsError> {
+        let (m, n) = (ctx.m(), ctx.n());
+        if m > 6 {
+            return Err(SettingsError::Invalid {
+                name: "axes",
+                value: m as f64,
+                reason: format!("layout '{}' has more than 6 wrench rows", ctx.layout),
+            });
+        }
+        match method {
+            Method::PinvShift => check_symmetric(ctx)?,
+            Method::PinvDouble => {
+                antagonist_pairs(&ctx.b).map_err(|i| no_antagonist("pinv_double", ctx, i))?;
+            }
+            _ => {}
+        }
+        let mut allocator = PinvAllocator {
+            method,
+            b: ctx.b.clone(),
+            pinv: DMatrix::zeros(n, m),
+            mask: vec![true; n],
+            shift_direction: DVector::from_element(n, 1.0),
+            unclipped: vec![0.0; n],
+            ipi: IpiWorkspace {
+                b_clip: ctx.b.clone(),
+                active: vec![true; n],
+                u_full: vec![0.0; n],
+                residual: Vector6::zeros(),
+            },
+            u_max: ctx.u_max,
+            u_dead: ctx.u_dead,
+        };
+        allocator.reconfigure(&vec![true; n]);
+        Ok(allocator)
     }
+
+    /// Recomputes B^+ (eq. 2.8) and the PI1 shift direction for a new availability mask.
+    fn reconfigure(&mut self, available: &[bool]) {
+        self.mask.copy_from_slice(available);
+        let mut reduced = self.b.clone();
+        for (j, &on) in available.iter().enumerate() {
+            if !on {
+                reduced.column_mut(j).fill(0.0);
+            }
+        }
+        let eps = RANK_TOLERANCE * reduced.amax().max(f64::MIN_POSITIVE);
+        self.pinv = reduced
+            .clone()
+            .pseudo_inverse(eps)
+            .unwrap_or_else(|_| DMatrix::zeros(self.b.ncols(), self.b.nrows()));
+        for (j, &on) in available.iter().enumerate() {
+            if !on {
+                self.pinv.row_mut(j).fill(0.0);
+            }
+        }
+        self.shift_direction = null_space_ones(&reduced, &self.pinv, available);
+    }
+
+    /// Eq. 2.5 (scaled by `factor`: 2 for eq. 2.11) into `unclipped`.
+    fn pseudoinverse_assignment(&mut self, t: &DVector<f64>, factor: f64) {
+        for (j, u) in self.unclipped.iter_mut().enumerate() {
+            *u = factor * (0..t.len()).map(|i| self.pinv[(j, i)] * t[i]).sum::<f64>();
+        }
+    }
+
+    /// Eqs. 2.9-2.10: shift along the null-space direction until the smallest entry is zero.
+    fn shift_into_positive(&mut self) {
+        let direction = &self.shift_direction;
+        let shift = self
+            .unclipped
+            .iter()
+            .zip(direction.iter())
+            .filter(|(_, &v)| v > 0.0)
+            .map(|(&u, &v)| -u / v)
+            .fold(0.0f64, f64::max);
+        for (u, &v) in self.unclipped.iter_mut().zip(direction.iter()) {
+            *u += shift * v;
+        }
+    }
+
+    /// Algorithm 1 into `unclipped`.
+    fn redistributed_pseudoinverse(&mut self, t: &DVector<f64>) {
+        let u_max = self.u_max;
+        let ws = &mut self.ipi;
+        let n = self.b.ncols();
+        ws.b_clip.copy_from(&self.b);
+        ws.u_full.fill(0.0);
+        for j in 0..n {
+            ws.active[j] = self.mask[j];
+            if !self.mask[j] {
+                ws.b_clip.column_mut(j).fill(0.0);
+            }
+        }
+        let u_run = &mut self.unclipped;
+        for _ in 0..=n {
+            // Line 8: u_run = pinv(B_clip) (T - B u_full).
+            residual_after(&self.b, t, &ws.u_full, &mut ws.residual);
+            gram_pseudoinverse_apply(&ws.b_clip, &ws.residual, u_run);
+            // Lines 9-12: fix thrusters above u_max at u_max and drop their columns.
+            let saturated = remove_columns(ws, u_run, |u| u > u_max, u_max);
+            // Lines 13-17: only when none saturated, drop the negative ones.
+            let converged = saturated == 0 && remove_columns(ws, u_run, |u| u < 0.0, 0.0) == 0;
+            // Lines 19-20: stop when B_clip is zero.
+            if converged || ws.active.iter().all(|a| !a) {
+                break;
+            }
+        }
+        // Line 22: u_full + u_run.
+        for (u, &full) in u_run.iter_mut().zip(&ws.u_full) {
+            *u += full;
+        }
+    }
+}
+
+/// Rejects layouts whose all-ones vector is not in the null space of B (PI1, eq. 2.10).
+fn check_symmetric(ctx: &AllocContext) -> Result<(), SettingsError> {
+    let imbalance = ctx.b.column_sum().amax();
+    if imbalance <= SYMMETRY_TOLERANCE * ctx.b.amax() {
+        return Ok(());
+    }
+    Err(SettingsError::Invalid {
+        name: "method",
+        value: imbalance,
+        reason: format!(
+            "pinv_shift (PI1, eq. 2.10) needs a symmetric layout, but for layout '{}' firing all \
+             thrusters gives a wrench of max |B 1| = {imbalance:.3e}",
+            ctx.layout
+        ),
+    })
+}
+
+/// Projection of the all-ones vector (over available thrusters) onto the null space of `reduced`:
+/// `(I - B^+ B) 1`. Zero when it is not strictly positive on every available thruster.
+fn null_space_ones(
+    reduced: &DMatrix<f64>,
+    pinv: &DMatrix<f64>,
+    available: &[bool],
+) -> DVector<f64> {
+    let ones = DVector::from_iterator(available.len(), available.iter().map(|&a| f64::from(a)));
+    let mut direction = &ones - pinv * (reduced * &ones);
+    for (v, &on) in direction.iter_mut().zip(available) {
+        if !on {
+            *v = 0.0;
+        }
+    }
+    let positive = direction
+        .iter()
+        .zip(available)
+        .all(|(&v, &on)| !on || v > MIN_SHIFT_COMPONENT);
+    if !positive {
+        direction.fill(0.0);
+    }
+    direction
+}
+
+/// `residual = T - B u_full` (padded to 6 rows with zeros).
+fn residual_after(b: &DMatrix<f64>, t: &DVector<f64>, u_full: &[f64], residual: &mut Vector6<f64>) {
+    residual.fill(0.0);
+    for i in 0..b.nrows() {
+        residual[i] = t[i] - (0..b.ncols()).map(|j| b[(i, j)] * u_full[j]).sum::<f64>();
+    }
+}
+
+/// `u = B^T (B B^T)^+ r`, the Moore-Penrose solution for any rank, without heap allocation: the
+/// Gram matrix is embedded in a 6 x 6 matrix (padding rows are zero and land in its null space).
+fn gram_pseudoinverse_apply(b: &DMatrix<f64>, r: &Vector6<f64>, u: &mut [f64]) {
+    let (m, n) = b.shape();
+    let mut gram = Matrix6::<f64>::zeros();
+    for i in 0..m {
+        for k in i..m {
+            let value: f64 = (0..n).map(|j| b[(i, j)] * b[(k, j)]).sum();
+            gram[(i, k)] = value;
+            gram[(k, i)] = value;
+        }
+    }
+    let eigen = SymmetricEigen::new(gram);
+    let largest = eigen.eigenvalues.amax();
+    let mut y = Vector6::<f64>::zeros();
+    for (l, &lambda) in eigen.eigenvalues.iter().enumerate() {
+        if lambda > RANK_TOLERANCE * largest {
+            let v = eigen.eigenvectors.column(l);
+            y += v * (v.dot(r) / lambda);
+        }
+    }
+    for (j, uj) in u.iter_mut().enumerate() {
+        *uj = (0..m).map(|i| b[(i, j)] * y[i]).sum();
+    }
+}
+
+/// Removes the active columns whose `u_run` satisfies `flag`: their column of `B_clip` is zeroed,
+/// `u_full` gets `fixed_value` and `u_run` zero. Returns how many were removed.
+fn remove_columns(
+    ws: &mut IpiWorkspace,
+    u_run: &mut [f64],
+    flag: impl Fn(f64) -> bool,
+    fixed_value: f64,
+) -> usize {
+    let mut removed = 0;
+    for j in 0..u_run.len() {
+        if ws.active[j] && flag(u_run[j]) {
+            ws.active[j] = false;
+            ws.b_clip.column_mut(j).fill(0.0);
+            ws.u_full[j] = fixed_value;
+            u_run[j] = 0.0;
+            removed += 1;
+        }
+    }
+    removed
 }
 
 impl Allocator for PinvAllocator {
     fn method(&self) -> Method {
         self.method
     }
-    fn solve(&mut self, _t: &DVector<f64>, _available: &[bool], out: &mut Allocation) {
-        out.set_zero(AllocStatus::SolverFallback);
+
+    fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {
+        let n = self.b.ncols();
+        if t.len() != self.b.nrows() || available.len() != n || !has_buffers_for(out, n) {
+            out.set_zero(AllocStatus::InvalidInput);
+            return;
+        }
+        if available != self.mask.as_slice() {
+            self.reconfigure(available);
+        }
+        match self.method {
+            Method::PinvDouble => self.pseudoinverse_assignment(t, 2.0),
+            Method::PinvShift => {
+                self.pseudoinverse_assignment(t, 1.0);
+                self.shift_into_positive();
+            }
+            Method::Ipi => self.redistributed_pseudoinverse(t),
+            _ => self.pseudoinverse_assignment(t, 1.0),
+        }
+        for ((raw, &u), &on) in out.u_raw.iter_mut().zip(&self.unclipped).zip(available) {
+            *raw = if on { u.clamp(0.0, self.u_max) } else { 0.0 };
+        }
+        out.corrected = clip_and_cut(&out.u_raw, &mut out.u, self.u_max, self.u_dead);
+        out.status = if out.corrected > 0.0 {
+            AllocStatus::DeadZoneCorrected
+        } else {
+            AllocStatus::Ok
+        };
     }
 }
