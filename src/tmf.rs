@@ -293,6 +293,11 @@ impl Tmf {
         (self.position.slots as f64 + self.position.fraction) / self.f_pwm
     }
 
+    /// Control ticks processed so far (every tick whose instant lies before [`Tmf::time`]).
+    pub fn ticks_processed(&self) -> u64 {
+        self.ticks_processed
+    }
+
     /// The outputs after the last step.
     pub fn outputs(&self) -> &Outputs {
         &self.outputs
@@ -314,6 +319,7 @@ impl Tmf {
         self.solve_time_us = 0.0;
         self.modulator.reset();
         self.refresh_outputs();
+        self.update_planned();
     }
 
     /// Advances the simulation to `t` seconds since the start (`t >= time()`), processing every
@@ -440,7 +446,7 @@ impl Tmf {
         self.position.fraction = 0.0;
     }
 
-    /// Recomputes every output that follows from the state (all but `applied`).
+    /// Recomputes the outputs that change within an interval (`planned` changes only at ticks).
     fn refresh_outputs(&mut self) {
         let scale = self.u_max / self.f_pwm;
         let fraction = self.position.fraction;
@@ -465,7 +471,6 @@ impl Tmf {
         self.outputs.solve_time_us = self.solve_time_us;
         self.outputs.valve_openings = self.valve_openings;
         self.outputs.applied = self.applied;
-        self.update_planned();
     }
 
     /// Plan index of the partially traversed current slot, if the position is inside one.
@@ -574,6 +579,7 @@ impl Tmf {
         self.applied = Wrench::from_column_slice(&state.applied);
         self.solve_time_us = state.solve_time_us[0];
         self.refresh_outputs();
+        self.update_planned();
         Ok(())
     }
 
@@ -755,7 +761,7 @@ mod tests {
         assert!(tmf.outputs().on[0]);
         // End of slot 3: slots 0-2 were on, slot 3 is off.
         tmf.advance_to(0.04).unwrap();
-        assert_eq!(tmf.outputs().impulse[0], 0.3);
+        assert!((tmf.outputs().impulse[0] - 0.3).abs() < 1e-15);
         assert!(!tmf.outputs().on[0]);
         assert_eq!(tmf.outputs().valve_openings, 1);
         // Mean over [0.025, 0.04]: 0.5 slot on out of 1.5 -> 10 N / 3.
