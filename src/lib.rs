@@ -13,6 +13,7 @@
 //! configuration quality measures of chapter 3 with the same solvers.
 
 pub mod alloc;
+pub mod analysis;
 pub mod config;
 pub mod geometry;
 pub mod metrics;
