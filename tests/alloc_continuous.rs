@@ -1,0 +1,535 @@
+//! Continuous allocators (pseudoinverse family, LP1-3, QP) on the thesis' reference layout ref24.
+//!
+//! References: hand derivations on ref24 (section 2.5.2 matrix), the thesis' Table 2.10 averages
+//! for scenario 1 (section 2.5.3), and the interior-point LP backend (Clarabel) as an independent
+//! solver for LP optima and envelope membership.
+
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::alloc::{GlobalAlloc, Layout as MemLayout, System};
+use std::cell::Cell;
+use tmf::alloc::qp::SignPreservingQp;
+use tmf::alloc::{build, AllocContext, AllocStatus, Allocation, Allocator, Method};
+use tmf::config::Layout;
+use tmf::solver::clarabel_lp::ClarabelLp;
+use tmf::solver::{LpProblem, LpSolver, LpStatus};
+use tmf::{Geometry, SettingsError, TmfSettings};
+
+/// Counts heap allocations of the current thread (to check the per-step hot path).
+struct CountingAllocator;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: MemLayout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        System.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: MemLayout) {
+        System.dealloc(ptr, layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: MemLayout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        System.realloc(ptr, layout, new_size)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAllocator = CountingAllocator;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
+
+const N: usize = 24;
+const ALL: [bool; N] = [true; N];
+
+/// Settings of scenario 1 (u_max = 10 N, t_mib = 15 ms) at control frequency `f_ctrl`.
+fn settings(f_ctrl: f64) -> TmfSettings {
+    TmfSettings {
+        f_ctrl,
+        f_pwm: 1000.0 / 3.0,
+        ..TmfSettings::default()
+    }
+}
+
+fn ref24() -> Geometry {
+    Geometry::load("ref24").unwrap()
+}
+
+fn context(f_ctrl: f64) -> AllocContext {
+    AllocContext::new(&ref24(), &settings(f_ctrl))
+}
+
+fn wrench(values: [f64; 6]) -> DVector<f64> {
+    DVector::from_row_slice(&values)
+}
+
+fn allocate(
+    method: Method,
+    ctx: &AllocContext,
+    t: &DVector<f64>,
+    available: &[bool],
+) -> Allocation {
+    let mut allocator = build(method, ctx).unwrap();
+    let mut out = Allocation::new(ctx.n());
+    allocator.allocate(t, available, &mut out);
+    out
+}
+
+fn b_times(b: &DMatrix<f64>, u: &[f64]) -> DVector<f64> {
+    b * DVector::from_row_slice(u)
+}
+
+fn assigned(u: &[f64]) -> usize {
+    u.iter().filter(|&&v| v > 1e-9).count()
+}
+
+/// LP1 optimum by the interior-point reference, with unavailable columns removed (not fixed at
+/// zero bounds, which that backend handles badly). None when the wrench is outside the envelope.
+fn reference_fuel(
+    b: &DMatrix<f64>,
+    t: &DVector<f64>,
+    available: &[bool],
+    u_max: f64,
+) -> Option<f64> {
+    let columns: Vec<usize> = (0..b.ncols()).filter(|&j| available[j]).collect();
+    let reduced = b.select_columns(&columns);
+    let n = columns.len();
+    let problem = LpProblem {
+        a: &reduced,
+        b: t.as_slice(),
+        c: &vec![1.0; n],
+        lo: &vec![0.0; n],
+        hi: &vec![u_max; n],
+    };
+    let mut x = vec![0.0; n];
+    let outcome = ClarabelLp::new().solve(&problem, &mut x);
+    match outcome.status {
+        LpStatus::Optimal => Some(outcome.objective),
+        LpStatus::Infeasible => None,
+        LpStatus::Failed => panic!("reference LP failed for {t}"),
+    }
+}
+
+/// Scenario 1 (section 2.5.3): entries uniform in [-40, 40], kept when inside the envelope.
+fn scenario1_wrenches(count: usize, seed: u64) -> Vec<(DVector<f64>, f64)> {
+    let b = ref24().b;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut kept = Vec::new();
+    while kept.len() < count {
+        let t = DVector::from_fn(6, |_, _| rng.gen_range(-40.0..40.0));
+        if let Some(fuel) = reference_fuel(&b, &t, &ALL, 10.0) {
+            kept.push((t, fuel));
+        }
+    }
+    kept
+}
+
+#[test]
+fn lp1_of_a_single_thruster_wrench_is_that_thruster_and_dies_in_the_dead_zone() {
+    // Section 2.5.4: a wrench that LP1 assigns to thruster 4 alone with u4 = 1 N. With the matrix of
+    // section 2.5.2 that wrench is b_4 = [1 0 0 0 0.5 -0.5] (the text prints [1 0 0 -0.5 0.5 0],
+    // which that matrix cannot produce with one thruster). Uniqueness by hand: Fx = 1 needs at
+    // least 1 N from the +x thrusters 3, 4, 7, 8, so fuel 1 means only those; Ty = 0.5 gives
+    // u7 = u8 = 0 and u3 + u4 = 1, Tz = -0.5 gives u4 - u3 = 1.
+    let t = wrench([1.0, 0.0, 0.0, 0.0, 0.5, -0.5]);
+    let slow = allocate(Method::Lp, &context(10.0 / 3.0), &t, &ALL);
+    for (i, &u) in slow.u.iter().enumerate() {
+        let expected = if i == 3 { 1.0 } else { 0.0 };
+        assert!((u - expected).abs() < 1e-9, "u{} = {u}", i + 1);
+    }
+    assert_eq!(slow.status, AllocStatus::Ok);
+    // At f_ctrl = 13.33 Hz, u_dead = 2 N: LP1 fires nothing (u4 = 1 is cut, Table 2.6 counts
+    // 1 N of corrected thrust).
+    let fast = context(40.0 / 3.0);
+    assert!((fast.u_dead - 2.0).abs() < 1e-12);
+    let lp1 = allocate(Method::Lp, &fast, &t, &ALL);
+    assert!(lp1.u.iter().all(|&u| u == 0.0), "{:?}", lp1.u);
+    assert_eq!(lp1.status, AllocStatus::DeadZoneCorrected);
+    assert!((lp1.u_raw[3] - 1.0).abs() < 1e-9 && (lp1.corrected - 1.0).abs() < 1e-9);
+    // LP2, eq. 2.13b: u4 = 1 = u_dead / 2 is rounded up to u_dead. (The thesis' sentence that LP2
+    // fires nothing holds for its printed wrench, whose LP1 optimum is 0.5 N on four thrusters,
+    // but not for a 1 N assignment; the rounding rule is followed here.)
+    let lp2 = allocate(Method::LpRound, &fast, &t, &ALL);
+    for (i, &u) in lp2.u.iter().enumerate() {
+        let expected = if i == 3 { 2.0 } else { 0.0 };
+        assert!((u - expected).abs() < 1e-9, "u{} = {u}", i + 1);
+    }
+    assert_eq!(lp2.status, AllocStatus::DeadZoneCorrected);
+    assert_eq!(lp2.corrected, 0.0, "Table 2.6: LP2 has no corrected thrust");
+}
+
+#[test]
+fn lp2_rounds_half_a_dead_zone_down() {
+    // Eq. 2.13a: the same direction at 0.9 N (u4 = 0.9 < u_dead / 2 = 1) is rounded to zero.
+    let fast = context(40.0 / 3.0);
+    let t = wrench([0.9, 0.0, 0.0, 0.0, 0.45, -0.45]);
+    let lp2 = allocate(Method::LpRound, &fast, &t, &ALL);
+    assert!(lp2.u.iter().all(|&u| u == 0.0), "{:?}", lp2.u);
+    assert!((lp2.u_raw[3] - 0.9).abs() < 1e-9);
+}
+
+#[test]
+fn lp3_adds_counter_thrust_on_the_antagonist() {
+    // Eqs. 2.35-2.36 on the wrench above at u_dead = 2 N, u_disc = 10 / 25 = 0.4 N: u4 = 1 is in
+    // (u_disc, u_dead), so u4 = 3 and its antagonist u1 = 2; B u still equals T.
+    let ctx = context(40.0 / 3.0);
+    let t = wrench([1.0, 0.0, 0.0, 0.0, 0.5, -0.5]);
+    let out = allocate(Method::LpCounter, &ctx, &t, &ALL);
+    for (i, &u) in out.u.iter().enumerate() {
+        let expected = match i {
+            3 => 3.0,
+            0 => 2.0,
+            _ => 0.0,
+        };
+        assert!((u - expected).abs() < 1e-9, "u{} = {u}", i + 1);
+    }
+    assert!((b_times(&ctx.b, &out.u) - &t).amax() < 1e-9);
+    assert_eq!(out.status, AllocStatus::DeadZoneCorrected);
+    assert_eq!(out.corrected, 0.0);
+}
+
+#[test]
+fn lp1_is_fuel_optimal_exact_and_sparse_on_scenario1() {
+    let ctx = context(10.0 / 9.0);
+    let mut lp = build(Method::Lp, &ctx).unwrap();
+    let mut out = Allocation::new(N);
+    let samples = scenario1_wrenches(300, 1);
+    let mut total_assigned = 0;
+    for (t, fuel) in &samples {
+        lp.allocate(t, &ALL, &mut out);
+        let ours: f64 = out.u_raw.iter().sum();
+        assert!(
+            (ours - fuel).abs() <= 1e-7 * fuel.max(1.0),
+            "fuel {ours} vs {fuel}"
+        );
+        assert!((b_times(&ctx.b, &out.u_raw) - t).amax() < 1e-8);
+        total_assigned += assigned(&out.u_raw);
+    }
+    // Table 2.10: LP1 assigns 9.86 thrusters on average (a vertex has at most 6 thrusters strictly
+    // between 0 and u_max; an interior-point solution would spread over ~24).
+    let mean = total_assigned as f64 / samples.len() as f64;
+    eprintln!("LP1 mean assigned thrusters: {mean}");
+    assert!(
+        (mean - 9.86).abs() < 0.4,
+        "LP1 assigns {mean} thrusters on average"
+    );
+}
+
+#[test]
+fn pseudoinverse_variants_assign_the_thesis_thruster_counts() {
+    // Table 2.10: PI1 assigns 23 thrusters (the minimum is shifted to exactly zero), PI2 12 (one of
+    // each antagonistic pair is negative and clipped), IPI 11.70 on average.
+    let ctx = context(10.0 / 9.0);
+    let samples = scenario1_wrenches(300, 2);
+    let mut allocators: Vec<(Method, Box<dyn Allocator>)> =
+        [Method::PinvShift, Method::PinvDouble, Method::Ipi]
+            .into_iter()
+            .map(|m| (m, build(m, &ctx).unwrap()))
+            .collect();
+    let mut out = Allocation::new(N);
+    let mut ipi_total = 0;
+    for (t, _) in &samples {
+        for (method, allocator) in allocators.iter_mut() {
+            allocator.allocate(t, &ALL, &mut out);
+            assert!(out
+                .u_raw
+                .iter()
+                .chain(&out.u)
+                .all(|&u| (0.0..=10.0).contains(&u)));
+            let count = assigned(&out.u_raw);
+            match method {
+                Method::PinvShift => assert_eq!(count, 23, "PI1 for {t}"),
+                Method::PinvDouble => assert_eq!(count, 12, "PI2 for {t}"),
+                _ => ipi_total += count,
+            }
+        }
+    }
+    let ipi_mean = ipi_total as f64 / samples.len() as f64;
+    eprintln!("IPI mean assigned thrusters: {ipi_mean}");
+    assert!(
+        (ipi_mean - 11.70).abs() < 0.4,
+        "IPI assigns {ipi_mean} on average"
+    );
+}
+
+#[test]
+fn pseudoinverse_variants_follow_their_equations_for_a_small_wrench() {
+    // Independent B^+ from eq. 2.6 with eps = 0: B^T (B B^T)^-1 (the allocator uses the SVD, eq. 2.8).
+    let ctx = context(10.0 / 9.0);
+    let b = &ctx.b;
+    let pinv = b.transpose() * (b * b.transpose()).try_inverse().unwrap();
+    let t = wrench([0.3, -0.2, 0.1, 0.05, -0.1, 0.2]);
+    let u0 = &pinv * &t;
+    let shifted = u0.add_scalar(-u0.min()); // eq. 2.10
+    let doubled = &u0 * 2.0; // eq. 2.11
+    for (method, expected) in [
+        (Method::Pinv, &u0),
+        (Method::PinvShift, &shifted),
+        (Method::PinvDouble, &doubled),
+    ] {
+        let out = allocate(method, &ctx, &t, &ALL);
+        for (raw, e) in out.u_raw.iter().zip(expected.iter()) {
+            assert!(
+                (raw - e.clamp(0.0, 10.0)).abs() < 1e-12,
+                "{method}: {raw} vs {e}"
+            );
+        }
+    }
+    // Nothing saturates at this size: the shift moves along the null space (B 1 = 0) and the
+    // doubled positive half replaces the antagonistic pairs, so PI1, PI2 and IPI keep T exactly.
+    for method in [Method::PinvShift, Method::PinvDouble, Method::Ipi] {
+        let out = allocate(method, &ctx, &t, &ALL);
+        assert!((b_times(b, &out.u_raw) - &t).amax() < 1e-12, "{method}");
+    }
+}
+
+#[test]
+fn ipi_stays_in_bounds_and_reproduces_reachable_wrenches() {
+    let ctx = context(10.0 / 3.0);
+    let mut ipi = build(Method::Ipi, &ctx).unwrap();
+    let mut out = Allocation::new(N);
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut exact = 0;
+    for _ in 0..300 {
+        let scale = if rng.gen_bool(0.5) { 5.0 } else { 80.0 };
+        let t = DVector::from_fn(6, |_, _| rng.gen_range(-scale..scale));
+        ipi.allocate(&t, &ALL, &mut out);
+        assert!(out.u_raw.iter().all(|&u| (0.0..=10.0).contains(&u)), "{t}");
+        if (b_times(&ctx.b, &out.u_raw) - &t).amax() < 1e-9 {
+            exact += 1;
+        }
+    }
+    // Small wrenches (half the samples) need no saturation: B^+ restricted to the positive
+    // thrusters reproduces them.
+    assert!(exact >= 140, "only {exact} of 300 reproduced");
+}
+
+#[test]
+fn qp_respects_the_sign_constraints_and_never_overshoots() {
+    // Eq. 2.42: 0 <= (B u)_i <= T_i for T_i >= 0 and T_i <= (B u)_i <= 0 otherwise, for wrenches
+    // inside and far outside the envelope.
+    let ctx = context(10.0 / 3.0);
+    let mut qp = SignPreservingQp::new(&ctx, 0.01);
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    let mut u = [0.0; N];
+    for _ in 0..200 {
+        let scale = if rng.gen_bool(0.5) { 40.0 } else { 200.0 };
+        let mut t = DVector::from_fn(6, |_, _| rng.gen_range(-scale..scale));
+        if rng.gen_bool(0.3) {
+            t[rng.gen_range(0..6)] = 0.0;
+        }
+        assert!(qp.solve(&t, &ALL, &mut u), "QP failed for {t}");
+        let applied = b_times(&ctx.b, &u);
+        for i in 0..6 {
+            let tolerance = 1e-6 * (1.0 + t[i].abs());
+            assert!(
+                applied[i].abs() <= t[i].abs() + tolerance,
+                "overshoot on axis {i}: {applied} vs {t}"
+            );
+            assert!(
+                applied[i] * t[i] >= -tolerance,
+                "sign flip on axis {i}: {applied} vs {t}"
+            );
+        }
+        assert!(u.iter().all(|&v| (0.0..=10.0).contains(&v)));
+    }
+}
+
+#[test]
+fn qp_with_tiny_fuel_weight_reproduces_reachable_wrenches() {
+    let ctx = context(10.0 / 3.0);
+    let mut qp = SignPreservingQp::new(&ctx, 1e-7);
+    let mut u = [0.0; N];
+    for (t, _) in scenario1_wrenches(40, 3) {
+        assert!(qp.solve(&t, &ALL, &mut u));
+        let error = (b_times(&ctx.b, &u) - &t).amax();
+        assert!(error < 1e-3, "QP error {error} for {t}");
+    }
+}
+
+#[test]
+fn wrenches_outside_the_envelope_fall_back_to_the_qp() {
+    // 60 N along x exceeds the 40 N of the four +x thrusters: LP1 is infeasible and the
+    // sign-preserving QP delivers the boundary wrench [40 0 0 0 0 0].
+    let ctx = context(10.0 / 3.0);
+    let t = wrench([60.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    for method in [Method::Lp, Method::LpRound, Method::LpCounter] {
+        let out = allocate(method, &ctx, &t, &ALL);
+        assert_eq!(out.status, AllocStatus::OutsideEnvelope, "{method}");
+        let applied = b_times(&ctx.b, &out.u);
+        assert!(
+            (applied - wrench([40.0, 0.0, 0.0, 0.0, 0.0, 0.0])).amax() < 1e-4,
+            "{method}"
+        );
+    }
+}
+
+#[test]
+fn qp_allocator_cuts_the_dead_zone() {
+    let ctx = context(40.0 / 3.0);
+    let out = allocate(
+        Method::Qp,
+        &ctx,
+        &wrench([1.0, 0.0, 0.0, 0.0, 0.5, -0.5]),
+        &ALL,
+    );
+    // u4 = 1 - 0.01 / 1.5 (see the qp module tests) lies below u_dead = 2 N and is cut.
+    assert_eq!(out.status, AllocStatus::DeadZoneCorrected);
+    assert!(out.u.iter().all(|&u| u == 0.0));
+    assert!(
+        (out.corrected - (1.0 - 0.01 / 1.5)).abs() < 1e-4,
+        "{}",
+        out.corrected
+    );
+}
+
+#[test]
+fn unavailable_thrusters_get_exact_zeros_and_lp_still_reproduces_the_wrench() {
+    let ctx = context(10.0 / 9.0);
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut allocators: Vec<(Method, Box<dyn Allocator>)> = [
+        Method::Pinv,
+        Method::PinvShift,
+        Method::PinvDouble,
+        Method::Ipi,
+        Method::Lp,
+        Method::LpRound,
+        Method::LpCounter,
+        Method::Qp,
+    ]
+    .into_iter()
+    .map(|m| (m, build(m, &ctx).unwrap()))
+    .collect();
+    let mut out = Allocation::new(N);
+    let mut reproduced = 0;
+    for _ in 0..60 {
+        let mut available = ALL;
+        for _ in 0..rng.gen_range(1..=2) {
+            available[rng.gen_range(0..N)] = false;
+        }
+        let t = DVector::from_fn(6, |_, _| rng.gen_range(-15.0..15.0));
+        let reachable = reference_fuel(&ctx.b, &t, &available, 10.0);
+        for (method, allocator) in allocators.iter_mut() {
+            allocator.allocate(&t, &available, &mut out);
+            for j in (0..N).filter(|&j| !available[j]) {
+                assert_eq!(out.u[j], 0.0, "{method}: failed thruster {} fires", j + 1);
+                assert_eq!(out.u_raw[j], 0.0, "{method}");
+            }
+            if *method == Method::Lp {
+                match reachable {
+                    Some(fuel) => {
+                        assert!((b_times(&ctx.b, &out.u_raw) - &t).amax() < 1e-8);
+                        assert!(
+                            (out.u_raw.iter().sum::<f64>() - fuel).abs() < 1e-7 * fuel.max(1.0)
+                        );
+                        reproduced += 1;
+                    }
+                    None => assert_eq!(out.status, AllocStatus::OutsideEnvelope),
+                }
+            }
+        }
+    }
+    assert!(reproduced > 20, "too few reachable samples ({reproduced})");
+}
+
+#[test]
+fn nan_input_gives_invalid_input_for_every_method() {
+    let ctx = context(10.0 / 3.0);
+    let t = wrench([1.0, f64::NAN, 0.0, 0.0, 0.0, 0.0]);
+    for method in [
+        Method::Pinv,
+        Method::PinvShift,
+        Method::PinvDouble,
+        Method::Ipi,
+        Method::Lp,
+        Method::LpRound,
+        Method::LpCounter,
+        Method::Qp,
+    ] {
+        let out = allocate(method, &ctx, &t, &ALL);
+        assert_eq!(out.status, AllocStatus::InvalidInput, "{method}");
+        assert!(out.u.iter().all(|&u| u == 0.0));
+    }
+}
+
+/// A 6-axis layout: the six thrusters of one corner pair that only push +x, +y, +z and their
+/// torques, plus three opposing ones; neither symmetric nor fully antagonistic.
+fn lopsided_layout() -> Geometry {
+    let thrusters: Vec<String> = [
+        ([0.5, 0.5, 0.5], [-1.0, 0.0, 0.0]),
+        ([-0.5, -0.5, 0.5], [1.0, 0.0, 0.0]),
+        ([0.5, 0.5, 0.5], [0.0, -1.0, 0.0]),
+        ([-0.5, -0.5, 0.5], [0.0, 1.0, 0.0]),
+        ([0.5, 0.5, 0.5], [0.0, 0.0, -1.0]),
+        ([-0.5, -0.5, -0.5], [0.0, 0.0, 1.0]),
+        ([0.5, -0.5, -0.5], [0.0, 1.0, 0.0]),
+    ]
+    .iter()
+    .enumerate()
+    .map(|(i, (p, d))| format!(r#"{{"name":"L{i}","position":{p:?},"direction":{d:?}}}"#))
+    .collect();
+    let json = format!(
+        r#"{{"name":"lopsided","thrusters":[{}]}}"#,
+        thrusters.join(",")
+    );
+    Geometry::from_layout(&Layout::from_json(&json).unwrap()).unwrap()
+}
+
+#[test]
+fn layouts_without_symmetry_or_antagonists_are_rejected_by_name() {
+    let geometry = lopsided_layout();
+    let ctx = AllocContext::new(&geometry, &settings(10.0 / 3.0));
+    let shift = build(Method::PinvShift, &ctx)
+        .err()
+        .expect("PI1 needs symmetry");
+    assert!(shift.to_string().contains("lopsided"), "{shift}");
+    for method in [Method::PinvDouble, Method::LpCounter] {
+        match build(method, &ctx).err() {
+            Some(SettingsError::NoAntagonist {
+                layout,
+                method: name,
+                ..
+            }) => {
+                assert_eq!(layout, "lopsided");
+                assert_eq!(name, method.name());
+            }
+            other => panic!("{method}: expected NoAntagonist, got {other:?}"),
+        }
+    }
+    assert!(build(Method::Lp, &ctx).is_ok() && build(Method::Ipi, &ctx).is_ok());
+}
+
+#[test]
+fn hot_path_does_not_allocate() {
+    // In-envelope wrenches, so the LP methods never reach the (allocating) Clarabel QP fallback.
+    let ctx = context(10.0 / 3.0);
+    let samples = scenario1_wrenches(20, 4);
+    let mut out = Allocation::new(N);
+    let mut one_failed = ALL;
+    one_failed[5] = false;
+    let cases = [
+        (Method::Pinv, one_failed),
+        (Method::PinvShift, one_failed),
+        (Method::PinvDouble, one_failed),
+        (Method::Ipi, one_failed),
+        (Method::Ipi, ALL),
+        (Method::Lp, ALL),
+        (Method::LpRound, ALL),
+        (Method::LpCounter, ALL),
+    ];
+    for (method, mask) in cases {
+        let mut allocator = build(method, &ctx).unwrap();
+        // The first call with a new mask may reconfigure (allowed to allocate).
+        allocator.allocate(&samples[0].0, &mask, &mut out);
+        let before = allocations();
+        for (t, _) in &samples {
+            allocator.allocate(t, &mask, &mut out);
+        }
+        assert_eq!(allocations() - before, 0, "{method} allocates per step");
+    }
+}
