@@ -1,0 +1,243 @@
+"""The TMF as seen by the co-simulation master: settings, one step's outputs and the FMU adapter.
+
+:class:`FmuActuator` drives the ``tmf`` FMI 2.0 co-simulation FMU through fmpy's ``FMU2Slave``.
+Every value reference is looked up by name in the FMU's ``modelDescription.xml``; per-thruster
+variables follow the ``thruster[i].<field>`` pattern (i = 1..n). The body-frame mapping matrix
+used to turn impulses into wrenches comes from the layout JSON the FMU ships in ``resources/``.
+
+:class:`tmf_sim.reference.ReferenceTmf` implements the same small interface in pure Python, so
+the harness can be unit-tested without a built FMU.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .layout import WRENCH_AXES, Layout, layout_from_dict
+
+THRUSTER_VARIABLE = re.compile(r"^thruster\[(\d+)\]\.(\w+)$")
+
+
+@dataclass
+class TmfConfig:
+    """TMF parameters shared by the FMU and the reference. ``extra`` holds further FMU
+    parameters by name (``k1``, ``k2``, ``qp_k``, ``milp_tol_force``, ``u_cut``, ``r_min``...)."""
+
+    u_max: float = 10.0
+    t_mib: float = 0.015
+    f_ctrl: float = 10.0 / 3.0
+    f_pwm: float = 1000.0 / 3.0
+    allocator: str = "milp"
+    modulator: str = "pwm"
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def n_disc(self) -> int:
+        """PWM slots per control interval (eq. 2.52)."""
+        return int(round(self.f_pwm / self.f_ctrl))
+
+    @property
+    def n_mib(self) -> int:
+        """Slots of the shortest pulse: ``ceil(t_mib f_pwm)``, robust to rounding."""
+        slots = self.t_mib * self.f_pwm
+        return max(1, int(np.ceil(slots - 1e-9 * max(slots, 1.0))))
+
+    def parameters(self) -> dict:
+        """All parameters by FMU variable name."""
+        return {
+            "u_max": self.u_max,
+            "t_mib": self.t_mib,
+            "f_ctrl": self.f_ctrl,
+            "f_pwm": self.f_pwm,
+            "allocator": self.allocator,
+            "modulator": self.modulator,
+            **self.extra,
+        }
+
+
+@dataclass
+class StepOutputs:
+    """What the TMF reports at the end of one communication step."""
+
+    impulse: np.ndarray  # cumulative impulse per thruster [N s]
+    on: np.ndarray  # valve state per thruster at the end of the step
+    applied: np.ndarray  # mean body wrench over the step [N, N m]
+    planned: np.ndarray  # body wrench the current interval's plan delivers on average
+    fuel: float  # cumulative fuel [N s]
+    n_on: int
+    valve_openings: int
+    status: int
+    solve_time_us: float
+
+
+class FmuError(RuntimeError):
+    """The FMU does not offer what the harness needs; the message names the variable."""
+
+
+def _enumeration_values(variable) -> dict[str, int]:
+    declared = getattr(variable, "declaredType", None)
+    items = getattr(declared, "items", None) or []
+    return {item.name: int(item.value) for item in items}
+
+
+class FmuActuator:
+    """The ``tmf`` FMU behind the actuator interface (instantiate, parameters, doStep)."""
+
+    def __init__(self, fmu_path: str | Path, config: TmfConfig, layout: Layout | None = None):
+        from fmpy import extract, read_model_description
+
+        self.fmu_path = Path(fmu_path)
+        if not self.fmu_path.exists():
+            raise FmuError(f"FMU '{self.fmu_path}' does not exist (build it with `tmf fmu`)")
+        self.config = config
+        self.model_description = read_model_description(str(self.fmu_path))
+        self.variables = {v.name: v for v in self.model_description.modelVariables}
+        self._tmpdir = tempfile.mkdtemp(prefix="tmf_sim_")
+        self.unzip_dir = extract(str(self.fmu_path), unzipdir=self._tmpdir)
+        self.layout = layout or self._layout_from_resources()
+        self.n = self._thruster_count()
+        if self.n != self.layout.n:
+            raise FmuError(f"FMU has {self.n} thrusters, layout '{self.layout.name}' has {self.layout.n}")
+        self._resolve_value_references()
+        self._fmu = None
+
+    # -- model description ---------------------------------------------------------------------
+
+    def _layout_from_resources(self) -> Layout:
+        import json
+
+        candidates = sorted(Path(self.unzip_dir, "resources").glob("**/*.json"))
+        for path in candidates:
+            data = json.loads(path.read_text())
+            if isinstance(data, dict) and "thrusters" in data:
+                return layout_from_dict(data)
+        raise FmuError(f"FMU '{self.fmu_path}' ships no layout JSON in resources/; pass layout=")
+
+    def _thruster_count(self) -> int:
+        indices = [int(m.group(1)) for m in map(THRUSTER_VARIABLE.match, self.variables) if m]
+        if not indices:
+            raise FmuError("FMU has no 'thruster[i].<field>' variables")
+        return max(indices)
+
+    def _variable(self, name: str):
+        try:
+            return self.variables[name]
+        except KeyError:
+            raise FmuError(f"FMU variable '{name}' is missing from modelDescription.xml") from None
+
+    def _thruster_refs(self, field_name: str) -> list[int]:
+        return [self._variable(f"thruster[{i}].{field_name}").valueReference for i in range(1, self.n + 1)]
+
+    def _resolve_value_references(self) -> None:
+        self._input_refs = [self._variable(axis).valueReference for axis in WRENCH_AXES]
+        self._available_refs = self._thruster_refs("available")
+        self._impulse_refs = self._thruster_refs("impulse")
+        self._on_refs = self._thruster_refs("on")
+        self._applied_refs = [self._variable(f"applied_{a}").valueReference for a in WRENCH_AXES]
+        planned = [self.variables.get(f"planned_{a}") for a in WRENCH_AXES]
+        self._planned_refs = [v.valueReference for v in planned] if all(planned) else None
+        self._scalar_outputs = {
+            name: self.variables.get(name)
+            for name in ("fuel", "n_on", "valve_openings", "status", "solve_time_us")
+        }
+
+    # -- simulation ------------------------------------------------------------------------------
+
+    def start(self, t_start: float = 0.0) -> None:
+        """Instantiates the FMU, applies the parameters and initialises at ``t_start``."""
+        from fmpy.fmi2 import FMU2Slave
+
+        md = self.model_description
+        self.close_instance()
+        self._fmu = FMU2Slave(
+            guid=md.guid,
+            unzipDirectory=self.unzip_dir,
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName="tmf_sim",
+        )
+        self._fmu.instantiate()
+        self._fmu.setupExperiment(startTime=t_start)
+        for name, value in self.config.parameters().items():
+            self._set_parameter(name, value)
+        self._fmu.enterInitializationMode()
+        self._fmu.setReal(self._input_refs, [0.0] * 6)
+        self._fmu.exitInitializationMode()
+
+    def _set_parameter(self, name: str, value) -> None:
+        variable = self._variable(name)
+        vr = [variable.valueReference]
+        if variable.type == "Enumeration":
+            items = _enumeration_values(variable)
+            if isinstance(value, str):
+                if value not in items:
+                    raise FmuError(f"parameter '{name}' = '{value}' is not one of {sorted(items)}")
+                value = items[value]
+            self._fmu.setInteger(vr, [int(value)])
+        elif variable.type == "Integer":
+            self._fmu.setInteger(vr, [int(value)])
+        elif variable.type == "Boolean":
+            self._fmu.setBoolean(vr, [bool(value)])
+        else:
+            self._fmu.setReal(vr, [float(value)])
+
+    def set_command(self, wrench: np.ndarray) -> None:
+        """Sets the body-frame wrench command ``[Fx, Fy, Fz, Tx, Ty, Tz]``."""
+        self._fmu.setReal(self._input_refs, [float(w) for w in wrench])
+
+    def set_available(self, available: np.ndarray) -> None:
+        """Marks thrusters available (True) or failed (False)."""
+        self._fmu.setBoolean(self._available_refs, [bool(a) for a in available])
+
+    def _read_scalar(self, name: str, default):
+        variable = self._scalar_outputs[name]
+        if variable is None:
+            return default
+        vr = [variable.valueReference]
+        if variable.type in ("Integer", "Enumeration"):
+            return self._fmu.getInteger(vr)[0]
+        if variable.type == "Boolean":
+            return int(self._fmu.getBoolean(vr)[0])
+        return self._fmu.getReal(vr)[0]
+
+    def step(self, t: float, h: float) -> StepOutputs:
+        """``fmi2DoStep(t, h)`` and the outputs at ``t + h``."""
+        self._fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        fmu = self._fmu
+        planned = fmu.getReal(self._planned_refs) if self._planned_refs else [np.nan] * 6
+        return StepOutputs(
+            impulse=np.array(fmu.getReal(self._impulse_refs)),
+            on=np.array(fmu.getBoolean(self._on_refs), dtype=bool),
+            applied=np.array(fmu.getReal(self._applied_refs)),
+            planned=np.array(planned),
+            fuel=float(self._read_scalar("fuel", np.nan)),
+            n_on=int(self._read_scalar("n_on", -1)),
+            valve_openings=int(self._read_scalar("valve_openings", -1)),
+            status=int(self._read_scalar("status", -1)),
+            solve_time_us=float(self._read_scalar("solve_time_us", np.nan)),
+        )
+
+    def close_instance(self) -> None:
+        """Terminates and frees the current instance, if any."""
+        if self._fmu is not None:
+            try:
+                self._fmu.terminate()
+            finally:
+                self._fmu.freeInstance()
+                self._fmu = None
+
+    def close(self) -> None:
+        """Frees the instance and removes the extracted FMU."""
+        self.close_instance()
+        shutil.rmtree(self._tmpdir, ignore_errors=True)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
