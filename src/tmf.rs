@@ -44,6 +44,10 @@ use thiserror::Error;
 /// A slot position within this many slots of an integer is taken to be that integer.
 pub const SLOT_SNAP_TOLERANCE: f64 = 1e-6;
 
+/// Largest slot position the clock accepts: beyond 2^52 slots a double no longer resolves
+/// fractions of a slot.
+const MAX_SLOTS: f64 = 4_503_599_627_370_496.0;
+
 /// A target this many slots before the current position counts as "now" rather than as a
 /// time reversal (rounding of the importer's `t + h`).
 const REVERSAL_TOLERANCE: f64 = 1e-9;
@@ -59,6 +63,8 @@ pub enum TmfError {
     TimeReversal { from: f64, to: f64 },
     #[error("{field} = {value} is not a finite number")]
     NotFinite { field: &'static str, value: f64 },
+    #[error("t = {t} s is beyond the slot clock's exact range (t <= {max} s)")]
+    TimeOutOfRange { t: f64, max: f64 },
     #[error("cannot restore TMF state: {0}")]
     BadState(String),
 }
@@ -361,6 +367,12 @@ impl Tmf {
             });
         }
         let mut s = t * self.f_pwm;
+        if s > MAX_SLOTS {
+            return Err(TmfError::TimeOutOfRange {
+                t,
+                max: MAX_SLOTS / self.f_pwm,
+            });
+        }
         if (s - s.round()).abs() <= SLOT_SNAP_TOLERANCE {
             s = s.round();
         }

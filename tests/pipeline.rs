@@ -471,6 +471,10 @@ fn bad_times_are_typed_errors() {
         tmf.advance_to(f64::INFINITY),
         Err(TmfError::NotFinite { .. })
     ));
+    assert!(matches!(
+        tmf.advance_to(1e300),
+        Err(TmfError::TimeOutOfRange { .. })
+    ));
     // A zero-length step is no error and changes nothing.
     let before = deterministic(tmf.outputs());
     assert_eq!(tmf.advance_to(1.0).unwrap(), StepReport::default());
@@ -484,6 +488,82 @@ fn bad_times_are_typed_errors() {
         .unwrap();
     assert!(matches!(error, TmfError::Settings(_)), "{error}");
     assert!(error.to_string().contains("n_disc"), "{error}");
+}
+
+#[test]
+fn commands_and_wrenches_pass_through_the_body_frame() {
+    // line2 rotated by +90 deg about z (R_G^B maps the geometry x-axis to body y, eq. 2.4): a
+    // body Fy command is the geometry Fx the pair controls.
+    let layout = tmf::Layout::from_json(
+        r#"{"name":"line2_rotated","axes":["Fx"],
+            "frame":{"rotation":[[0,-1,0],[1,0,0],[0,0,1]]},
+            "thrusters":[{"name":"T1","column":[1,0,0,0,0,0]},
+                         {"name":"T2","column":[-1,0,0,0,0,0]}]}"#,
+    )
+    .unwrap();
+    let s = settings(Method::Pinv, ModulatorKind::Pwm);
+    let mut tmf = Tmf::new(Geometry::from_layout(&layout).unwrap(), s.clone()).unwrap();
+    tmf.set_command(&Wrench::new(0.0, 7.14, 0.0, 0.0, 0.0, 0.0));
+    tmf.advance_to(1.0 / s.f_ctrl).unwrap();
+    // 35 slots of 100 at 10 N (eqs. 2.5, 2.54, 2.46): 3.5 N along body y.
+    let expected = Wrench::new(0.0, 3.5, 0.0, 0.0, 0.0, 0.0);
+    assert!(
+        (tmf.outputs().applied - expected).norm() < 1e-9,
+        "{}",
+        tmf.outputs().applied
+    );
+    assert!(
+        (tmf.outputs().planned - expected).norm() < 1e-9,
+        "{}",
+        tmf.outputs().planned
+    );
+}
+
+#[test]
+fn ref24_interval_wrench_follows_the_pseudoinverse_and_eq_2_54() {
+    let s = settings(Method::Pinv, ModulatorKind::Pwm);
+    let geometry = Geometry::load("ref24").unwrap();
+    let command = Wrench::new(6.0, -4.0, 3.0, 0.8, -0.5, 1.2);
+    // Independent reference: B+ by SVD, clip to [0, u_max], cut below u_dead, floor to slots.
+    let b_plus = geometry.b.clone().pseudo_inverse(1e-12).unwrap();
+    let u = b_plus * nalgebra::DVector::from_column_slice(command.as_slice());
+    let slots: Vec<f64> = u
+        .iter()
+        .map(|&u_i| {
+            let clipped = u_i.clamp(0.0, s.u_max);
+            let kept = if clipped < s.u_dead() { 0.0 } else { clipped };
+            pwm_slots(kept, &s) as f64
+        })
+        .collect();
+    let mut expected = Wrench::zeros();
+    for (i, &n_on) in slots.iter().enumerate() {
+        for axis in 0..6 {
+            expected[axis] += geometry.b_full[(axis, i)] * n_on * s.u_max / s.n_disc() as f64;
+        }
+    }
+    assert!(
+        slots.iter().any(|&n| n > 0.0 && n < 100.0),
+        "partial pulses: {slots:?}"
+    );
+
+    let mut tmf = Tmf::new(geometry, s.clone()).unwrap();
+    tmf.set_command(&command);
+    tmf.advance_to(1.0 / s.f_ctrl).unwrap();
+    for (i, &n_on) in slots.iter().enumerate() {
+        assert_close(
+            tmf.outputs().impulse[i],
+            impulse_of_slots(n_on, &s),
+            "impulse",
+        );
+    }
+    assert!(
+        (tmf.outputs().applied - expected).norm() < 1e-9,
+        "{}",
+        tmf.outputs().applied
+    );
+    assert!((tmf.outputs().planned - expected).norm() < 1e-9);
+    let pulses = slots.iter().filter(|&&n| n > 0.0).count() as u64;
+    assert_eq!(tmf.outputs().valve_openings, pulses);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -698,5 +778,9 @@ fn advance_to_allocates_nothing_for_pinv_and_pwm() {
         }
     });
     assert!(ticks > 50, "the window must contain many ticks ({ticks})");
+    let probe = allocations_during(|| {
+        std::hint::black_box(Vec::<u8>::with_capacity(16));
+    });
+    assert_eq!(probe, 1, "the counting allocator must see allocations");
     assert_eq!(counted, 0, "advance_to allocated {counted} times");
 }
