@@ -478,7 +478,7 @@ struct TableSpec {
     decimals: usize,
 }
 
-const TABLES: [TableSpec; 14] = [
+const TABLES: [TableSpec; 15] = [
     TableSpec {
         title: "Sum of absolute force errors after assignment [N] (Table 2.1)",
         value: |c| c.force_error_assigned.mean,
@@ -550,6 +550,11 @@ const TABLES: [TableSpec; 14] = [
         value: |c| c.solve_ms_median,
         decimals: 4,
     },
+    TableSpec {
+        title: "Computation time, 99th percentile [ms]",
+        value: |c| c.solve_ms_p99,
+        decimals: 4,
+    },
 ];
 
 fn frequency_label(f: f64) -> String {
@@ -582,22 +587,12 @@ pub fn markdown(result: &SweepResult) -> String {
     }
     let header_ctrl: Vec<String> = columns.iter().map(|(fc, _)| frequency_label(*fc)).collect();
     let header_pwm: Vec<String> = columns.iter().map(|(_, fp)| frequency_label(*fp)).collect();
-    let mut tables: Vec<(&str, Box<dyn Fn(&CellResult) -> f64>, usize)> = TABLES
-        .iter()
-        .map(|t| {
-            (
-                t.title,
-                Box::new(t.value) as Box<dyn Fn(&CellResult) -> f64>,
-                t.decimals,
-            )
-        })
-        .collect();
-    tables.push((
-        "Computation time, 99th percentile [ms]",
-        Box::new(|c: &CellResult| c.solve_ms_p99),
-        4,
-    ));
-    for (title, value, decimals) in &tables {
+    for TableSpec {
+        title,
+        value,
+        decimals,
+    } in &TABLES
+    {
         out.push_str(&format!(
             "### {title}\n\n| f_ctrl [Hz] | {} |\n",
             header_ctrl.join(" | ")
