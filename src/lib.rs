@@ -15,6 +15,7 @@
 pub mod alloc;
 pub mod analysis;
 pub mod config;
+pub mod fmi;
 pub mod geometry;
 pub mod metrics;
 pub mod modulate;

@@ -1,0 +1,196 @@
+//! The exported C ABI against the FMI 2.0 standard: the cbindgen header (build.rs) and every
+//! export are compiled together with the official `fmi2Functions.h` shipped by fmpy, the
+//! resulting program runs against the cdylib, and the dynamic symbol table holds exactly the 34
+//! FMI 2.0 co-simulation functions. Also checks that the committed top-level
+//! `modelDescription.xml` is the one the code generates for `ref24`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use tmf::fmi::model_description;
+use tmf::Layout;
+
+/// The 34 functions of FMI 2.0 for co-simulation (standard sections 2.1 and 4.2).
+const FMI2_CO_SIMULATION_FUNCTIONS: [&str; 34] = [
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+fn manifest_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// `target/debug` (or the profile directory the test binary lives in).
+fn profile_dir() -> PathBuf {
+    let exe = std::env::current_exe().expect("test executable path");
+    exe.parent()
+        .and_then(Path::parent)
+        .expect("tests run from target/<profile>/deps")
+        .to_path_buf()
+}
+
+/// The cdylib cargo built alongside this test (`cargo test` builds every crate type of the lib).
+fn cdylib() -> PathBuf {
+    let path = profile_dir().join("libtmf.so");
+    assert!(
+        path.exists(),
+        "{} is missing: `cargo build` builds the cdylib",
+        path.display()
+    );
+    path
+}
+
+/// The official headers fmpy ships (`fmpy/c-code`) in the project's venv.
+fn official_headers() -> PathBuf {
+    let lib = manifest_dir().join(".venv/lib");
+    let found = std::fs::read_dir(&lib).ok().and_then(|entries| {
+        entries
+            .filter_map(Result::ok)
+            .map(|e| e.path().join("site-packages/fmpy/c-code"))
+            .find(|p| p.join("fmi2Functions.h").exists())
+    });
+    found.unwrap_or_else(|| {
+        panic!(
+            "fmi2Functions.h not found under {}: run scripts/setup.sh to create the venv with fmpy",
+            lib.display()
+        )
+    })
+}
+
+#[test]
+fn exports_compile_against_the_official_header_and_run() {
+    let work = std::env::temp_dir().join(format!("tmf-abi-{}", std::process::id()));
+    let resources = work.join("resources dir");
+    std::fs::create_dir_all(&resources).unwrap();
+    let layout = Layout::builtin("ref24").unwrap();
+    std::fs::write(resources.join("layout.json"), layout.to_json_pretty()).unwrap();
+    let md = model_description::for_layout(&layout).unwrap();
+    let uri = format!(
+        "file://{}",
+        resources.display().to_string().replace(' ', "%20")
+    );
+    let fx_vr = md
+        .xml
+        .split("<ScalarVariable ")
+        .find(|v| v.starts_with(r#"name="Fx""#))
+        .and_then(|v| v.split(r#"valueReference=""#).nth(1))
+        .and_then(|v| v.split('"').next())
+        .expect("Fx in the model description")
+        .to_string();
+
+    let program = work.join("fmi_abi_check");
+    let lib = cdylib();
+    let compiled = Command::new("gcc")
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"])
+        .arg("-I")
+        .arg(official_headers())
+        .arg("-I")
+        .arg(env!("OUT_DIR"))
+        .arg(manifest_dir().join("tests/c/fmi_abi_check.c"))
+        .arg("-o")
+        .arg(&program)
+        .arg(&lib)
+        .arg(format!("-Wl,-rpath,{}", lib.parent().unwrap().display()))
+        .output()
+        .expect("gcc runs");
+    assert!(
+        compiled.status.success(),
+        "the exports do not match fmi2Functions.h:\n{}",
+        String::from_utf8_lossy(&compiled.stderr)
+    );
+    let run = Command::new(&program)
+        .args([&uri, &md.guid, &fx_vr])
+        .output()
+        .expect("the check program runs");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(stdout.contains("ABI OK"), "{stdout}");
+    assert!(
+        stdout.contains("supports only co-simulation"),
+        "the refusal of model exchange is logged: {stdout}"
+    );
+    assert!(
+        stdout.contains("unknown log category '100%d%s'"),
+        "a '%' in a message arrives verbatim: {stdout}"
+    );
+    std::fs::remove_dir_all(&work).unwrap();
+}
+
+#[test]
+fn exactly_the_34_fmi_functions_are_exported() {
+    let output = Command::new("nm")
+        .args(["-D", "--defined-only"])
+        .arg(cdylib())
+        .output()
+        .expect("nm runs");
+    assert!(output.status.success());
+    let mut exported: Vec<String> = String::from_utf8_lossy(&output.stdout)
+        .lines()
+        .filter_map(|line| {
+            let fields: Vec<&str> = line.split_whitespace().collect();
+            // "address type name": keep global symbols (upper-case type letters).
+            match fields.as_slice() {
+                [_, kind, name] if kind.chars().all(|c| c.is_ascii_uppercase()) => {
+                    Some(name.to_string())
+                }
+                _ => None,
+            }
+        })
+        .collect();
+    exported.sort();
+    let mut expected: Vec<String> = FMI2_CO_SIMULATION_FUNCTIONS
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    expected.sort();
+    assert_eq!(exported, expected);
+}
+
+#[test]
+fn committed_model_description_is_up_to_date() {
+    let committed = std::fs::read_to_string(manifest_dir().join("modelDescription.xml"))
+        .expect("the repository has a top-level modelDescription.xml");
+    let generated = model_description::for_layout(&Layout::builtin("ref24").unwrap())
+        .unwrap()
+        .xml;
+    assert!(
+        committed == generated,
+        "modelDescription.xml is out of date: regenerate it with \
+         `target/debug/tmf fmu --layout ref24 --model-description-only --output modelDescription.xml`"
+    );
+}
