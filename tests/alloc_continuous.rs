@@ -258,6 +258,64 @@ fn pseudoinverse_variants_assign_the_thesis_thruster_counts() {
 }
 
 #[test]
+fn dead_zone_handling_matches_tables_2_6_2_10_and_2_11_at_13_hz() {
+    // Scenario 1 at f_ctrl = 13.33 Hz, f_pwm = 333 Hz (u_dead = 2 N, u_disc = 0.4 N). Thesis values
+    // (assigned = before, actuated = after the dead-zone handling; corrected thrust of Table 2.6):
+    // LP1 actuates 8.65, LP2 9.26 with zero corrected thrust, LP3 10.58 with 0.049 N corrected,
+    // QP1 assigns 11.96 thrusters. The thesis' dual simplex and ours may pick different vertices of
+    // the degenerate optimal faces, hence the bands.
+    let ctx = context(40.0 / 3.0);
+    let samples = scenario1_wrenches(400, 6);
+    let mut out = Allocation::new(N);
+    let mean_of = |method: Method, out: &mut Allocation| {
+        let mut allocator = build(method, &ctx).unwrap();
+        let (mut actuated, mut assigned_total, mut corrected) = (0, 0, 0.0);
+        for (t, _) in &samples {
+            allocator.allocate(t, &ALL, out);
+            actuated += assigned(&out.u);
+            assigned_total += assigned(&out.u_raw);
+            corrected += out.corrected;
+        }
+        let k = samples.len() as f64;
+        (
+            actuated as f64 / k,
+            assigned_total as f64 / k,
+            corrected / k,
+        )
+    };
+    let (lp1_actuated, _, lp1_corrected) = mean_of(Method::Lp, &mut out);
+    let (lp2_actuated, _, lp2_corrected) = mean_of(Method::LpRound, &mut out);
+    let (lp3_actuated, _, lp3_corrected) = mean_of(Method::LpCounter, &mut out);
+    let (_, qp_assigned, _) = mean_of(Method::Qp, &mut out);
+    eprintln!(
+        "LP1 {lp1_actuated} / {lp1_corrected}, LP2 {lp2_actuated}, LP3 {lp3_actuated} / \
+         {lp3_corrected}, QP1 assigned {qp_assigned}"
+    );
+    assert!(
+        (lp1_actuated - 8.65).abs() < 0.4,
+        "LP1 actuates {lp1_actuated}"
+    );
+    assert!(
+        (lp1_corrected - 1.206).abs() < 0.25,
+        "LP1 corrects {lp1_corrected}"
+    );
+    assert!(
+        (lp2_actuated - 9.26).abs() < 0.4,
+        "LP2 actuates {lp2_actuated}"
+    );
+    assert_eq!(lp2_corrected, 0.0);
+    assert!(
+        (lp3_actuated - 10.58).abs() < 0.4,
+        "LP3 actuates {lp3_actuated}"
+    );
+    assert!(lp3_corrected < 0.1, "LP3 corrects {lp3_corrected}");
+    assert!(
+        (qp_assigned - 11.96).abs() < 0.4,
+        "QP1 assigns {qp_assigned}"
+    );
+}
+
+#[test]
 fn pseudoinverse_variants_follow_their_equations_for_a_small_wrench() {
     // Independent B^+ from eq. 2.6 with eps = 0: B^T (B B^T)^-1 (the allocator uses the SVD, eq. 2.8).
     let ctx = context(10.0 / 9.0);

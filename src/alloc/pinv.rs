@@ -260,12 +260,12 @@ fn remove_columns(
     fixed_value: f64,
 ) -> usize {
     let mut removed = 0;
-    for j in 0..u_run.len() {
-        if ws.active[j] && flag(u_run[j]) {
+    for (j, run) in u_run.iter_mut().enumerate() {
+        if ws.active[j] && flag(*run) {
             ws.active[j] = false;
             ws.b_clip.column_mut(j).fill(0.0);
             ws.u_full[j] = fixed_value;
-            u_run[j] = 0.0;
+            *run = 0.0;
             removed += 1;
         }
     }

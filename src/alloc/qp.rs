@@ -24,6 +24,10 @@ use clarabel::solver::{
 };
 use nalgebra::{DMatrix, DVector};
 
+/// Interior-point iterates reach the bounds 0 and u_max only asymptotically: entries this close
+/// [N] are snapped onto them (the thesis rounds every assignment to 1e-6 N, section 2.5.1).
+const BOUND_SNAP: f64 = 1e-6;
+
 /// Sign-preserving QP of eqs. 2.41-2.42 for a fixed layout, fuel weight and wrench weights.
 pub struct SignPreservingQp {
     /// `B` over the controlled axes (m x n).
@@ -102,7 +106,7 @@ impl SignPreservingQp {
         }
         for (i, (ui, &x)) in u.iter_mut().zip(&solver.solution.x).enumerate() {
             *ui = if available[i] {
-                x.clamp(0.0, self.u_max)
+                snap_to_bounds(x, self.u_max)
             } else {
                 0.0
             };
@@ -136,6 +140,17 @@ impl SignPreservingQp {
         for (j, &on) in available.iter().enumerate() {
             self.rhs[2 * m + j] = if on { self.u_max } else { 0.0 };
         }
+    }
+}
+
+/// Clamps to `[0, u_max]` and snaps values within [`BOUND_SNAP`] of a bound onto it.
+fn snap_to_bounds(x: f64, u_max: f64) -> f64 {
+    if x < BOUND_SNAP {
+        0.0
+    } else if x > u_max - BOUND_SNAP {
+        u_max
+    } else {
+        x
     }
 }
 
