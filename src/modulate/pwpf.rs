@@ -14,14 +14,17 @@
 //!
 //! The filter is discretised with Tustin (eq. 2.65) at `t_act`:
 //! `f_k = a f_(k-1) + b (e_k + e_(k-1))`, `a = (c - 1)/(c + 1)`, `b = K_m/(c + 1)`,
-//! `c = 2 tau_m / t_act`. The error of slot `k` uses the output of slot `k-1` (the valve state
-//! that was actually applied), which breaks the algebraic loop.
+//! `c = 2 tau_m / t_act`. Valves switch only at slot boundaries, so the error is constant over
+//! a slot and both trapezoid samples of slot `k-1` are its held value `r_(k-1) - U_(k-1)`:
+//! `f_k = a f_(k-1) + (1 - a) K_m (r_(k-1) - U_(k-1))`. The trigger decides `U_k` from `f_k`, the
+//! filter value at the start of slot `k`. (Taking the second sample from the slot before
+//! would add half a slot of feedback delay; the algebraic loop never arises.)
 //!
 //! Dynamic interlock (section 2.4.3, "Dynamic PWPF Modulator"): after a rising edge the output
 //! stays on for at least `n_mib = ceil(t_mib f_pwm)` slots even if the off condition is met
 //! earlier, so changing inputs cannot produce pulses shorter than `t_mib`.
 //!
-//! State per thruster (filter value, previous error, output, slots on since the rising edge)
+//! State per thruster (filter value, output, slots on since the rising edge)
 //! carries across control intervals; it starts at rest (`f = 0`, off), which with `d = h` is
 //! already the tuned-in state of eq. 2.59.
 
@@ -35,13 +38,12 @@ pub const FILTER_GAIN: f64 = 1.0;
 pub const OUTPUT_ON: f64 = 1.0;
 
 /// Numbers saved per thruster by `save_state`.
-const STATE_PER_THRUSTER: usize = 4;
+const STATE_PER_THRUSTER: usize = 3;
 
 /// State of one thruster's modulator.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 struct Channel {
     filter: f64,
-    previous_error: f64,
     on: bool,
     /// Slots on since the rising edge, saturating at `n_mib`.
     slots_on: usize,
@@ -54,7 +56,6 @@ struct Trigger {
     switch_on: f64,
     switch_off: f64,
     pole: f64,
-    input_gain: f64,
 }
 
 /// PWPF modulators for n thrusters.
@@ -93,7 +94,6 @@ impl Pwpf {
                 switch_on,
                 switch_off: switch_on - hysteresis,
                 pole: (c - 1.0) / (c + 1.0),
-                input_gain: FILTER_GAIN / (c + 1.0),
             },
             channels: vec![Channel::default(); n],
         })
@@ -106,13 +106,18 @@ impl Pwpf {
 }
 
 impl Trigger {
-    /// Advances one thruster by one slot with input `r`; returns whether its valve is open.
+    /// Plays one slot with input `r`: the trigger decides the valve from the filter value at the
+    /// slot start, then the filter integrates the slot's held error. Returns whether it is open.
     fn step(&self, channel: &mut Channel, r: f64) -> bool {
+        self.switch(channel);
         let applied = if channel.on { OUTPUT_ON } else { 0.0 };
-        let error = r - applied;
-        channel.filter =
-            self.pole * channel.filter + self.input_gain * (error + channel.previous_error);
-        channel.previous_error = error;
+        let held_error = r - applied;
+        channel.filter = self.pole * channel.filter + (1.0 - self.pole) * FILTER_GAIN * held_error;
+        channel.on
+    }
+
+    /// Schmitt trigger (on above `d`, off below `d - h`) with the `n_mib` interlock.
+    fn switch(&self, channel: &mut Channel) {
         if channel.on {
             let interlocked = channel.slots_on < self.n_mib;
             if !interlocked && channel.filter < self.switch_off {
@@ -125,22 +130,19 @@ impl Trigger {
             channel.on = true;
             channel.slots_on = 1;
         }
-        channel.on
     }
 
     /// A channel from the numbers `save_state` wrote, or `None` when they are not a valid state.
     fn channel_from(&self, numbers: &[f64]) -> Option<Channel> {
-        let [filter, previous_error, on, slots_on] = numbers else {
+        let [filter, on, slots_on] = numbers else {
             return None;
         };
         let valid = filter.is_finite()
-            && previous_error.is_finite()
             && (*on == 0.0 || *on == 1.0)
             && slots_on.fract() == 0.0
             && (0.0..=self.n_mib as f64).contains(slots_on);
         valid.then_some(Channel {
             filter: *filter,
-            previous_error: *previous_error,
             on: *on == 1.0,
             slots_on: *slots_on as usize,
         })
@@ -173,12 +175,7 @@ impl Modulator for Pwpf {
     fn save_state(&self, out: &mut Vec<f64>) {
         for channel in &self.channels {
             let on = if channel.on { 1.0 } else { 0.0 };
-            out.extend_from_slice(&[
-                channel.filter,
-                channel.previous_error,
-                on,
-                channel.slots_on as f64,
-            ]);
+            out.extend_from_slice(&[channel.filter, on, channel.slots_on as f64]);
         }
     }
 
