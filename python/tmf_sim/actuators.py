@@ -11,6 +11,7 @@ the harness can be unit-tested without a built FMU.
 
 from __future__ import annotations
 
+import atexit
 import re
 import shutil
 import tempfile
@@ -86,20 +87,33 @@ def _enumeration_values(variable) -> dict[str, int]:
     return {item.name: int(item.value) for item in items}
 
 
+_EXTRACTED: dict = {}
+
+
+def _extracted(fmu_path: Path):
+    """Unzipped directory and model description of an FMU file, extracted once per process
+    (and per modification time) and removed at exit."""
+    from fmpy import extract, read_model_description
+
+    key = (fmu_path.resolve(), fmu_path.stat().st_mtime_ns)
+    if key not in _EXTRACTED:
+        directory = tempfile.mkdtemp(prefix="tmf_sim_")
+        atexit.register(shutil.rmtree, directory, True)
+        unzip_dir = extract(str(fmu_path), unzipdir=directory)
+        _EXTRACTED[key] = (unzip_dir, read_model_description(unzip_dir))
+    return _EXTRACTED[key]
+
+
 class FmuActuator:
     """The ``tmf`` FMU behind the actuator interface (instantiate, parameters, doStep)."""
 
     def __init__(self, fmu_path: str | Path, config: TmfConfig, layout: Layout | None = None):
-        from fmpy import extract, read_model_description
-
         self.fmu_path = Path(fmu_path)
         if not self.fmu_path.exists():
             raise FmuError(f"FMU '{self.fmu_path}' does not exist (build it with `tmf fmu`)")
         self.config = config
-        self.model_description = read_model_description(str(self.fmu_path))
+        self.unzip_dir, self.model_description = _extracted(self.fmu_path)
         self.variables = {v.name: v for v in self.model_description.modelVariables}
-        self._tmpdir = tempfile.mkdtemp(prefix="tmf_sim_")
-        self.unzip_dir = extract(str(self.fmu_path), unzipdir=self._tmpdir)
         self.layout = layout or self._layout_from_resources()
         self.n = self._thruster_count()
         if self.n != self.layout.n:
@@ -142,10 +156,17 @@ class FmuActuator:
         self._applied_refs = [self._variable(f"applied_{a}").valueReference for a in WRENCH_AXES]
         planned = [self.variables.get(f"planned_{a}") for a in WRENCH_AXES]
         self._planned_refs = [v.valueReference for v in planned] if all(planned) else None
-        self._scalar_outputs = {
-            name: self.variables.get(name)
-            for name in ("fuel", "n_on", "valve_openings", "status", "solve_time_us")
-        }
+        self._real_refs = self._impulse_refs + self._applied_refs + (self._planned_refs or [])
+        self._scalar_refs = {}
+        for name in ("fuel", "n_on", "valve_openings", "status", "solve_time_us"):
+            variable = self.variables.get(name)
+            if variable is not None:
+                family = "Real" if variable.type == "Real" else "Integer"
+                self._scalar_refs[name] = (family, variable.valueReference)
+        self._scalar_real = [n for n, (f, _) in self._scalar_refs.items() if f == "Real"]
+        self._scalar_int = [n for n, (f, _) in self._scalar_refs.items() if f == "Integer"]
+        self._real_refs += [self._scalar_refs[n][1] for n in self._scalar_real]
+        self._int_refs = [self._scalar_refs[n][1] for n in self._scalar_int]
 
     # -- simulation ------------------------------------------------------------------------------
 
@@ -194,32 +215,26 @@ class FmuActuator:
         """Marks thrusters available (True) or failed (False)."""
         self._fmu.setBoolean(self._available_refs, [bool(a) for a in available])
 
-    def _read_scalar(self, name: str, default):
-        variable = self._scalar_outputs[name]
-        if variable is None:
-            return default
-        vr = [variable.valueReference]
-        if variable.type in ("Integer", "Enumeration"):
-            return self._fmu.getInteger(vr)[0]
-        if variable.type == "Boolean":
-            return int(self._fmu.getBoolean(vr)[0])
-        return self._fmu.getReal(vr)[0]
-
     def step(self, t: float, h: float) -> StepOutputs:
-        """``fmi2DoStep(t, h)`` and the outputs at ``t + h``."""
-        self._fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        """``fmi2DoStep(t, h)`` and the outputs at ``t + h`` (three get calls)."""
         fmu = self._fmu
-        planned = fmu.getReal(self._planned_refs) if self._planned_refs else [np.nan] * 6
+        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        reals = fmu.getReal(self._real_refs)
+        scalars = dict(zip(self._scalar_real, reals[len(reals) - len(self._scalar_real):]))
+        if self._int_refs:
+            scalars.update(zip(self._scalar_int, fmu.getInteger(self._int_refs)))
+        n = self.n
+        planned = reals[n + 6 : n + 12] if self._planned_refs else [np.nan] * 6
         return StepOutputs(
-            impulse=np.array(fmu.getReal(self._impulse_refs)),
+            impulse=np.array(reals[:n]),
             on=np.array(fmu.getBoolean(self._on_refs), dtype=bool),
-            applied=np.array(fmu.getReal(self._applied_refs)),
+            applied=np.array(reals[n : n + 6]),
             planned=np.array(planned),
-            fuel=float(self._read_scalar("fuel", np.nan)),
-            n_on=int(self._read_scalar("n_on", -1)),
-            valve_openings=int(self._read_scalar("valve_openings", -1)),
-            status=int(self._read_scalar("status", -1)),
-            solve_time_us=float(self._read_scalar("solve_time_us", np.nan)),
+            fuel=float(scalars.get("fuel", np.nan)),
+            n_on=int(scalars.get("n_on", -1)),
+            valve_openings=int(scalars.get("valve_openings", -1)),
+            status=int(scalars.get("status", -1)),
+            solve_time_us=float(scalars.get("solve_time_us", np.nan)),
         )
 
     def close_instance(self) -> None:
@@ -232,9 +247,8 @@ class FmuActuator:
                 self._fmu = None
 
     def close(self) -> None:
-        """Frees the instance and removes the extracted FMU."""
+        """Frees the instance (the extracted FMU is shared and removed at exit)."""
         self.close_instance()
-        shutil.rmtree(self._tmpdir, ignore_errors=True)
 
     def __enter__(self):
         return self

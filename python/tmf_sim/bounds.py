@@ -69,6 +69,50 @@ def braking_fuel(v0: float, m: float) -> float:
     return m * abs(v0)
 
 
+def _pwm_slots(u: float, n_disc: int, n_mib: int, u_max: float) -> int:
+    """Eq. 2.54 with the dead-zone cut of eq. 2.50: ``floor(n_disc u / u_max)`` or nothing."""
+    slots = math.floor(n_disc * min(u, u_max) / u_max + 1e-9)
+    return slots if slots >= n_mib else 0
+
+
+def discrete_d_control(
+    v0: float,
+    m: float,
+    f_ctrl: float,
+    f_pwm: float,
+    c_samp: float,
+    duration: float,
+    counter_thrust: bool,
+    u_max: float = 10.0,
+    t_mib: float = 0.015,
+) -> tuple[float, float, int]:
+    """The section 4.1.3 experiment as the thesis models it, interval by interval.
+
+    Each interval commands ``F = -K_d v`` (eq. 4.8), assigns it with the simple rule (eq. 4.11)
+    or with counter-thrust (eq. 4.14, only for ``u_disc < |F| < u_dead`` as eq. 2.37 refines it)
+    and fires centred PWM pulses of ``floor(n_disc u / u_max)`` slots, none below ``t_mib``
+    (eqs. 2.50-2.54). Returns the final velocity, the fuel (integral of all thrusts, section
+    4.1.3) and the number of intervals that used counter-thrust. Pure arithmetic: an
+    independent reference for the FMU runs.
+    """
+    n_disc = round(f_pwm / f_ctrl)
+    n_mib = max(1, math.ceil(t_mib * f_pwm - 1e-9))
+    k_d = k_d_from_c_samp(f_ctrl, m, c_samp)
+    dead, disc = u_dead(f_ctrl, t_mib, u_max), u_disc(f_ctrl, f_pwm, u_max)
+    slot_impulse = u_max / f_pwm
+    v, fuel, counter_intervals = v0, 0.0, 0
+    for _ in range(math.ceil(duration * f_ctrl - 1e-9)):
+        force = -k_d * v
+        magnitude = min(abs(force), u_max)
+        extra = dead if counter_thrust and disc < magnitude < dead else 0.0
+        counter_intervals += extra > 0.0
+        pushing = _pwm_slots(magnitude + extra, n_disc, n_mib, u_max)
+        opposing = _pwm_slots(extra, n_disc, n_mib, u_max)
+        v += math.copysign(1.0, force) * (pushing - opposing) * slot_impulse / m
+        fuel += (pushing + opposing) * slot_impulse
+    return v, fuel, counter_intervals
+
+
 def k_d_critical(m: float, k_p: float, zeta: float = 1.0) -> float:
     """Critically damped D gain of a PD controller (eq. 4.22): ``2 zeta sqrt(m K_p)``."""
     return 2.0 * zeta * math.sqrt(m * k_p)

@@ -75,6 +75,13 @@ def quat_error_angle(q: np.ndarray, q_ref: np.ndarray) -> float:
     return 2.0 * math.atan2(float(np.linalg.norm(dq[1:])), abs(float(dq[0])))
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """3-D cross product (``np.cross`` is an order of magnitude slower on tiny arrays)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
+
+
 # ---------------------------------------------------------------------------------------------
 
 
@@ -172,8 +179,8 @@ class RigidBody6DoF:
     def _derivative(self, y: np.ndarray, force: np.ndarray, torque: np.ndarray) -> np.ndarray:
         q, omega = y[6:10], y[10:13]
         acceleration = quat_to_matrix(q) @ force / self.mass
-        q_dot = 0.5 * quat_multiply(q, np.concatenate([[0.0], omega]))
-        omega_dot = self.inertia_inv @ (torque - np.cross(omega, self.inertia @ omega))
+        q_dot = 0.5 * quat_multiply(q, np.array([0.0, omega[0], omega[1], omega[2]]))
+        omega_dot = self.inertia_inv @ (torque - _cross(omega, self.inertia @ omega))
         return np.concatenate([y[3:6], acceleration, q_dot, omega_dot])
 
     def apply_impulse(self, wrench_impulse: np.ndarray, h: float) -> None:
