@@ -38,6 +38,7 @@ fn run(
 ) -> Vec<Vec<f64>> {
     let n = intervals.first().map_or(0, Vec::len);
     let mut plan = SlotPlan::new(n, settings.n_disc() as usize);
+    fill(&mut plan, 0.5); // stale content that `plan` must overwrite
     let mut levels = vec![Vec::new(); n];
     for u in intervals {
         modulator.plan(u, &mut plan);
@@ -46,6 +47,14 @@ fn run(
         }
     }
     levels
+}
+
+fn fill(plan: &mut SlotPlan, level: f64) {
+    for slot in 0..plan.n_disc() {
+        for i in 0..plan.n() {
+            plan.set(slot, i, level);
+        }
+    }
 }
 
 /// The same constant assignment `u` for one thruster over `intervals` intervals.
@@ -246,6 +255,23 @@ fn states_of_the_wrong_size_or_with_invalid_numbers_are_rejected() {
                 !modulator.load_state(&state),
                 "{kind}: accepted 0.5 as an on/off flag"
             );
+        }
+    }
+}
+
+#[test]
+fn mismatched_lengths_do_not_panic_and_leave_unplanned_thrusters_off() {
+    for kind in ModulatorKind::ALL {
+        let settings = TmfSettings {
+            modulator: kind,
+            ..Default::default()
+        };
+        let mut modulator = build(&settings, 2);
+        let mut plan = SlotPlan::new(3, settings.n_disc() as usize);
+        fill(&mut plan, 1.0);
+        modulator.plan(&[10.0], &mut plan);
+        for slot in 0..plan.n_disc() {
+            assert_eq!(&plan.slot(slot)[1..], &[0.0, 0.0], "{kind}, slot {slot}");
         }
     }
 }
