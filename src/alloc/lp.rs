@@ -172,12 +172,13 @@ pub(crate) fn has_buffers_for(out: &Allocation, n: usize) -> bool {
     out.u.len() == n && out.u_raw.len() == n
 }
 
-/// The error for a layout without antagonistic pairs.
+/// The error for a layout without antagonistic pairs (the context carries no thruster names, so
+/// the thruster is named by its 1-based column).
 pub(crate) fn no_antagonist(method: &'static str, ctx: &AllocContext, i: usize) -> SettingsError {
     SettingsError::NoAntagonist {
         method,
         layout: ctx.layout.clone(),
-        thruster: format!("#{} (column {})", i + 1, i + 1),
+        thruster: format!("#{}", i + 1),
     }
 }
 
