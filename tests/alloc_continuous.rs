@@ -170,7 +170,8 @@ fn lp2_rounds_half_a_dead_zone_down() {
     let t = wrench([0.9, 0.0, 0.0, 0.0, 0.45, -0.45]);
     let lp2 = allocate(Method::LpRound, &fast, &t, &ALL);
     assert!(lp2.u.iter().all(|&u| u == 0.0), "{:?}", lp2.u);
-    assert!((lp2.u_raw[3] - 0.9).abs() < 1e-9);
+    // u_raw is LP2's own assignment, i.e. after the rounding of eq. 2.13.
+    assert!(lp2.u_raw.iter().all(|&u| u == 0.0), "{:?}", lp2.u_raw);
 }
 
 #[test]

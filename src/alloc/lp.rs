@@ -117,8 +117,9 @@ impl LpAllocator {
         self.simplex.solve(&problem, u).status
     }
 
-    /// The method's dead-zone handling on `out.u_raw`, then the final clip and cut into `out.u`.
-    /// Returns true when the final assignment differs from the LP (or QP) solution.
+    /// The method's dead-zone handling on `out.u_raw` (the LP or QP solution), then the final clip
+    /// and cut into `out.u`; `out.u_raw` then holds the handled assignment. Returns true when the
+    /// final assignment differs from the LP (or QP) solution.
     fn handle_dead_zone(&mut self, available: &[bool], out: &mut Allocation) -> bool {
         self.handled.copy_from_slice(&out.u_raw);
         match self.method {
@@ -133,7 +134,11 @@ impl LpAllocator {
             _ => {}
         }
         out.corrected = clip_and_cut(&self.handled, &mut out.u, self.u_max, self.u_dead);
-        out.u.iter().zip(&out.u_raw).any(|(a, b)| a != b)
+        let changed = out.u.iter().zip(&out.u_raw).any(|(a, b)| a != b);
+        // `u_raw` reports the method's own assignment: for LP2 and LP3 the rounding (eq. 2.13)
+        // and the counter-thrust (eq. 2.36) are part of it (Table 2.10 counts them).
+        out.u_raw.copy_from_slice(&self.handled);
+        changed
     }
 }
 

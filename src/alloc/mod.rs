@@ -225,7 +225,9 @@ impl AllocContext {
 pub struct Allocation {
     /// Final assignment after dead-zone handling: what the modulator receives [N].
     pub u: Vec<f64>,
-    /// The method's continuous solution before dead-zone handling [N].
+    /// The method's own assignment before the final cut below `u_dead` [N]: the continuous
+    /// solution clipped to `[0, u_max]`, including the method's own dead-zone logic where it has
+    /// one (LP2 rounding, eq. 2.13; LP3 counter-thrust, eq. 2.36). Table 2.10 counts its non-zeros.
     pub u_raw: Vec<f64>,
     pub status: AllocStatus,
     /// Thrust removed or added by dead-zone handling, sum over thrusters (Table 2.6) [N].

@@ -38,13 +38,19 @@ impl ClarabelLp {
     }
 }
 
-/// Builds `[A; I; -I]` in CSC form with the right-hand side `[b; hi; -lo]` and the cones
-/// `Zero(m) x Nonneg(2n)`.
+/// Builds `[A; E; I; -I]` in CSC form with the right-hand side `[b; lo_fixed; hi; -lo]` and the
+/// cones `Zero(m + fixed) x Nonneg(2 free)`. A fixed variable (`lo == hi`) becomes an equality
+/// row `x_j = lo_j`: as two opposite inequalities it would leave the interior point method no
+/// strictly feasible interior and it reports such feasible problems as infeasible.
 fn assemble(p: &LpProblem<'_>) -> (CscMatrix<f64>, Vec<f64>, Vec<SupportedConeT<f64>>) {
     let (m, n) = (p.m(), p.n());
+    let fixed: Vec<bool> = (0..n).map(|j| p.lo[j] == p.hi[j]).collect();
+    let n_fixed = fixed.iter().filter(|f| **f).count();
+    let n_free = n - n_fixed;
     let mut colptr = Vec::with_capacity(n + 1);
     let mut rowval = Vec::new();
     let mut nzval = Vec::new();
+    let (mut fixed_row, mut free_row) = (m, m + n_fixed);
     colptr.push(0);
     for j in 0..n {
         for i in 0..m {
@@ -54,22 +60,37 @@ fn assemble(p: &LpProblem<'_>) -> (CscMatrix<f64>, Vec<f64>, Vec<SupportedConeT<
                 nzval.push(v);
             }
         }
-        rowval.push(m + j);
-        nzval.push(1.0);
-        rowval.push(m + n + j);
-        nzval.push(-1.0);
+        if fixed[j] {
+            rowval.push(fixed_row);
+            nzval.push(1.0);
+            fixed_row += 1;
+        } else {
+            rowval.push(free_row);
+            nzval.push(1.0);
+            rowval.push(free_row + n_free);
+            nzval.push(-1.0);
+            free_row += 1;
+        }
         colptr.push(rowval.len());
     }
-    let a = CscMatrix::new(m + 2 * n, n, colptr, rowval, nzval);
-    let mut rhs = Vec::with_capacity(m + 2 * n);
+    let a = CscMatrix::new(m + n_fixed + 2 * n_free, n, colptr, rowval, nzval);
+    let mut rhs = Vec::with_capacity(m + n_fixed + 2 * n_free);
     rhs.extend_from_slice(p.b);
-    rhs.extend_from_slice(p.hi);
-    rhs.extend(p.lo.iter().map(|v| -v));
+    rhs.extend((0..n).filter(|&j| fixed[j]).map(|j| p.lo[j]));
+    rhs.extend((0..n).filter(|&j| !fixed[j]).map(|j| p.hi[j]));
+    rhs.extend((0..n).filter(|&j| !fixed[j]).map(|j| -p.lo[j]));
     let cones = vec![
-        SupportedConeT::ZeroConeT(m),
-        SupportedConeT::NonnegativeConeT(2 * n),
+        SupportedConeT::ZeroConeT(m + n_fixed),
+        SupportedConeT::NonnegativeConeT(2 * n_free),
     ];
     (a, rhs, cones)
+}
+
+/// `max_i |(A x - b)_i|`.
+fn equality_residual(p: &LpProblem<'_>, x: &[f64]) -> f64 {
+    (0..p.m())
+        .map(|i| ((0..p.n()).map(|j| p.a[(i, j)] * x[j]).sum::<f64>() - p.b[i]).abs())
+        .fold(0.0, f64::max)
 }
 
 impl LpSolver for ClarabelLp {
@@ -105,6 +126,15 @@ impl LpSolver for ClarabelLp {
                         .zip(problem.lo.iter().zip(problem.hi)),
                 ) {
                     *xi = s.clamp(lo, hi);
+                }
+                // An interior-point "solved" on a nearly infeasible problem can leave a visible
+                // equality residual; such an answer is not reliable.
+                let scale = 1.0 + problem.b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                if equality_residual(problem, x) > 1e-6 * scale {
+                    return LpOutcome {
+                        iterations,
+                        ..failed
+                    };
                 }
                 let objective = problem.c.iter().zip(x.iter()).map(|(c, v)| c * v).sum();
                 LpOutcome {
@@ -165,6 +195,26 @@ mod tests {
         assert_eq!(
             ClarabelLp::new().solve(&problem, &mut x).status,
             LpStatus::Infeasible
+        );
+    }
+
+    #[test]
+    fn fixed_variables_stay_feasible() {
+        // min x1 + x2 + x3  s.t.  x1 - x2 + x3 = 1,  x2 fixed at 2, x3 fixed at 0  ->  x1 = 3
+        let a = DMatrix::from_row_slice(1, 3, &[1.0, -1.0, 1.0]);
+        let problem = LpProblem {
+            a: &a,
+            b: &[1.0],
+            c: &[1.0, 1.0, 1.0],
+            lo: &[0.0, 2.0, 0.0],
+            hi: &[5.0, 2.0, 0.0],
+        };
+        let mut x = [0.0; 3];
+        let out = ClarabelLp::new().solve(&problem, &mut x);
+        assert_eq!(out.status, LpStatus::Optimal);
+        assert!(
+            (x[0] - 3.0).abs() < 1e-7 && x[1] == 2.0 && x[2] == 0.0,
+            "{x:?}"
         );
     }
 }
