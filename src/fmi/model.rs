@@ -21,9 +21,11 @@ use thiserror::Error;
 /// Name of the layout file inside the FMU's `resources/` directory.
 pub const LAYOUT_RESOURCE: &str = "layout.json";
 
-/// Relative tolerance on the continuity of communication points (importers compute them as
-/// `t += h` and drift by a few ulps per step).
-const TIME_CONTINUITY_TOLERANCE: f64 = 1e-9;
+/// Relative tolerance on communication points: importers that compute them as `t += h` drift by
+/// up to an ulp per step (2e-5 slots after one hour of 3 ms steps, measured in
+/// `tests/python/test_fmu_timing.py`). Within it, a point continues the last one and a point
+/// next to a slot boundary is that boundary.
+const TIME_TOLERANCE: f64 = 1e-9;
 
 /// Why a model could not be created.
 #[derive(Debug, Error)]
@@ -216,7 +218,7 @@ impl TmfModel {
                 "communicationStepSize = {step_size} is invalid: it must be a finite number > 0"
             ));
         }
-        let tolerance = TIME_CONTINUITY_TOLERANCE * current_time.abs().max(1.0);
+        let tolerance = TIME_TOLERANCE * current_time.abs().max(1.0);
         if (current_time - self.last_time).abs() > tolerance {
             return Err(format!(
                 "currentCommunicationPoint = {current_time} s does not continue the last communication point {} s",
@@ -258,9 +260,8 @@ impl Model for TmfModel {
             return Err("the TMF is not initialized".into());
         };
         let end = current_time + step_size;
-        let report = tmf
-            .advance_to(end - self.start_time)
-            .map_err(|e| e.to_string())?;
+        let target = snap_to_slot(end - self.start_time, tmf.settings().f_pwm);
+        let report = tmf.advance_to(target).map_err(|e| e.to_string())?;
         self.last_time = end;
         let warning = report.first_invalid_tick_time.map(|tick| {
             format!(
@@ -447,7 +448,79 @@ impl TmfModel {
     }
 }
 
+/// `t` (seconds since the start) moved onto the nearest PWM slot boundary when it lies within
+/// [`TIME_TOLERANCE`] of it, so that a drifting importer clock neither splits a slot nor lets
+/// an input set "at a tick" miss that tick.
+fn snap_to_slot(t: f64, f_pwm: f64) -> f64 {
+    let nearest = (t * f_pwm).round();
+    let boundary = nearest / f_pwm;
+    if (t - boundary).abs() <= TIME_TOLERANCE * t.abs().max(1.0) {
+        boundary
+    } else {
+        t
+    }
+}
+
 /// `settable` only returns bindings of the requested family; other arms cannot be reached.
 fn unreachable_binding() {
     debug_assert!(false, "settable returned a binding of another type");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const F_PWM: f64 = 1000.0 / 3.0;
+
+    #[test]
+    fn drifted_communication_points_snap_to_the_slot_boundary() {
+        // After 1.2e6 summed steps of 3 ms an importer stands 6.2e-8 s past 3600 s.
+        assert_eq!(snap_to_slot(3600.0 + 6.2e-8, F_PWM), 1_200_000.0 / F_PWM);
+        assert_eq!(snap_to_slot(3600.0 - 6.2e-8, F_PWM), 1_200_000.0 / F_PWM);
+        // A point inside a slot is kept: half a slot, and 1 % of a slot after 3600 s.
+        assert_eq!(snap_to_slot(0.0015, F_PWM), 0.0015);
+        assert_eq!(snap_to_slot(3600.00003, F_PWM), 3600.00003);
+    }
+
+    #[test]
+    fn inputs_and_parameters_are_checked_by_name() {
+        let mut model = TmfModel::new(&Layout::builtin("line2").unwrap()).unwrap();
+        let vr = |name: &str| model.table().by_name(name).unwrap().value_reference;
+        let (u_max, fx, on, allocator) =
+            (vr("u_max"), vr("Fx"), vr("thruster[1].on"), vr("allocator"));
+        assert!(model.set_real(u_max, 5.0, false).is_ok());
+        let late = model.set_real(u_max, 5.0, true).unwrap_err().to_string();
+        assert!(
+            late.contains("u_max") && late.contains("fixed parameter"),
+            "{late}"
+        );
+        let output = model.set_boolean(on, true, true).unwrap_err().to_string();
+        assert!(
+            output.contains("thruster[1].on") && output.contains("output"),
+            "{output}"
+        );
+        let wrong = model.get_integer(fx).unwrap_err().to_string();
+        assert!(wrong.contains("'Fx'") && wrong.contains("Real"), "{wrong}");
+        let item = model
+            .set_integer(allocator, 12, false)
+            .unwrap_err()
+            .to_string();
+        assert!(item.contains("allocator") && item.contains("12"), "{item}");
+        assert!(matches!(
+            model.get_real(100_000),
+            Err(AccessError::UnknownValueReference(100_000))
+        ));
+    }
+
+    #[test]
+    fn invalid_parameters_fail_initialization_with_their_name_and_value() {
+        let mut model = TmfModel::new(&Layout::builtin("ref24").unwrap()).unwrap();
+        let t_mib = model.table().by_name("t_mib").unwrap().value_reference;
+        model.set_real(t_mib, -0.5, false).unwrap();
+        let message = model.exit_initialization().unwrap_err();
+        assert!(
+            message.contains("t_mib") && message.contains("-0.5"),
+            "{message}"
+        );
+    }
 }
