@@ -221,11 +221,19 @@ impl TmfSettings {
         ((slots - 1e-9 * slots.max(1.0)).ceil()).max(1.0) as u64
     }
 
-    /// `u_dead` of eq. 2.50 for the configured modulator (0 for bang-bang, section 2.4.1).
+    /// The dead zone `u_dead` of the configured modulator: the smallest assignment it can carry
+    /// out, below which allocators cut (section 2.1.2: "u_dead is also depending on the signal
+    /// modulation"):
+    /// - `pwm` and `ideal` (a PWM of infinite resolution): `f_ctrl t_mib u_max` (eq. 2.50);
+    /// - `bang_bang`: 0, every positive assignment fires a whole interval (section 2.4.1);
+    /// - `pwpf`: `r_min u_max`, the analogy of eq. 4.51; the interlock guarantees `t_mib`;
+    /// - `sigma_delta`: 0, clocking at `1/t_mib` guarantees `t_mib` (eq. 2.66) and any
+    ///   assignment is delivered on average.
     pub fn u_dead(&self) -> f64 {
         match self.modulator {
-            ModulatorKind::BangBang => 0.0,
-            _ => self.f_ctrl * self.t_mib * self.u_max,
+            ModulatorKind::BangBang | ModulatorKind::SigmaDelta => 0.0,
+            ModulatorKind::Pwpf => self.modulation.r_min * self.u_max,
+            ModulatorKind::Pwm | ModulatorKind::Ideal => self.f_ctrl * self.t_mib * self.u_max,
         }
     }
 

@@ -18,13 +18,6 @@ DV_MIB = bounds.dv_mib(10.0, 0.015, LINE_MASS)
 DV_PWM = bounds.dv_pwm(10.0, F_PWM, LINE_MASS)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="TmfSettings::u_dead() is f_ctrl t_mib u_max for PWPF too, so the allocators cut "
-    "every assignment below it before the PWPF sees it; eq. 4.51 needs r_min u_max there. "
-    "With eqs. 4.49/4.50 r_min u_max = u_dead / 10, so the loop stops at 10 dv_mib. "
-    "Remove this marker once src/settings.rs treats PWPF like eq. 4.51.",
-)
 @pytest.mark.parametrize("f_ctrl", [F_CTRL_GRID[1], F_CTRL_GRID[2]])
 def test_pwpf_d_control_converges_within_dv_mib(line2_factory, f_ctrl):
     record = run_pwpf_d_control(line2_factory, f_ctrl, c_fac=1.0, duration=60.0,
