@@ -182,6 +182,16 @@ pub fn fuel_map(
 const MARGIN: usize = 60;
 const CELL: usize = 4;
 
+/// Draws a title at double size when it fits the canvas, else at single size.
+fn title_text(canvas: &mut Canvas, title: &str) {
+    let scale = if Canvas::text_width(title, 2) + 2 * 10 <= canvas.width {
+        2
+    } else {
+        1
+    };
+    canvas.text(10, 20, title, scale);
+}
+
 /// Renders a fuel map: azimuth across, elevation up, colour bar on the right.
 fn render_fuel_map(map: &FuelMap, title: &str) -> Canvas {
     let (plot_w, plot_h) = (map.columns * CELL, map.rows * CELL);
@@ -202,7 +212,7 @@ fn render_fuel_map(map: &FuelMap, title: &str) -> Canvas {
         }
     }
     canvas.frame(MARGIN - 1, MARGIN - 1, plot_w + 1, plot_h + 1);
-    canvas.text(MARGIN, 20, title, 2);
+    title_text(&mut canvas, title);
     for (i, label) in ["-180", "-90", "0", "90", "180"].iter().enumerate() {
         let x = MARGIN + i * plot_w / 4;
         canvas.fill_rect(x, MARGIN + plot_h, 1, 6, BLACK);
@@ -290,7 +300,7 @@ fn render_distance_histogram(report: &LayoutReport) -> Option<Canvas> {
     }
     canvas.frame(MARGIN - 1, MARGIN - 1, plot_w + 1, plot_h + 1);
     let title = format!("{}: I_d of LP 3.12, N = {}", report.layout, values.len());
-    canvas.text(MARGIN, 20, &title, 2);
+    title_text(&mut canvas, &title);
     canvas.text(MARGIN, MARGIN + plot_h + 10, &format!("{lo:.2}"), 1);
     let right = format!("{hi:.2}");
     canvas.text(

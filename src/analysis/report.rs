@@ -225,7 +225,11 @@ pub fn tables(reports: &[LayoutReport], with_thesis: bool) -> String {
                 let _ = write!(text, "{cell:>w$}");
             }
             text.push('\n');
-            if let Some(row) = with_thesis.then(|| thesis::row(&report.layout)).flatten() {
+            let thesis_row = with_thesis
+                .then(|| thesis::row(&report.layout))
+                .flatten()
+                .filter(|row| symbols.iter().any(|s| row.printed(s).is_some()));
+            if let Some(row) = thesis_row {
                 let _ = write!(text, "{:<name_width$}", "  thesis");
                 for (s, w) in symbols.iter().zip(&width) {
                     let cell = row.printed(s).unwrap_or("");

@@ -89,7 +89,11 @@ fn reduce_subsets(
             });
             acc
         })
-        .reduce(|| identity, combine)
+        // Combine the per-first-element partial results in a fixed order: a parallel reduce
+        // would add the volume terms in an order that depends on the thread count.
+        .collect::<Vec<f64>>()
+        .into_iter()
+        .fold(identity, combine)
 }
 
 fn support(b: &DMatrix<f64>, normal: &DVector<f64>, u_max: f64) -> f64 {
