@@ -246,8 +246,13 @@ impl Model for TmfModel {
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
-        let tmf = Tmf::new(self.geometry.clone(), self.settings.clone())
-            .map_err(|e| format!("invalid parameters: {e}"))?;
+        let s = &self.settings;
+        let tmf = Tmf::new(self.geometry.clone(), s.clone()).map_err(|e| {
+            format!(
+                "invalid parameters: {e} (u_max = {} N, t_mib = {} s, f_ctrl = {} Hz, f_pwm = {} Hz, allocator = {}, modulator = {})",
+                s.u_max, s.t_mib, s.f_ctrl, s.f_pwm, s.method, s.modulator
+            )
+        })?;
         self.tmf = Some(tmf);
         self.apply_inputs();
         self.last_time = self.start_time;
@@ -267,7 +272,7 @@ impl Model for TmfModel {
             format!(
                 "the commanded wrench is NaN or infinite at {} control tick(s), the first at t = {} s: all thrusters off for those intervals (status 3)",
                 report.invalid_input_ticks,
-                self.start_time + tick
+                rounded_to_nanoseconds(self.start_time + tick)
             )
         });
         Ok(StepOutcome {
@@ -446,6 +451,11 @@ impl TmfModel {
         self.tmf = Some(fresh);
         Ok(())
     }
+}
+
+/// A time for messages: `0.3` rather than `0.30000000000000004`.
+fn rounded_to_nanoseconds(t: f64) -> f64 {
+    (t * 1e9).round() / 1e9
 }
 
 /// `t` (seconds since the start) moved onto the nearest PWM slot boundary when it lies within
