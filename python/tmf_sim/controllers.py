@@ -143,12 +143,14 @@ class PoseHoldController:
         c_samp_position: float,
         c_samp_attitude: float,
         hold_attitude: bool = True,
+        hold_position: bool = True,
     ) -> "PoseHoldController":
         """Chapter-4 tuning per axis: ``K_p = (f_ctrl / c)^2 m`` (eq. 4.34) with the critically
         damped ``K_d = 2 sqrt(m K_p)`` (eq. 4.22); the same for each principal inertia. The
         quaternion vector part is half the rotation angle, so ``k_q = 2 K_theta``. Without
         ``hold_attitude`` the attitude loop is the angular-momentum damper of eq. 5.6 with
-        ``K_w = f_ctrl J / c`` (eq. 4.8)."""
+        ``K_w = f_ctrl J / c`` (eq. 4.8); without ``hold_position`` the translation is the
+        momentum damper ``K_d = f_ctrl m / c`` (eq. 4.8) with no position feedback."""
         inertia_diag = np.diag(np.asarray(inertia, dtype=float))
         k_p = bounds.k_p_from_c_samp(f_ctrl, mass, c_samp_position)
         k_theta = (f_ctrl / c_samp_attitude) ** 2 * inertia_diag
@@ -158,9 +160,12 @@ class PoseHoldController:
         else:
             k_q = np.zeros(3)
             k_w = f_ctrl * inertia_diag / c_samp_attitude
+        k_d = bounds.k_d_critical(mass, k_p)
+        if not hold_position:
+            k_p, k_d = 0.0, bounds.k_d_from_c_samp(f_ctrl, mass, c_samp_position)
         return cls(
             k_p=np.full(3, k_p),
-            k_d=np.full(3, bounds.k_d_critical(mass, k_p)),
+            k_d=np.full(3, k_d),
             k_q=k_q,
             k_w=k_w,
         )

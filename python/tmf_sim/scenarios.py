@@ -182,6 +182,7 @@ class HoldCase:
     c_samp_position: float = 4.0
     c_samp_attitude: float = 4.0
     hold_attitude: bool = True
+    hold_position: bool = True
     extra: dict = field(default_factory=dict)
 
     def inertia(self) -> np.ndarray:
@@ -197,7 +198,7 @@ class HoldCase:
         """Position and attitude hold of the initial pose."""
         return PoseHoldController.from_c_samp(
             self.f_ctrl, self.mass, self.inertia(), self.c_samp_position,
-            self.c_samp_attitude, self.hold_attitude)
+            self.c_samp_attitude, self.hold_attitude, self.hold_position)
 
 
 def run_pose_hold(factory, case: HoldCase, master_step=None) -> Record:

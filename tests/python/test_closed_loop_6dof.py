@@ -3,7 +3,8 @@
 Plant: a homogeneous 300 kg cube of side 1 m (I = m a^2 / 6 = 50 kg m^2 on every axis; the
 thesis states no inertia), v(0) = [2, 0, 2] mm/s, omega(0) = [0, 2, 0] deg/s. Controller:
 position and attitude hold of the initial pose, chapter-4 tuning with c_samp = 4 (eqs. 4.34,
-4.22). Master step 1/f_pwm (exact integration, slot-resolved pulses). Asserted:
+4.22). Every check runs for the master steps 1/f_pwm (exact integration, slot-resolved
+pulses), 1/f_ctrl and seeded random steps. Asserted:
 
 - rest: linear and angular momentum each fall to at most 5 % of their initial values within
   the first 30 s;
@@ -12,7 +13,8 @@ position and attitude hold of the initial pose, chapter-4 tuning with c_samp = 4
   thrusters of a pure force, eq. 4.9 and section 4.4; likewise for the rates), and every
   position error stays within :func:`tmf_sim.scenarios.hold_bounds` (transient of eq. 4.24 plus
   the dead-zone envelope of eqs. 4.39-4.42);
-- no pulse shorter than t_mib;
+- no pulse shorter than t_mib (with coarse steps a pulse's on-time is its impulse over u_max;
+  centred PWM pulses of consecutive intervals only touch when both fill their interval);
 - bookkeeping: the FMU's ``applied_*`` (mean wrench over the step) and ``fuel`` agree with the
   impulses mapped through the independently computed ``B``.
 """
@@ -22,17 +24,26 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from closed_loop_fixtures import ref24_factory, ref24_fmu  # noqa: F401
+from tmf_sim.cosim import RandomStep
 from tmf_sim.plants import quat_to_matrix
-from tmf_sim.scenarios import HoldCase, hold_bounds, hold_summary, run_pose_hold
+from tmf_sim.scenarios import F_PWM, HoldCase, hold_bounds, hold_summary, run_pose_hold
 
 ALLOCATORS = ["pinv", "pinv_shift", "pinv_double", "ipi", "lp", "lp_round", "lp_counter",
               "milp", "milp_band", "milp_tol", "qp"]
 
 
-@pytest.fixture(scope="module")
-def hold_run(ref24_factory):
+MASTER_STEPS = {
+    "1/f_pwm": 1.0 / F_PWM,
+    "1/f_ctrl": 1.0 / HoldCase().f_ctrl,
+    "random": RandomStep(low=0.3 / F_PWM, high=0.12, seed=5),
+}
+
+
+@pytest.fixture(scope="module", params=list(MASTER_STEPS))
+def hold_run(ref24_factory, request):
+    """The hold, once per master step: the verdicts must not depend on it."""
     case = HoldCase(duration=40.0)
-    return case, run_pose_hold(ref24_factory, case)
+    return case, run_pose_hold(ref24_factory, case, MASTER_STEPS[request.param])
 
 
 def _momenta(case, record):
