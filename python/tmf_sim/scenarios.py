@@ -126,7 +126,8 @@ def run_pd(factory, f_ctrl: float, k_p: float, trajectory: Trajectory, duration:
     config = TmfConfig(f_ctrl=f_ctrl, f_pwm=F_PWM, allocator="lp", modulator="pwm")
     plant = PointMass1D(LINE_MASS, x0=x0, v0=v0)
     controller = PDController.critically_damped(k_p, LINE_MASS, trajectory)
-    meta = {"f_ctrl": f_ctrl, "k_p": k_p, "k_d": controller.k_d, "trajectory": trajectory}
+    meta = {"f_ctrl": f_ctrl, "k_p": k_p, "k_d": controller.k_d, "trajectory": trajectory,
+            "mass": LINE_MASS}
     return _run(factory, config, plant, controller, duration, master_step, meta)
 
 
@@ -252,11 +253,12 @@ def hold_summary(record: Record, case: HoldCase) -> dict:
     h = np.array([quat_to_matrix(s[6:10]) @ (inertia @ s[10:13]) for s in states])
     q_ref = np.array([1.0, 0.0, 0.0, 0.0])
     pulses = record.pulses()
+    first_steps = np.searchsorted(record.t[:-1], record.tick_t - 1e-12)  # one step per tick
     return {
         "allocator": case.allocator,
         "fuel": record.total_fuel(),
         "final_position_error": float(np.linalg.norm(states[-1, 0:3])),
-        "max_position_error": float(np.abs(states[:, 0:3]).max()),
+        "max_position_error": float(np.linalg.norm(states[:, 0:3], axis=1).max()),
         "final_attitude_error_deg": math.degrees(quat_error_angle(states[-1, 6:10], q_ref)),
         "final_speed": float(np.linalg.norm(states[-1, 3:6])),
         "final_rate_deg": math.degrees(float(np.linalg.norm(states[-1, 10:13]))),
@@ -264,5 +266,28 @@ def hold_summary(record: Record, case: HoldCase) -> dict:
         "angular_momentum_ratio": float(np.linalg.norm(h[-1]) / np.linalg.norm(h[0])),
         "valve_openings": len(pulses),
         "shortest_pulse": min((on for _, _, on in pulses), default=float("nan")),
-        "solve_time_us_mean": float(np.nanmean(record.solve_time_us)),
+        "solve_time_us_mean": float(np.nanmean(record.solve_time_us[first_steps])),
+    }
+
+
+def hold_verdicts(record: Record, case: HoldCase, settle_time: float = 30.0) -> dict:
+    """The section 5.3 acceptance checks of ``test_closed_loop_6dof.py``, as booleans."""
+    limits = hold_bounds(case)
+    states = record.states
+    inertia = case.inertia()
+    linear = np.linalg.norm(case.mass * states[:, 3:6], axis=1)
+    angular = np.array([np.linalg.norm(quat_to_matrix(s[6:10]) @ inertia @ s[10:13])
+                        for s in states])
+    early, late = record.t <= settle_time, record.t >= settle_time
+    pulses = record.pulses()
+    return {
+        "linear momentum -95 % within 30 s": bool(linear[early].min() <= 0.05 * linear[0]),
+        "angular momentum -95 % within 30 s": bool(angular[early].min() <= 0.05 * angular[0]),
+        "|v| <= dv_min after 30 s": bool(np.abs(states[late, 3:6]).max() <= limits["dv_min"]),
+        "|omega| <= domega_min after 30 s": bool(
+            np.abs(states[late, 10:13]).max() <= limits["domega_min"]),
+        "position within derived bound": bool(
+            np.all(np.abs(states[:, 0:3]).max(axis=0) <= limits["position_bound"])),
+        "no pulse shorter than t_mib": bool(
+            all(on >= record.t_mib * (1 - 1e-9) for _, _, on in pulses)),
     }

@@ -1,0 +1,136 @@
+"""Quick-start demo: the section 5.3-style 6-DoF hold with the ``ref24`` FMU.
+
+    PYTHONPATH=python .venv/bin/python -m tmf_sim.demo --fmu out/tmf_ref24.fmu --out out/demo
+
+A 300 kg homogeneous cube of side 1 m (inertia 50 kg m^2 about every axis) starts with
+v = [2, 0, 2] mm/s and omega = [0, 2, 0] deg/s; a pose-hold controller (chapter-4 tuning,
+c_samp = 4) commands the TMF at 3.33 Hz, which allocates with MILP2 (``milp_band``) and
+modulates with PWM at 333.3 Hz. The FMU is built first if the file does not exist. Prints a
+summary with the section 5.3 checks and writes PNG figures (thruster firing timeline,
+commanded vs applied wrench, velocity/rate decay, position error, cumulative fuel), the
+summary as JSON and the whole record as ``record.npz``. ``--all-allocators`` repeats the run
+for every allocation method and prints (and writes) the comparison table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+from . import figures
+from .build import ensure_fmu
+from .scenarios import (
+    HoldCase,
+    fmu_factory,
+    hold_bounds,
+    hold_summary,
+    hold_verdicts,
+    run_pose_hold,
+)
+
+ALLOCATORS = ("pinv", "pinv_shift", "pinv_double", "ipi", "lp", "lp_round", "lp_counter",
+              "milp", "milp_band", "milp_tol", "qp")
+
+
+def _arguments(argv):
+    parser = argparse.ArgumentParser(prog="python -m tmf_sim.demo", description=__doc__.split("\n")[0])
+    parser.add_argument("--fmu", default="out/tmf_ref24.fmu", help="ref24 FMU (built if missing)")
+    parser.add_argument("--out", default="out/demo", help="directory for figures and data")
+    parser.add_argument("--allocator", default="milp_band", choices=ALLOCATORS)
+    parser.add_argument("--modulator", default="pwm")
+    parser.add_argument("--duration", type=float, default=40.0, help="simulated time [s]")
+    parser.add_argument("--master-step", type=float, default=None,
+                        help="communication step [s] (default 1/f_pwm)")
+    parser.add_argument("--all-allocators", action="store_true",
+                        help="also run every allocator and print the comparison table")
+    return parser.parse_args(argv)
+
+
+def _print_summary(case: HoldCase, summary: dict, limits: dict, verdicts: dict, elapsed: float):
+    inertia = case.inertia()[0, 0]
+    print("tmf 6-DoF hold (thesis section 5.3 style), layout ref24")
+    print(f"  body: {case.mass:g} kg cube of side {case.side:g} m, inertia {inertia:g} kg m^2 per axis")
+    print(f"  v(0) = {[v * 1e3 for v in case.v0]} mm/s, omega(0) = {list(case.omega0_deg)} deg/s")
+    print(f"  TMF: {case.allocator} + {case.modulator}, f_ctrl = {case.f_ctrl:.2f} Hz, "
+          f"f_pwm = {case.f_pwm:.1f} Hz, u_max = 10 N, t_mib = 15 ms")
+    print(f"  simulated {case.duration:g} s in {elapsed:.1f} s wall time")
+    print("results:")
+    print(f"  fuel                      {summary['fuel']:.3f} N s")
+    print(f"  valve openings            {summary['valve_openings']}")
+    print(f"  shortest pulse            {summary['shortest_pulse'] * 1e3:.1f} ms")
+    print(f"  final position error      {summary['final_position_error'] * 1e3:.3f} mm "
+          f"(max {summary['max_position_error'] * 1e3:.3f} mm; per-axis bound "
+          f"{max(limits['position_bound']) * 1e3:.2f} mm)")
+    print(f"  final attitude error      {summary['final_attitude_error_deg']:.3f} deg")
+    print(f"  final speed / rate        {summary['final_speed'] * 1e3:.3f} mm/s / "
+          f"{summary['final_rate_deg']:.4f} deg/s")
+    print(f"  |p| / |p0|, |H| / |H0|    {summary['linear_momentum_ratio']:.3f} / "
+          f"{summary['angular_momentum_ratio']:.3f} (at the end)")
+    print(f"  mean allocation time      {summary['solve_time_us_mean']:.0f} us (FMU solve_time_us)")
+    print("checks:")
+    for name, ok in verdicts.items():
+        print(f"  [{'ok' if ok else 'FAIL'}] {name}")
+
+
+def allocator_table(fmu: Path, duration: float, master_step=None) -> list[dict]:
+    """The same hold for every allocator: one summary row each."""
+    rows = []
+    for allocator in ALLOCATORS:
+        case = HoldCase(allocator=allocator, duration=duration)
+        record = run_pose_hold(fmu_factory(fmu), case, master_step)
+        row = hold_summary(record, case)
+        row["checks passed"] = sum(hold_verdicts(record, case).values())
+        rows.append(row)
+    return rows
+
+
+def table_markdown(rows: list[dict]) -> str:
+    """Markdown table of :func:`allocator_table` rows."""
+    lines = [
+        "| allocator | fuel [N s] | final pos. error [mm] | max pos. error [mm] | final att. error [deg] "
+        "| final speed [mm/s] | final rate [deg/s] | valve openings | checks passed (of 6) |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['allocator']} | {r['fuel']:.2f} | {r['final_position_error'] * 1e3:.2f} "
+            f"| {r['max_position_error'] * 1e3:.2f} | {r['final_attitude_error_deg']:.3f} "
+            f"| {r['final_speed'] * 1e3:.3f} | {r['final_rate_deg']:.4f} | {r['valve_openings']} "
+            f"| {r['checks passed']} |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    args = _arguments(argv)
+    fmu = ensure_fmu(args.fmu, layout="ref24")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    case = HoldCase(allocator=args.allocator, modulator=args.modulator, duration=args.duration)
+    started = time.perf_counter()
+    record = run_pose_hold(fmu_factory(fmu), case, args.master_step)
+    elapsed = time.perf_counter() - started
+    summary, limits = hold_summary(record, case), hold_bounds(case)
+    verdicts = hold_verdicts(record, case)
+    _print_summary(case, summary, limits, verdicts, elapsed)
+    figures.firing_timeline(record, out / "firing_timeline.png")
+    figures.wrench_tracking(record, out / "wrench.png")
+    figures.velocity_and_rate(record, out / "velocity_rate.png", limits["dv_min"], limits["domega_min"])
+    figures.position_error(record, out / "position.png", limits["position_bound"])
+    figures.cumulative_fuel({case.allocator: record}, out / "fuel.png")
+    record.save(out / "record.npz")
+    clean = {k: (v if not isinstance(v, float) or math.isfinite(v) else None) for k, v in summary.items()}
+    (out / "summary.json").write_text(json.dumps({"summary": clean, "checks": verdicts}, indent=2))
+    print(f"figures and data written to {out}/")
+    if args.all_allocators:
+        table = table_markdown(allocator_table(fmu, args.duration, args.master_step))
+        (out / "allocators.md").write_text(table + "\n")
+        print(table)
+    return 0 if all(verdicts.values()) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
