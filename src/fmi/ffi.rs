@@ -890,3 +890,124 @@ pub extern "C" fn fmi2GetStringStatus(
         write_status(i, F, value, |i| Err(not_available(i, F, s)))
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Layout;
+    use crate::fmi::instance::Phase;
+
+    fn leaked_instance() -> fmi2Component {
+        let model = TmfModel::new(&Layout::builtin("line2").unwrap()).unwrap();
+        let logger = Logger::new(LogSink::Memory(Vec::new()), "test", false);
+        Box::into_raw(Box::new(Instance::new(model, logger))) as fmi2Component
+    }
+
+    #[test]
+    fn a_panic_inside_an_entry_point_becomes_fmi2_error() {
+        let c = leaked_instance();
+        let status = with_instance(c, "fmi2Test", |_| panic!("boom"));
+        assert_eq!(status, FMI2_ERROR);
+        let instance = instance_ref(c).unwrap();
+        assert_eq!(instance.phase(), Phase::ERROR);
+        let (_, category, message) = &instance.logger().records()[0];
+        assert_eq!(*category, "logStatusError");
+        assert_eq!(message, "fmi2Test: internal error: panic: boom");
+        assert_eq!(fmi2Reset(c), Status::Ok.code(), "reset still works");
+        fmi2FreeInstance(c);
+    }
+
+    #[test]
+    fn null_components_and_arrays_are_rejected() {
+        assert_eq!(fmi2DoStep(null_mut(), 0.0, 1.0, 1), FMI2_ERROR);
+        assert_eq!(
+            fmi2GetReal(null_mut(), std::ptr::null(), 0, null_mut()),
+            FMI2_ERROR
+        );
+        fmi2FreeInstance(null_mut());
+        let c = leaked_instance();
+        assert_eq!(fmi2EnterInitializationMode(c), 0);
+        let vr = [0u32];
+        assert_eq!(fmi2GetReal(c, vr.as_ptr(), 1, null_mut()), FMI2_ERROR);
+        assert_eq!(
+            fmi2GetReal(c, std::ptr::null(), 1, [0.0].as_mut_ptr()),
+            FMI2_ERROR
+        );
+        let mut value = [0.0];
+        assert_eq!(fmi2GetReal(c, vr.as_ptr(), 1, value.as_mut_ptr()), 0);
+        assert_eq!(value[0], 10.0, "u_max defaults to 10 N");
+        assert_eq!(
+            fmi2GetReal(c, std::ptr::null(), 0, null_mut()),
+            0,
+            "nvr = 0 needs no arrays"
+        );
+        let messages: Vec<String> = instance_ref(c)
+            .unwrap()
+            .logger()
+            .records()
+            .iter()
+            .map(|r| r.2.clone())
+            .collect();
+        assert_eq!(
+            messages,
+            ["fmi2GetReal: value[] is NULL", "fmi2GetReal: vr[] is NULL"]
+        );
+        assert_eq!(
+            fmi2Instantiate(
+                null_mut(),
+                1,
+                null_mut(),
+                null_mut(),
+                std::ptr::null(),
+                0,
+                0
+            ),
+            null_mut()
+        );
+        fmi2FreeInstance(c);
+    }
+
+    #[test]
+    fn fmu_states_survive_a_round_trip_through_the_abi() {
+        let c = leaked_instance();
+        assert_eq!(fmi2EnterInitializationMode(c), 0);
+        assert_eq!(fmi2ExitInitializationMode(c), 0);
+        let fx = [instance_ref(c)
+            .unwrap()
+            .model()
+            .table()
+            .by_name("Fx")
+            .unwrap()
+            .value_reference];
+        assert_eq!(fmi2SetReal(c, fx.as_ptr(), 1, [f64::NAN].as_ptr()), 0);
+        let mut state: fmi2FMUstate = null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut state), 0);
+        assert!(!state.is_null());
+        let mut size = 0usize;
+        assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), 0);
+        let mut bytes = vec![0 as fmi2Byte; size + 8];
+        assert_eq!(
+            fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size - 1),
+            FMI2_ERROR
+        );
+        assert_eq!(
+            fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), bytes.len()),
+            0
+        );
+        assert_eq!(fmi2SetReal(c, fx.as_ptr(), 1, [1.0].as_ptr()), 0);
+        let mut copy: fmi2FMUstate = null_mut();
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), &mut copy),
+            0
+        );
+        assert_eq!(fmi2SetFMUstate(c, copy), 0);
+        let mut value = [0.0];
+        assert_eq!(fmi2GetReal(c, fx.as_ptr(), 1, value.as_mut_ptr()), 0);
+        assert!(value[0].is_nan(), "a NaN input survives serialization");
+        assert_eq!(fmi2FreeFMUstate(c, &mut copy), 0);
+        assert!(copy.is_null());
+        assert_eq!(fmi2FreeFMUstate(c, &mut state), 0);
+        assert_eq!(fmi2SetFMUstate(c, null_mut()), FMI2_ERROR);
+        fmi2FreeInstance(c);
+    }
+}
