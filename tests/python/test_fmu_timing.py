@@ -262,3 +262,29 @@ def test_one_hour_at_f_pwm_without_drift_of_the_control_ticks(fmu_dir):
     assert np.allclose(slots, np.round(slots), rtol=0, atol=1e-6), "whole slots only"
     assert fmu.slave.getRealStatus(2) == t  # fmi2LastSuccessfulTime is the importer's time
     fmu.free()
+
+
+def test_fmpy_simulate_fmu_as_a_user_runs_it(fmu_path):
+    """fmpy.simulate_fmu with its defaults (DefaultExperiment stepSize = 1/f_pwm) and an input
+    table: every sample lies on a slot boundary, so impulses are whole slots; fuel is their
+    sum; n_on counts the open valves."""
+    import fmpy
+
+    available = [(f"thruster[{i}].available", np.bool_) for i in range(1, 25)]
+    signals = np.array(
+        [(t, fx, tz) + (True,) * 24
+         for t, fx, tz in [(0.0, 4.0, 0.0), (0.9, 4.0, 0.0), (0.9, -2.0, 1.5), (2.0, -2.0, 1.5)]],
+        dtype=[("time", np.float64), ("Fx", np.float64), ("Tz", np.float64)] + available,
+    )
+    outputs = ["fuel", "n_on", "status"] + [f"thruster[{i}].impulse" for i in range(1, 25)] + [
+        f"thruster[{i}].on" for i in range(1, 25)]
+    result = fmpy.simulate_fmu(str(fmu_path), stop_time=2.0, input=signals, output=outputs)
+    assert len(result) == round(2.0 * F_PWM) + 1
+    impulses = np.array([result[f"thruster[{i}].impulse"] for i in range(1, 25)]).T
+    on = np.array([result[f"thruster[{i}].on"] for i in range(1, 25)]).T
+    slots = impulses / SLOT_IMPULSE
+    assert np.allclose(slots, np.round(slots), atol=1e-6)
+    assert np.allclose(result["fuel"], impulses.sum(axis=1), atol=1e-12)
+    assert np.array_equal(result["n_on"], on.sum(axis=1))
+    assert result["fuel"][-1] > 0 and np.all(np.diff(result["fuel"]) >= 0)
+    assert set(result["status"]) <= {0, 1, 2}
