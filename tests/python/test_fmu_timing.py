@@ -180,8 +180,8 @@ def test_random_step_sizes_reach_the_same_impulses_at_every_tick(fmu_dir, wrench
         assert np.allclose(fmu.thrusters("impulse"), expected, rtol=0, atol=1e-12), t
         if abs(t * F_CTRL - round(t * F_CTRL)) < 1e-12:
             k = round(t * F_CTRL)
-            assert np.allclose(fmu.thrusters("impulse"), slot_run["impulse"][k * N_DISC - 1],
-                               rtol=0, atol=1e-12)
+            # at a tick: bit-identical to the slot-by-slot run
+            assert fmu.thrusters("impulse") == list(slot_run["impulse"][k * N_DISC - 1]), t
     assert steps > 3 * INTERVALS
     fmu.free()
 
