@@ -154,13 +154,24 @@ def inside_envelope(b: np.ndarray, t: np.ndarray, u_max: float) -> bool:
     return result.status == 0
 
 
+def support_directions(b: np.ndarray, u_max: float):
+    """Directions c in {-1, 0, 1}^m and the support values max c^T B u over 0 <= u <= u_max: a
+    wrench with c^T T above h(c) for some c is outside the envelope (cheap necessary test)."""
+    m = b.shape[0]
+    grid = np.array(np.meshgrid(*[[-1.0, 0.0, 1.0]] * m, indexing="ij")).reshape(m, -1).T
+    directions = grid[np.any(grid != 0.0, axis=1)]
+    support = u_max * np.maximum(directions @ b, 0.0).sum(axis=1)
+    return directions, support
+
+
 def scenario1_wrenches(b: np.ndarray, count: int, seed: int, u_max: float = 10.0) -> np.ndarray:
-    """Scenario 1 (section 2.5.3): components uniform in [-40, 40], kept when inside the
-    envelope."""
+    """Scenario 1 (section 2.5.3): components uniform in [-40, 40], kept when the LP proves them
+    inside the envelope (draws failing the support test skip the LP)."""
     rng = np.random.default_rng(seed)
+    directions, support = support_directions(b, u_max)
     kept = []
     while len(kept) < count:
         t = rng.uniform(-40.0, 40.0, size=6)
-        if inside_envelope(b, t, u_max):
+        if np.all(directions @ t <= support + 1e-9) and inside_envelope(b, t, u_max):
             kept.append(t)
     return np.array(kept)

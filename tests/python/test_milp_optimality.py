@@ -43,11 +43,9 @@ METHODS = ["milp", "milp_band", "milp_tol"]
 
 
 @pytest.fixture(scope="session")
-def tmf_binary():
-    subprocess.run(["cargo", "build", "--quiet", "--bin", "tmf"], cwd=ROOT, check=True)
-    binary = ROOT / "target" / "debug" / "tmf"
-    assert binary.exists()
-    return binary
+def tmf_binary(tmf_built):
+    """target/debug/tmf after the session's `cargo build` (conftest.py)."""
+    return ROOT / "target" / "debug" / "tmf"
 
 
 @pytest.fixture(scope="module")
@@ -60,22 +58,24 @@ def wrenches(ref24):
     return scenario1_wrenches(ref24, WRENCHES_PER_CASE, SEED)
 
 
-def run_cli(binary, tmp_path, method, f_ctrl, f_pwm, wrenches):
-    """Rust results: list of (status, u, raw) per wrench."""
+def start_cli(binary, tmp_path, method, f_ctrl, f_pwm, wrenches):
+    """Starts `tmf allocate` on the wrenches; returns the process and the output path."""
     w_csv, out_csv = tmp_path / "W.csv", tmp_path / "OUT.csv"
     np.savetxt(w_csv, wrenches, delimiter=",", header="Fx,Fy,Fz,Tx,Ty,Tz", comments="", fmt="%.17g")
-    subprocess.run(
-        [
-            str(binary), "allocate", "--layout", "ref24", "--method", method,
-            "--f-ctrl", f_ctrl, "--f-pwm", f_pwm, "--u-max", "10", "--t-mib", "0.015",
-            "--modulator", "pwm", "--input", str(w_csv), "--output", str(out_csv),
-        ],
-        check=True,
-        cwd=ROOT,
-    )
+    command = [
+        str(binary), "allocate", "--layout", "ref24", "--method", method,
+        "--f-ctrl", f_ctrl, "--f-pwm", f_pwm, "--u-max", "10", "--t-mib", "0.015",
+        "--modulator", "pwm", "--input", str(w_csv), "--output", str(out_csv),
+    ]
+    return subprocess.Popen(command, cwd=ROOT, stderr=subprocess.PIPE, text=True), out_csv
+
+
+def cli_results(process, out_csv, n=24):
+    """Rust results of a finished run: list of (status, u, raw) per wrench."""
+    _, stderr = process.communicate()
+    assert process.returncode == 0, stderr
     with open(out_csv, newline="") as handle:
         rows = list(csv.DictReader(handle))
-    n = 24
     return [
         (
             row["status"],
@@ -125,9 +125,10 @@ def check_dead_zone_handling(method, status, u, raw, settings):
 def test_milp_objective_equals_highs(tmf_binary, tmp_path, ref24, wrenches, method, frequency):
     f_ctrl, f_pwm = FREQUENCIES[frequency]
     settings = MilpSettings(f_ctrl=float(f_ctrl), f_pwm=float(f_pwm))
-    results = run_cli(tmf_binary, tmp_path, method, f_ctrl, f_pwm, wrenches)
+    process, out_csv = start_cli(tmf_binary, tmp_path, method, f_ctrl, f_pwm, wrenches)
+    optima = highs_optima(method, ref24, wrenches, settings)  # while the CLI runs
+    results = cli_results(process, out_csv)
     assert len(results) == len(wrenches)
-    optima = highs_optima(method, ref24, wrenches, settings)
     compared = 0
     for t, (status, u, raw), optimum in zip(wrenches, results, optima):
         if optimum is None:
