@@ -82,7 +82,7 @@ fn stepping_and_reading_outputs_allocates_nothing() {
     let mut run = |steps: usize, first: usize, fmu: &mut Instance<TmfModel>| {
         for k in first..first + steps {
             let sign = if (k / 100) % 2 == 0 { 1.0 } else { -1.0 };
-            let wrench = [5.0 * sign, 3.0, -4.0, 1.0, -1.0 * sign, 2.0];
+            let wrench = [5.0 * sign, 3.0, -4.0, 1.0, -sign, 2.0];
             assert_eq!(
                 fmu.set_values("fmi2SetReal", &wrench_vrs, &wrench, TmfModel::set_real),
                 Status::Ok
