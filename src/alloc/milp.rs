@@ -582,6 +582,11 @@ impl MilpAllocator {
                 (NO_PIECE, 0.0, 0.0)
             } else if let Some(found) = self.cheapest_piece(u) {
                 found
+            } else if mask.count_ones() == 1 {
+                // A fixed thruster is inside its piece up to LP round-off beyond the snap.
+                let p = mask.trailing_zeros() as usize;
+                let snapped = u.clamp(self.pieces[p].lo, self.pieces[p].hi);
+                (p as u8, self.pieces[p].cost(self.k1, snapped), snapped)
             } else {
                 all_in_pieces = false;
                 (NO_PIECE, 0.0, u)
@@ -1279,6 +1284,33 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    #[test]
+    fn interior_point_backend_reaches_the_same_optimum() {
+        // The search must not depend on vertex solutions: Clarabel's interior points give the
+        // same optimal objective (tolerances 1e-10), only with more nodes.
+        let ctx = context("ref24", 10.0 / 3.0);
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut simplex = MilpAllocator::new(Method::Milp, &ctx).unwrap();
+        let clarabel = Box::new(crate::solver::clarabel_lp::ClarabelLp::new());
+        let mut interior = MilpAllocator::with_solver(Method::Milp, &ctx, clarabel).unwrap();
+        let (mut a, mut b) = (Allocation::new(24), Allocation::new(24));
+        for _ in 0..3 {
+            let t = DVector::from_fn(6, |_, _| rng.gen_range(-6.0..6.0));
+            simplex.allocate(&t, &[true; 24], &mut a);
+            interior.allocate(&t, &[true; 24], &mut b);
+            assert_eq!(a.status, AllocStatus::Ok);
+            assert_eq!(b.status, AllocStatus::Ok);
+            let (fa, fb) = (
+                simplex.objective_of(&a.u_raw).unwrap(),
+                simplex.objective_of(&b.u_raw).unwrap(),
+            );
+            assert!(
+                (fa - fb).abs() < 1e-6 * fa.max(1.0),
+                "simplex {fa}, clarabel {fb}"
+            );
         }
     }
 
