@@ -251,7 +251,10 @@ fn vectors(reports: &[LayoutReport]) -> String {
         v.as_array()
             .map(|a| {
                 a.iter()
-                    .map(|x| x.as_f64().map_or("n/a".into(), |x| format!("{x:8.2}")))
+                    .map(|x| {
+                        x.as_f64()
+                            .map_or("n/a".into(), |x| format!("{:8.2}", x + 0.0))
+                    })
                     .collect::<Vec<_>>()
                     .join(" ")
             })
