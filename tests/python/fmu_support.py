@@ -5,6 +5,7 @@ collects the FMU's messages (fmpy's native proxy formats the "%s" varargs)."""
 from __future__ import annotations
 
 import ctypes
+import itertools
 import math
 import subprocess
 from dataclasses import dataclass, field
@@ -57,9 +58,25 @@ def build_fmu(layout: str, output: Path) -> Path:
 
 @dataclass
 class LogRecord:
+    instance: str
     status: int
     category: str
     message: str
+
+
+# fmpy's native logger proxy keeps ONE Python logger for the whole process, so every instance
+# logs through this dispatcher, which routes by the componentEnvironment pointer.
+_LOGS: dict[int, list[LogRecord]] = {}
+_KEYS = itertools.count(1)
+
+
+def _dispatch(env, name, status, category, message):
+    records = _LOGS.get(env or 0)
+    if records is not None:
+        records.append(LogRecord(name.decode(), status, category.decode(), message.decode()))
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_dispatch)
 
 
 @dataclass
@@ -82,14 +99,13 @@ class Fmu:
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName=self.instance_name,
         )
-        self._logger = fmi2CallbackLoggerTYPE(self._log)
+        key = next(_KEYS)
+        _LOGS[key] = self.messages
         self.callbacks = fmi2CallbackFunctions()
-        self.callbacks.logger = self._logger
+        self.callbacks.logger = _LOGGER
+        self.callbacks.componentEnvironment = key
         addLoggerProxy(ctypes.byref(self.callbacks))
         self.time = 0.0
-
-    def _log(self, env, name, status, category, message):
-        self.messages.append(LogRecord(status, category.decode(), message.decode()))
 
     # -- life cycle ---------------------------------------------------------------------------
 

@@ -370,6 +370,17 @@ def test_two_instances_step_independently_on_two_threads(fmu_dir):
     assert not same(parallel["a"], parallel["b"])
 
 
+def test_each_instance_logs_under_its_own_name(new_fmu):
+    alpha = new_fmu(instance_name="alpha")
+    beta = new_fmu(instance_name="beta")
+    with pytest.raises(FMICallException):
+        alpha.do_step(0.0, H)
+    assert [m.instance for m in alpha.messages] == ["alpha"] and beta.messages == []
+    with pytest.raises(FMICallException):
+        beta.get("fuel")
+    assert [m.instance for m in beta.messages] == ["beta"] and len(alpha.messages) == 1
+
+
 def test_reset_returns_to_the_freshly_instantiated_state(new_fmu):
     fresh = initialized(new_fmu)
     expected = record(fresh, PHASES[:2])
