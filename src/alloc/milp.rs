@@ -37,7 +37,8 @@
 //!    `L - min_i + min_{u in p}(..)` reaches the incumbent (reduced-cost fixing; weak duality makes
 //!    it valid for *any* `lambda`). If pieces were removed, the node is solved again;
 //! 3. else the thruster with the largest envelope gap is branched on, one child per allowed
-//!    piece, nearest piece first; each child inherits `max(bound, Lagrangian child bound)`.
+//!    piece; each child inherits `max(bound, Lagrangian child bound)`, and the child with the
+//!    lowest `bound + k1 * distance(LP thrust, piece)` is explored first.
 //!
 //! Nodes are pruned when their bound is within a relative 1e-9 of the incumbent.
 //!
@@ -64,15 +65,15 @@
 //!
 //! | f_ctrl   | method      | node LPs mean / max | time mean / max [ms] | stack max (bound 49) |
 //! |----------|-------------|---------------------|----------------------|----------------------|
-//! | 3.33 Hz  | `milp`      | 67 / 614            | 1.0-1.3 / 13         | 19                   |
+//! | 3.33 Hz  | `milp`      | 67 / 614            | 1.3 / 13             | 19                   |
 //! | 3.33 Hz  | `milp_band` | 59 / 480            | 2.1 / 16             | 17                   |
 //! | 3.33 Hz  | `milp_tol`  | 65 / 648            | 1.5 / 14             | 18                   |
 //! | 13.33 Hz | `milp`      | 79 / 1396           | 1.3 / 17             | 33                   |
 //! | 13.33 Hz | `milp_band` | 50 / 494            | 1.9 / 20             | 23                   |
 //! | 13.33 Hz | `milp_tol`  | 77 / 888            | 1.8 / 29             | 30                   |
 //!
-//! The reduced-cost elimination of step 2 removes about 60 (3.33 Hz) to 95 (13.33 Hz) pieces per
-//! solve and cuts the node LPs by 30-70 %. No heap allocation happens in `solve` (checked with a
+//! Step 2 removes about 60 (3.33 Hz) to 95 (13.33 Hz) pieces per solve; without it (and without
+//! the Lagrangian child bounds) the same wrenches need 1.5-3.7 times as many node LPs. No heap allocation happens in `solve` (checked with a
 //! counting allocator). Mean assigned thrusters: 9.18 (MILP1) and 9.11 (MILP3) at 3.33 Hz,
 //! 9.27 and 9.19 at 13.33 Hz, against 9.24/9.16 and 9.32/9.23 in the thesis' Table 2.10, whose
 //! `intlinprog` runs used MATLAB's default options (relative gap tolerance 1e-4).
