@@ -27,6 +27,10 @@ pub const LAYOUT_RESOURCE: &str = "layout.json";
 /// next to a slot boundary is that boundary.
 const TIME_TOLERANCE: f64 = 1e-9;
 
+/// The snap of [`snap_to_slot`] never moves a point by more than this fraction of a slot, so
+/// that sub-slot steps keep working in runs of days.
+const MAX_SNAP_SLOTS: f64 = 0.01;
+
 /// Why a model could not be created.
 #[derive(Debug, Error)]
 pub enum ModelError {
@@ -464,7 +468,8 @@ fn rounded_to_nanoseconds(t: f64) -> f64 {
 fn snap_to_slot(t: f64, f_pwm: f64) -> f64 {
     let nearest = (t * f_pwm).round();
     let boundary = nearest / f_pwm;
-    if (t - boundary).abs() <= TIME_TOLERANCE * t.abs().max(1.0) {
+    let tolerance = (TIME_TOLERANCE * t.abs().max(1.0)).min(MAX_SNAP_SLOTS / f_pwm);
+    if (t - boundary).abs() <= tolerance {
         boundary
     } else {
         t
@@ -490,6 +495,12 @@ mod tests {
         // A point inside a slot is kept: half a slot, and 1 % of a slot after 3600 s.
         assert_eq!(snap_to_slot(0.0015, F_PWM), 0.0015);
         assert_eq!(snap_to_slot(3600.00003, F_PWM), 3600.00003);
+        // After 11 days the relative tolerance is capped at 1 % of a slot.
+        // 999 999 s = 333 333 000 slots exactly.
+        let far = 999_999.0 + 0.1 / F_PWM;
+        assert_eq!(snap_to_slot(far, F_PWM), far);
+        let boundary = 333_333_000.0 / F_PWM;
+        assert_eq!(snap_to_slot(999_999.0 + 1e-5 / F_PWM, F_PWM), boundary);
     }
 
     #[test]
