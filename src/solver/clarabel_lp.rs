@@ -52,7 +52,7 @@ fn assemble(p: &LpProblem<'_>) -> (CscMatrix<f64>, Vec<f64>, Vec<SupportedConeT<
     let mut nzval = Vec::new();
     let (mut fixed_row, mut free_row) = (m, m + n_fixed);
     colptr.push(0);
-    for j in 0..n {
+    for (j, &is_fixed) in fixed.iter().enumerate() {
         for i in 0..m {
             let v = p.a[(i, j)];
             if v != 0.0 {
@@ -60,7 +60,7 @@ fn assemble(p: &LpProblem<'_>) -> (CscMatrix<f64>, Vec<f64>, Vec<SupportedConeT<
                 nzval.push(v);
             }
         }
-        if fixed[j] {
+        if is_fixed {
             rowval.push(fixed_row);
             nzval.push(1.0);
             fixed_row += 1;
