@@ -170,6 +170,34 @@ impl TmfModel {
         }
     }
 
+    /// The error for an enumeration value outside the items of the variable `vr`.
+    fn not_an_item(&self, vr: u32, value: i32) -> AccessError {
+        let (name, items) = match self.table.get(vr) {
+            Some(Variable {
+                name,
+                var_type: VarType::Enumeration(enumeration),
+                ..
+            }) => (
+                name.clone(),
+                format!(
+                    "{} (1..={})",
+                    enumeration.type_name(),
+                    enumeration.item_count()
+                ),
+            ),
+            other => (
+                other.map_or_else(String::new, |v| v.name.clone()),
+                "?".into(),
+            ),
+        };
+        AccessError::InvalidValue {
+            name,
+            vr,
+            value: value.to_string(),
+            reason: format!("not an item of the enumeration {items}"),
+        }
+    }
+
     /// The value of an output binding (zero before initialization: nothing ran yet).
     fn output_value(&self, binding: Binding) -> f64 {
         let Some(tmf) = &self.tmf else {
@@ -323,34 +351,20 @@ impl Model for TmfModel {
                     tmf.set_command(&self.command);
                 }
             }
-            _ => unreachable_binding(),
+            // `settable` returns only settable bindings of the Real family.
+            _ => {}
         }
         Ok(())
     }
 
     fn set_integer(&mut self, vr: u32, value: i32, initialized: bool) -> Result<(), AccessError> {
-        let Binding::Setting(setting) = self.settable(vr, "Integer", initialized)? else {
-            unreachable_binding();
-            return Ok(());
-        };
-        if setting.set_enumeration(&mut self.settings, value) {
-            return Ok(());
+        // The only settable Integer variables are the enumeration parameters.
+        if let Binding::Setting(setting) = self.settable(vr, "Integer", initialized)? {
+            if !setting.set_enumeration(&mut self.settings, value) {
+                return Err(self.not_an_item(vr, value));
+            }
         }
-        let v = self.variable(vr)?;
-        let VarType::Enumeration(enumeration) = v.var_type else {
-            unreachable_binding();
-            return Ok(());
-        };
-        Err(AccessError::InvalidValue {
-            name: v.name.clone(),
-            vr,
-            value: value.to_string(),
-            reason: format!(
-                "not an item of the enumeration {} (1..={})",
-                enumeration.type_name(),
-                enumeration.item_count()
-            ),
-        })
+        Ok(())
     }
 
     fn set_boolean(&mut self, vr: u32, value: bool, initialized: bool) -> Result<(), AccessError> {
@@ -474,11 +488,6 @@ fn snap_to_slot(t: f64, f_pwm: f64) -> f64 {
     } else {
         t
     }
-}
-
-/// `settable` only returns bindings of the requested family; other arms cannot be reached.
-fn unreachable_binding() {
-    debug_assert!(false, "settable returned a binding of another type");
 }
 
 #[cfg(test)]
