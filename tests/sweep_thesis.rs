@@ -18,7 +18,10 @@ fn run_cells(variants: &[&str], f_pwm: f64) -> Vec<CellResult> {
         scenario: Scenario::Uniform40,
         samples: SAMPLES,
         seed: 20_200_715,
-        variants: variants.iter().map(|v| Variant::parse(v).unwrap()).collect(),
+        variants: variants
+            .iter()
+            .map(|v| Variant::parse(v).unwrap())
+            .collect(),
         f_ctrl: vec![1.0 / (20.0 * base.t_mib)],
         f_pwm: vec![f_pwm],
         base,
@@ -48,18 +51,52 @@ fn scenario1_fuel_and_thruster_counts_match_tables_2_9_and_2_10() {
     // Table 2.9, column f_ctrl = 3.33 Hz, f_pwm = 33.3 kHz.
     assert_near("LP1 fuel", lp.fuel.mean, 68.45, se(lp));
     assert_near("MILP1 fuel", milp.fuel.mean, 68.57, se(milp));
-    assert_near("PI1 fuel", cell(&cells, "PI1").fuel.mean, 136.90, se(cell(&cells, "PI1")));
-    assert_near("PI2 fuel", cell(&cells, "PI2").fuel.mean, 62.50, se(cell(&cells, "PI2")));
+    assert_near(
+        "PI1 fuel",
+        cell(&cells, "PI1").fuel.mean,
+        136.90,
+        se(cell(&cells, "PI1")),
+    );
+    assert_near(
+        "PI2 fuel",
+        cell(&cells, "PI2").fuel.mean,
+        62.50,
+        se(cell(&cells, "PI2")),
+    );
     // MILP1 pays a little fuel for respecting the dead zone, never less than LP1's optimum.
     assert!(milp.fuel.mean >= lp.fuel.mean - 1e-6);
     // Table 2.10.
     let count_tol = |c: &CellResult| (3.0 * c.assigned_thrusters.standard_error(SAMPLES)).max(0.1);
-    assert_near("LP1 assigned", lp.assigned_thrusters.mean, 9.86, count_tol(lp));
-    assert_near("MILP1 assigned", milp.assigned_thrusters.mean, 9.24, count_tol(milp));
-    assert_near("PI1 assigned", cell(&cells, "PI1").assigned_thrusters.mean, 23.0, 0.1);
-    assert_near("PI2 assigned", cell(&cells, "PI2").assigned_thrusters.mean, 12.0, 0.1);
+    assert_near(
+        "LP1 assigned",
+        lp.assigned_thrusters.mean,
+        9.86,
+        count_tol(lp),
+    );
+    assert_near(
+        "MILP1 assigned",
+        milp.assigned_thrusters.mean,
+        9.24,
+        count_tol(milp),
+    );
+    assert_near(
+        "PI1 assigned",
+        cell(&cells, "PI1").assigned_thrusters.mean,
+        23.0,
+        0.1,
+    );
+    assert_near(
+        "PI2 assigned",
+        cell(&cells, "PI2").assigned_thrusters.mean,
+        12.0,
+        0.1,
+    );
     // Table 2.1: MILP1's assignment reproduces the wrench.
-    assert!(milp.force_error_assigned.mean < 1e-3, "{}", milp.force_error_assigned.mean);
+    assert!(
+        milp.force_error_assigned.mean < 1e-3,
+        "{}",
+        milp.force_error_assigned.mean
+    );
     assert!(milp.torque_error_assigned.mean < 1e-3);
 }
 
@@ -70,10 +107,20 @@ fn scenario1_lp_rounding_halves_the_dead_zone_error_of_table_2_1() {
     let lp2 = cell(&cells, "LP2").force_error_assigned;
     // Table 2.1: 0.074 N and 0.037 N. Dead-zone cuts are rare events, so the standard error is
     // large relative to the mean.
-    assert_near("LP1 force error", lp1.mean, 0.074, 3.0 * lp1.standard_error(SAMPLES) + 0.002);
+    assert_near(
+        "LP1 force error",
+        lp1.mean,
+        0.074,
+        3.0 * lp1.standard_error(SAMPLES) + 0.002,
+    );
     let ratio = lp2.mean / lp1.mean;
     assert!((0.3..=0.7).contains(&ratio), "LP2/LP1 = {ratio}");
     // LP3 moves dead-zone assignments onto u_dead with counter-thrust: only sub-u_disc cuts remain.
     let lp3 = cell(&cells, "LP3").force_error_assigned;
-    assert!(lp3.mean < 0.25 * lp1.mean, "LP3 {} vs LP1 {}", lp3.mean, lp1.mean);
+    assert!(
+        lp3.mean < 0.25 * lp1.mean,
+        "LP3 {} vs LP1 {}",
+        lp3.mean,
+        lp1.mean
+    );
 }
