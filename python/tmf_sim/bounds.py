@@ -38,9 +38,6 @@ def k_d_from_c_samp(f_ctrl: float, m: float, c_samp: float) -> float:
     return f_ctrl * m / c_samp
 
 
-def k_d_max(f_ctrl: float, m: float) -> float:
-    """Largest D gain converging within one interval (eq. 4.7): ``f_ctrl m``."""
-    return f_ctrl * m
 
 
 def v_final_simple(c_samp: float, dv_mib_value: float) -> float:
@@ -58,10 +55,6 @@ def d_control_velocity(t: np.ndarray, v0: float, k_d: float, m: float) -> np.nda
     return v0 * np.exp(-k_d * np.asarray(t) / m)
 
 
-def d_control_position(t: np.ndarray, v0: float, k_d: float, m: float) -> np.ndarray:
-    """Ideal continuous D-control position from x(0) = 0 (eq. 4.4)."""
-    tau = m / k_d
-    return v0 * tau * (1.0 - np.exp(-np.asarray(t) / tau))
 
 
 def braking_fuel(v0: float, m: float) -> float:
@@ -185,14 +178,6 @@ def pwpf_r_min(k_d: float, dv_mib_value: float, u_max: float, c_fac: float = 1.0
     return c_fac * k_d * dv_mib_value / u_max
 
 
-def pwpf_f_ctrl(k_d: float, m: float) -> float:
-    """Control frequency of the PWPF D-control (eq. 4.49): ``10 K_d / m``."""
-    return 10.0 * k_d / m
-
-
-def counter_thrust_efficiency_bounds() -> tuple[float, float]:
-    """Efficiency range of a counter-thrust interval (eq. 4.20): 0 % to 33.3 %."""
-    return 0.0, 1.0 / 3.0
 
 
 def continuous_pd_response(

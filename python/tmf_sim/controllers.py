@@ -15,7 +15,6 @@ effect at its ticks, so sampling anywhere else would only add a delay).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -181,8 +180,3 @@ class PoseHoldController:
         force_body = quat_to_matrix(state.quaternion).T @ force_inertial
         torque = -self.k_q * self.attitude_error_vector(state.quaternion) - self.k_w * state.omega
         return np.concatenate([force_body, torque])
-
-
-def settle_time(tau: float, ratio: float) -> float:
-    """Time for an exponential with time constant ``tau`` to fall by ``ratio``."""
-    return tau * math.log(ratio)

@@ -232,7 +232,7 @@ def hold_bounds(case: HoldCase) -> dict:
     f_dead = force_per_newton * bounds.u_dead(cfg.f_ctrl, cfg.t_mib, cfg.u_max)
     controller = case.controller()
     k_p = float(controller.k_p[0])
-    transient = np.abs(np.array(case.v0)) * bounds.tau_pd(case.mass, k_p) / math.e
+    transient = np.array([bounds.pd_peak_excursion(v, case.mass, k_p) for v in case.v0])
     hold = f_dead / k_p + 2.0 * dv_min / cfg.f_ctrl
     _, torque_per_newton = minimal_axis_impulse_per_newton_second(layout, 4)
     domega_min = torque_per_newton * cfg.u_max * cfg.t_mib / float(case.inertia()[1, 1])

@@ -160,7 +160,8 @@ def test_limit_cycle_relations_are_consistent():
     k_p = bounds.k_p_for_limit_cycle_width(2e-3, m, u_dead, dv)
     assert bounds.limit_cycle_width(k_p, m, u_dead, dv) == pytest.approx(2e-3, rel=1e-12)
     # eq. 4.45: zero width at K_p = f_ctrl^2 m
-    assert bounds.limit_cycle_width(bounds.k_p_max_tight(f_ctrl, m), m, u_dead, dv) == pytest.approx(0.0, abs=1e-15)
+    width_at_max = bounds.limit_cycle_width(bounds.k_p_max_tight(f_ctrl, m), m, u_dead, dv)
+    assert width_at_max == pytest.approx(0.0, abs=1e-15)
     # eq. 4.47: at K_p = m f^2 / 4 the velocity bound of eq. 4.46 is exactly dv_mib
     k_p_limit = bounds.k_p_max_no_overreaction(f_ctrl, m)
     assert u_dead / (2 * math.sqrt(k_p_limit * m)) == pytest.approx(dv, rel=1e-12)

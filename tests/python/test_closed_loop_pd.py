@@ -22,7 +22,14 @@ import pytest
 from closed_loop_fixtures import line2_factory, line2_fmu  # noqa: F401
 from tmf_sim import bounds
 from tmf_sim.controllers import Trajectory
-from tmf_sim.scenarios import F_CTRL_GRID, LINE_MASS, measured_limit_cycle_width, run_pd, run_pd_hold
+from tmf_sim.scenarios import (
+    F_CTRL_GRID,
+    LINE_MASS,
+    firing_tick_positions,
+    measured_limit_cycle_width,
+    run_pd,
+    run_pd_hold,
+)
 
 DV_MIB = bounds.dv_mib(10.0, 0.015, LINE_MASS)
 HOLD_DURATION = 150.0
@@ -40,13 +47,13 @@ def _check_limit_cycle(factory, f_ctrl, width, d):
     u_dead = bounds.u_dead(f_ctrl, 0.015, 10.0)
     k_p = bounds.k_p_for_limit_cycle_width(width, LINE_MASS, u_dead, DV_MIB)
     assert k_p <= bounds.k_p_max_no_overreaction(f_ctrl, LINE_MASS), "eq. 4.47 violated by the setup"
+    period = bounds.limit_cycle_period(k_p, LINE_MASS, u_dead, DV_MIB, d, 0.015)  # eq. 4.44
+    assert period < HOLD_DURATION / 2, "setup: the run must hold two predicted cycles"
     record = run_pd_hold(factory, f_ctrl, k_p, HOLD_DURATION, v0_fraction=d)
+    upper, lower = firing_tick_positions(record)
+    assert len(upper) >= 2 and len(lower) >= 2, "no repeated limit cycle"
     measured = measured_limit_cycle_width(record, t_from=0.0)
     assert measured == pytest.approx(width, rel=0.25), (measured, width)
-    # the cycle repeats: eq. 4.44 predicts several periods within the run
-    period = bounds.limit_cycle_period(k_p, LINE_MASS, u_dead, DV_MIB, min(d, 1 - d), 0.015)
-    firings = np.count_nonzero([abs(s) > 0 for s in record.wrench_impulse[:, 0]])
-    assert period < HOLD_DURATION / 2 and firings > 0
 
 
 @pytest.mark.parametrize("f_ctrl,width,d", LIMIT_CYCLE_FAST)
