@@ -196,6 +196,28 @@ mod tests {
     }
 
     #[test]
+    fn ref24_matches_the_printed_matrix_of_section_2_5_2() {
+        // B_1 as printed in the thesis (d = 0.5 m), with the one documented typo fixed: Tx of
+        // columns 9-12 reads +d, -d, -d, +d (printed 0, d, -d, -d, which breaks B 1 = 0).
+        let d = 0.5;
+        #[rustfmt::skip]
+        let printed: [[f64; 24]; 6] = [
+            [-1., -1., 1., 1., -1., -1., 1., 1., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0.],
+            [0., 0., 0., 0., 0., 0., 0., 0., -1., 1., 1., -1., -1., 1., 1., -1., 0., 0., 0., 0., 0., 0., 0., 0.],
+            [0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., -1., -1., -1., -1., 1., 1., 1., 1.],
+            [0., 0., 0., 0., 0., 0., 0., 0., d, -d, -d, d, -d, d, d, -d, -d, d, d, -d, d, -d, -d, d],
+            [-d, -d, d, d, d, d, -d, -d, 0., 0., 0., 0., 0., 0., 0., 0., d, d, -d, -d, -d, -d, d, d],
+            [d, -d, d, -d, d, -d, d, -d, -d, d, -d, d, -d, d, -d, d, 0., 0., 0., 0., 0., 0., 0., 0.],
+        ];
+        let g = Geometry::load("ref24").unwrap();
+        for (row, values) in printed.iter().enumerate() {
+            for (col, value) in values.iter().enumerate() {
+                assert_eq!(g.b[(row, col)], *value, "B[{row}][{col}]");
+            }
+        }
+    }
+
+    #[test]
     fn rank_deficient_layouts_are_rejected() {
         let layout = Layout::from_json(
             r#"{"name":"t","thrusters":[{"name":"A","column":[1,0,0,0,0,0]},{"name":"B","column":[-1,0,0,0,0,0]}]}"#,
