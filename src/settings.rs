@@ -126,7 +126,8 @@ impl Default for TmfSettings {
     }
 }
 
-fn positive(name: &'static str, value: f64) -> Result<(), SettingsError> {
+/// `Ok` when `value` is finite and > 0, else an error naming the setting.
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), SettingsError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -138,7 +139,8 @@ fn positive(name: &'static str, value: f64) -> Result<(), SettingsError> {
     }
 }
 
-fn non_negative(name: &'static str, value: f64) -> Result<(), SettingsError> {
+/// `Ok` when `value` is finite and >= 0, else an error naming the setting.
+pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), SettingsError> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {

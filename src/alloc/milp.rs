@@ -982,30 +982,14 @@ fn cholesky_solve(a: &mut [f64], rhs: &mut [f64], m: usize) -> bool {
 }
 
 fn check_context(ctx: &AllocContext) -> Result<(), SettingsError> {
-    let finite_non_negative = |name: &'static str, value: f64| {
-        if value.is_finite() && value >= 0.0 {
-            Ok(())
-        } else {
-            Err(SettingsError::Invalid {
-                name,
-                value,
-                reason: "must be a finite number >= 0".into(),
-            })
-        }
-    };
+    use crate::settings::{non_negative, positive};
     let s = &ctx.settings;
-    finite_non_negative("k1", s.k1)?;
-    finite_non_negative("k2", s.k2)?;
-    finite_non_negative("milp_tol_force", s.milp_tol_force)?;
-    finite_non_negative("milp_tol_torque", s.milp_tol_torque)?;
-    finite_non_negative("u_dead", ctx.u_dead)?;
-    if !(ctx.u_max.is_finite() && ctx.u_max > 0.0) {
-        return Err(SettingsError::Invalid {
-            name: "u_max",
-            value: ctx.u_max,
-            reason: "must be a finite number > 0".into(),
-        });
-    }
+    non_negative("k1", s.k1)?;
+    non_negative("k2", s.k2)?;
+    non_negative("milp_tol_force", s.milp_tol_force)?;
+    non_negative("milp_tol_torque", s.milp_tol_torque)?;
+    non_negative("u_dead", ctx.u_dead)?;
+    positive("u_max", ctx.u_max)?;
     if ctx.u_dead >= ctx.u_max {
         return Err(SettingsError::Invalid {
             name: "u_dead",
