@@ -11,6 +11,21 @@
 //!
 //! The [`fmi`] module wraps the pipeline as an FMI 2.0 co-simulation FMU; [`analysis`] computes the
 //! configuration quality measures of chapter 3 with the same solvers.
+//!
+//! ```
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! use tmf::{Geometry, Method, Tmf, TmfSettings, Wrench};
+//!
+//! let geometry = Geometry::load("ref24")?; // or the path of a layout JSON file
+//! let settings = TmfSettings { method: Method::Lp, ..TmfSettings::default() };
+//! let mut tmf = Tmf::new(geometry, settings)?;
+//! tmf.set_command(&Wrench::new(2.0, 0.0, 0.0, 0.0, 0.5, 0.0)); // body frame, held
+//! tmf.advance_to(0.3)?; // one control interval of 1/f_ctrl = 0.3 s
+//! let out = tmf.outputs();
+//! assert!((out.applied[0] - 2.0).abs() < 0.1); // the mean force delivered over the step
+//! # Ok(())
+//! # }
+//! ```
 
 pub mod alloc;
 pub mod analysis;
