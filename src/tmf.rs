@@ -8,8 +8,8 @@
 //!   `n_disc = f_pwm / f_ctrl` PWM slots of `1 / f_pwm` (eq. 2.52). All timing comes from integer
 //!   counters (completed slots plus the fraction of the current slot), never from summed step
 //!   sizes; a target time is converted to a slot position `s = t f_pwm` and snapped to the nearest
-//!   integer when it lies within [`SLOT_SNAP_TOLERANCE`] slots of it, because importers accumulate
-//!   their communication points as `t += h`.
+//!   integer when it lies within a small tolerance of it ([`snap_slot_position`]), because
+//!   importers accumulate their communication points as `t += h`.
 //! - Tick k is processed lazily, when the simulation advances *from* the instant `k / f_ctrl`, so
 //!   it samples the command in effect at that instant (zero-order hold: the master sets inputs,
 //!   then steps). Processing maps the body command to the geometry frame (eq. 2.4), allocates
@@ -41,8 +41,30 @@ use serde::{Deserialize, Serialize};
 use std::time::Instant;
 use thiserror::Error;
 
-/// A slot position within this many slots of an integer is taken to be that integer.
+/// A slot position within this many slots of an integer is taken to be that integer (at least;
+/// the tolerance grows with the position, see [`snap_slot_position`]).
 pub const SLOT_SNAP_TOLERANCE: f64 = 1e-6;
+
+/// Relative part of the snap tolerance: importers that compute communication points as
+/// `t += h` drift by about an ulp per step (2e-5 slots after one hour of 3 ms steps).
+pub const SLOT_SNAP_RELATIVE: f64 = 1e-9;
+
+/// The snap never moves a position by more than this fraction of a slot, so that sub-slot
+/// steps keep working in runs of days.
+pub const MAX_SLOT_SNAP: f64 = 0.01;
+
+/// The slot position `s` moved onto the nearest slot boundary when it lies within
+/// `max(SLOT_SNAP_TOLERANCE, SLOT_SNAP_RELATIVE s)` (at most [`MAX_SLOT_SNAP`]) of it, so that
+/// a drifting importer clock neither splits a slot nor lets an input set "at a tick" miss it.
+pub fn snap_slot_position(s: f64) -> f64 {
+    let tolerance = (SLOT_SNAP_RELATIVE * s.abs()).clamp(SLOT_SNAP_TOLERANCE, MAX_SLOT_SNAP);
+    let nearest = s.round();
+    if (s - nearest).abs() <= tolerance {
+        nearest
+    } else {
+        s
+    }
+}
 
 /// Largest slot position the clock accepts: beyond 2^52 slots a double no longer resolves
 /// fractions of a slot.
@@ -373,9 +395,7 @@ impl Tmf {
                 max: MAX_SLOTS / self.f_pwm,
             });
         }
-        if (s - s.round()).abs() <= SLOT_SNAP_TOLERANCE {
-            s = s.round();
-        }
+        s = snap_slot_position(s);
         let current = self.position.slots as f64 + self.position.fraction;
         if s < current - REVERSAL_TOLERANCE || s < 0.0 {
             return Err(TmfError::TimeReversal {
@@ -683,6 +703,25 @@ mod tests {
     //! Pipeline bookkeeping with stand-in components whose behaviour is known exactly, so that
     //! the clock and the sums are checked independently of the real allocators and modulators.
     use super::*;
+
+    #[test]
+    fn drifted_positions_snap_to_the_slot_boundary() {
+        // After 1.2e6 summed steps of 3 ms an importer stands 6.2e-8 s (2e-5 slots) past 3600 s.
+        let f_pwm = 1000.0 / 3.0;
+        let boundary = 1_200_000.0;
+        assert_eq!(snap_slot_position((3600.0 + 6.2e-8) * f_pwm), boundary);
+        assert_eq!(snap_slot_position((3600.0 - 6.2e-8) * f_pwm), boundary);
+        // Points inside a slot are kept: half a slot, and 1 % of a slot after an hour.
+        assert_eq!(snap_slot_position(0.5), 0.5);
+        assert_eq!(snap_slot_position(boundary + 0.01), boundary + 0.01);
+        // After 11 days the relative tolerance is capped at 1 % of a slot.
+        let far = 333_333_000.0;
+        assert_eq!(snap_slot_position(far + 0.1), far + 0.1);
+        assert_eq!(snap_slot_position(far + 1e-5), far);
+        // Near the start the absolute tolerance applies.
+        assert_eq!(snap_slot_position(3.0 + 5e-7), 3.0);
+        assert_eq!(snap_slot_position(3.0 + 5e-6), 3.0 + 5e-6);
+    }
     use crate::alloc::Method;
     use crate::modulate::ModulatorKind;
 

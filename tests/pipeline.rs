@@ -718,12 +718,8 @@ fn one_hour_slot_by_slot_keeps_exact_tick_count() {
     let intervals = (3600.0 * s.f_ctrl).round() as u64;
     let drift = t * s.f_pwm - steps as f64;
     assert!(drift.abs() < 1e-3, "importer drift {drift} slots");
-    // Past the snapping tolerance, a point drifted beyond 1 h has already started tick 12000.
-    let expected = if drift > 1e-6 {
-        intervals + 1
-    } else {
-        intervals
-    };
+    // The relative snap (1e-9 of the position) absorbs the summed-step drift: no early tick.
+    let expected = intervals;
     assert_eq!(ticks, expected, "drift {drift} slots");
     // Half a slot later the tick at t = 1 h has been processed: floor(t f_ctrl) + 1.
     let t_end = t + 0.5 * h;
@@ -737,14 +733,11 @@ fn one_hour_slot_by_slot_keeps_exact_tick_count() {
     assert_eq!(tmf.outputs().valve_openings, intervals);
 }
 
-/// `t f_pwm`, snapped to the nearest integer within 1e-6 slot (the contract's tolerance).
+/// `t f_pwm` of a communication point that is meant to be a slot boundary: the drift of summed
+/// steps (a relative ~1e-10 here) stays inside the pipeline's snap tolerance (relative 1e-9,
+/// at least 1e-6 slot), so the pipeline sees the whole slot.
 fn snapped_slots(t: f64, f_pwm: f64) -> f64 {
-    let s = t * f_pwm;
-    if (s - s.round()).abs() <= 1e-6 {
-        s.round()
-    } else {
-        s
-    }
+    (t * f_pwm).round()
 }
 
 #[test]

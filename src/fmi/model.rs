@@ -27,10 +27,6 @@ pub const LAYOUT_RESOURCE: &str = "layout.json";
 /// next to a slot boundary is that boundary.
 const TIME_TOLERANCE: f64 = 1e-9;
 
-/// The snap of [`snap_to_slot`] never moves a point by more than this fraction of a slot, so
-/// that sub-slot steps keep working in runs of days.
-const MAX_SNAP_SLOTS: f64 = 0.01;
-
 /// Why a model could not be created.
 #[derive(Debug, Error)]
 pub enum ModelError {
@@ -297,7 +293,8 @@ impl Model for TmfModel {
             return Err("the TMF is not initialized".into());
         };
         let end = current_time + step_size;
-        let target = snap_to_slot(end - self.start_time, tmf.settings().f_pwm);
+        // The pipeline snaps drifted communication points onto the slot grid itself.
+        let target = end - self.start_time;
         let report = tmf.advance_to(target).map_err(|e| e.to_string())?;
         self.last_time = end;
         let warning = report.first_invalid_tick_time.map(|tick| {
@@ -476,41 +473,9 @@ fn rounded_to_nanoseconds(t: f64) -> f64 {
     (t * 1e9).round() / 1e9
 }
 
-/// `t` (seconds since the start) moved onto the nearest PWM slot boundary when it lies within
-/// [`TIME_TOLERANCE`] of it, so that a drifting importer clock neither splits a slot nor lets
-/// an input set "at a tick" miss that tick.
-fn snap_to_slot(t: f64, f_pwm: f64) -> f64 {
-    let nearest = (t * f_pwm).round();
-    let boundary = nearest / f_pwm;
-    let tolerance = (TIME_TOLERANCE * t.abs().max(1.0)).min(MAX_SNAP_SLOTS / f_pwm);
-    if (t - boundary).abs() <= tolerance {
-        boundary
-    } else {
-        t
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    const F_PWM: f64 = 1000.0 / 3.0;
-
-    #[test]
-    fn drifted_communication_points_snap_to_the_slot_boundary() {
-        // After 1.2e6 summed steps of 3 ms an importer stands 6.2e-8 s past 3600 s.
-        assert_eq!(snap_to_slot(3600.0 + 6.2e-8, F_PWM), 1_200_000.0 / F_PWM);
-        assert_eq!(snap_to_slot(3600.0 - 6.2e-8, F_PWM), 1_200_000.0 / F_PWM);
-        // A point inside a slot is kept: half a slot, and 1 % of a slot after 3600 s.
-        assert_eq!(snap_to_slot(0.0015, F_PWM), 0.0015);
-        assert_eq!(snap_to_slot(3600.00003, F_PWM), 3600.00003);
-        // After 11 days the relative tolerance is capped at 1 % of a slot.
-        // 999 999 s = 333 333 000 slots exactly.
-        let far = 999_999.0 + 0.1 / F_PWM;
-        assert_eq!(snap_to_slot(far, F_PWM), far);
-        let boundary = 333_333_000.0 / F_PWM;
-        assert_eq!(snap_to_slot(999_999.0 + 1e-5 / F_PWM, F_PWM), boundary);
-    }
 
     #[test]
     fn inputs_and_parameters_are_checked_by_name() {
