@@ -78,22 +78,11 @@ impl Scenario {
     }
 }
 
-/// A uniformly distributed unit vector (normalised Gaussian triple).
+/// A unit vector uniform on the sphere (shared with the chapter-3 sampling).
 fn unit_vector3(rng: &mut ChaCha8Rng) -> nalgebra::Vector3<f64> {
-    loop {
-        let v = nalgebra::Vector3::from_fn(|_, _| standard_normal(rng));
-        let norm = v.norm();
-        if norm > 1e-12 {
-            return v / norm;
-        }
-    }
-}
-
-/// Box-Muller standard normal sample.
-pub fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = rng.gen_range(f64::EPSILON..1.0);
-    let u2: f64 = rng.gen();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    let mut v = [0.0; 3];
+    crate::analysis::sampling::unit_vector(rng, &mut v);
+    nalgebra::Vector3::from(v)
 }
 
 /// One row of the tables: a method with its settings variant (QP1 and QP2 differ in k).

@@ -22,7 +22,7 @@ mod lp;
 mod manipulability;
 pub mod plot;
 pub mod report;
-mod sampling;
+pub(crate) mod sampling;
 mod stats;
 pub mod thesis;
 mod zonotope;

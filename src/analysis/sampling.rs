@@ -27,19 +27,24 @@ pub fn unit_directions(seed: u64, set: SampleSet, count: usize, dim: usize) -> V
     rng.set_stream(set as u64);
     let mut out = vec![0.0; count * dim];
     for direction in out.chunks_exact_mut(dim.max(1)) {
-        loop {
-            for value in direction.iter_mut() {
-                *value = standard_normal(&mut rng);
-            }
-            let norm = direction.iter().map(|v| v * v).sum::<f64>().sqrt();
-            // A zero vector has probability zero; redraw rather than divide by it.
-            if norm > 1e-12 {
-                direction.iter_mut().for_each(|v| *v /= norm);
-                break;
-            }
-        }
+        unit_vector(&mut rng, direction);
     }
     out
+}
+
+/// Overwrites `direction` with a unit vector uniform on the sphere of its dimension.
+pub fn unit_vector(rng: &mut ChaCha8Rng, direction: &mut [f64]) {
+    loop {
+        for value in direction.iter_mut() {
+            *value = standard_normal(rng);
+        }
+        let norm = direction.iter().map(|v| v * v).sum::<f64>().sqrt();
+        // A zero vector has probability zero; redraw rather than divide by it.
+        if norm > 1e-12 {
+            direction.iter_mut().for_each(|v| *v /= norm);
+            return;
+        }
+    }
 }
 
 /// One N(0, 1) draw by the Box-Muller transform.
