@@ -467,7 +467,7 @@ struct TableSpec {
     decimals: usize,
 }
 
-const TABLES: [TableSpec; 15] = [
+const TABLES: [TableSpec; 16] = [
     TableSpec {
         title: "Sum of absolute force errors after assignment [N] (Table 2.1)",
         value: |c| c.force_error_assigned.mean,
@@ -532,6 +532,11 @@ const TABLES: [TableSpec; 15] = [
     TableSpec {
         title: "Average number of actuated thrusters (Table 2.11)",
         value: |c| c.actuated_thrusters.mean,
+        decimals: 2,
+    },
+    TableSpec {
+        title: "Average assigned thrust of actuated thrusters [N] (Tables B.15, B.29)",
+        value: |c| c.mean_actuated_thrust.mean,
         decimals: 2,
     },
     TableSpec {
