@@ -55,6 +55,8 @@ pub struct AllocSettings {
     pub milp_tol_torque: f64,
     /// Small constant c_num of the big-M flags (eq. 2.23), as a fraction of u_disc. Default 0.01.
     pub c_num_fraction: f64,
+    /// Settings of `thr_force_mapping` (Basilisk's thrForceMapping, memo 000).
+    pub thr_force_mapping: ThrForceMappingSettings,
 }
 
 impl Default for AllocSettings {
@@ -67,8 +69,133 @@ impl Default for AllocSettings {
             milp_tol_force: 0.1,
             milp_tol_torque: 0.1,
             c_num_fraction: 0.01,
+            thr_force_mapping: ThrForceMappingSettings::default(),
         }
     }
+}
+
+/// Settings of `thr_force_mapping`, named as in Basilisk's thrForceMapping module (memo 000,
+/// section 4 "User Guide"). Every default is the memo's.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ThrForceMappingSettings {
+    /// The control-axis matrix [C] (memo eqs. 1, 26), body frame: row j is the unit axis c_j
+    /// about which torque is controlled. 1 to 3 mutually orthogonal unit rows come first; unused
+    /// rows are exactly zero (eq. 11). Default the identity: all three body axes.
+    pub control_axes: [[f64; 3]; 3],
+    /// thrForceSign s_F: +1 on-pulsing (ACS thrusters, nominally off), -1 off-pulsing (DV
+    /// thrusters, nominally on at u_max; memo section 1.4). Default +1.
+    pub thr_force_sign: i32,
+    /// use2ndLoop: map again onto the thrusters the first solution uses (memo section 1.3).
+    /// Off-pulsing always runs the second loop. Default false.
+    pub use_2nd_loop: bool,
+    /// angErrThresh [rad] (memo section 1.5): when the saturated torque is more than this angle
+    /// off the request, all forces are scaled down so that none exceeds u_max. Default 0: scale
+    /// whenever saturation turns the torque at all; a value above pi never scales.
+    pub ang_err_thresh: f64,
+    /// epsilon (memo eqs. 22-25): the smallest determinant of [CD][CD]^T that is inverted (else
+    /// all forces are zero), also the smallest control-axis and torque norm used. Default
+    /// 0.000515, the memo's value for a mean thruster distance of 1.3 m and alpha = 1 deg.
+    pub epsilon: f64,
+}
+
+impl Default for ThrForceMappingSettings {
+    fn default() -> Self {
+        ThrForceMappingSettings {
+            control_axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            thr_force_sign: 1,
+            use_2nd_loop: false,
+            ang_err_thresh: 0.0,
+            epsilon: 0.000515,
+        }
+    }
+}
+
+/// Tolerance on the unit norm and the orthogonality of the control axes.
+const AXIS_TOLERANCE: f64 = 1e-6;
+
+impl ThrForceMappingSettings {
+    /// Number N_c of control axes: the non-zero leading rows of `control_axes`.
+    pub fn n_control_axes(&self) -> usize {
+        self.control_axes
+            .iter()
+            .take_while(|row| row.iter().any(|v| *v != 0.0))
+            .count()
+    }
+
+    /// Checks the settings; the error names the offending one.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        self.validate_control_axes()?;
+        if self.thr_force_sign != 1 && self.thr_force_sign != -1 {
+            return Err(SettingsError::Invalid {
+                name: "thr_force_sign",
+                value: f64::from(self.thr_force_sign),
+                reason: "must be +1 (on-pulsing) or -1 (off-pulsing)".into(),
+            });
+        }
+        non_negative("ang_err_thresh", self.ang_err_thresh)?;
+        non_negative("epsilon", self.epsilon)
+    }
+
+    /// 1 to 3 leading unit rows, mutually orthogonal, the rest exactly zero.
+    fn validate_control_axes(&self) -> Result<(), SettingsError> {
+        let invalid = |value: f64, reason: String| SettingsError::Invalid {
+            name: "control_axes",
+            value,
+            reason,
+        };
+        let rows = &self.control_axes;
+        if let Some(v) = rows.iter().flatten().find(|v| !v.is_finite()) {
+            return Err(invalid(*v, "has a component that is not finite".into()));
+        }
+        let n = self.n_control_axes();
+        if n == 0 {
+            return Err(invalid(
+                0.0,
+                "needs at least one non-zero axis (row 1 is zero)".into(),
+            ));
+        }
+        if let Some(j) = (n..3).find(|&j| rows[j].iter().any(|v| *v != 0.0)) {
+            return Err(invalid(
+                norm3(&rows[j]),
+                format!(
+                    "axis {} follows a zero axis: give the used axes first, unused rows zero",
+                    j + 1
+                ),
+            ));
+        }
+        for (j, row) in rows.iter().enumerate().take(n) {
+            let norm = norm3(row);
+            if (norm - 1.0).abs() > AXIS_TOLERANCE {
+                return Err(invalid(
+                    norm,
+                    format!("axis {} has norm {norm}, it must be a unit vector", j + 1),
+                ));
+            }
+            for (k, other) in rows.iter().enumerate().take(j) {
+                let dot = dot3(row, other);
+                if dot.abs() > AXIS_TOLERANCE {
+                    return Err(invalid(
+                        dot,
+                        format!(
+                            "axes {} and {} are not orthogonal (dot product {dot})",
+                            k + 1,
+                            j + 1
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn norm3(a: &[f64; 3]) -> f64 {
+    dot3(a, a).sqrt()
 }
 
 /// Tuning of the modulators.
@@ -193,6 +320,7 @@ impl TmfSettings {
                 reason: "must be < 1 (eq. 2.23: c_num < u_dead)".into(),
             });
         }
+        a.thr_force_mapping.validate()?;
         non_negative("u_cut", self.modulation.u_cut)?;
         if self.modulation.u_cut >= self.u_max {
             return Err(SettingsError::Invalid {
