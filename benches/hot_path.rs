@@ -19,7 +19,7 @@ fn wrenches(geometry: &Geometry) -> Vec<DVector<f64>> {
     body.iter()
         .map(|w: &Wrench| {
             let mut g = DVector::zeros(geometry.n_axes());
-            geometry.command_to_geometry(w, &mut g);
+            geometry.command_to_allocation(w, &mut g);
             g
         })
         .collect()

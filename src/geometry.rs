@@ -1,10 +1,25 @@
-//! Thruster geometry: the mapping matrix `B` (eq. 2.3) and the body/geometry frame change (eq. 2.4).
+//! Thruster geometry: the mapping matrix `B` (eq. 2.3), the body/geometry frame change (eq. 2.4)
+//! and the allocation matrix the allocators solve with.
 //!
-//! Allocation happens in the geometry frame G, as in the thesis: a body-frame command `T^B` is
-//! mapped to `T^G = ((Ad_B^G)^T)^{-1} T^B`, the allocators solve `B u = T^G`, and the delivered
-//! wrench is mapped back with `T^B = (Ad_B^G)^T T^G`. A layout may control fewer than six axes
-//! (`line2` controls only `Fx`); then `B` keeps only the controlled rows and the other components
-//! of a command are ignored.
+//! A layout gives each thruster's wrench column in its geometry frame G (eqs. 2.1-2.3), torques
+//! about the G origin: that is `b_full`, the matrix the chapter-3 analysis measures. The
+//! controller commands a wrench in the body frame, torques about the centre of mass `c` (the
+//! body origin when the layout gives none). The adjoint of eq. 2.4, `(Ad_B^G)^T`, followed by the
+//! moment shift to `c`, maps every G column into that *command frame*:
+//!
+//! ```text
+//! b_body = S(c) (Ad_B^G)^T b_full,     S(c) = [[I, 0], [-c^, I]]   (torque about c = tau - c x F)
+//! ```
+//!
+//! whose columns are `[d_i; (r_i - c) x d_i]` in body coordinates. The allocation matrix `b` keeps
+//! the rows of the controlled axes (`axes`, body-frame components as the controller commands
+//! them; `line2` controls only `Fx`), so allocators solve `b u = T` directly on the commanded
+//! components: the sign constraints of eq. 2.42 and the MILP3 tolerances of eq. 2.19 hold for
+//! each component as commanded, and a layout that controls only torques delivers them about the
+//! centre of mass. With all six axes controlled this is the thesis' geometry-frame allocation
+//! (eq. 2.4 maps the command with the inverse adjoint; `b u = T^G` and `b_body u = T^B` have the
+//! same solutions because the adjoint is invertible). The centre of mass can move at run time
+//! ([`Geometry::set_center_of_mass`]) without allocating.
 
 use crate::config::{ConfigError, Layout, WRENCH_AXES};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
@@ -22,56 +37,75 @@ pub struct Geometry {
     pub name: String,
     /// Thruster names in column order.
     pub thruster_names: Vec<String>,
-    /// Full 6 x n mapping matrix in the geometry frame (eq. 2.3), per newton of thrust.
+    /// Full 6 x n mapping matrix in the geometry frame (eq. 2.3), per newton of thrust, torques
+    /// about the G origin (what the chapter-3 measures use).
     pub b_full: DMatrix<f64>,
-    /// Controlled wrench axes (indices into `Fx..Tz`), sorted.
+    /// Controlled wrench axes (indices into `Fx..Tz` of the body-frame command), sorted.
     pub axes: Vec<usize>,
-    /// `B` restricted to the controlled axes (m x n, m = `axes.len()`): what allocators use.
+    /// Full 6 x n matrix in the command frame: body axes, torques about the centre of mass.
+    pub b_body: DMatrix<f64>,
+    /// The allocation matrix: rows `axes` of `b_body` (m x n, m = `axes.len()`).
     pub b: DMatrix<f64>,
-    /// `(Ad_B^G)^T` of eq. 2.4 (plus the optional centre-of-mass shift): maps G wrenches to body.
+    /// `(Ad_B^G)^T` of eq. 2.4: maps G wrenches to body wrenches about the body origin.
     pub geometry_to_body: Matrix6<f64>,
-    /// Its inverse: maps body-frame commands to the geometry frame.
-    pub body_to_geometry: Matrix6<f64>,
+    /// `b_body` with torques about the body origin (`(Ad_B^G)^T b_full`).
+    b_body_origin: DMatrix<f64>,
+    /// Current torque reference point in the body frame [m].
+    center_of_mass: Vector3<f64>,
 }
 
 impl Geometry {
-    /// Builds and validates the geometry of a layout (eqs. 2.1-2.4), rejecting rank-deficient `B`.
+    /// Builds and validates the geometry of a layout (eqs. 2.1-2.4), rejecting an allocation
+    /// matrix that is rank-deficient over the controlled axes.
     pub fn from_layout(layout: &Layout) -> Result<Geometry, ConfigError> {
         let columns = layout.columns()?;
         let frame = layout.frame_or_default()?;
         let axes = layout.controlled_axes()?;
         let n = columns.len();
         let b_full = DMatrix::from_fn(6, n, |row, col| columns[col][row]);
-        let b = DMatrix::from_fn(axes.len(), n, |row, col| b_full[(axes[row], col)]);
-        let rank = b
-            .clone()
-            .svd(false, false)
-            .rank(RANK_TOLERANCE * b.amax().max(1.0));
-        if rank < axes.len() {
-            return Err(ConfigError::RankDeficient {
-                rank,
-                needed: axes.len(),
-                axes: axes.iter().map(|&a| WRENCH_AXES[a].to_string()).collect(),
-            });
-        }
         let rotation = Matrix3::from_fn(|i, j| frame.rotation[i][j]);
         let origin = Vector3::from(frame.body_origin);
-        let mut geometry_to_body = adjoint_transpose(&rotation, &origin);
-        if let Some(com) = layout.center_of_mass {
-            geometry_to_body = moment_shift(&Vector3::from(com)) * geometry_to_body;
-        }
-        let body_to_geometry = geometry_to_body
-            .try_inverse()
-            .expect("an adjoint of a rotation and a shift is always invertible");
-        Ok(Geometry {
+        let geometry_to_body = adjoint_transpose(&rotation, &origin);
+        let b_body_origin = DMatrix::from_fn(6, n, |row, col| {
+            (0..6)
+                .map(|k| geometry_to_body[(row, k)] * b_full[(k, col)])
+                .sum()
+        });
+        let mut geometry = Geometry {
             name: layout.name.clone(),
             thruster_names: layout.thrusters.iter().map(|t| t.name.clone()).collect(),
             b_full,
+            b: DMatrix::zeros(axes.len(), n),
             axes,
-            b,
+            b_body: b_body_origin.clone(),
             geometry_to_body,
-            body_to_geometry,
-        })
+            b_body_origin,
+            center_of_mass: Vector3::zeros(),
+        };
+        geometry.set_center_of_mass(layout.center_of_mass.unwrap_or([0.0; 3]));
+        geometry.check_rank()?;
+        Ok(geometry)
+    }
+
+    /// Rejects an allocation matrix of rank below the number of controlled axes.
+    fn check_rank(&self) -> Result<(), ConfigError> {
+        let rank = self
+            .b
+            .clone()
+            .svd(false, false)
+            .rank(RANK_TOLERANCE * self.b.amax().max(1.0));
+        if rank < self.axes.len() {
+            return Err(ConfigError::RankDeficient {
+                rank,
+                needed: self.axes.len(),
+                axes: self
+                    .axes
+                    .iter()
+                    .map(|&a| WRENCH_AXES[a].to_string())
+                    .collect(),
+            });
+        }
+        Ok(())
     }
 
     /// Geometry of a built-in layout or a layout file.
@@ -89,29 +123,66 @@ impl Geometry {
         self.axes.len()
     }
 
-    /// Maps a body-frame command to the geometry frame and keeps the controlled axes, writing
-    /// into `out` (length m) without allocating.
-    pub fn command_to_geometry(&self, body: &Wrench, out: &mut DVector<f64>) {
-        let g = self.body_to_geometry * body;
+    /// The current torque reference point (body frame) [m].
+    pub fn center_of_mass(&self) -> [f64; 3] {
+        self.center_of_mass.into()
+    }
+
+    /// Moves the torque reference point to `c` (body frame, m): recomputes `b_body` and `b` in
+    /// place (torque columns `(r_i - c) x d_i`), without allocating. The caller checks that `c`
+    /// is finite; a non-finite `c` is ignored.
+    pub fn set_center_of_mass(&mut self, c: [f64; 3]) {
+        if c.iter().any(|v| !v.is_finite()) {
+            return;
+        }
+        let c = Vector3::from(c);
+        self.center_of_mass = c;
+        for col in 0..self.b_body.ncols() {
+            let force = Vector3::new(
+                self.b_body_origin[(0, col)],
+                self.b_body_origin[(1, col)],
+                self.b_body_origin[(2, col)],
+            );
+            let shifted = c.cross(&force);
+            for row in 0..6 {
+                let value = self.b_body_origin[(row, col)];
+                self.b_body[(row, col)] = if row < 3 {
+                    value
+                } else {
+                    value - shifted[row - 3]
+                };
+            }
+        }
         for (row, &axis) in self.axes.iter().enumerate() {
-            out[row] = g[axis];
+            for col in 0..self.b.ncols() {
+                self.b[(row, col)] = self.b_body[(axis, col)];
+            }
         }
     }
 
-    /// The body-frame wrench that thrusts `u` (newtons, length n) produce: `(Ad)^T B u`.
+    /// Picks the controlled components of a body-frame command (torques about the centre of
+    /// mass): the right-hand side `T` of `b u = T`. Writes `out` (length m) without allocating.
+    pub fn command_to_allocation(&self, body: &Wrench, out: &mut DVector<f64>) {
+        for (row, &axis) in self.axes.iter().enumerate() {
+            out[row] = body[axis];
+        }
+    }
+
+    /// The body-frame wrench (torques about the centre of mass) that thrusts `u` (newtons,
+    /// length n) produce: `b_body u`.
     pub fn wrench_of(&self, u: &[f64]) -> Wrench {
-        let mut g = Wrench::zeros();
+        let mut w = Wrench::zeros();
         for (col, &thrust) in u.iter().enumerate() {
             if thrust != 0.0 {
                 for row in 0..6 {
-                    g[row] += self.b_full[(row, col)] * thrust;
+                    w[row] += self.b_body[(row, col)] * thrust;
                 }
             }
         }
-        self.geometry_to_body * g
+        w
     }
 
-    /// The geometry-frame wrench over the controlled axes that thrusts `u` produce (`B u`).
+    /// The wrench over the controlled axes that thrusts `u` produce (`b u`).
     pub fn controlled_wrench_of(&self, u: &[f64], out: &mut DVector<f64>) {
         out.fill(0.0);
         for (col, &thrust) in u.iter().enumerate() {
@@ -132,11 +203,6 @@ pub fn adjoint_transpose(rotation: &Matrix3<f64>, body_origin: &Vector3<f64>) ->
     m.fixed_view_mut::<3, 3>(3, 3).copy_from(rotation);
     m.fixed_view_mut::<3, 3>(3, 0).copy_from(&lower_left);
     m
-}
-
-/// Moves the torque reference point of a body-frame wrench to `c` (torque about c = tau - c x F).
-fn moment_shift(c: &Vector3<f64>) -> Matrix6<f64> {
-    adjoint_transpose(&Matrix3::identity(), c)
 }
 
 #[cfg(test)]
@@ -162,12 +228,11 @@ mod tests {
 
     #[test]
     fn rotation_maps_geometry_to_body() {
-        // R_G^B rotates G vectors by +90 deg about z: G x-axis becomes body y-axis.
-        let layout = Layout::from_json(
-            r#"{"name":"t","axes":["Fx"],"frame":{"rotation":[[0,-1,0],[1,0,0],[0,0,1]]},
-                "thrusters":[{"name":"A","position":[0,0,0],"direction":[1,0,0]}]}"#,
-        )
-        .unwrap();
+        // R_G^B rotates G vectors by +90 deg about z: G x-axis becomes body y-axis, so the
+        // controlled body axis is Fy (a body-frame Fx would be uncontrollable).
+        let text = r#"{"name":"t","axes":["AXIS"],"frame":{"rotation":[[0,-1,0],[1,0,0],[0,0,1]]},
+                "thrusters":[{"name":"A","position":[0,0,0],"direction":[1,0,0]}]}"#;
+        let layout = Layout::from_json(&text.replace("AXIS", "Fy")).unwrap();
         let g = Geometry::from_layout(&layout).unwrap();
         let w = g.wrench_of(&[1.0]);
         assert!(
@@ -175,8 +240,14 @@ mod tests {
             "{w}"
         );
         let mut back = DVector::zeros(1);
-        g.command_to_geometry(&w, &mut back);
+        g.command_to_allocation(&w, &mut back);
         assert!((back[0] - 1.0).abs() < 1e-12);
+        assert_eq!(g.b[(0, 0)], 1.0);
+        let body_fx = Layout::from_json(&text.replace("AXIS", "Fx")).unwrap();
+        assert!(matches!(
+            Geometry::from_layout(&body_fx),
+            Err(ConfigError::RankDeficient { rank: 0, .. })
+        ));
     }
 
     #[test]

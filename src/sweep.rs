@@ -268,7 +268,7 @@ impl EnvelopeTest {
 
     /// True when the body-frame wrench can be produced exactly by continuous thrusts.
     pub fn contains(&mut self, geometry: &Geometry, body: &Wrench) -> bool {
-        geometry.command_to_geometry(body, &mut self.rhs);
+        geometry.command_to_allocation(body, &mut self.rhs);
         let problem = LpProblem {
             a: &self.b,
             b: self.rhs.as_slice(),
@@ -333,7 +333,7 @@ impl Evaluator {
 
     /// Allocates and modulates one wrench from a fresh modulator; returns metrics and time [ms].
     fn evaluate(&mut self, geometry: &Geometry, w: &Wrench) -> (WrenchMetrics, f64, usize) {
-        geometry.command_to_geometry(w, &mut self.rhs);
+        geometry.command_to_allocation(w, &mut self.rhs);
         let start = Instant::now();
         self.allocator
             .allocate(&self.rhs, &self.available, &mut self.allocation);

@@ -230,7 +230,7 @@ pub struct Tmf {
     applied: Wrench,
     solve_time_us: f64,
     // --- buffers ---
-    command_geometry: DVector<f64>,
+    command_allocation: DVector<f64>,
     impulse_before: Vec<f64>,
     thrust_scratch: Vec<f64>,
     outputs: Outputs,
@@ -264,7 +264,7 @@ impl Tmf {
             ..Outputs::default()
         };
         let mut tmf = Tmf {
-            command_geometry: DVector::zeros(geometry.n_axes()),
+            command_allocation: DVector::zeros(geometry.n_axes()),
             n_disc,
             f_pwm: settings.f_pwm,
             u_max: settings.u_max,
@@ -424,9 +424,9 @@ impl Tmf {
         let command_is_finite = self.command.iter().all(|v| v.is_finite());
         if command_is_finite {
             self.geometry
-                .command_to_geometry(&self.command, &mut self.command_geometry);
+                .command_to_allocation(&self.command, &mut self.command_allocation);
             self.allocator.allocate(
-                &self.command_geometry,
+                &self.command_allocation,
                 &self.active_available,
                 &mut self.allocation,
             );
@@ -739,6 +739,7 @@ mod tests {
                 out.u_raw[0] = t[0].abs();
             }
         }
+        fn update_geometry(&mut self, _geometry: &Geometry) {}
     }
 
     /// Opens thruster i for the first `u_i` slots (u in newtons read as a slot count) and

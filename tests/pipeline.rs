@@ -492,10 +492,10 @@ fn bad_times_are_typed_errors() {
 
 #[test]
 fn commands_and_wrenches_pass_through_the_body_frame() {
-    // line2 rotated by +90 deg about z (R_G^B maps the geometry x-axis to body y, eq. 2.4): a
-    // body Fy command is the geometry Fx the pair controls.
+    // line2 rotated by +90 deg about z (R_G^B maps the geometry x-axis to body y, eq. 2.4): the
+    // pair pushes along body y, so the controlled (body-frame) axis is Fy.
     let layout = tmf::Layout::from_json(
-        r#"{"name":"line2_rotated","axes":["Fx"],
+        r#"{"name":"line2_rotated","axes":["Fy"],
             "frame":{"rotation":[[0,-1,0],[1,0,0],[0,0,1]]},
             "thrusters":[{"name":"T1","column":[1,0,0,0,0,0]},
                          {"name":"T2","column":[-1,0,0,0,0,0]}]}"#,

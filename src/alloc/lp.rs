@@ -20,6 +20,7 @@
 
 use super::qp::SignPreservingQp;
 use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
+use crate::geometry::Geometry;
 use crate::settings::SettingsError;
 use crate::solver::simplex::Simplex;
 use crate::solver::{LpProblem, LpSolver, LpStatus};
@@ -190,6 +191,13 @@ pub(crate) fn no_antagonist(method: &'static str, ctx: &AllocContext, i: usize) 
 impl Allocator for LpAllocator {
     fn method(&self) -> Method {
         self.method
+    }
+
+    fn update_geometry(&mut self, geometry: &Geometry) {
+        if geometry.b.shape() == self.b.shape() {
+            self.b.copy_from(&geometry.b);
+            self.qp.set_matrix(&geometry.b);
+        }
     }
 
     fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {

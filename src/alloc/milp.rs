@@ -80,6 +80,7 @@
 
 use super::qp::SignPreservingQp;
 use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
+use crate::geometry::Geometry;
 use crate::settings::SettingsError;
 use crate::solver::clarabel_lp::ClarabelLp;
 use crate::solver::simplex::Simplex;
@@ -855,6 +856,22 @@ impl MilpAllocator {
 impl Allocator for MilpAllocator {
     fn method(&self) -> Method {
         self.method
+    }
+
+    fn update_geometry(&mut self, geometry: &Geometry) {
+        if geometry.b.shape() != (self.m, self.n) {
+            return;
+        }
+        let k = self.lp.columns_per_thruster;
+        for i in 0..self.n {
+            for column in i * k..(i + 1) * k {
+                self.lp
+                    .a
+                    .column_mut(column)
+                    .copy_from(&geometry.b.column(i));
+            }
+        }
+        self.qp.set_matrix(&geometry.b);
     }
 
     fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {

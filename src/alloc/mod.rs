@@ -1,5 +1,7 @@
-//! Thruster allocation: turning a geometry-frame wrench into continuous thrusts `0 <= u_i <= u_max`
-//! (thesis section 2.3), followed by the dead-zone handling each method defines.
+//! Thruster allocation: turning the commanded wrench components into continuous thrusts
+//! `0 <= u_i <= u_max` (thesis section 2.3), followed by the dead-zone handling each method
+//! defines. Allocators solve `b u = T` with the allocation matrix of [`Geometry::b`]: the
+//! controlled body-frame axes, torques about the centre of mass (see [`crate::geometry`]).
 //!
 //! One trait, [`Allocator`], and one file per method family:
 //! - `pinv`: `pinv` (eq. 2.5, clipped), `pinv_shift` (PI1, eq. 2.10), `pinv_double` (PI2,
@@ -170,8 +172,12 @@ impl AllocStatus {
 /// Everything an allocator needs to know, fixed at construction.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AllocContext {
-    /// `B` over the controlled axes, geometry frame (m x n).
+    /// The allocation matrix over the controlled axes (m x n): body-frame components as the
+    /// controller commands them, torques about the centre of mass ([`Geometry::b`]).
     pub b: DMatrix<f64>,
+    /// All six rows in the same frame ([`Geometry::b_body`]), for methods that need the full
+    /// thruster geometry.
+    pub b_body: DMatrix<f64>,
     /// Controlled axes (indices into Fx..Tz) of the rows of `b`.
     pub axes: Vec<usize>,
     /// Layout name (for error messages).
@@ -190,6 +196,7 @@ impl AllocContext {
     pub fn new(geometry: &Geometry, settings: &TmfSettings) -> AllocContext {
         AllocContext {
             b: geometry.b.clone(),
+            b_body: geometry.b_body.clone(),
             axes: geometry.axes.clone(),
             layout: geometry.name.clone(),
             u_max: settings.u_max,
@@ -260,10 +267,14 @@ pub trait Allocator: Send {
     /// Which method this is.
     fn method(&self) -> Method;
 
-    /// Allocates the finite geometry-frame wrench `t` (length m, controlled axes) among the
+    /// Allocates the finite commanded wrench `t` (length m, the controlled axes) among the
     /// thrusters with `available[i] == true`, writing `out` (buffers of length n). Must not
     /// panic; unavailable thrusters get exactly zero.
     fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation);
+
+    /// The centre of mass moved: takes the new allocation matrix `geometry.b` (same layout, same
+    /// shape; see [`Geometry::set_center_of_mass`]) for every later solve. Allocates no memory.
+    fn update_geometry(&mut self, geometry: &Geometry);
 
     /// Validates the input, then calls [`Allocator::solve`]. A NaN or infinite wrench gives all
     /// thrusters off and [`AllocStatus::InvalidInput`].

@@ -10,8 +10,9 @@
 //!   none exceeds `u_max`.
 //!
 //! Every result is clipped to `[0, u_max]` (that is `Allocation::u_raw`) and cut below `u_dead`.
-//! An unavailable thruster has its column removed: B^+ is recomputed when the availability mask
-//! changes (a reconfiguration, allowed to allocate). With thrusters missing, PI1 shifts along the
+//! An unavailable thruster has its column removed: B^+ is recomputed, as `B^T (B B^T)^+` (eq. 2.6
+//! with eps = 0) on a stack-allocated 6 x 6 eigendecomposition, when the availability mask or the
+//! allocation matrix (a moving centre of mass) changes. With thrusters missing, PI1 shifts along the
 //! projection of the all-ones vector onto the null space of the reduced B (all-ones itself when
 //! every thruster is available); if that projection is not strictly positive, no shift is applied.
 //! IPI computes its per-iteration pseudoinverses as `B^T (B B^T)^+` (eq. 2.6 with eps = 0, valid for
@@ -19,6 +20,7 @@
 
 use super::lp::{antagonist_pairs, has_buffers_for, no_antagonist};
 use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
+use crate::geometry::Geometry;
 use crate::settings::SettingsError;
 use nalgebra::{DMatrix, DVector, Matrix6, SymmetricEigen, Vector6};
 
@@ -33,7 +35,9 @@ const MIN_SHIFT_COMPONENT: f64 = 1e-9;
 pub struct PinvAllocator {
     method: Method,
     b: DMatrix<f64>,
-    /// Moore-Penrose inverse of B with the columns of unavailable thrusters removed (n x m).
+    /// B with the columns of unavailable thrusters zeroed (m x n).
+    reduced: DMatrix<f64>,
+    /// Moore-Penrose inverse of `reduced` (n x m).
     pinv: DMatrix<f64>,
     /// Availability mask `pinv` and `shift_direction` were computed for.
     mask: Vec<bool>,
@@ -81,6 +85,7 @@ impl PinvAllocator {
         let mut allocator = PinvAllocator {
             method,
             b: ctx.b.clone(),
+            reduced: ctx.b.clone(),
             pinv: DMatrix::zeros(n, m),
             mask: vec![true; n],
             shift_direction: DVector::from_element(n, 1.0),
@@ -98,26 +103,37 @@ impl PinvAllocator {
         Ok(allocator)
     }
 
-    /// Recomputes B^+ (eq. 2.8) and the PI1 shift direction for a new availability mask.
+    /// Recomputes B^+ (eq. 2.8, as `B^T (B B^T)^+`) and the PI1 shift direction for a new
+    /// availability mask or a new B, without allocating.
     fn reconfigure(&mut self, available: &[bool]) {
         self.mask.copy_from_slice(available);
-        let mut reduced = self.b.clone();
+        self.refresh_pseudoinverse();
+    }
+
+    /// B^+ and the PI1 direction for the current `b` and `mask`.
+    fn refresh_pseudoinverse(&mut self) {
+        let available = self.mask.as_slice();
+        self.reduced.copy_from(&self.b);
         for (j, &on) in available.iter().enumerate() {
             if !on {
-                reduced.column_mut(j).fill(0.0);
+                self.reduced.column_mut(j).fill(0.0);
             }
         }
-        let eps = RANK_TOLERANCE * reduced.amax().max(f64::MIN_POSITIVE);
-        self.pinv = reduced
-            .clone()
-            .pseudo_inverse(eps)
-            .unwrap_or_else(|_| DMatrix::zeros(self.b.ncols(), self.b.nrows()));
-        for (j, &on) in available.iter().enumerate() {
-            if !on {
-                self.pinv.row_mut(j).fill(0.0);
+        let gram_inverse = gram_pseudoinverse(&self.reduced);
+        let m = self.reduced.nrows();
+        for j in 0..self.reduced.ncols() {
+            for i in 0..m {
+                self.pinv[(j, i)] = (0..m)
+                    .map(|k| self.reduced[(k, j)] * gram_inverse[(k, i)])
+                    .sum();
             }
         }
-        self.shift_direction = null_space_ones(&reduced, &self.pinv, available);
+        null_space_ones(
+            &self.reduced,
+            &self.pinv,
+            available,
+            &mut self.shift_direction,
+        );
     }
 
     /// Eq. 2.5 (scaled by `factor`: 2 for eq. 2.11) into `unclipped`.
@@ -193,19 +209,28 @@ fn check_symmetric(ctx: &AllocContext) -> Result<(), SettingsError> {
     })
 }
 
-/// Projection of the all-ones vector (over available thrusters) onto the null space of `reduced`:
-/// `(I - B^+ B) 1`. Zero when it is not strictly positive on every available thruster.
+/// Projection of the all-ones vector (over available thrusters) onto the null space of `reduced`,
+/// `(I - B^+ B) 1`, into `direction`. Zero when it is not strictly positive on every available
+/// thruster.
 fn null_space_ones(
     reduced: &DMatrix<f64>,
     pinv: &DMatrix<f64>,
     available: &[bool],
-) -> DVector<f64> {
-    let ones = DVector::from_iterator(available.len(), available.iter().map(|&a| f64::from(a)));
-    let mut direction = &ones - pinv * (reduced * &ones);
-    for (v, &on) in direction.iter_mut().zip(available) {
-        if !on {
-            *v = 0.0;
-        }
+    direction: &mut DVector<f64>,
+) {
+    let m = reduced.nrows();
+    let mut wrench_of_ones = Vector6::<f64>::zeros();
+    for i in 0..m {
+        wrench_of_ones[i] = (0..reduced.ncols()).map(|j| reduced[(i, j)]).sum();
+    }
+    for (j, v) in direction.iter_mut().enumerate() {
+        *v = if available[j] {
+            1.0 - (0..m)
+                .map(|i| pinv[(j, i)] * wrench_of_ones[i])
+                .sum::<f64>()
+        } else {
+            0.0
+        };
     }
     let positive = direction
         .iter()
@@ -214,7 +239,6 @@ fn null_space_ones(
     if !positive {
         direction.fill(0.0);
     }
-    direction
 }
 
 /// `residual = T - B u_full` (padded to 6 rows with zeros).
@@ -225,9 +249,9 @@ fn residual_after(b: &DMatrix<f64>, t: &DVector<f64>, u_full: &[f64], residual: 
     }
 }
 
-/// `u = B^T (B B^T)^+ r`, the Moore-Penrose solution for any rank, without heap allocation: the
-/// Gram matrix is embedded in a 6 x 6 matrix (padding rows are zero and land in its null space).
-fn gram_pseudoinverse_apply(b: &DMatrix<f64>, r: &Vector6<f64>, u: &mut [f64]) {
+/// `(B B^T)^+` for `B` with at most 6 rows, embedded in a 6 x 6 matrix (padding rows are zero
+/// and land in its null space), from a stack-allocated eigendecomposition.
+fn gram_pseudoinverse(b: &DMatrix<f64>) -> Matrix6<f64> {
     let (m, n) = b.shape();
     let mut gram = Matrix6::<f64>::zeros();
     for i in 0..m {
@@ -239,15 +263,21 @@ fn gram_pseudoinverse_apply(b: &DMatrix<f64>, r: &Vector6<f64>, u: &mut [f64]) {
     }
     let eigen = SymmetricEigen::new(gram);
     let largest = eigen.eigenvalues.amax();
-    let mut y = Vector6::<f64>::zeros();
+    let mut inverse = Matrix6::<f64>::zeros();
     for (l, &lambda) in eigen.eigenvalues.iter().enumerate() {
         if lambda > RANK_TOLERANCE * largest {
             let v = eigen.eigenvectors.column(l);
-            y += v * (v.dot(r) / lambda);
+            inverse += v * v.transpose() / lambda;
         }
     }
+    inverse
+}
+
+/// `u = B^T (B B^T)^+ r`, the Moore-Penrose solution for any rank, without heap allocation.
+fn gram_pseudoinverse_apply(b: &DMatrix<f64>, r: &Vector6<f64>, u: &mut [f64]) {
+    let y = gram_pseudoinverse(b) * r;
     for (j, uj) in u.iter_mut().enumerate() {
-        *uj = (0..m).map(|i| b[(i, j)] * y[i]).sum();
+        *uj = (0..b.nrows()).map(|i| b[(i, j)] * y[i]).sum();
     }
 }
 
@@ -275,6 +305,14 @@ fn remove_columns(
 impl Allocator for PinvAllocator {
     fn method(&self) -> Method {
         self.method
+    }
+
+    fn update_geometry(&mut self, geometry: &Geometry) {
+        if geometry.b.shape() != self.b.shape() {
+            return;
+        }
+        self.b.copy_from(&geometry.b);
+        self.refresh_pseudoinverse();
     }
 
     fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {

@@ -17,6 +17,7 @@
 
 use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
 use crate::alloc::pinv::PinvAllocator;
+use crate::geometry::Geometry;
 use crate::settings::SettingsError;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -112,6 +113,22 @@ impl SignPreservingQp {
             };
         }
         true
+    }
+
+    /// Takes a new allocation matrix of the same shape (the centre of mass moved). Clarabel's
+    /// data updates rebuild the sparse values, so this allocates; only a CoM change calls it.
+    pub fn set_matrix(&mut self, b: &DMatrix<f64>) {
+        if b.shape() != self.b.shape() {
+            return;
+        }
+        self.b.copy_from(b);
+        let p = hessian_upper(&self.b, &self.weights);
+        let a = constraint_matrix(&self.b);
+        if let Some(solver) = self.solver.as_mut() {
+            if solver.update_P(&p).is_err() || solver.update_A(&a).is_err() {
+                self.solver = None;
+            }
+        }
     }
 
     /// The fuel weight k of eq. 2.41.
@@ -223,6 +240,11 @@ impl QpAllocator {
 impl Allocator for QpAllocator {
     fn method(&self) -> Method {
         Method::Qp
+    }
+
+    fn update_geometry(&mut self, geometry: &Geometry) {
+        self.qp.set_matrix(&geometry.b);
+        self.fallback.update_geometry(geometry);
     }
 
     fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {

@@ -105,7 +105,7 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
     let write_err = |e: std::io::Error| format!("{}: {e}", args.output.display());
     writeln!(out, "{}", header.join(",")).map_err(write_err)?;
     for w in &wrenches {
-        geometry.command_to_geometry(w, &mut rhs);
+        geometry.command_to_allocation(w, &mut rhs);
         let start = Instant::now();
         allocator.allocate(&rhs, &available, &mut allocation);
         let solve_us = start.elapsed().as_secs_f64() * 1e6;
