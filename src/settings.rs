@@ -93,9 +93,9 @@ pub struct ThrForceMappingSettings {
     /// off the request, all forces are scaled down so that none exceeds u_max. Default 0: scale
     /// whenever saturation turns the torque at all; a value above pi never scales.
     pub ang_err_thresh: f64,
-    /// epsilon (memo eqs. 22-25): the smallest determinant of [CD][CD]^T that is inverted (else
-    /// all forces are zero), also the smallest control-axis and torque norm used. Default
-    /// 0.000515, the memo's value for a mean thruster distance of 1.3 m and alpha = 1 deg.
+    /// epsilon (memo eqs. 22-25), in [0, 1): the smallest determinant of [CD][CD]^T that is
+    /// inverted (else all forces are zero), also the smallest control-axis and torque norm used.
+    /// Default 0.000515, the memo's value for a mean thruster distance of 1.3 m and alpha = 1 deg.
     pub epsilon: f64,
 }
 
@@ -134,7 +134,17 @@ impl ThrForceMappingSettings {
             });
         }
         non_negative("ang_err_thresh", self.ang_err_thresh)?;
-        non_negative("epsilon", self.epsilon)
+        non_negative("epsilon", self.epsilon)?;
+        if self.epsilon >= 1.0 {
+            return Err(SettingsError::Invalid {
+                name: "epsilon",
+                value: self.epsilon,
+                reason: "must be < 1: the module counts only control axes whose norm (1) exceeds \
+                         epsilon, and refuses to run without one"
+                    .into(),
+            });
+        }
+        Ok(())
     }
 
     /// 1 to 3 leading unit rows, mutually orthogonal, the rest exactly zero.

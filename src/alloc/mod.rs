@@ -10,7 +10,8 @@
 //! - `milp`: `milp` (MILP1, eqs. 2.14-2.32), `milp_band` (MILP2, eq. 2.33), `milp_tol` (MILP3,
 //!   eq. 2.19 with tolerances);
 //! - `qp`: `qp` (eqs. 2.41-2.42), also the sign-preserving fallback of LP and MILP methods
-//!   outside the controllability envelope.
+//!   outside the controllability envelope;
+//! - `thr_force_mapping`: Basilisk's thrForceMapping module (memo 000, eqs. 1-25), torques only.
 //!
 //! Every method reports an [`AllocStatus`] instead of failing, and takes a mask of available
 //! thrusters (unavailable ones get zero thrust).
@@ -19,6 +20,7 @@ pub mod lp;
 pub mod milp;
 pub mod pinv;
 pub mod qp;
+pub mod thr_force_mapping;
 
 use crate::geometry::Geometry;
 use crate::settings::{AllocSettings, SettingsError, TmfSettings};
@@ -42,11 +44,12 @@ pub enum Method {
     MilpBand,
     MilpTol,
     Qp,
+    ThrForceMapping,
 }
 
 impl Method {
     /// All methods in interface order.
-    pub const ALL: [Method; 11] = [
+    pub const ALL: [Method; 12] = [
         Method::Pinv,
         Method::PinvShift,
         Method::PinvDouble,
@@ -58,6 +61,7 @@ impl Method {
         Method::MilpBand,
         Method::MilpTol,
         Method::Qp,
+        Method::ThrForceMapping,
     ];
 
     /// The interface name (`pinv_shift`, `milp`, ...).
@@ -74,10 +78,11 @@ impl Method {
             Method::MilpBand => "milp_band",
             Method::MilpTol => "milp_tol",
             Method::Qp => "qp",
+            Method::ThrForceMapping => "thr_force_mapping",
         }
     }
 
-    /// The thesis' label (Table 2.1 rows).
+    /// The thesis' label (Table 2.1 rows); Basilisk's module name for `thr_force_mapping`.
     pub fn thesis_label(self) -> &'static str {
         match self {
             Method::Pinv => "PI",
@@ -91,6 +96,7 @@ impl Method {
             Method::MilpBand => "MILP2",
             Method::MilpTol => "MILP3",
             Method::Qp => "QP",
+            Method::ThrForceMapping => "thrForceMapping",
         }
     }
 
@@ -236,6 +242,11 @@ pub struct Allocation {
     /// solution clipped to `[0, u_max]`, including the method's own dead-zone logic where it has
     /// one (LP2 rounding, eq. 2.13; LP3 counter-thrust, eq. 2.36). Table 2.10 counts its non-zeros.
     pub u_raw: Vec<f64>,
+    /// The signed output of `thr_force_mapping`: Basilisk's thrForce (memo eqs. 10, 20), negative
+    /// values reduce an off-pulsing thruster below u_max; `u_raw` is then what tmf commands.
+    /// Zero for every other method, whose own output is `u_raw`.
+    #[serde(default)]
+    pub signed_raw: Vec<f64>,
     pub status: AllocStatus,
     /// Thrust removed or added by dead-zone handling, sum over thrusters (Table 2.6) [N].
     pub corrected: f64,
@@ -247,6 +258,7 @@ impl Allocation {
         Allocation {
             u: vec![0.0; n],
             u_raw: vec![0.0; n],
+            signed_raw: vec![0.0; n],
             status: AllocStatus::Ok,
             corrected: 0.0,
         }
@@ -256,6 +268,7 @@ impl Allocation {
     pub fn set_zero(&mut self, status: AllocStatus) {
         self.u.fill(0.0);
         self.u_raw.fill(0.0);
+        self.signed_raw.fill(0.0);
         self.status = status;
         self.corrected = 0.0;
     }
@@ -301,6 +314,7 @@ pub fn build(method: Method, ctx: &AllocContext) -> Result<Box<dyn Allocator>, S
             Box::new(milp::MilpAllocator::new(method, ctx)?)
         }
         Method::Qp => Box::new(qp::QpAllocator::new(ctx)?),
+        Method::ThrForceMapping => Box::new(thr_force_mapping::ThrForceMappingAllocator::new(ctx)?),
     })
 }
 

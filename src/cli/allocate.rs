@@ -4,7 +4,8 @@
 //! modulators such as PWPF carry their state from row to row). The output has one row per
 //! wrench: `status`, `u1..un` (assignment after dead-zone handling), `ubar1..ubarn` (mean thrust
 //! delivered over the interval after modulation, eq. 2.46), `fuel` (sum of `ubar`), `solve_us`
-//! (allocation time) and `raw1..rawn` (the method's assignment before the final dead-zone cut).
+//! (allocation time) and `raw1..rawn` (the method's assignment before the final dead-zone cut;
+//! for `thr_force_mapping` Basilisk's signed thrForce, negative for off-pulsing).
 
 use super::common::{LayoutArg, SettingsArgs};
 use clap::Args;
@@ -12,7 +13,7 @@ use nalgebra::DVector;
 use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::path::PathBuf;
 use std::time::Instant;
-use tmf::alloc::{self, AllocContext, Allocation};
+use tmf::alloc::{self, AllocContext, Allocation, Method};
 use tmf::modulate::{self, SlotPlan};
 use tmf::Wrench;
 
@@ -118,7 +119,12 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
         row.extend(ubar.iter().map(|v| format!("{v:.9}")));
         row.push(format!("{:.9}", ubar.iter().sum::<f64>()));
         row.push(format!("{solve_us:.2}"));
-        row.extend(allocation.u_raw.iter().map(|v| format!("{v:.9}")));
+        let raw = if settings.method == Method::ThrForceMapping {
+            &allocation.signed_raw
+        } else {
+            &allocation.u_raw
+        };
+        row.extend(raw.iter().map(|v| format!("{v:.9}")));
         writeln!(out, "{}", row.join(",")).map_err(write_err)?;
     }
     out.flush().map_err(write_err)?;

@@ -1,6 +1,7 @@
 //! Arguments shared by several subcommands: the layout and the TMF settings.
 
 use clap::Args;
+use tmf::settings::ThrForceMappingSettings;
 use tmf::{Geometry, Method, ModulatorKind, TmfSettings};
 
 /// `--layout NAME|FILE`.
@@ -52,6 +53,76 @@ pub struct PhysicalArgs {
     /// PWPF minimal input r_min as a fraction of u_max (eq. 2.64).
     #[arg(long, default_value_t = 0.1)]
     pub r_min: f64,
+    #[command(flatten)]
+    pub thr_force_mapping: ThrForceMappingArgs,
+}
+
+/// Settings of `--method thr_force_mapping` (Basilisk's thrForceMapping, memo 000); an option
+/// left out keeps the memo's default.
+#[derive(Debug, Args)]
+pub struct ThrForceMappingArgs {
+    /// thr_force_mapping control axes [C] (body frame): 1 to 3 orthonormal rows "x,y,z;x,y,z"
+    /// [default: 1,0,0;0,1,0;0,0,1].
+    #[arg(long, value_parser = parse_control_axes, allow_hyphen_values = true)]
+    pub control_axes: Option<[[f64; 3]; 3]>,
+    /// thr_force_mapping thrForceSign: +1 on-pulsing, -1 off-pulsing (DV thrusters) [default: 1].
+    #[arg(long, allow_negative_numbers = true)]
+    pub thr_force_sign: Option<i32>,
+    /// thr_force_mapping: run the second mapping loop on the used thrusters (use2ndLoop).
+    #[arg(long)]
+    pub use_2nd_loop: bool,
+    /// thr_force_mapping angErrThresh [rad]: scale saturated forces above this torque angle
+    /// error (0: whenever saturation turns the torque; above pi: never) [default: 0].
+    #[arg(long)]
+    pub ang_err_thresh: Option<f64>,
+    /// thr_force_mapping epsilon: smallest det([CD][CD]^T) that is inverted [default: 0.000515].
+    #[arg(long)]
+    pub epsilon: Option<f64>,
+}
+
+impl ThrForceMappingArgs {
+    /// The default settings with the given options applied (validated with the others).
+    pub fn to_settings(&self) -> ThrForceMappingSettings {
+        let mut s = ThrForceMappingSettings::default();
+        if let Some(axes) = self.control_axes {
+            s.control_axes = axes;
+        }
+        if let Some(sign) = self.thr_force_sign {
+            s.thr_force_sign = sign;
+        }
+        s.use_2nd_loop = self.use_2nd_loop;
+        if let Some(angle) = self.ang_err_thresh {
+            s.ang_err_thresh = angle;
+        }
+        if let Some(epsilon) = self.epsilon {
+            s.epsilon = epsilon;
+        }
+        s
+    }
+}
+
+/// Parses `--control-axes "1,0,0;0,1,0"`: 1 to 3 rows of 3 numbers; missing rows are zero.
+fn parse_control_axes(text: &str) -> Result<[[f64; 3]; 3], String> {
+    let rows: Vec<&str> = text.split(';').map(str::trim).collect();
+    if rows.len() > 3 {
+        return Err(format!("'{text}': give 1 to 3 axes separated by ';'"));
+    }
+    let mut axes = [[0.0; 3]; 3];
+    for (j, row) in rows.iter().enumerate() {
+        let values: Vec<&str> = row.split(',').map(str::trim).collect();
+        if values.len() != 3 {
+            return Err(format!(
+                "'{text}': axis {} '{row}' needs 3 components x,y,z",
+                j + 1
+            ));
+        }
+        for (k, value) in values.iter().enumerate() {
+            axes[j][k] = value
+                .parse()
+                .map_err(|e| format!("'{text}': axis {} component '{value}': {e}", j + 1))?;
+        }
+    }
+    Ok(axes)
 }
 
 impl PhysicalArgs {
@@ -78,6 +149,7 @@ impl PhysicalArgs {
         s.alloc.milp_tol_torque = self.milp_tol_torque;
         s.modulation.u_cut = self.u_cut;
         s.modulation.r_min = self.r_min;
+        s.alloc.thr_force_mapping = self.thr_force_mapping.to_settings();
         s.validate().map_err(|e| e.to_string())?;
         Ok(s)
     }
@@ -87,7 +159,7 @@ impl PhysicalArgs {
 #[derive(Debug, Args)]
 pub struct SettingsArgs {
     /// Allocation method: pinv, pinv_shift, pinv_double, ipi, lp, lp_round, lp_counter, milp,
-    /// milp_band, milp_tol, qp.
+    /// milp_band, milp_tol, qp, thr_force_mapping.
     #[arg(long)]
     pub method: Method,
     /// Control frequency f_ctrl [Hz] (default 10/3).

@@ -355,9 +355,9 @@ impl Model for TmfModel {
     }
 
     fn set_integer(&mut self, vr: u32, value: i32, initialized: bool) -> Result<(), AccessError> {
-        // The only settable Integer variables are the enumeration parameters.
+        // The only settable Integer variables are parameters (enumerations, thr_force_sign).
         if let Binding::Setting(setting) = self.settable(vr, "Integer", initialized)? {
-            if !setting.set_enumeration(&mut self.settings, value) {
+            if !setting.set_integer(&mut self.settings, value) {
                 return Err(self.not_an_item(vr, value));
             }
         }
@@ -365,11 +365,17 @@ impl Model for TmfModel {
     }
 
     fn set_boolean(&mut self, vr: u32, value: bool, initialized: bool) -> Result<(), AccessError> {
-        if let Binding::Available(i) = self.settable(vr, "Boolean", initialized)? {
-            self.available[i] = value;
-            if let Some(tmf) = &mut self.tmf {
-                tmf.set_available(i, value);
+        match self.settable(vr, "Boolean", initialized)? {
+            Binding::Available(i) => {
+                self.available[i] = value;
+                if let Some(tmf) = &mut self.tmf {
+                    tmf.set_available(i, value);
+                }
             }
+            Binding::Setting(setting) => {
+                setting.set_boolean(&mut self.settings, value);
+            }
+            _ => {}
         }
         Ok(())
     }
@@ -439,16 +445,11 @@ impl TmfModel {
         let mut settings = TmfSettings::default();
         for (setting, bits) in all.into_iter().zip(&state.settings) {
             let value = f64::from_bits(*bits);
-            match setting {
-                Setting::Allocator | Setting::Modulator => {
-                    if !setting.set_enumeration(&mut settings, value as i32) {
-                        return Err(format!(
-                            "{} = {value} in the state is invalid",
-                            setting.name()
-                        ));
-                    }
-                }
-                _ => setting.set_real(&mut settings, value),
+            if !setting.set_value(&mut settings, value) {
+                return Err(format!(
+                    "{} = {value} in the state is invalid",
+                    setting.name()
+                ));
             }
         }
         Ok(settings)
@@ -497,10 +498,10 @@ mod tests {
         let wrong = model.get_integer(fx).unwrap_err().to_string();
         assert!(wrong.contains("'Fx'") && wrong.contains("Real"), "{wrong}");
         let item = model
-            .set_integer(allocator, 12, false)
+            .set_integer(allocator, 13, false)
             .unwrap_err()
             .to_string();
-        assert!(item.contains("allocator") && item.contains("12"), "{item}");
+        assert!(item.contains("allocator") && item.contains("13"), "{item}");
         assert!(matches!(
             model.get_real(100_000),
             Err(AccessError::UnknownValueReference(100_000))

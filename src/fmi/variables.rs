@@ -5,7 +5,9 @@
 //!
 //! Layout of the table (value reference = position in the table):
 //! 1. parameters (`u_max`, `t_mib`, `f_ctrl`, `f_pwm`, `allocator`, `modulator` and the weights
-//!    and tuning values of [`TmfSettings`]), causality `parameter`, variability `fixed`;
+//!    and tuning values of [`TmfSettings`], then the `thr_force_mapping` settings: the 3 x 3
+//!    `control_axes[j,k]`, `thr_force_sign`, `use_2nd_loop`, `ang_err_thresh`, `epsilon`),
+//!    causality `parameter`, variability `fixed`;
 //! 2. the commanded wrench `Fx .. Tz` (inputs, body frame);
 //! 3. the scalar outputs (`applied_*`, `planned_*`, `fuel`, `n_on`, `valve_openings`, `status`,
 //!    `solve_time_us`);
@@ -70,12 +72,7 @@ impl EnumType {
         match self {
             EnumType::Allocator => Method::ALL
                 .iter()
-                .map(|m| {
-                    (
-                        m.name(),
-                        format!("{} of thesis section 2.3", m.thesis_label()),
-                    )
-                })
+                .map(|m| (m.name(), allocator_description(*m)))
                 .collect(),
             EnumType::Modulator => ModulatorKind::ALL
                 .iter()
@@ -90,6 +87,15 @@ impl EnumType {
             EnumType::Allocator => Method::ALL.len() as i32,
             EnumType::Modulator => ModulatorKind::ALL.len() as i32,
         }
+    }
+}
+
+fn allocator_description(method: Method) -> String {
+    match method {
+        Method::ThrForceMapping => {
+            "Basilisk's thrForceMapping (memo 000): torque only, the force is ignored".into()
+        }
+        _ => format!("{} of thesis section 2.3", method.thesis_label()),
     }
 }
 
@@ -172,7 +178,17 @@ pub enum Setting {
     CNumFraction,
     UCut,
     RMin,
+    /// Entry `(axis j, body component k)` of the `thr_force_mapping` control axes [C] (memo
+    /// eq. 1), both 0..3.
+    ControlAxis(usize, usize),
+    ThrForceSign,
+    Use2ndLoop,
+    AngErrThresh,
+    Epsilon,
 }
+
+/// Body components of a control axis in parameter descriptions.
+const COMPONENTS: [&str; 3] = ["x", "y", "z"];
 
 impl Setting {
     /// Every parameter in table order.
@@ -196,6 +212,13 @@ impl Setting {
             Setting::UCut,
             Setting::RMin,
         ]);
+        all.extend((0..9).map(|e| Setting::ControlAxis(e / 3, e % 3)));
+        all.extend([
+            Setting::ThrForceSign,
+            Setting::Use2ndLoop,
+            Setting::AngErrThresh,
+            Setting::Epsilon,
+        ]);
         all
     }
 
@@ -217,6 +240,11 @@ impl Setting {
             Setting::CNumFraction => "c_num_fraction".into(),
             Setting::UCut => "u_cut".into(),
             Setting::RMin => "r_min".into(),
+            Setting::ControlAxis(j, k) => format!("control_axes[{},{}]", j + 1, k + 1),
+            Setting::ThrForceSign => "thr_force_sign".into(),
+            Setting::Use2ndLoop => "use_2nd_loop".into(),
+            Setting::AngErrThresh => "ang_err_thresh".into(),
+            Setting::Epsilon => "epsilon".into(),
         }
     }
 
@@ -224,6 +252,8 @@ impl Setting {
         match self {
             Setting::Allocator => VarType::Enumeration(EnumType::Allocator),
             Setting::Modulator => VarType::Enumeration(EnumType::Modulator),
+            Setting::ThrForceSign => VarType::Integer,
+            Setting::Use2ndLoop => VarType::Boolean,
             _ => VarType::Real,
         }
     }
@@ -234,6 +264,7 @@ impl Setting {
             Setting::MilpTolTorque => Some("N.m"),
             Setting::TMib => Some("s"),
             Setting::FCtrl | Setting::FPwm => Some("Hz"),
+            Setting::AngErrThresh => Some("rad"),
             _ => None,
         }
     }
@@ -260,6 +291,30 @@ impl Setting {
             }
             Setting::UCut => "Bang-bang cut-off u_cut (eq. 2.49)".into(),
             Setting::RMin => "PWPF minimal input r_min as a fraction of u_max (eq. 2.64)".into(),
+            Setting::ControlAxis(j, k) => format!(
+                "thr_force_mapping control axis {} ([C] row {}, memo eq. 1), body {} component; \
+                 unit orthogonal rows first, unused rows zero",
+                j + 1,
+                j + 1,
+                COMPONENTS[k]
+            ),
+            Setting::ThrForceSign => {
+                "thr_force_mapping thrForceSign: +1 on-pulsing, -1 off-pulsing (memo section 1.4)"
+                    .into()
+            }
+            Setting::Use2ndLoop => {
+                "thr_force_mapping use2ndLoop: map again onto the used thrusters (memo section 1.3)"
+                    .into()
+            }
+            Setting::AngErrThresh => {
+                "thr_force_mapping angErrThresh: torque angle error above which saturated forces \
+                 are scaled (memo section 1.5)"
+                    .into()
+            }
+            Setting::Epsilon => {
+                "thr_force_mapping epsilon: smallest det([CD][CD]^T) inverted (memo eqs. 22-25)"
+                    .into()
+            }
         }
     }
 
@@ -282,6 +337,11 @@ impl Setting {
             Setting::CNumFraction => s.alloc.c_num_fraction,
             Setting::UCut => s.modulation.u_cut,
             Setting::RMin => s.modulation.r_min,
+            Setting::ControlAxis(j, k) => s.alloc.thr_force_mapping.control_axes[j][k],
+            Setting::ThrForceSign => f64::from(s.alloc.thr_force_mapping.thr_force_sign),
+            Setting::Use2ndLoop => f64::from(u8::from(s.alloc.thr_force_mapping.use_2nd_loop)),
+            Setting::AngErrThresh => s.alloc.thr_force_mapping.ang_err_thresh,
+            Setting::Epsilon => s.alloc.thr_force_mapping.epsilon,
         }
     }
 
@@ -293,7 +353,10 @@ impl Setting {
             Setting::TMib => s.t_mib = value,
             Setting::FCtrl => s.f_ctrl = value,
             Setting::FPwm => s.f_pwm = value,
-            Setting::Allocator | Setting::Modulator => {}
+            Setting::Allocator
+            | Setting::Modulator
+            | Setting::ThrForceSign
+            | Setting::Use2ndLoop => {}
             Setting::K1 => s.alloc.k1 = value,
             Setting::K2 => s.alloc.k2 = value,
             Setting::QpK => s.alloc.qp_k = value,
@@ -303,6 +366,49 @@ impl Setting {
             Setting::CNumFraction => s.alloc.c_num_fraction = value,
             Setting::UCut => s.modulation.u_cut = value,
             Setting::RMin => s.modulation.r_min = value,
+            Setting::ControlAxis(j, k) => s.alloc.thr_force_mapping.control_axes[j][k] = value,
+            Setting::AngErrThresh => s.alloc.thr_force_mapping.ang_err_thresh = value,
+            Setting::Epsilon => s.alloc.thr_force_mapping.epsilon = value,
+        }
+    }
+
+    /// Stores an Integer setting (an enumeration item value or `thr_force_sign`; the sign is
+    /// range-checked by [`TmfSettings::validate`]); `false` when it is not an Integer setting or
+    /// not an enumeration item.
+    pub fn set_integer(self, s: &mut TmfSettings, value: i32) -> bool {
+        match self {
+            Setting::ThrForceSign => {
+                s.alloc.thr_force_mapping.thr_force_sign = value;
+                true
+            }
+            _ => self.set_enumeration(s, value),
+        }
+    }
+
+    /// Stores a Boolean setting; `false` when it is not one.
+    pub fn set_boolean(self, s: &mut TmfSettings, value: bool) -> bool {
+        match self {
+            Setting::Use2ndLoop => {
+                s.alloc.thr_force_mapping.use_2nd_loop = value;
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// The inverse of [`Setting::value`] (restoring a saved state); `false` for a value that
+    /// is not one of the setting's type.
+    pub fn set_value(self, s: &mut TmfSettings, value: f64) -> bool {
+        match self.var_type() {
+            VarType::Real => {
+                self.set_real(s, value);
+                true
+            }
+            VarType::Boolean => self.set_boolean(s, value != 0.0),
+            VarType::Integer | VarType::Enumeration(_) => {
+                let integer = value as i32;
+                f64::from(integer) == value && self.set_integer(s, integer)
+            }
         }
     }
 
@@ -368,13 +474,14 @@ pub struct Variable {
 }
 
 /// Unit definitions `(name, kg, m, s exponents, factor)` for every unit the table uses.
-pub const UNITS: [(&str, i32, i32, i32, f64); 6] = [
+pub const UNITS: [(&str, i32, i32, i32, f64); 7] = [
     ("N", 1, 1, -2, 1.0),
     ("N.m", 1, 2, -2, 1.0),
     ("N.s", 1, 1, -1, 1.0),
     ("s", 0, 0, 1, 1.0),
     ("Hz", 0, 0, -1, 1.0),
     ("us", 0, 0, 1, 1e-6),
+    ("rad", 0, 0, 0, 1.0),
 ];
 
 /// The variables of an FMU for a layout with the given thruster names.
@@ -430,6 +537,7 @@ impl VariableTable {
             let var_type = setting.var_type();
             let start = match var_type {
                 VarType::Real => Start::Real(setting.value(&defaults)),
+                VarType::Boolean => Start::Boolean(setting.value(&defaults) != 0.0),
                 _ => Start::Integer(setting.value(&defaults) as i32),
             };
             self.push(Variable {
@@ -666,8 +774,10 @@ mod tests {
         assert_eq!(s.method, Method::Pinv);
         assert!(Setting::Allocator.set_enumeration(&mut s, 11));
         assert_eq!(s.method, Method::Qp);
+        assert!(Setting::Allocator.set_enumeration(&mut s, 12));
+        assert_eq!(s.method, Method::ThrForceMapping);
         assert!(!Setting::Allocator.set_enumeration(&mut s, 0));
-        assert!(!Setting::Allocator.set_enumeration(&mut s, 12));
+        assert!(!Setting::Allocator.set_enumeration(&mut s, 13));
         assert!(!Setting::Modulator.set_enumeration(&mut s, 6));
         assert!(Setting::Modulator.set_enumeration(&mut s, 5));
         assert_eq!(s.modulator, ModulatorKind::SigmaDelta);

@@ -35,7 +35,7 @@ N_MIB = 5  # ceil(t_mib f_pwm)
 #: Enumeration values (1-based, in interface order).
 ALLOCATORS = [
     "pinv", "pinv_shift", "pinv_double", "ipi", "lp", "lp_round", "lp_counter",
-    "milp", "milp_band", "milp_tol", "qp",
+    "milp", "milp_band", "milp_tol", "qp", "thr_force_mapping",
 ]
 MODULATORS = ["ideal", "bang_bang", "pwm", "pwpf", "sigma_delta"]
 AXES = ["Fx", "Fy", "Fz", "Tx", "Ty", "Tz"]

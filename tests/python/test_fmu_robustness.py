@@ -104,7 +104,7 @@ def test_invalid_parameters_fail_exit_initialization_naming_them(new_fmu, parame
 
 def test_enumeration_values_outside_the_items_are_rejected_when_set(new_fmu):
     fmu = new_fmu()
-    for name, value in [("allocator", 0), ("allocator", 12), ("modulator", 6)]:
+    for name, value in [("allocator", 0), ("allocator", 13), ("modulator", 6)]:
         with pytest.raises(FMICallException):
             fmu.set(name, value)
         assert name in fmu.errors()[-1] and str(value) in fmu.errors()[-1]

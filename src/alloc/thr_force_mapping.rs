@@ -1,0 +1,523 @@
+//! `thr_force_mapping`: Basilisk's `thrForceMapping` module (memo 000, "Algorithms to map desired
+//! torque vector onto a set of thrusters", H. Schaub, rev. 2.1), step by step, so that a Basilisk
+//! user gets the forces the module gives (checked against the real module to 1e-9 N,
+//! `tests/thr_force_mapping.rs`).
+//!
+//! The method maps only the **torque** part of the command; the force part is ignored, as in
+//! Basilisk. Per control tick, with `D = [d_1 .. d_N]`, `d_i = (r_i - r_COM) x g_i` the body-frame
+//! torque arms about the centre of mass (eqs. 4-7, taken from the torque rows of
+//! [`Geometry::b_body`], so a run-time centre-of-mass move works) and `F_max = u_max`:
+//!
+//! 1. off-pulsing (`thr_force_sign = -1`) only: `L_r <- L_r - sum_i F_max d_i`, the torque the
+//!    nominally open thrusters already produce (the module's `Lr_offset`; not in the memo);
+//! 2. `L_bar = [C] L_r` with the control axes as rows of `[C]` and zero rows for unused axes
+//!    (eqs. 11-12; in control-axis coordinates, not the body-frame `[C]^T [C] L_r` of eq. 2);
+//! 3. minimum-norm force `F = [CD]^T [M]^-1 L_bar`, `[CD] = [C][D]` (eqs. 13-15), where
+//!    `[M] = [CD][CD]^T` on the `N_c x N_c` block and the identity elsewhere (eq. 15); when
+//!    `det [M] <= epsilon` (eqs. 22-23) the inverse is taken as zero, so all forces are zero;
+//! 4. on-pulsing only: `F <- F - min(0, min F)` (eq. 10, see the differences below);
+//! 5. off-pulsing, or on-pulsing with `use_2nd_loop`: the thrusters with `s_F F_i > 0` (eq. 16)
+//!    form `[D_bar]` (eqs. 17-19), step 3 is repeated on them (eq. 20, resp. eq. 23) and, for
+//!    on-pulsing, step 4 on the result; all other thrusters get zero;
+//! 6. saturation (section 1.5): the angle `theta` between `L_bar` and the torque `sum_i
+//!    sat(F_i) d_i` of the forces clipped to `|F_i| <= F_max` (eq. 21); if `theta >
+//!    ang_err_thresh` and some `|F_i| > F_max`, all `F_i` are scaled by `F_max / max |F_i|`.
+//!
+//! The output `F` is the module's `thrForce` ([`Allocation::signed_raw`]); tmf commands
+//! `u_i = clip(F_i, 0, u_max)` for on-pulsing and `u_i = clip(u_max + F_i, 0, u_max)` for
+//! off-pulsing thrusters, whose nominal state is on ([`Allocation::u`] = [`Allocation::u_raw`]; no
+//! dead-zone cut, the modulators handle short pulses). An unavailable thruster is left out as if
+//! it were not installed (also from the off-pulsing offset of step 1) and gets exactly zero.
+//!
+//! The arithmetic follows the module's C code operation by operation (the same sums in the same
+//! order, the adjugate 3 x 3 inverse, multiplication by reciprocals), because steps 4-6 are
+//! discontinuous: a force that rounds to `+1e-17` instead of `0` changes the second loop.
+//!
+//! # Where the memo and the module differ (the module is the reference)
+//! - **Scalar/vector slip, eqs. 22-25.** The memo calls the guarded quantity "a scalar value"
+//!   `D_2 = det([D][D]^T)` and sizes epsilon with `d_i / r_bar > sin(alpha)`, `epsilon ~ d_i^2`,
+//!   treating the vector `d_i` of eq. 6 as a scalar. The module compares `det([CD][CD]^T)` of
+//!   the `N_c x N_c` block with epsilon, a quantity of unit m^(2 N_c): `sin^2(alpha) r_bar^2` is
+//!   only the right scale for one control axis. With 3 axes on the 8-thruster RCS layout the
+//!   determinant is about 1e2 m^6 and with the memo's epsilon = 0.000515 a layout would have to
+//!   be degenerate by 20 orders of magnitude before the guard acts.
+//! - **Dangling reference.** Section 1.5 cites "the common 8-thruster solution used in section
+//!   ??"; the memo has no such section. The 8-thruster RCS layout of the module's unit test is
+//!   meant (`tests/data/thr_force_mapping/`, layout `rcs8`).
+//! - **Off-pulsing with an offset centre of mass vs eq. 8.** Eq. 8 asks `[D] F = L_bar`. With
+//!   `thr_force_sign = -1` the module maps `L_r - sum_i F_max d_i` (step 1) instead, so that the
+//!   delivered torque `[D](F_max 1 + F)` of the nominally open thrusters plus the correction meets
+//!   the request. With the centre of mass on the thrust axis the offset is zero and both agree;
+//!   with an offset centre of mass `[D] F != L_bar` (the case is in the tests).
+//! - **Eq. 10** subtracts `min(F)` unconditionally; the module subtracts only a negative minimum,
+//!   so an all-positive solution (possible when the all-ones vector is not in the null space of
+//!   `[D]`, e.g. with an offset centre of mass) keeps its torque.
+//! - **Eq. 21 frames.** The memo compares two body-frame vectors; the module compares `L_bar`
+//!   in control-axis coordinates with the body-frame torque, so with control axes other than the
+//!   body axes the angle (and so the scaling decision) differs from eq. 21.
+//! - **Defaults.** The memo gives angErrThresh = 0 ("scaling on by default") and the epsilon
+//!   example 0.000515 (1.3 m, 1 deg); the module's own fields start at zero. tmf uses the memo's
+//!   values. Sections 2-3 of the memo describe a reaction-wheel null-motion module (copied text).
+
+use super::{AllocContext, AllocStatus, Allocation, Allocator, Method};
+use crate::geometry::Geometry;
+use crate::settings::{SettingsError, ThrForceMappingSettings};
+use nalgebra::{DMatrix, DVector};
+
+/// Basilisk's `DB0_EPS`: below this a norm or determinant counts as zero (`linearAlgebra.h`).
+const DB0_EPS: f64 = 1e-30;
+
+type Vec3 = [f64; 3];
+type Mat3 = [[f64; 3]; 3];
+
+/// The control frame `[C]` as the module's `Reset` sets it up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ControlFrame {
+    /// Rows: the normalised control axes, zero beyond `n_axes` (eq. 11).
+    c: Mat3,
+    /// N_c: leading axes whose norm exceeds epsilon.
+    n_axes: usize,
+    epsilon: f64,
+}
+
+impl ControlFrame {
+    /// `Reset_thrForceMapping`: count the leading axes with norm above epsilon, normalise them.
+    fn new(settings: &ThrForceMappingSettings) -> ControlFrame {
+        let mut c = [[0.0; 3]; 3];
+        let mut n_axes = 0;
+        for axis in &settings.control_axes {
+            if norm(axis) > settings.epsilon {
+                c[n_axes] = normalize(axis);
+                n_axes += 1;
+            } else {
+                break;
+            }
+        }
+        ControlFrame {
+            c,
+            n_axes,
+            epsilon: settings.epsilon,
+        }
+    }
+
+    /// `[C] v` (eq. 12).
+    fn project(&self, v: &Vec3) -> Vec3 {
+        mat_vec(&self.c, v)
+    }
+
+    /// `findMinimumNormForce` (eqs. 13-15, 20, 23): `f[k] = ([CD]^T [M]^-1 l_bar)_k` over the
+    /// thrusters `columns` (`cd` is a workspace of at least `columns.len()` entries).
+    fn minimum_norm_force(
+        &self,
+        arms: &[Vec3],
+        columns: &[usize],
+        l_bar: &Vec3,
+        cd: &mut [Vec3],
+        f: &mut [f64],
+    ) {
+        for (k, &i) in columns.iter().enumerate() {
+            // mMultM(C, D): column k of [C][D], the torque arm in control-axis coordinates.
+            cd[k] = self.project(&arms[i]);
+        }
+        let cd = &cd[..columns.len()];
+        let mut m = IDENTITY;
+        for i in 0..self.n_axes {
+            for j in 0..self.n_axes {
+                let mut sum = 0.0;
+                for column in cd {
+                    sum += column[i] * column[j];
+                }
+                m[i][j] = sum;
+            }
+        }
+        let m_inv = if determinant(&m) > self.epsilon {
+            inverse(&m)
+        } else {
+            [[0.0; 3]; 3]
+        };
+        let y = mat_vec(&m_inv, l_bar);
+        for (fk, column) in f.iter_mut().zip(cd) {
+            // mtMultV(CD, y)
+            *fk = 0.0 + column[0] * y[0] + column[1] * y[1] + column[2] * y[2];
+        }
+    }
+}
+
+/// The thrForceMapping algorithm on a fixed set of torque arms, without the tmf plumbing: what
+/// the module's `Update` computes. Allocation-free after construction.
+#[derive(Debug, Clone)]
+pub struct ThrForceMapping {
+    frame: ControlFrame,
+    /// s_F: +1 on-pulsing, -1 off-pulsing.
+    sign: f64,
+    use_2nd_loop: bool,
+    ang_err_thresh: f64,
+    /// F_max of every thruster [N].
+    f_max: f64,
+    /// d_i (eq. 6) about the centre of mass, body frame, per newton.
+    arms: Vec<Vec3>,
+    /// Available thrusters in column order (the module's thruster list).
+    installed: Vec<usize>,
+    /// Thrusters of the second loop (t_used of eq. 16, as indices).
+    used: Vec<usize>,
+    /// Loop forces over `installed` resp. `used`.
+    first: Vec<f64>,
+    second: Vec<f64>,
+    cd: Vec<Vec3>,
+    /// outTorqAngErr of the last call [rad].
+    angle_error: f64,
+}
+
+impl ThrForceMapping {
+    /// The mapping for torque arms `arms[i] = d_i` [m] (eq. 6) and maximum thrust `f_max` [N].
+    /// The settings must be valid ([`ThrForceMappingSettings::validate`]).
+    pub fn new(arms: Vec<Vec3>, f_max: f64, settings: &ThrForceMappingSettings) -> Self {
+        let n = arms.len();
+        ThrForceMapping {
+            frame: ControlFrame::new(settings),
+            sign: f64::from(settings.thr_force_sign.signum()),
+            use_2nd_loop: settings.use_2nd_loop,
+            ang_err_thresh: settings.ang_err_thresh,
+            f_max,
+            arms,
+            installed: Vec::with_capacity(n),
+            used: Vec::with_capacity(n),
+            first: vec![0.0; n],
+            second: vec![0.0; n],
+            cd: vec![[0.0; 3]; n],
+            angle_error: 0.0,
+        }
+    }
+
+    /// Number of thrusters.
+    pub fn n(&self) -> usize {
+        self.arms.len()
+    }
+
+    /// N_c, the number of control axes the module uses.
+    pub fn n_control_axes(&self) -> usize {
+        self.frame.n_axes
+    }
+
+    /// Replaces the torque arms (same count; a centre-of-mass move). Allocates nothing.
+    pub fn set_arms(&mut self, arms: impl Iterator<Item = Vec3>) {
+        for (slot, arm) in self.arms.iter_mut().zip(arms) {
+            *slot = arm;
+        }
+    }
+
+    /// The angle between the mapped torque request and the torque of the final forces
+    /// (outTorqAngErr, eq. 21 as the module evaluates it) of the last [`ThrForceMapping::map`].
+    pub fn torque_angle_error(&self) -> f64 {
+        self.angle_error
+    }
+
+    /// The module's thrForce for the body-frame torque request `torque` [N m] about the centre of
+    /// mass, over the thrusters with `available[i]`; others get zero. `thr_force.len() == n`.
+    pub fn map(&mut self, torque: &Vec3, available: &[bool], thr_force: &mut [f64]) {
+        self.installed.clear();
+        self.installed
+            .extend((0..self.arms.len()).filter(|&i| available.get(i).copied().unwrap_or(false)));
+        let request = self.offset_request(torque);
+        let l_bar = self.frame.project(&request);
+        let count = self.installed.len();
+        self.frame.minimum_norm_force(
+            &self.arms,
+            &self.installed,
+            &l_bar,
+            &mut self.cd,
+            &mut self.first[..count],
+        );
+        if self.sign > 0.0 {
+            subtract_min(&mut self.first[..count]);
+        }
+        thr_force.fill(0.0);
+        if self.sign < 0.0 || self.use_2nd_loop {
+            self.second_loop(&l_bar, thr_force);
+        } else {
+            for (&i, &f) in self.installed.iter().zip(&self.first) {
+                thr_force[i] = f;
+            }
+        }
+        self.scale_if_saturated(&l_bar, thr_force);
+    }
+
+    /// Step 1: off-pulsing subtracts the torque of all thrusters at F_max (Lr_offset).
+    fn offset_request(&self, torque: &Vec3) -> Vec3 {
+        if self.sign >= 0.0 {
+            return *torque;
+        }
+        let mut offset = [0.0; 3];
+        for &i in &self.installed {
+            let local = scale(self.f_max, &self.arms[i]);
+            offset = sub(&offset, &local);
+        }
+        add(&offset, torque)
+    }
+
+    /// Step 5 (eqs. 16-20): map again onto the thrusters with `s_F F_i > 0`.
+    fn second_loop(&mut self, l_bar: &Vec3, thr_force: &mut [f64]) {
+        self.used.clear();
+        for (&i, &f) in self.installed.iter().zip(&self.first) {
+            if f * self.sign > 0.0 {
+                self.used.push(i);
+            }
+        }
+        let count = self.used.len();
+        self.frame.minimum_norm_force(
+            &self.arms,
+            &self.used,
+            l_bar,
+            &mut self.cd,
+            &mut self.second[..count],
+        );
+        if self.sign > 0.0 {
+            subtract_min(&mut self.second[..count]);
+        }
+        for (&i, &f) in self.used.iter().zip(&self.second) {
+            thr_force[i] = f;
+        }
+    }
+
+    /// Step 6 (section 1.5, eq. 21): uniform scaling into `|F_i| <= F_max`.
+    fn scale_if_saturated(&mut self, l_bar: &Vec3, thr_force: &mut [f64]) {
+        self.angle_error = self.angle_error_of(l_bar, thr_force);
+        if self.angle_error <= self.ang_err_thresh || self.f_max <= 0.0 {
+            return;
+        }
+        let mut max_fraction = 0.0;
+        for f in thr_force.iter() {
+            let fraction = f.abs() / self.f_max;
+            if fraction > max_fraction {
+                max_fraction = fraction;
+            }
+        }
+        if max_fraction > 1.0 {
+            let factor = 1.0 / max_fraction;
+            for f in thr_force.iter_mut() {
+                *f *= factor;
+            }
+            self.angle_error = self.angle_error_of(l_bar, thr_force);
+        }
+    }
+
+    /// `computeTorqueAngErr`: the angle between `l_bar` and `sum_i sat(F_i) d_i`.
+    fn angle_error_of(&self, l_bar: &Vec3, thr_force: &[f64]) -> f64 {
+        if norm(l_bar) <= self.frame.epsilon {
+            return 0.0;
+        }
+        let mut tau = [0.0; 3];
+        for &i in &self.installed {
+            let f = thr_force[i];
+            let saturated = if f.abs() < self.f_max {
+                f
+            } else {
+                self.f_max * f.abs() / f
+            };
+            tau = add(&tau, &scale(saturated, &self.arms[i]));
+        }
+        let cosine = dot(&normalize(l_bar), &normalize(&tau));
+        if cosine < 1.0 {
+            cosine.max(-1.0).acos()
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The `thr_force_mapping` allocator: [`ThrForceMapping`] on the torque rows of the command.
+pub struct ThrForceMappingAllocator {
+    mapping: ThrForceMapping,
+    /// Row of the command vector holding Tx, Ty, Tz (`None`: not a controlled axis).
+    torque_rows: [Option<usize>; 3],
+    n_rows: usize,
+    u_max: f64,
+    off_pulsing: bool,
+}
+
+impl ThrForceMappingAllocator {
+    /// Fails when the settings are invalid or the layout controls no torque axis.
+    pub fn new(ctx: &AllocContext) -> Result<Self, SettingsError> {
+        let settings = &ctx.settings.thr_force_mapping;
+        settings.validate()?;
+        let mut torque_rows = [None; 3];
+        for (row, &axis) in ctx.axes.iter().enumerate() {
+            if (3..6).contains(&axis) {
+                torque_rows[axis - 3] = Some(row);
+            }
+        }
+        if torque_rows.iter().all(Option::is_none) {
+            return Err(SettingsError::Invalid {
+                name: "axes",
+                value: ctx.axes.len() as f64,
+                reason: format!(
+                    "thr_force_mapping maps torques and layout '{}' controls none of Tx, Ty, Tz",
+                    ctx.layout
+                ),
+            });
+        }
+        Ok(ThrForceMappingAllocator {
+            mapping: ThrForceMapping::new(torque_arms(&ctx.b_body).collect(), ctx.u_max, settings),
+            torque_rows,
+            n_rows: ctx.m(),
+            u_max: ctx.u_max,
+            off_pulsing: settings.thr_force_sign < 0,
+        })
+    }
+
+    /// The underlying mapping (for its angle error).
+    pub fn mapping(&self) -> &ThrForceMapping {
+        &self.mapping
+    }
+
+    /// The body torque request: the controlled torque components of `t`, zero for the others.
+    fn torque_of(&self, t: &DVector<f64>) -> Vec3 {
+        let mut torque = [0.0; 3];
+        for (value, row) in torque.iter_mut().zip(self.torque_rows) {
+            if let Some(row) = row {
+                *value = t[row];
+            }
+        }
+        torque
+    }
+
+    /// `u = clip(F, 0, u_max)`, or `clip(u_max + F, 0, u_max)` off-pulsing; unavailable: zero.
+    fn commanded(&self, thr_force: f64, available: bool) -> f64 {
+        if !available {
+            0.0
+        } else if self.off_pulsing {
+            (self.u_max + thr_force).clamp(0.0, self.u_max)
+        } else {
+            thr_force.clamp(0.0, self.u_max)
+        }
+    }
+}
+
+/// The torque rows of `b_body` (6 x n, torques about the centre of mass): d_i of eq. 6.
+fn torque_arms(b_body: &DMatrix<f64>) -> impl Iterator<Item = Vec3> + '_ {
+    b_body
+        .column_iter()
+        .map(|column| [column[3], column[4], column[5]])
+}
+
+impl Allocator for ThrForceMappingAllocator {
+    fn method(&self) -> Method {
+        Method::ThrForceMapping
+    }
+
+    fn update_geometry(&mut self, geometry: &Geometry) {
+        if geometry.b_body.ncols() == self.mapping.n() && geometry.b_body.nrows() == 6 {
+            self.mapping.set_arms(torque_arms(&geometry.b_body));
+        }
+    }
+
+    fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {
+        let n = self.mapping.n();
+        let buffers_fit = out.u.len() == n && out.u_raw.len() == n && out.signed_raw.len() == n;
+        if t.len() != self.n_rows || available.len() != n || !buffers_fit {
+            out.set_zero(AllocStatus::InvalidInput);
+            return;
+        }
+        let torque = self.torque_of(t);
+        self.mapping.map(&torque, available, &mut out.signed_raw);
+        if out.signed_raw.iter().any(|f| !f.is_finite()) {
+            // Only an overflow of a huge finite command gets here.
+            out.set_zero(AllocStatus::SolverFallback);
+            return;
+        }
+        for ((u, &f), &on) in out.u.iter_mut().zip(&out.signed_raw).zip(available) {
+            *u = self.commanded(f, on);
+        }
+        out.u_raw.copy_from_slice(&out.u);
+        out.status = AllocStatus::Ok;
+        out.corrected = 0.0;
+    }
+}
+
+/// `substractMin`: subtract the minimum if it is negative (eq. 10 as the module does it).
+fn subtract_min(f: &mut [f64]) {
+    let mut min = 0.0;
+    for &v in f.iter() {
+        if v < min {
+            min = v;
+        }
+    }
+    for v in f.iter_mut() {
+        *v -= min;
+    }
+}
+
+const IDENTITY: Mat3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+// The 3-vector and 3 x 3 helpers below reproduce Basilisk's linearAlgebra.c operation by
+// operation (sums from 0.0 in index order, scaling by reciprocals).
+
+fn dot(a: &Vec3, b: &Vec3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn norm(a: &Vec3) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// `v3Normalize`: zero for a norm at or below `DB0_EPS`.
+fn normalize(a: &Vec3) -> Vec3 {
+    let n = norm(a);
+    if n > DB0_EPS {
+        scale(1.0 / n, a)
+    } else {
+        [0.0; 3]
+    }
+}
+
+fn scale(s: f64, a: &Vec3) -> Vec3 {
+    [s * a[0], s * a[1], s * a[2]]
+}
+
+fn add(a: &Vec3, b: &Vec3) -> Vec3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn sub(a: &Vec3, b: &Vec3) -> Vec3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// `m33MultV3`.
+fn mat_vec(m: &Mat3, v: &Vec3) -> Vec3 {
+    let row = |r: &Vec3| 0.0 + r[0] * v[0] + r[1] * v[1] + r[2] * v[2];
+    [row(&m[0]), row(&m[1]), row(&m[2])]
+}
+
+/// `m33Determinant`.
+fn determinant(m: &Mat3) -> f64 {
+    m[0][0] * m[1][1] * m[2][2] + m[0][1] * m[1][2] * m[2][0] + m[0][2] * m[1][0] * m[2][1]
+        - m[0][0] * m[1][2] * m[2][1]
+        - m[0][1] * m[1][0] * m[2][2]
+        - m[0][2] * m[1][1] * m[2][0]
+}
+
+/// `m33Inverse`: adjugate times `1 / det`; zero when `|det| <= DB0_EPS`.
+fn inverse(m: &Mat3) -> Mat3 {
+    let det = determinant(m);
+    if det.abs() <= DB0_EPS {
+        return [[0.0; 3]; 3];
+    }
+    let inv = 1.0 / det;
+    [
+        [
+            (m[1][1] * m[2][2] - m[1][2] * m[2][1]) * inv,
+            -(m[0][1] * m[2][2] - m[0][2] * m[2][1]) * inv,
+            (m[0][1] * m[1][2] - m[0][2] * m[1][1]) * inv,
+        ],
+        [
+            -(m[1][0] * m[2][2] - m[1][2] * m[2][0]) * inv,
+            (m[0][0] * m[2][2] - m[0][2] * m[2][0]) * inv,
+            -(m[0][0] * m[1][2] - m[0][2] * m[1][0]) * inv,
+        ],
+        [
+            (m[1][0] * m[2][1] - m[1][1] * m[2][0]) * inv,
+            -(m[0][0] * m[2][1] - m[0][1] * m[2][0]) * inv,
+            (m[0][0] * m[1][1] - m[0][1] * m[1][0]) * inv,
+        ],
+    ]
+}
