@@ -435,4 +435,82 @@ mod tests {
         s.f_pwm = f64::NAN;
         assert!(s.validate().unwrap_err().to_string().contains("f_pwm"));
     }
+
+    #[test]
+    fn thr_force_mapping_defaults_are_the_memo_values_and_validate() {
+        let t = ThrForceMappingSettings::default();
+        t.validate().unwrap();
+        assert_eq!(t.n_control_axes(), 3);
+        assert_eq!(
+            (t.thr_force_sign, t.use_2nd_loop, t.ang_err_thresh),
+            (1, false, 0.0)
+        );
+        assert_eq!(t.epsilon, 0.000515);
+    }
+
+    #[test]
+    fn bad_thr_force_mapping_settings_name_the_setting() {
+        let named = |t: ThrForceMappingSettings, name: &str| {
+            let mut s = TmfSettings::default();
+            s.alloc.thr_force_mapping = t;
+            let e = s.validate().unwrap_err();
+            assert!(
+                matches!(&e, SettingsError::Invalid { name: n, .. } if *n == name),
+                "{e}"
+            );
+            e.to_string()
+        };
+        let with_axes = |rows: [[f64; 3]; 3]| ThrForceMappingSettings {
+            control_axes: rows,
+            ..Default::default()
+        };
+        let zero = [0.0; 3];
+        let e = named(with_axes([zero; 3]), "control_axes");
+        assert!(e.contains("at least one"), "{e}");
+        let e = named(with_axes([[2.0, 0.0, 0.0], zero, zero]), "control_axes");
+        assert!(e.contains("axis 1") && e.contains("unit"), "{e}");
+        let e = named(
+            with_axes([[1.0, 0.0, 0.0], [0.6, 0.8, 0.0], zero]),
+            "control_axes",
+        );
+        assert!(e.contains("not orthogonal"), "{e}");
+        let e = named(
+            with_axes([[1.0, 0.0, 0.0], zero, [0.0, 0.0, 1.0]]),
+            "control_axes",
+        );
+        assert!(e.contains("axis 3 follows a zero axis"), "{e}");
+        named(
+            with_axes([[f64::NAN, 0.0, 0.0], zero, zero]),
+            "control_axes",
+        );
+        for sign in [0, 2, -2] {
+            let t = ThrForceMappingSettings {
+                thr_force_sign: sign,
+                ..Default::default()
+            };
+            assert!(named(t, "thr_force_sign").contains(&sign.to_string()));
+        }
+        for epsilon in [-1e-6, f64::NAN, 1.0, 5.0] {
+            let t = ThrForceMappingSettings {
+                epsilon,
+                ..Default::default()
+            };
+            named(t, "epsilon");
+        }
+        for angle in [-0.1, f64::INFINITY] {
+            let t = ThrForceMappingSettings {
+                ang_err_thresh: angle,
+                ..Default::default()
+            };
+            named(t, "ang_err_thresh");
+        }
+        // One or two axes, rotated, and nearly unit within the tolerance are fine.
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        with_axes([[s, s, 0.0], [0.0, 0.0, -1.0], zero])
+            .validate()
+            .unwrap();
+        with_axes([[0.0, 1.0 + 1e-9, 0.0], zero, zero])
+            .validate()
+            .unwrap();
+    }
 }

@@ -5,11 +5,14 @@
 //! examples and the cases that show where memo and module differ.
 
 use nalgebra::DVector;
+use std::alloc::{GlobalAlloc, Layout as AllocLayout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicU64, Ordering};
 use tmf::alloc::thr_force_mapping::ThrForceMappingAllocator;
 use tmf::alloc::{AllocContext, AllocStatus, Allocation, Allocator, Method};
 use tmf::config::Layout;
 use tmf::settings::ThrForceMappingSettings;
-use tmf::{Geometry, TmfSettings, Wrench};
+use tmf::{Geometry, ModulatorKind, Tmf, TmfSettings, Wrench};
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/thr_force_mapping");
 const TOLERANCE: f64 = 1e-9;
@@ -198,5 +201,304 @@ fn the_torque_angle_error_matches_the_module() {
             case.id,
             case.angle_error
         );
+    }
+}
+
+/// `sum_i F_i d_i` over the layout's torque arms about the case's centre of mass.
+fn torque_of(case: &Case, forces: &[f64]) -> [f64; 3] {
+    let geometry = geometry(case, Some(case.com));
+    let mut tau = [0.0; 3];
+    for (i, f) in forces.iter().enumerate() {
+        for (k, t) in tau.iter_mut().enumerate() {
+            *t += geometry.b_body[(3 + k, i)] * f;
+        }
+    }
+    tau
+}
+
+/// `[C] v` over the case's control axes (zero rows stay zero).
+fn on_control_axes(case: &Case, v: &[f64; 3]) -> [f64; 3] {
+    let c = &case.settings.control_axes;
+    [0, 1, 2].map(|j| c[j][0] * v[0] + c[j][1] * v[1] + c[j][2] * v[2])
+}
+
+fn unit(v: [f64; 3]) -> [f64; 3] {
+    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    v.map(|x| if n > 0.0 { x / n } else { 0.0 })
+}
+
+fn case(id: usize) -> Case {
+    cases().into_iter().find(|c| c.id == id).unwrap()
+}
+
+fn close(a: [f64; 3], b: [f64; 3], tolerance: f64) -> bool {
+    (0..3).all(|k| (a[k] - b[k]).abs() <= tolerance)
+}
+
+#[test]
+fn the_module_unit_test_grid_is_reproduced_with_its_own_checks() {
+    // test_thrForceMapping.py: 2 layouts x 4 (CoM offset, dropped thrusters, 2nd loop) x 3 axis
+    // counts x 3 saturation cases. Its checks: RCS forces are non-negative, and the torque on
+    // the control axes points along the request (plus the off-pulsing offset), to 1e-6; it
+    // skips DV with 3 axes (Tz is not controllable).
+    let grid: Vec<Case> = cases()
+        .into_iter()
+        .filter(|c| c.group == "unit_test")
+        .collect();
+    assert_eq!(grid.len(), 72);
+    for case in &grid {
+        let (out, _) = run(case, false);
+        let f = &out.signed_raw;
+        if case.settings.thr_force_sign > 0 {
+            assert!(f.iter().all(|&v| v >= 0.0), "case {}: {f:?}", case.id);
+        }
+        if case.layout == "dv6" && case.settings.n_control_axes() == 3 {
+            assert!(f.iter().all(|&v| v == 0.0), "case {}: det guard", case.id);
+            continue;
+        }
+        let mut request = case.torque;
+        if case.settings.thr_force_sign < 0 {
+            let all_on: Vec<f64> = case
+                .available
+                .iter()
+                .map(|&a| f64::from(u8::from(a)) * case.f_max)
+                .collect();
+            let offset = torque_of(case, &all_on);
+            request = [0, 1, 2].map(|k| request[k] - offset[k]);
+        }
+        let requested = unit(on_control_axes(case, &request));
+        let received = unit(on_control_axes(case, &torque_of(case, f)));
+        assert!(
+            close(requested, received, 1e-6),
+            "case {}: {requested:?} vs {received:?}",
+            case.id
+        );
+    }
+}
+
+#[test]
+fn memo_eq_8_does_not_hold_for_off_pulsing_with_an_offset_centre_of_mass() {
+    // Unit-test case 30: DV layout, CoM (0.03, 0.001, 0.02) m, control axes x and y, request
+    // (1, -0.5, 0.7) N m. Eq. 8 asks [C][D] F = [C] L_r = (1, -0.5); the module's thrForce gives
+    // (1.06, -2.3): it maps L_r - sum_i F_max d_i, so that the nominally open thrusters plus the
+    // correction, [C][D] (F_max + F), deliver the request.
+    let case = case(30);
+    assert_eq!(
+        (case.layout.as_str(), case.com),
+        ("dv6", [0.03, 0.001, 0.02])
+    );
+    let correction = on_control_axes(&case, &torque_of(&case, &case.thr_force));
+    assert!(close(correction, [1.06, -2.3, 0.0], 1e-9), "{correction:?}");
+    let delivered: Vec<f64> = case.thr_force.iter().map(|f| case.f_max + f).collect();
+    let delivered = on_control_axes(&case, &torque_of(&case, &delivered));
+    assert!(close(delivered, [1.0, -0.5, 0.0], 1e-9), "{delivered:?}");
+    // With the CoM on the thrust axis both agree (unit-test case 3: same settings, no offset).
+    let centred = self::case(3);
+    assert_eq!(centred.com, [0.0; 3]);
+    let correction = on_control_axes(&centred, &torque_of(&centred, &centred.thr_force));
+    assert!(close(correction, [1.0, -0.5, 0.0], 1e-9), "{correction:?}");
+}
+
+#[test]
+fn memo_eq_10_would_subtract_a_positive_minimum_the_module_keeps() {
+    // Unit-test case 51: RCS, thruster 8 dropped, second loop, 3 axes, request (1, -0.5, 0.7).
+    // The second loop maps onto thrusters 1, 3, 4, 5, 6; its forces are all positive and the
+    // module subtracts only a negative minimum, so [D] F = L_r. Eq. 10 taken literally,
+    // F <- F - min(F) over those thrusters, would remove 0.279 N from each and leave only
+    // (0, 0, 0.47) N m.
+    let case = case(51);
+    let used: Vec<usize> = (0..8).filter(|&i| case.thr_force[i] > 0.0).collect();
+    assert_eq!(used, [0, 2, 3, 4, 5]);
+    let tau = torque_of(&case, &case.thr_force);
+    assert!(close(tau, case.torque, 1e-9), "{tau:?}");
+    let min = used
+        .iter()
+        .map(|&i| case.thr_force[i])
+        .fold(f64::INFINITY, f64::min);
+    assert!((min - 0.279_220_4).abs() < 1e-6, "{min}");
+    let literal: Vec<f64> = (0..8)
+        .map(|i| {
+            if used.contains(&i) {
+                case.thr_force[i] - min
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let tau = torque_of(&case, &literal);
+    assert!(close(tau, [0.0, 0.0, 0.4695], 1e-4), "{tau:?}");
+}
+
+#[test]
+fn the_module_measures_the_eq_21_angle_in_control_axis_coordinates() {
+    // Random case 104: RCS, control axes (z, x, y), angErrThresh 40 deg, saturating request.
+    // Eq. 21 compares body-frame vectors: the clipped forces turn the torque by 7.9 deg, below
+    // the threshold, so the memo would not scale. The module compares [C] L_r (components
+    // along z, x, y) with the body-frame torque, finds an angle above 40 deg and scales all
+    // forces so that the largest is F_max.
+    let case = case(104);
+    assert_eq!(
+        case.settings.control_axes,
+        [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+    );
+    let mut unscaled = case.clone();
+    unscaled.settings.ang_err_thresh = 4.0; // > pi: never scale
+    let (raw, _) = run(&unscaled, false);
+    let largest = case.thr_force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+    assert!(
+        (largest - case.f_max).abs() < 1e-12,
+        "module scaled to F_max"
+    );
+    let factor = case.f_max / raw.signed_raw.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+    assert!(factor < 1.0);
+    for (scaled, unscaled) in case.thr_force.iter().zip(&raw.signed_raw) {
+        assert!((scaled - factor * unscaled).abs() < 1e-9);
+    }
+    let clipped: Vec<f64> = raw
+        .signed_raw
+        .iter()
+        .map(|f| f.clamp(-case.f_max, case.f_max))
+        .collect();
+    let tau = torque_of(&case, &clipped);
+    let c = &case.settings.control_axes;
+    let l_bar_body = {
+        let l = on_control_axes(&case, &case.torque);
+        [0, 1, 2].map(|k| (0..3).map(|j| c[j][k] * l[j]).sum::<f64>())
+    };
+    let cosine: f64 = (0..3).map(|k| unit(tau)[k] * unit(l_bar_body)[k]).sum();
+    let eq_21 = cosine.min(1.0).acos();
+    assert!(
+        (eq_21.to_degrees() - 7.94).abs() < 0.01 && eq_21 < case.settings.ang_err_thresh,
+        "{}",
+        eq_21.to_degrees()
+    );
+}
+
+#[test]
+fn the_epsilon_guard_has_the_unit_of_the_determinant_not_of_d_i_squared() {
+    // Eqs. 22-25 size epsilon as sin^2(alpha) r_bar^2, the square of one arm; the module
+    // compares det([CD][CD]^T), of unit m^(2 N_c). On the 8-thruster RCS layout that is
+    // 12.8 m^2, 164.5 m^4 and 896.9 m^6 for 1, 2 and 3 body axes.
+    let rcs = Geometry::load(&format!("{DATA}/rcs8.json")).unwrap();
+    let arms = rcs.b_body.rows(3, 3).into_owned();
+    for (n_axes, expected) in [(1, 12.826_425_96), (2, 164.517_202_9), (3, 896.882_312_4)] {
+        let d = arms.rows(0, n_axes).into_owned();
+        let det = (&d * d.transpose()).determinant();
+        assert!((det - expected).abs() < 1e-6 * expected, "{n_axes}: {det}");
+    }
+    // Near-singular DV cases: an axis tilted 2.956 deg from the thrust axis gives forces with one
+    // control axis (case 703), none when y is controlled too (case 719; the second loop's subset
+    // falls below epsilon); the tilt the guard tolerates depends on N_c and the thruster set.
+    let (one, two) = (case(703), case(719));
+    assert_eq!(one.settings.control_axes[0], two.settings.control_axes[0]);
+    assert!(one.thr_force.iter().any(|&f| f != 0.0));
+    assert!(two.thr_force.iter().all(|&f| f == 0.0));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Counting allocator: counts allocations of the current thread while it is armed.
+
+struct CountingAllocator;
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+static COUNTED_ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
+
+fn count_if_armed() {
+    if COUNTING.try_with(|c| c.get()).unwrap_or(false) {
+        COUNTED_ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: AllocLayout) -> *mut u8 {
+        count_if_armed();
+        System.alloc(layout)
+    }
+    unsafe fn alloc_zeroed(&self, layout: AllocLayout) -> *mut u8 {
+        count_if_armed();
+        System.alloc_zeroed(layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: AllocLayout, new_size: usize) -> *mut u8 {
+        count_if_armed();
+        System.realloc(ptr, layout, new_size)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: AllocLayout) {
+        System.dealloc(ptr, layout)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAllocator = CountingAllocator;
+
+fn allocations_during(f: impl FnOnce()) -> u64 {
+    let before = COUNTED_ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
+    f();
+    COUNTING.with(|c| c.set(false));
+    COUNTED_ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn solving_and_moving_the_centre_of_mass_allocate_nothing() {
+    let probe = allocations_during(|| {
+        std::hint::black_box(Vec::<u8>::with_capacity(16));
+    });
+    assert_eq!(probe, 1, "the counting allocator must see allocations");
+    for id in [30, 51, 104, 574] {
+        let case = case(id);
+        let settings = settings_of(&case);
+        let mut geometry = geometry(&case, None);
+        let ctx = AllocContext::new(&geometry, &settings);
+        let mut allocator = tmf::alloc::build(Method::ThrForceMapping, &ctx).unwrap();
+        let mut t = DVector::zeros(geometry.n_axes());
+        geometry.command_to_allocation(&command(&case), &mut t);
+        let mut out = Allocation::new(geometry.n_thrusters());
+        let all = vec![true; geometry.n_thrusters()];
+        allocator.allocate(&t, &all, &mut out);
+        let counted = allocations_during(|| {
+            for k in 0..20 {
+                geometry.set_center_of_mass([0.001 * k as f64, -0.002, 0.01]);
+                allocator.update_geometry(&geometry);
+                allocator.allocate(&t, &case.available, &mut out);
+                allocator.allocate(&t, &all, &mut out);
+            }
+            geometry.set_center_of_mass(case.com);
+            allocator.update_geometry(&geometry);
+            allocator.allocate(&t, &case.available, &mut out);
+        });
+        assert_eq!(counted, 0, "case {id}: {counted} allocations");
+        for (ours, theirs) in out.signed_raw.iter().zip(&case.thr_force) {
+            assert!((ours - theirs).abs() <= TOLERANCE, "case {id}");
+        }
+    }
+}
+
+#[test]
+fn the_pipeline_runs_thr_force_mapping_with_every_modulator_without_allocating() {
+    let case = case(574);
+    for modulator in ModulatorKind::ALL {
+        let mut settings = settings_of(&case);
+        settings.modulator = modulator;
+        let mut tmf = Tmf::new(geometry(&case, Some(case.com)), settings).unwrap();
+        for (i, &on) in case.available.iter().enumerate() {
+            tmf.set_available(i, on);
+        }
+        tmf.set_command(&command(&case));
+        tmf.advance_to(0.01).unwrap();
+        let counted = allocations_during(|| {
+            tmf.advance_to(3.0).unwrap();
+        });
+        assert_eq!(counted, 0, "{modulator}");
+        assert_eq!(tmf.outputs().status, AllocStatus::Ok, "{modulator}");
+        for i in 0..case.available.len() {
+            let expected = if case.available[i] {
+                (case.f_max + case.thr_force[i]).clamp(0.0, case.f_max)
+            } else {
+                0.0
+            };
+            assert!((tmf.outputs().assigned[i] - expected).abs() <= TOLERANCE);
+        }
     }
 }

@@ -521,3 +521,200 @@ fn inverse(m: &Mat3) -> Mat3 {
         ],
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Layout;
+    use crate::settings::TmfSettings;
+    use nalgebra::{DMatrix, Matrix3};
+
+    /// The 8-thruster RCS layout of the module's unit test: (position, direction).
+    const RCS8: [(Vec3, Vec3); 8] = [
+        ([-0.8636, -0.8255, 1.7907], [1.0, 0.0, 0.0]),
+        ([-0.8255, -0.8636, 1.7907], [0.0, 1.0, 0.0]),
+        ([0.8255, 0.8636, 1.7907], [0.0, -1.0, 0.0]),
+        ([0.8636, 0.8255, 1.7907], [-1.0, 0.0, 0.0]),
+        ([-0.8636, -0.8255, -1.7907], [1.0, 0.0, 0.0]),
+        ([-0.8255, -0.8636, -1.7907], [0.0, 1.0, 0.0]),
+        ([0.8255, 0.8636, -1.7907], [0.0, -1.0, 0.0]),
+        ([0.8636, 0.8255, -1.7907], [-1.0, 0.0, 0.0]),
+    ];
+
+    /// Torque arms of `RCS8` about the origin, through the tmf geometry.
+    fn rcs8_arms() -> Vec<Vec3> {
+        torque_arms(&rcs8_context(ThrForceMappingSettings::default()).b_body).collect()
+    }
+
+    fn settings(rows: &[Vec3]) -> ThrForceMappingSettings {
+        let mut control_axes = [[0.0; 3]; 3];
+        control_axes[..rows.len()].copy_from_slice(rows);
+        ThrForceMappingSettings {
+            control_axes,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn the_memo_example_of_section_1_2_1_projects_onto_the_control_axes() {
+        // [C] = (1 0 0; 0 0 1; 0 0 0), L_r = (1, -0.5, 0.7): C L_r = (1, 0.7, 0).
+        let frame = ControlFrame::new(&settings(&[[1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]));
+        assert_eq!(frame.n_axes, 2);
+        assert_eq!(frame.project(&[1.0, -0.5, 0.7]), [1.0, 0.7, 0.0]);
+    }
+
+    #[test]
+    fn the_default_epsilon_is_the_memo_example_of_eq_25() {
+        // r_bar = 1.3 m, alpha = 1 deg: epsilon = sin^2(alpha) r_bar^2 = 0.000515.
+        let memo = 1f64.to_radians().sin().powi(2) * 1.3f64.powi(2);
+        assert!((ThrForceMappingSettings::default().epsilon - memo).abs() < 5e-7);
+    }
+
+    #[test]
+    fn eq_15_is_the_minimum_norm_solution_on_the_control_subspace() {
+        // Independent check with nalgebra's SVD pseudoinverse of [CD] (N_c x N).
+        let arms = rcs8_arms();
+        let columns: Vec<usize> = (0..8).collect();
+        let axes: [&[Vec3]; 3] = [
+            &[[0.0, 0.0, 1.0]],
+            &[[0.6, 0.8, 0.0], [0.0, 0.0, -1.0]],
+            &[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        ];
+        for rows in axes {
+            let frame = ControlFrame::new(&settings(rows));
+            let torque = [0.3, -1.1, 0.45];
+            let l_bar = frame.project(&torque);
+            let mut f = vec![0.0; 8];
+            let mut cd = vec![[0.0; 3]; 8];
+            frame.minimum_norm_force(&arms, &columns, &l_bar, &mut cd, &mut f);
+            let c = DMatrix::from_fn(rows.len(), 3, |j, k| rows[j][k]);
+            let d = DMatrix::from_fn(3, 8, |k, i| arms[i][k]);
+            let cd = &c * &d;
+            let rhs = &c * nalgebra::DVector::from_column_slice(&torque);
+            let expected = cd.clone().pseudo_inverse(1e-12).unwrap() * rhs.clone();
+            for i in 0..8 {
+                assert!((f[i] - expected[i]).abs() < 1e-12, "{rows:?}: {f:?}");
+            }
+            let achieved = cd * nalgebra::DVector::from_vec(f);
+            assert!((achieved - rhs).amax() < 1e-12, "eq. 8 on the control axes");
+        }
+    }
+
+    #[test]
+    fn the_3x3_helpers_match_nalgebra() {
+        let m = [[4.0, 1.0, -2.0], [1.0, 3.0, 0.5], [-2.0, 0.5, 5.0]];
+        let n = Matrix3::from_fn(|i, j| m[i][j]);
+        assert!((determinant(&m) - n.determinant()).abs() < 1e-12);
+        let inv = inverse(&m);
+        let expected = n.try_inverse().unwrap();
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((inv[i][j] - expected[(i, j)]).abs() < 1e-14);
+            }
+        }
+        assert_eq!(inverse(&[[0.0; 3]; 3]), [[0.0; 3]; 3]);
+        assert_eq!(normalize(&[1e-31, 0.0, 0.0]), [0.0; 3]);
+    }
+
+    #[test]
+    fn subtract_min_only_removes_a_negative_minimum() {
+        let mut f = [0.5, -0.25, 1.0];
+        subtract_min(&mut f);
+        assert_eq!(f, [0.75, 0.0, 1.25]);
+        let mut positive = [0.5, 0.25];
+        subtract_min(&mut positive);
+        assert_eq!(positive, [0.5, 0.25]);
+    }
+
+    #[test]
+    fn the_second_loop_drops_the_thrusters_the_first_leaves_at_zero() {
+        // Eq. 16: t_used marks the thrusters with s_F F_i > 0; the others get zero.
+        let mut s = settings(&[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+        let mut first = ThrForceMapping::new(rcs8_arms(), 0.95, &s);
+        s.use_2nd_loop = true;
+        let mut second = ThrForceMapping::new(rcs8_arms(), 0.95, &s);
+        let (mut f1, mut f2) = (vec![0.0; 8], vec![0.0; 8]);
+        let request = [1.0, -0.5, 0.7];
+        first.map(&request, &[true; 8], &mut f1);
+        second.map(&request, &[true; 8], &mut f2);
+        for i in 0..8 {
+            if f1[i] <= 0.0 {
+                assert_eq!(f2[i], 0.0, "thruster {} unused", i + 1);
+            }
+        }
+        assert!(f1.iter().filter(|&&f| f == 0.0).count() >= 1);
+    }
+
+    fn rcs8_context(settings: ThrForceMappingSettings) -> AllocContext {
+        let thrusters: Vec<String> = RCS8
+            .iter()
+            .enumerate()
+            .map(|(i, (r, g))| {
+                format!(
+                    r#"{{"name":"T{}","position":{r:?},"direction":{g:?}}}"#,
+                    i + 1
+                )
+            })
+            .collect();
+        let json = format!(
+            r#"{{"name":"rcs8","axes":["Tx","Ty","Tz"],"thrusters":[{}]}}"#,
+            thrusters.join(",")
+        );
+        let geometry = Geometry::from_layout(&Layout::from_json(&json).unwrap()).unwrap();
+        let mut s = TmfSettings {
+            u_max: 0.95,
+            method: Method::ThrForceMapping,
+            ..TmfSettings::default()
+        };
+        s.alloc.thr_force_mapping = settings;
+        AllocContext::new(&geometry, &s)
+    }
+
+    #[test]
+    fn huge_commands_and_wrong_buffers_give_a_documented_safe_state() {
+        let ctx = rcs8_context(ThrForceMappingSettings::default());
+        let mut allocator = ThrForceMappingAllocator::new(&ctx).unwrap();
+        let mut out = Allocation::new(8);
+        for torque in [1e300, f64::MAX, 1e-300] {
+            let t = DVector::from_vec(vec![torque, -torque, torque]);
+            allocator.allocate(&t, &[true; 8], &mut out);
+            assert!(out.u.iter().all(|u| (0.0..=0.95).contains(u)), "{torque}");
+            assert!(out.signed_raw.iter().all(|f| f.is_finite()), "{torque}");
+            assert!(matches!(
+                out.status,
+                AllocStatus::Ok | AllocStatus::SolverFallback
+            ));
+        }
+        allocator.allocate(&DVector::zeros(2), &[true; 8], &mut out);
+        assert_eq!(out.status, AllocStatus::InvalidInput);
+        allocator.allocate(&DVector::zeros(3), &[true; 7], &mut out);
+        assert_eq!(out.status, AllocStatus::InvalidInput);
+        let t = DVector::from_vec(vec![f64::NAN, 0.0, 0.0]);
+        allocator.allocate(&t, &[true; 8], &mut out);
+        assert_eq!(out.status, AllocStatus::InvalidInput);
+        assert!(out.u.iter().all(|&u| u == 0.0));
+    }
+
+    #[test]
+    fn no_available_thruster_gives_all_zero() {
+        let ctx = rcs8_context(ThrForceMappingSettings::default());
+        let mut allocator = ThrForceMappingAllocator::new(&ctx).unwrap();
+        let mut out = Allocation::new(8);
+        let t = DVector::from_vec(vec![1.0, 2.0, 3.0]);
+        allocator.allocate(&t, &[false; 8], &mut out);
+        assert_eq!(out.status, AllocStatus::Ok);
+        assert!(out.u.iter().chain(&out.signed_raw).all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn invalid_settings_are_rejected_when_the_allocator_is_built() {
+        let s = ThrForceMappingSettings {
+            thr_force_sign: 0,
+            ..Default::default()
+        };
+        let e = ThrForceMappingAllocator::new(&rcs8_context(s))
+            .err()
+            .unwrap();
+        assert!(e.to_string().contains("thr_force_sign"), "{e}");
+    }
+}

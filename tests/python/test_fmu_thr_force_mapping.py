@@ -1,0 +1,175 @@
+"""`thr_force_mapping` in the FMU through fmpy, with every modulator.
+
+The assignments must equal the real Basilisk thrForceMapping module's thrForce (the committed
+reference vectors of `scripts/basilisk_reference.py`) clipped as tmf commands them, and the valves
+must deliver them as each modulator promises (thesis section 2.4)."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import fmpy
+import numpy as np
+import pytest
+
+from fmu_support import F_CTRL, F_PWM, MODULATORS, N_DISC, N_MIB, T_MIB, Fmu, build_fmu, expected_pwm_slots
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "thr_force_mapping"
+
+#: Reference cases: DV off-pulsing with an offset centre of mass (unit-test case 30), RCS with a
+#: dropped thruster and the second loop (51), RCS with rotated control axes and saturation
+#: scaling (104), DV off-pulsing saturated with the second loop (a random case).
+CASE_IDS = [30, 51, 104, 574]
+
+
+def reference_cases() -> dict[int, dict]:
+    with open(DATA / "cases.csv") as f:
+        rows = {int(r["id"]): r for r in csv.DictReader(f)}
+    cases = {}
+    for k in CASE_IDS:
+        r = rows[k]
+        n = len(r["available"])
+        cases[k] = {
+            "layout": r["layout"],
+            "com": [float(r[f"com_{a}"]) for a in "xyz"],
+            "parameters": {
+                "allocator": "thr_force_mapping",
+                "u_max": float(r["f_max"]),
+                **{f"control_axes[{j},{c}]": float(r[f"c{j}{c}"]) for j in (1, 2, 3) for c in (1, 2, 3)},
+                "thr_force_sign": int(r["thr_force_sign"]),
+                "use_2nd_loop": r["use_2nd_loop"] == "1",
+                "ang_err_thresh": float(r["ang_err_thresh"]),
+                "epsilon": float(r["epsilon"]),
+            },
+            "torque": [float(r[f"torque_{a}"]) for a in "xyz"],
+            "available": [c == "1" for c in r["available"]],
+            "thr_force": np.array([float(r[f"thr_force_{i + 1}"]) for i in range(n)]),
+        }
+    return cases
+
+
+CASES = reference_cases()
+
+
+def commanded(case: dict) -> np.ndarray:
+    """What tmf commands from thrForce: clip(F) on-pulsing, clip(u_max + F) off-pulsing."""
+    u_max = case["parameters"]["u_max"]
+    f = case["thr_force"]
+    u = f if case["parameters"]["thr_force_sign"] > 0 else u_max + f
+    return np.where(case["available"], np.clip(u, 0.0, u_max), 0.0)
+
+
+@pytest.fixture(scope="module")
+def fmu_dirs(tmf_built, tmp_path_factory):
+    """One unzipped FMU per (layout, centre of mass) of the cases."""
+    dirs = {}
+    for case in CASES.values():
+        key = (case["layout"], tuple(case["com"]))
+        if key in dirs:
+            continue
+        root = tmp_path_factory.mktemp(case["layout"])
+        layout = json.loads((DATA / f"{case['layout']}.json").read_text())
+        layout["center_of_mass"] = case["com"]
+        (root / "layout.json").write_text(json.dumps(layout))
+        fmu = build_fmu(str(root / "layout.json"), root / "tmf.fmu")
+        fmpy.extract(str(fmu), str(root / "unzipped"))
+        dirs[key] = root / "unzipped"
+    return dirs
+
+
+def start(fmu_dirs, case: dict, modulator: str) -> Fmu:
+    fmu = Fmu(fmu_dirs[(case["layout"], tuple(case["com"]))]).instantiate()
+    fmu.slave.setupExperiment(startTime=0.0)
+    fmu.slave.enterInitializationMode()
+    for name, value in dict(case["parameters"], modulator=modulator).items():
+        fmu.set(name, value)
+    for i, on in enumerate(case["available"]):
+        fmu.set(f"thruster[{i + 1}].available", on)
+    fmu.slave.exitInitializationMode()
+    # A force the method must ignore, and the reference torque.
+    fmu.set_wrench([0.3, -0.2, 0.1, *case["torque"]])
+    return fmu
+
+
+def interval_impulses(fmu: Fmu, intervals: int) -> np.ndarray:
+    """Impulse per thruster over each of the next control intervals [N s]."""
+    before = np.array(fmu.thrusters("impulse"))
+    impulses = []
+    for _ in range(intervals):
+        assert fmu.step(1.0 / F_CTRL) == 0
+        after = np.array(fmu.thrusters("impulse"))
+        impulses.append(after - before)
+        before = after
+    return np.array(impulses)
+
+
+@pytest.mark.parametrize("modulator", MODULATORS)
+@pytest.mark.parametrize("case_id", CASE_IDS)
+def test_assignments_are_basilisk_thrforce_and_every_modulator_delivers_them(fmu_dirs, case_id, modulator):
+    case = CASES[case_id]
+    u_max = case["parameters"]["u_max"]
+    expected = commanded(case)
+    fmu = start(fmu_dirs, case, modulator)
+    intervals = 30
+    impulses = interval_impulses(fmu, intervals)
+    assert fmu.get("status") == 0
+    assert np.allclose(fmu.thrusters("assigned"), expected, rtol=0, atol=1e-9), (
+        np.array(fmu.thrusters("assigned")) - expected
+    )
+    mean = impulses * F_CTRL  # mean thrust per interval
+    if modulator == "ideal":
+        assert np.allclose(mean, expected, rtol=0, atol=1e-9)
+    elif modulator == "pwm":
+        u_dead = F_CTRL * T_MIB * u_max
+        slots = [expected_pwm_slots(u, u_max, N_DISC, N_MIB, u_dead) for u in expected]
+        assert np.allclose(mean, np.array(slots) * u_max / N_DISC, rtol=0, atol=1e-9)
+    elif modulator == "bang_bang":
+        assert np.allclose(mean, np.where(expected > 0.0, u_max, 0.0), rtol=0, atol=1e-9)
+    else:
+        # pwpf and sigma_delta deliver the assignment on average: sigma-delta to one t_mib
+        # block over the run (eq. 2.66), PWPF above r_min = 0.1 u_max to its quasi-static duty
+        # cycle (section 2.4.3; about 5 % of u_max off over 30 intervals here).
+        average = mean.mean(axis=0)
+        tolerance = N_MIB * u_max / (N_DISC * intervals) + 1e-9 if modulator == "sigma_delta" else 0.1 * u_max
+        firing = expected >= 0.1 * u_max if modulator == "pwpf" else np.ones_like(expected, bool)
+        assert np.all(np.abs(average - expected)[firing] <= tolerance), (average, expected)
+    off = ~np.array(case["available"])
+    assert np.all(impulses[:, off] == 0.0)
+    fmu.free()
+
+
+def test_bad_thr_force_mapping_parameters_fail_initialization_naming_them(fmu_dirs):
+    case = CASES[51]
+    for name, value, named in [
+        ("thr_force_sign", 2, "thr_force_sign"),
+        ("control_axes[1,1]", 0.5, "control_axes"),
+        ("control_axes[2,1]", 1.0, "control_axes"),  # not orthogonal to axis 1
+        ("epsilon", -1e-3, "epsilon"),
+        ("ang_err_thresh", -0.1, "ang_err_thresh"),
+    ]:
+        fmu = Fmu(fmu_dirs[(case["layout"], tuple(case["com"]))]).instantiate()
+        fmu.slave.setupExperiment(startTime=0.0)
+        fmu.slave.enterInitializationMode()
+        fmu.set("allocator", "thr_force_mapping")
+        fmu.set(name, value)
+        with pytest.raises(fmpy.fmi1.FMICallException):
+            fmu.slave.exitInitializationMode()
+        assert named in fmu.errors()[-1], fmu.errors()
+        fmu.free()
+
+
+def test_parameter_start_values_are_the_memo_defaults(fmu_dirs):
+    case = CASES[51]
+    fmu = Fmu(fmu_dirs[(case["layout"], tuple(case["com"]))])
+    start_of = {name: v.start for name, v in fmu.variables.items()}
+    axes = [[float(start_of[f"control_axes[{j},{k}]"]) for k in (1, 2, 3)] for j in (1, 2, 3)]
+    assert axes == np.eye(3).tolist()
+    assert int(start_of["thr_force_sign"]) == 1
+    assert start_of["use_2nd_loop"] in ("false", False)
+    assert float(start_of["ang_err_thresh"]) == 0.0
+    # eq. 25 example: sin^2(1 deg) (1.3 m)^2 = 0.000515
+    assert float(start_of["epsilon"]) == pytest.approx(math.sin(math.radians(1.0)) ** 2 * 1.3**2, abs=5e-7)
+    assert fmu.variables["ang_err_thresh"].unit == "rad"
