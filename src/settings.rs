@@ -79,7 +79,7 @@ impl Default for AllocSettings {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ThrForceMappingSettings {
-    /// The control-axis matrix [C] (memo eqs. 1, 26), body frame: row j is the unit axis c_j
+    /// The control-axis matrix `[C]` (memo eqs. 1, 26), body frame: row j is the unit axis c_j
     /// about which torque is controlled. 1 to 3 mutually orthogonal unit rows come first; unused
     /// rows are exactly zero (eq. 11). Default the identity: all three body axes.
     pub control_axes: [[f64; 3]; 3],
@@ -89,11 +89,11 @@ pub struct ThrForceMappingSettings {
     /// use2ndLoop: map again onto the thrusters the first solution uses (memo section 1.3).
     /// Off-pulsing always runs the second loop. Default false.
     pub use_2nd_loop: bool,
-    /// angErrThresh [rad] (memo section 1.5): when the saturated torque is more than this angle
+    /// angErrThresh (rad, memo section 1.5): when the saturated torque is more than this angle
     /// off the request, all forces are scaled down so that none exceeds u_max. Default 0: scale
     /// whenever saturation turns the torque at all; a value above pi never scales.
     pub ang_err_thresh: f64,
-    /// epsilon (memo eqs. 22-25), in [0, 1): the smallest determinant of [CD][CD]^T that is
+    /// epsilon (memo eqs. 22-25), in [0, 1): the smallest determinant of `[CD][CD]^T` that is
     /// inverted (else all forces are zero), also the smallest control-axis and torque norm used.
     /// Default 0.000515, the memo's value for a mean thruster distance of 1.3 m and alpha = 1 deg.
     pub epsilon: f64,

@@ -132,6 +132,7 @@ fn every_thrust_matches_the_basilisk_module_to_1e_9_newton() {
     let cases = cases();
     assert!(cases.len() >= 500, "{} cases", cases.len());
     let mut max_error = 0.0f64;
+    let (mut thrusts, mut identical) = (0usize, 0usize);
     let mut failures = Vec::new();
     for case in &cases {
         for moved in [false, true] {
@@ -140,6 +141,10 @@ fn every_thrust_matches_the_basilisk_module_to_1e_9_newton() {
             for (i, (&ours, &theirs)) in out.signed_raw.iter().zip(&case.thr_force).enumerate() {
                 let error = (ours - theirs).abs();
                 max_error = max_error.max(error);
+                if !moved {
+                    thrusts += 1;
+                    identical += usize::from(ours == theirs);
+                }
                 if error > TOLERANCE {
                     failures.push(format!(
                         "case {} ({}, {}, moved CoM {moved}) thruster {}: {ours} vs Basilisk {theirs}",
@@ -153,7 +158,8 @@ fn every_thrust_matches_the_basilisk_module_to_1e_9_newton() {
         }
     }
     println!(
-        "{} cases, max |thrForce - Basilisk| = {max_error:.3e} N",
+        "{} cases, {thrusts} thrusts ({identical} bit-identical), max |thrForce - Basilisk| = \
+         {max_error:.3e} N",
         cases.len()
     );
     assert!(

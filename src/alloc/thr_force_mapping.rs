@@ -34,30 +34,41 @@
 //! discontinuous: a force that rounds to `+1e-17` instead of `0` changes the second loop.
 //!
 //! # Where the memo and the module differ (the module is the reference)
+//! Each difference has a reference case of the real module that shows it
+//! (`tests/thr_force_mapping.rs`, case ids of `tests/data/thr_force_mapping/cases.csv`; more in
+//! `docs/thr_force_mapping.md`):
 //! - **Scalar/vector slip, eqs. 22-25.** The memo calls the guarded quantity "a scalar value"
 //!   `D_2 = det([D][D]^T)` and sizes epsilon with `d_i / r_bar > sin(alpha)`, `epsilon ~ d_i^2`,
 //!   treating the vector `d_i` of eq. 6 as a scalar. The module compares `det([CD][CD]^T)` of
-//!   the `N_c x N_c` block with epsilon, a quantity of unit m^(2 N_c): `sin^2(alpha) r_bar^2` is
-//!   only the right scale for one control axis. With 3 axes on the 8-thruster RCS layout the
-//!   determinant is about 1e2 m^6 and with the memo's epsilon = 0.000515 a layout would have to
-//!   be degenerate by 20 orders of magnitude before the guard acts.
+//!   the `N_c x N_c` block (unit m^(2 N_c)) with epsilon: on the 8-thruster RCS layout it is
+//!   12.8 m^2, 164.5 m^4 and 896.9 m^6 for 1, 2 and 3 body axes, so the memo's 0.000515 means a
+//!   different tolerance for every N_c (and for every thruster subset of the second loop: an
+//!   axis 2.956 deg off the DV thrust axis gets forces alone, case 703, and none together with
+//!   the y axis, case 719).
 //! - **Dangling reference.** Section 1.5 cites "the common 8-thruster solution used in section
 //!   ??"; the memo has no such section. The 8-thruster RCS layout of the module's unit test is
-//!   meant (`tests/data/thr_force_mapping/`, layout `rcs8`).
+//!   meant (`tests/data/thr_force_mapping/rcs8.json`, cases 36-71).
 //! - **Off-pulsing with an offset centre of mass vs eq. 8.** Eq. 8 asks `[D] F = L_bar`. With
-//!   `thr_force_sign = -1` the module maps `L_r - sum_i F_max d_i` (step 1) instead, so that the
-//!   delivered torque `[D](F_max 1 + F)` of the nominally open thrusters plus the correction meets
-//!   the request. With the centre of mass on the thrust axis the offset is zero and both agree;
-//!   with an offset centre of mass `[D] F != L_bar` (the case is in the tests).
-//! - **Eq. 10** subtracts `min(F)` unconditionally; the module subtracts only a negative minimum,
-//!   so an all-positive solution (possible when the all-ones vector is not in the null space of
-//!   `[D]`, e.g. with an offset centre of mass) keeps its torque.
+//!   `thr_force_sign = -1` the module maps `L_r - sum_i F_max d_i` (step 1), so that the nominally
+//!   open thrusters plus the correction, `[D](F_max 1 + F)`, deliver the request. With the centre
+//!   of mass on the thrust axis the offset is zero and both agree; with the unit test's offset
+//!   (0.03, 0.001, 0.02) m, case 30, `[C][D] F = (1.06, -2.3)` for `[C] L_r = (1, -0.5)`.
+//! - **Eq. 10** reads `F <- F - min(F)`; the module subtracts only a negative minimum (step 4).
+//!   In the second loop the forces on the used thrusters can all be positive: case 51 (RCS,
+//!   thruster 8 dropped) keeps them and meets `[D] F = L_r`, the literal eq. 10 would remove
+//!   0.279 N from each and leave (0, 0, 0.47) N m of the requested (1, -0.5, 0.7).
 //! - **Eq. 21 frames.** The memo compares two body-frame vectors; the module compares `L_bar`
-//!   in control-axis coordinates with the body-frame torque, so with control axes other than the
-//!   body axes the angle (and so the scaling decision) differs from eq. 21.
+//!   in control-axis coordinates with the body-frame torque. With control axes (z, x, y), case
+//!   104, eq. 21 gives 7.9 deg (below angErrThresh = 40 deg: no scaling) and the module scales.
 //! - **Defaults.** The memo gives angErrThresh = 0 ("scaling on by default") and the epsilon
 //!   example 0.000515 (1.3 m, 1 deg); the module's own fields start at zero. tmf uses the memo's
-//!   values. Sections 2-3 of the memo describe a reaction-wheel null-motion module (copied text).
+//!   values. Epsilon must be below 1: the module counts a unit control axis only when its norm
+//!   exceeds epsilon and refuses to run without one. Sections 2-3 of the memo describe a
+//!   reaction-wheel null-motion module (copied text).
+//!
+//! Torque components the layout does not control reach the method as zero (a DV layout whose
+//! thrusters are all parallel cannot declare `Tz`); the module would project them onto the
+//! control axes, which matters only for control axes with a component along such an axis.
 
 use super::{AllocContext, AllocStatus, Allocation, Allocator, Method};
 use crate::geometry::Geometry;
@@ -169,7 +180,7 @@ pub struct ThrForceMapping {
 }
 
 impl ThrForceMapping {
-    /// The mapping for torque arms `arms[i] = d_i` [m] (eq. 6) and maximum thrust `f_max` [N].
+    /// The mapping for torque arms `arms[i] = d_i` (m, eq. 6) and maximum thrust `f_max` (N).
     /// The settings must be valid ([`ThrForceMappingSettings::validate`]).
     pub fn new(arms: Vec<Vec3>, f_max: f64, settings: &ThrForceMappingSettings) -> Self {
         let n = arms.len();
