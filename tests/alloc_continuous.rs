@@ -580,6 +580,8 @@ fn hot_path_does_not_allocate() {
         (Method::Lp, ALL),
         (Method::LpRound, ALL),
         (Method::LpCounter, ALL),
+        (Method::ThrForceMapping, one_failed),
+        (Method::ThrForceMapping, ALL),
     ];
     for (method, mask) in cases {
         let mut allocator = build(method, &ctx).unwrap();
@@ -590,5 +592,27 @@ fn hot_path_does_not_allocate() {
             allocator.allocate(t, &mask, &mut out);
         }
         assert_eq!(allocations() - before, 0, "{method} allocates per step");
+    }
+}
+
+#[test]
+fn thr_force_mapping_takes_a_moved_centre_of_mass_without_allocating() {
+    let mut geometry = ref24();
+    let ctx = AllocContext::new(&geometry, &settings(10.0 / 3.0));
+    let mut allocator = build(Method::ThrForceMapping, &ctx).unwrap();
+    let t = wrench([1.0, -2.0, 0.5, 0.4, -0.3, 0.8]);
+    let mut out = Allocation::new(N);
+    allocator.allocate(&t, &ALL, &mut out);
+    let before = allocations();
+    for k in 0..20 {
+        geometry.set_center_of_mass([0.002 * k as f64, -0.01, 0.03]);
+        allocator.update_geometry(&geometry);
+        allocator.allocate(&t, &ALL, &mut out);
+    }
+    assert_eq!(allocations() - before, 0);
+    // The torque about the moved centre of mass is delivered (ref24 is pure-couple symmetric).
+    let delivered = geometry.wrench_of(&out.u);
+    for axis in 3..6 {
+        assert!((delivered[axis] - t[axis]).abs() < 1e-9, "{delivered}");
     }
 }

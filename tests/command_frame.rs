@@ -130,7 +130,12 @@ fn assert_commanded_components_delivered(layout: &Layout, methods: &[Method], sc
 #[test]
 fn torque_only_layout_delivers_the_torque_about_an_offset_centre_of_mass() {
     let layout = rotated_ref24(&["Tx", "Ty", "Tz"], [0.1, -0.05, 0.2]);
-    let methods = [Method::Ipi, Method::Lp, Method::Milp];
+    let methods = [
+        Method::Ipi,
+        Method::Lp,
+        Method::Milp,
+        Method::ThrForceMapping,
+    ];
     assert_commanded_components_delivered(&layout, &methods, 2.0);
 }
 

@@ -777,3 +777,49 @@ fn advance_to_allocates_nothing_for_pinv_and_pwm() {
     assert_eq!(probe, 1, "the counting allocator must see allocations");
     assert_eq!(counted, 0, "advance_to allocated {counted} times");
 }
+
+#[test]
+fn advance_to_allocates_nothing_for_thr_force_mapping_with_every_modulator() {
+    // The DV layout of Basilisk's thrForceMapping unit test, off-pulsing with the second loop,
+    // an offset centre of mass and a failed thruster.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/thr_force_mapping/dv6.json"
+    );
+    let mut layout = tmf::Layout::load(path).unwrap();
+    layout.center_of_mass = Some([0.03, 0.001, 0.02]);
+    for modulator in ModulatorKind::ALL {
+        let mut s = settings(Method::ThrForceMapping, modulator);
+        s.alloc.thr_force_mapping.thr_force_sign = -1;
+        s.alloc.thr_force_mapping.use_2nd_loop = true;
+        s.alloc.thr_force_mapping.control_axes = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0; 3]];
+        let mut tmf = Tmf::new(Geometry::from_layout(&layout).unwrap(), s).unwrap();
+        tmf.set_available(4, false);
+        tmf.set_command(&Wrench::new(0.0, 0.0, 0.0, 1.0, -0.5, 0.0));
+        tmf.advance_to(0.01).unwrap();
+        let counted = allocations_during(|| {
+            for k in 1..=40 {
+                tmf.set_command(&Wrench::new(
+                    0.0,
+                    0.0,
+                    0.0,
+                    (0.1 * k as f64).sin(),
+                    -0.5,
+                    0.0,
+                ));
+                tmf.advance_to(0.07 * k as f64).unwrap();
+            }
+        });
+        assert_eq!(counted, 0, "{modulator}: {counted} allocations");
+        assert_eq!(tmf.outputs().status, AllocStatus::Ok);
+        assert_eq!(
+            tmf.outputs().impulse[4],
+            0.0,
+            "{modulator}: the failed thruster fired"
+        );
+        assert!(
+            tmf.outputs().fuel > 0.0,
+            "{modulator}: off-pulsing thrusters are nominally on"
+        );
+    }
+}

@@ -5,14 +5,11 @@
 //! examples and the cases that show where memo and module differ.
 
 use nalgebra::DVector;
-use std::alloc::{GlobalAlloc, Layout as AllocLayout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicU64, Ordering};
 use tmf::alloc::thr_force_mapping::ThrForceMappingAllocator;
 use tmf::alloc::{AllocContext, AllocStatus, Allocation, Allocator, Method};
 use tmf::config::Layout;
 use tmf::settings::ThrForceMappingSettings;
-use tmf::{Geometry, ModulatorKind, Tmf, TmfSettings, Wrench};
+use tmf::{Geometry, TmfSettings, Wrench};
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/thr_force_mapping");
 const TOLERANCE: f64 = 1e-9;
@@ -399,112 +396,4 @@ fn the_epsilon_guard_has_the_unit_of_the_determinant_not_of_d_i_squared() {
     assert_eq!(one.settings.control_axes[0], two.settings.control_axes[0]);
     assert!(one.thr_force.iter().any(|&f| f != 0.0));
     assert!(two.thr_force.iter().all(|&f| f == 0.0));
-}
-
-// ---------------------------------------------------------------------------------------------
-// Counting allocator: counts allocations of the current thread while it is armed.
-
-struct CountingAllocator;
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-static COUNTED_ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
-
-fn count_if_armed() {
-    if COUNTING.try_with(|c| c.get()).unwrap_or(false) {
-        COUNTED_ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-    }
-}
-
-unsafe impl GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: AllocLayout) -> *mut u8 {
-        count_if_armed();
-        System.alloc(layout)
-    }
-    unsafe fn alloc_zeroed(&self, layout: AllocLayout) -> *mut u8 {
-        count_if_armed();
-        System.alloc_zeroed(layout)
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: AllocLayout, new_size: usize) -> *mut u8 {
-        count_if_armed();
-        System.realloc(ptr, layout, new_size)
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: AllocLayout) {
-        System.dealloc(ptr, layout)
-    }
-}
-
-#[global_allocator]
-static GLOBAL: CountingAllocator = CountingAllocator;
-
-fn allocations_during(f: impl FnOnce()) -> u64 {
-    let before = COUNTED_ALLOCATIONS.load(Ordering::SeqCst);
-    COUNTING.with(|c| c.set(true));
-    f();
-    COUNTING.with(|c| c.set(false));
-    COUNTED_ALLOCATIONS.load(Ordering::SeqCst) - before
-}
-
-#[test]
-fn solving_and_moving_the_centre_of_mass_allocate_nothing() {
-    let probe = allocations_during(|| {
-        std::hint::black_box(Vec::<u8>::with_capacity(16));
-    });
-    assert_eq!(probe, 1, "the counting allocator must see allocations");
-    for id in [30, 51, 104, 574] {
-        let case = case(id);
-        let settings = settings_of(&case);
-        let mut geometry = geometry(&case, None);
-        let ctx = AllocContext::new(&geometry, &settings);
-        let mut allocator = tmf::alloc::build(Method::ThrForceMapping, &ctx).unwrap();
-        let mut t = DVector::zeros(geometry.n_axes());
-        geometry.command_to_allocation(&command(&case), &mut t);
-        let mut out = Allocation::new(geometry.n_thrusters());
-        let all = vec![true; geometry.n_thrusters()];
-        allocator.allocate(&t, &all, &mut out);
-        let counted = allocations_during(|| {
-            for k in 0..20 {
-                geometry.set_center_of_mass([0.001 * k as f64, -0.002, 0.01]);
-                allocator.update_geometry(&geometry);
-                allocator.allocate(&t, &case.available, &mut out);
-                allocator.allocate(&t, &all, &mut out);
-            }
-            geometry.set_center_of_mass(case.com);
-            allocator.update_geometry(&geometry);
-            allocator.allocate(&t, &case.available, &mut out);
-        });
-        assert_eq!(counted, 0, "case {id}: {counted} allocations");
-        for (ours, theirs) in out.signed_raw.iter().zip(&case.thr_force) {
-            assert!((ours - theirs).abs() <= TOLERANCE, "case {id}");
-        }
-    }
-}
-
-#[test]
-fn the_pipeline_runs_thr_force_mapping_with_every_modulator_without_allocating() {
-    let case = case(574);
-    for modulator in ModulatorKind::ALL {
-        let mut settings = settings_of(&case);
-        settings.modulator = modulator;
-        let mut tmf = Tmf::new(geometry(&case, Some(case.com)), settings).unwrap();
-        for (i, &on) in case.available.iter().enumerate() {
-            tmf.set_available(i, on);
-        }
-        tmf.set_command(&command(&case));
-        tmf.advance_to(0.01).unwrap();
-        let counted = allocations_during(|| {
-            tmf.advance_to(3.0).unwrap();
-        });
-        assert_eq!(counted, 0, "{modulator}");
-        assert_eq!(tmf.outputs().status, AllocStatus::Ok, "{modulator}");
-        for i in 0..case.available.len() {
-            let expected = if case.available[i] {
-                (case.f_max + case.thr_force[i]).clamp(0.0, case.f_max)
-            } else {
-                0.0
-            };
-            assert!((tmf.outputs().assigned[i] - expected).abs() <= TOLERANCE);
-        }
-    }
 }
