@@ -83,7 +83,7 @@ def test_model_description_interface(fmu_path):
     allocator = variables["allocator"]
     assert [item.name for item in allocator.declaredType.items] == [
         "pinv", "pinv_shift", "pinv_double", "ipi", "lp", "lp_round", "lp_counter", "milp",
-        "milp_band", "milp_tol", "qp",
+        "milp_band", "milp_tol", "qp", "thr_force_mapping",
     ]
     assert allocator.start == "8"  # milp
     modulator = variables["modulator"]
