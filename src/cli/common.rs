@@ -73,10 +73,10 @@ pub struct ThrForceMappingArgs {
     pub use_2nd_loop: bool,
     /// thr_force_mapping angErrThresh [rad]: scale saturated forces above this torque angle
     /// error (0: whenever saturation turns the torque; above pi: never) [default: 0].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub ang_err_thresh: Option<f64>,
     /// thr_force_mapping epsilon: smallest det([CD][CD]^T) that is inverted [default: 0.000515].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub epsilon: Option<f64>,
 }
 

@@ -1,21 +1,23 @@
-"""`thr_force_mapping` in the FMU through fmpy, with every modulator.
+"""`thr_force_mapping` in the FMU through fmpy, with every modulator, and in `tmf allocate`.
 
 The assignments must equal the real Basilisk thrForceMapping module's thrForce (the committed
 reference vectors of `scripts/basilisk_reference.py`) clipped as tmf commands them, and the valves
-must deliver them as each modulator promises (thesis section 2.4)."""
+must deliver them as each modulator promises (thesis section 2.4). The CLI's `raw` columns must be
+the thrForce itself."""
 
 from __future__ import annotations
 
 import csv
 import json
 import math
+import subprocess
 from pathlib import Path
 
 import fmpy
 import numpy as np
 import pytest
 
-from fmu_support import F_CTRL, F_PWM, MODULATORS, N_DISC, N_MIB, T_MIB, Fmu, build_fmu, expected_pwm_slots
+from fmu_support import F_CTRL, MODULATORS, N_DISC, N_MIB, T_MIB, TMF, Fmu, build_fmu, expected_pwm_slots
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "thr_force_mapping"
 
@@ -62,26 +64,37 @@ def commanded(case: dict) -> np.ndarray:
     return np.where(case["available"], np.clip(u, 0.0, u_max), 0.0)
 
 
+def key(case: dict) -> tuple:
+    return case["layout"], tuple(case["com"])
+
+
 @pytest.fixture(scope="module")
-def fmu_dirs(tmf_built, tmp_path_factory):
-    """One unzipped FMU per (layout, centre of mass) of the cases."""
-    dirs = {}
+def layout_files(tmp_path_factory) -> dict[tuple, Path]:
+    """One layout file per (layout, centre of mass) of the cases."""
+    files = {}
     for case in CASES.values():
-        key = (case["layout"], tuple(case["com"]))
-        if key in dirs:
-            continue
-        root = tmp_path_factory.mktemp(case["layout"])
-        layout = json.loads((DATA / f"{case['layout']}.json").read_text())
-        layout["center_of_mass"] = case["com"]
-        (root / "layout.json").write_text(json.dumps(layout))
-        fmu = build_fmu(str(root / "layout.json"), root / "tmf.fmu")
-        fmpy.extract(str(fmu), str(root / "unzipped"))
-        dirs[key] = root / "unzipped"
+        if key(case) not in files:
+            layout = json.loads((DATA / f"{case['layout']}.json").read_text())
+            layout["center_of_mass"] = case["com"]
+            path = tmp_path_factory.mktemp(case["layout"]) / "layout.json"
+            path.write_text(json.dumps(layout))
+            files[key(case)] = path
+    return files
+
+
+@pytest.fixture(scope="module")
+def fmu_dirs(tmf_built, layout_files):
+    """One unzipped FMU per layout file."""
+    dirs = {}
+    for k, path in layout_files.items():
+        fmu = build_fmu(str(path), path.parent / "tmf.fmu")
+        fmpy.extract(str(fmu), str(path.parent / "unzipped"))
+        dirs[k] = path.parent / "unzipped"
     return dirs
 
 
 def start(fmu_dirs, case: dict, modulator: str) -> Fmu:
-    fmu = Fmu(fmu_dirs[(case["layout"], tuple(case["com"]))]).instantiate()
+    fmu = Fmu(fmu_dirs[key(case)]).instantiate()
     fmu.slave.setupExperiment(startTime=0.0)
     fmu.slave.enterInitializationMode()
     for name, value in dict(case["parameters"], modulator=modulator).items():
@@ -150,7 +163,7 @@ def test_bad_thr_force_mapping_parameters_fail_initialization_naming_them(fmu_di
         ("epsilon", -1e-3, "epsilon"),
         ("ang_err_thresh", -0.1, "ang_err_thresh"),
     ]:
-        fmu = Fmu(fmu_dirs[(case["layout"], tuple(case["com"]))]).instantiate()
+        fmu = Fmu(fmu_dirs[key(case)]).instantiate()
         fmu.slave.setupExperiment(startTime=0.0)
         fmu.slave.enterInitializationMode()
         fmu.set("allocator", "thr_force_mapping")
@@ -163,7 +176,7 @@ def test_bad_thr_force_mapping_parameters_fail_initialization_naming_them(fmu_di
 
 def test_parameter_start_values_are_the_memo_defaults(fmu_dirs):
     case = CASES[51]
-    fmu = Fmu(fmu_dirs[(case["layout"], tuple(case["com"]))])
+    fmu = Fmu(fmu_dirs[key(case)])
     start_of = {name: v.start for name, v in fmu.variables.items()}
     axes = [[float(start_of[f"control_axes[{j},{k}]"]) for k in (1, 2, 3)] for j in (1, 2, 3)]
     assert axes == np.eye(3).tolist()
@@ -173,3 +186,47 @@ def test_parameter_start_values_are_the_memo_defaults(fmu_dirs):
     # eq. 25 example: sin^2(1 deg) (1.3 m)^2 = 0.000515
     assert float(start_of["epsilon"]) == pytest.approx(math.sin(math.radians(1.0)) ** 2 * 1.3**2, abs=5e-7)
     assert fmu.variables["ang_err_thresh"].unit == "rad"
+
+
+def cli_options(case: dict) -> list[str]:
+    p = case["parameters"]
+    axes = ";".join(",".join(repr(p[f"control_axes[{j},{k}]"]) for k in (1, 2, 3)) for j in (1, 2, 3)
+                    if any(p[f"control_axes[{j},{k}]"] != 0.0 for k in (1, 2, 3)))
+    options = ["--method", "thr_force_mapping", "--u-max", repr(p["u_max"]), "--modulator", "ideal",
+               "--control-axes", axes, "--thr-force-sign", str(p["thr_force_sign"]),
+               "--ang-err-thresh", repr(p["ang_err_thresh"]), "--epsilon", repr(p["epsilon"])]
+    return options + (["--use-2nd-loop"] if p["use_2nd_loop"] else [])
+
+
+@pytest.mark.parametrize("case_id", [k for k in CASE_IDS if all(CASES[k]["available"])])
+def test_cli_raw_columns_are_basilisk_thrforce(tmf_built, layout_files, tmp_path, case_id):
+    case = CASES[case_id]
+    wrenches = tmp_path / "w.csv"
+    wrenches.write_text("Fx,Fy,Fz,Tx,Ty,Tz\n" + ",".join(map(repr, [0.3, -0.2, 0.1, *case["torque"]])) + "\n")
+    out = tmp_path / "out.csv"
+    subprocess.run([str(TMF), "allocate", "--layout", str(layout_files[key(case)]), *cli_options(case),
+                    "--input", str(wrenches), "--output", str(out)], check=True, capture_output=True)
+    with open(out) as f:
+        row = next(csv.DictReader(f))
+    n = len(case["available"])
+    raw = np.array([float(row[f"raw{i + 1}"]) for i in range(n)])
+    u = np.array([float(row[f"u{i + 1}"]) for i in range(n)])
+    assert row["status"] == "ok"
+    assert np.allclose(raw, case["thr_force"], rtol=0, atol=1e-9)  # 9 decimals
+    assert np.allclose(u, commanded(case), rtol=0, atol=1e-9)
+
+
+def test_cli_rejects_bad_settings_naming_them(tmf_built, layout_files, tmp_path):
+    case = CASES[30]
+    wrenches = tmp_path / "w.csv"
+    wrenches.write_text("Fx,Fy,Fz,Tx,Ty,Tz\n0,0,0,1,2,3\n")
+    for options, named in [(["--thr-force-sign", "0"], "thr_force_sign"),
+                           (["--control-axes", "1,0,0;1,0,0"], "control_axes"),
+                           (["--control-axes", "0,0,0"], "control_axes"),
+                           (["--control-axes", "1,0"], "--control-axes"),
+                           (["--epsilon", "-1"], "epsilon"),
+                           (["--ang-err-thresh", "-0.5"], "ang_err_thresh")]:
+        result = subprocess.run([str(TMF), "allocate", "--layout", str(layout_files[key(case)]),
+                                 "--method", "thr_force_mapping", *options, "--input", str(wrenches),
+                                 "--output", str(tmp_path / "out.csv")], capture_output=True, text=True)
+        assert result.returncode != 0 and named in result.stderr, (options, result.stderr)
