@@ -19,7 +19,10 @@ allocator) and compares every thrust to 1e-9 N. Groups of cases:
   loop on and off, angErrThresh 0 / 10 deg / 40 deg / 4 rad, offset centre of mass, saturating
   requests, unavailable thrusters, on- and off-pulsing);
 - `near_singular`: control axes tilted towards the DV thrust axis and epsilon around
-  det([CD][CD]^T), on both sides of the guard (cases within 1 % of it are skipped).
+  det([CD][CD]^T), on both sides of the guard (cases within 1 % of it are skipped);
+- `symmetric`: centres of mass on a symmetry axis of the layout and requests along body axes,
+  with the second loop, where forces that are equal in exact arithmetic meet the discontinuous
+  steps (the minimum, the sign test of the second loop, the saturation angle).
 
 tmf passes the method only the torque components the layout controls (`axes`); the generator
 zeroes the others before calling the module (DV layouts cannot control Tz), except in the
@@ -300,6 +303,31 @@ def near_singular_cases(rng) -> list[dict]:
     return kept
 
 
+def symmetric_cases(rng) -> list[dict]:
+    cases = []
+    for layout, sign, f_max in (("rcs8", 1, 0.95), ("dv6", -1, 10.0), ("dv6_canted", -1, 10.0)):
+        n = len(LAYOUTS[layout]["positions"])
+        for _ in range(40):
+            n_axes = int(rng.integers(1, 4 if layout != "dv6" else 3))
+            torque = np.zeros(3)
+            for axis in rng.choice(3, size=int(rng.integers(1, 3)), replace=False):
+                torque[axis] = float(rng.choice([-1.0, 1.0]) * rng.choice([0.5, 1.0, 4.0, 20.0]))
+            cases.append({
+                "group": "symmetric",
+                "layout": layout,
+                "f_max": f_max,
+                "com": [0.0, 0.0, float(rng.choice([0.0, 0.02, -0.1, 0.25]))],
+                "control_axes": axes_matrix(np.eye(3)[:n_axes]),
+                "thr_force_sign": sign,
+                "use_2nd_loop": bool(rng.random() < 0.8),
+                "ang_err_thresh": float(rng.choice([0.0, 10.0 * D2R])),
+                "epsilon": 0.0005,
+                "torque": controlled_torque(layout, torque),
+                "available": [True] * n,
+            })
+    return cases
+
+
 def fmt(x: float) -> str:
     return repr(float(x))
 
@@ -343,10 +371,12 @@ def main() -> None:
     cases += random_cases(rng, "rcs8", -1, 20)
     cases += random_cases(rng, "dv6", +1, 20)
     cases += near_singular_cases(rng)
+    cases += symmetric_cases(rng)
     for case in cases:
         case["thr_force"], case["torque_angle_error"] = run_module(case["layout"], case)
     write_outputs(args.out, cases)
-    groups = {g: sum(c["group"] == g for c in cases) for g in ("unit_test", "random", "near_singular")}
+    groups = {g: sum(c["group"] == g for c in cases)
+              for g in ("unit_test", "random", "near_singular", "symmetric")}
     print(f"{len(cases)} cases {groups} -> {args.out}")
 
 
