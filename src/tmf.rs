@@ -379,6 +379,53 @@ impl Tmf {
         Ok(report)
     }
 
+    /// Time [s] of the first valve edge strictly after the current position and strictly before
+    /// `t` (snapped as in [`Tmf::advance_to`]) inside the current control interval: a slot
+    /// boundary at which a thruster's level changes. The boundary at the next tick is not known
+    /// before that tick is processed ([`Tmf::process_due_tick`]). Allocates nothing.
+    pub fn next_valve_edge(&self, t: f64) -> Option<f64> {
+        let target = self.slot_position_of(t).ok()?;
+        let plan_start = self.ticks_processed.checked_sub(1)? * self.n_disc;
+        let last_before_target = if target.fraction > 0.0 {
+            target.slots
+        } else {
+            target.slots.checked_sub(1)?
+        };
+        let last = last_before_target.min(plan_start + self.n_disc - 1);
+        (self.position.slots + 1..=last)
+            .find(|&boundary| {
+                let slot = (boundary - plan_start) as usize;
+                self.plan.slot(slot) != self.plan.slot(slot - 1)
+            })
+            .map(|boundary| boundary as f64 / self.f_pwm)
+    }
+
+    /// Time [s] of the next unprocessed control tick if it lies strictly after the current
+    /// position and strictly before `t` (snapped as in [`Tmf::advance_to`]).
+    pub fn next_tick_before(&self, t: f64) -> Option<f64> {
+        let target = self.slot_position_of(t).ok()?;
+        let tick = SlotPosition {
+            slots: self.ticks_processed * self.n_disc,
+            fraction: 0.0,
+        };
+        (self.position < tick && tick < target).then(|| self.tick_time(self.ticks_processed))
+    }
+
+    /// Processes the control tick at the current position now, if one is due there (the clock
+    /// stands exactly on its instant and it is not processed yet), with the command held now,
+    /// as [`Tmf::advance_to`] does when it leaves that instant. `None` when no tick is due;
+    /// else whether a valve changes at this instant (the tick is a valve edge).
+    pub fn process_due_tick(&mut self, report: &mut StepReport) -> Option<bool> {
+        let due = self.position.fraction == 0.0
+            && self.position.slots == self.ticks_processed * self.n_disc;
+        if !due {
+            return None;
+        }
+        self.process_tick(report);
+        self.refresh_outputs();
+        Some(self.plan.slot(0) != self.entered_levels.as_slice())
+    }
+
     /// Converts `t` to a slot position, snapping to whole slots within the tolerance and
     /// rejecting non-finite times and time reversal.
     fn slot_position_of(&self, t: f64) -> Result<SlotPosition, TmfError> {
@@ -483,7 +530,6 @@ impl Tmf {
         let scale = self.u_max / self.f_pwm;
         let fraction = self.position.fraction;
         let current = self.current_slot_index();
-        let last = self.last_segment_index();
         let mut fuel = 0.0;
         let mut n_on = 0;
         for i in 0..self.level_sums.len() {
@@ -491,7 +537,8 @@ impl Tmf {
             let impulse = (self.level_sums[i] + partial_level * fraction) * scale;
             self.outputs.impulse[i] = impulse;
             fuel += impulse;
-            let level = last.map_or(0.0, |slot| self.plan.level(slot, i));
+            // The last slot segment traversed is the slot entered last.
+            let level = self.entered_levels[i];
             self.outputs.on[i] = level > 0.0;
             self.outputs.thrust[i] = level * self.u_max;
             n_on += u32::from(level > 0.0);
@@ -508,15 +555,6 @@ impl Tmf {
     /// Plan index of the partially traversed current slot, if the position is inside one.
     fn current_slot_index(&self) -> Option<usize> {
         (self.position.fraction > 0.0).then(|| self.plan_index(self.position.slots))
-    }
-
-    /// Plan index of the last slot segment traversed (none at the start).
-    fn last_segment_index(&self) -> Option<usize> {
-        if self.position.fraction > 0.0 {
-            return self.current_slot_index();
-        }
-        let previous = self.position.slots.checked_sub(1)?;
-        Some(self.plan_index(previous))
     }
 
     /// `planned` = body wrench of the plan's mean levels (eq. 2.46).
@@ -665,7 +703,10 @@ impl Tmf {
             )));
         }
         let expected_ticks = ticks_for_position(state.slots_done, fraction, self.n_disc);
-        if state.ticks_processed != expected_ticks {
+        // A tick may also be processed on its instant (`process_due_tick`).
+        let on_tick = fraction == 0.0 && state.slots_done % self.n_disc == 0;
+        let processed_on_its_instant = on_tick && state.ticks_processed == expected_ticks + 1;
+        if state.ticks_processed != expected_ticks && !processed_on_its_instant {
             return Err(bad_state(&format!(
                 "ticks_processed = {} does not match slot {} (expected {expected_ticks})",
                 state.ticks_processed, state.slots_done
@@ -818,6 +859,58 @@ mod tests {
         // Mean over [0.025, 0.04]: 0.5 slot on out of 1.5 -> 10 N / 3.
         assert!((tmf.outputs().applied[0] - 10.0 / 3.0).abs() < 1e-12);
         assert!((tmf.outputs().planned[0] - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn valve_edges_are_found_inside_the_interval_and_on_ticks() {
+        let mut tmf = stand_in();
+        tmf.set_command(&Wrench::new(3.0, 0.0, 0.0, 0.0, 0.0, 0.0));
+        let mut report = StepReport::default();
+        assert_eq!(tmf.next_valve_edge(0.25), None, "no plan before tick 0");
+        assert_eq!(
+            tmf.process_due_tick(&mut report),
+            Some(true),
+            "opens at t = 0"
+        );
+        assert_eq!(tmf.process_due_tick(&mut report), None, "processed once");
+        // Slots 0-2 on: the valve closes at the start of slot 3.
+        assert_eq!(tmf.next_valve_edge(0.25), Some(0.03));
+        assert_eq!(
+            tmf.next_valve_edge(0.03),
+            None,
+            "an edge at the target is not crossed"
+        );
+        tmf.advance_to(0.03).unwrap();
+        assert_eq!(
+            tmf.next_valve_edge(0.25),
+            None,
+            "the boundary at tick 1 is unknown"
+        );
+        assert_eq!(tmf.next_tick_before(0.25), Some(0.1));
+        assert_eq!(tmf.next_tick_before(0.1), None);
+        tmf.advance_to(0.1).unwrap();
+        assert_eq!(
+            tmf.process_due_tick(&mut report),
+            Some(true),
+            "reopens at tick 1"
+        );
+        assert_eq!((report.ticks, tmf.ticks_processed()), (2, 2));
+        assert!(!tmf.outputs().on[0], "the last segment (slot 9) was off");
+        let state = tmf.save_state();
+        let mut other = stand_in();
+        other.restore_state(&state).unwrap();
+        assert_eq!(
+            other.save_state(),
+            state,
+            "a tick processed on its instant round-trips"
+        );
+        assert_eq!(tmf.next_valve_edge(0.25), Some(0.13));
+        tmf.advance_to(0.25).unwrap();
+        assert!(
+            (tmf.outputs().impulse[0] - 0.9).abs() < 1e-15,
+            "9 slots x 10 N x 10 ms"
+        );
+        assert_eq!(tmf.ticks_processed(), 3);
     }
 
     #[test]

@@ -1,9 +1,9 @@
-//! `tmf fmu`: builds the FMI 2.0 co-simulation FMU of a layout (see `tmf::fmi::package`), or
-//! prints only its `modelDescription.xml` (`--model-description-only`, used to keep the
-//! repository's top-level `modelDescription.xml` for `ref24` up to date).
+//! `tmf fmu`: builds the FMI 2.0 (default) or FMI 3.0 co-simulation FMU of a layout (see
+//! `tmf::fmi::package`), or prints only its `modelDescription.xml` (`--model-description-only`,
+//! used to keep the repository's top-level `modelDescription.xml` for `ref24` up to date).
 
 use std::path::{Path, PathBuf};
-use tmf::fmi::{model_description, package};
+use tmf::fmi::{model_description, package, EnumerationStyle, ExportOptions, FmiVersion};
 use tmf::Layout;
 
 /// Arguments of `tmf fmu`.
@@ -16,30 +16,52 @@ pub struct FmuArgs {
     /// XML file (default: standard output).
     #[arg(long)]
     pub output: Option<PathBuf>,
-    /// The cdylib to ship as binaries/linux64/tmf.so (default: libtmf.so next to this
-    /// executable, e.g. target/debug/libtmf.so).
+    /// The cdylib to ship as binaries/<platform>/tmf.so (default: libtmf.so next to this
+    /// executable, e.g. target/debug/libtmf.so). It holds both the FMI 2 and the FMI 3 ABI.
     #[arg(long)]
     pub library: Option<PathBuf>,
     /// Write only modelDescription.xml instead of the whole FMU.
     #[arg(long)]
     pub model_description_only: bool,
+    /// FMI version of the FMU: 2 (FMI 2.0) or 3 (FMI 3.0: per-thruster arrays, early return at
+    /// valve edges, terminals).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(2..=3))]
+    pub fmi_version: u32,
+    /// How `allocator` and `modulator` are declared: `enumeration` (Enumeration variables) or
+    /// `integer` (Integer / Int32 parameters with min, max and the items in the description,
+    /// for importers such as libcosim that ignore enumerations).
+    #[arg(long, default_value = "enumeration", value_parser = parse_style)]
+    pub enumerations: EnumerationStyle,
+}
+
+fn parse_style(text: &str) -> Result<EnumerationStyle, String> {
+    [EnumerationStyle::Enumeration, EnumerationStyle::Integer]
+        .into_iter()
+        .find(|style| style.name() == text)
+        .ok_or_else(|| format!("'{text}' is not one of: enumeration, integer"))
 }
 
 /// Runs `tmf fmu`.
 pub fn run(args: FmuArgs) -> Result<(), String> {
     let layout =
         Layout::load(&args.layout).map_err(|e| format!("layout '{}': {e}", args.layout))?;
+    let version = FmiVersion::from_major(args.fmi_version)
+        .ok_or_else(|| format!("--fmi-version {} is not 2 or 3", args.fmi_version))?;
+    let options = ExportOptions {
+        enumerations: args.enumerations,
+    };
     if args.model_description_only {
-        return write_model_description(&layout, args.output.as_deref());
+        return write_model_description(&layout, version, options, args.output.as_deref());
     }
     let library = match args.library {
         Some(path) => path,
         None => default_library()?,
     };
     let output = args.output.unwrap_or_else(|| PathBuf::from("tmf.fmu"));
-    let description = package::write_fmu(&layout, &library, &output).map_err(|e| e.to_string())?;
+    let description = package::write_fmu_of(&layout, &library, &output, version, options)
+        .map_err(|e| e.to_string())?;
     eprintln!(
-        "wrote {} (layout '{}', {} thrusters, GUID {})",
+        "wrote {} ({version}, layout '{}', {} thrusters, GUID {})",
         output.display(),
         layout.name,
         layout.len(),
@@ -48,8 +70,13 @@ pub fn run(args: FmuArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn write_model_description(layout: &Layout, output: Option<&Path>) -> Result<(), String> {
-    let description = model_description::for_layout(layout)
+fn write_model_description(
+    layout: &Layout,
+    version: FmiVersion,
+    options: ExportOptions,
+    output: Option<&Path>,
+) -> Result<(), String> {
+    let description = model_description::for_export(layout, version, options)
         .map_err(|e| format!("layout '{}': {e}", layout.name))?;
     match output {
         Some(path) => std::fs::write(path, &description.xml)

@@ -1,19 +1,30 @@
-//! The generic FMI 2.0 co-simulation layer, independent of the TMF: the call-sequence state
-//! machine, logging with categories, value access loops and FMU-state handling. A concrete
-//! model plugs in through the [`Model`] trait; [`super::ffi`] turns C calls into calls of
-//! [`Instance`] methods.
+//! The generic FMI co-simulation layer of both versions, independent of the TMF: the
+//! call-sequence state machine, logging with categories, value access loops (scalars and
+//! arrays) and FMU states. A concrete model plugs in through the [`Model`] trait; the ABI
+//! modules [`super::fmi2`] and [`super::fmi3`] turn C calls into calls of [`Instance`] methods,
+//! passing the name of their C function (used in every message).
 //!
-//! The state machine follows the FMI 2.0 standard (section 4.2.4, co-simulation state chart) as
-//! the `modelica/Reference-FMUs` implement it: every call names the set of [`Phase`]s it is
-//! allowed in (a bit mask) and is rejected with fmi2Error and a logged message elsewhere.
+//! The state machine follows the co-simulation state charts of FMI 2.0 (section 4.2.4) and
+//! FMI 3.0 (section 4.2.1) as the `modelica/Reference-FMUs` implement them: every call names the
+//! set of [`Phase`]s it is allowed in (a bit mask, [`mask::fmi2`] / [`mask::fmi3`]) and is
+//! rejected with an error status and a logged message elsewhere. The phases of both charts are
+//! bits of one [`Phase`] type; an instance only ever enters those of its version.
+//!
+//! FMU states belong to the instance that handed them out: the C handle is the address of a
+//! state the instance owns, looked up (never dereferenced) when the importer passes it back, so
+//! a foreign or stale handle is an error, and freeing the instance frees every state it still
+//! holds.
 
 use super::model_description::LOG_CATEGORIES;
+use super::variables::Access;
+use super::FmiVersion;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::ffi::{c_char, c_int, c_void, CString};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use thiserror::Error;
 
-/// fmi2Status values.
+/// fmi2Status / fmi3Status values (the same numbers in both versions).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Status {
     Ok = 0,
@@ -24,32 +35,43 @@ pub enum Status {
 }
 
 impl Status {
-    /// The numeric fmi2Status.
+    /// The numeric status.
     pub fn code(self) -> c_int {
         self as c_int
     }
 }
 
-/// One phase of the co-simulation state chart, as a bit so that masks can combine them.
+/// One phase of a co-simulation state chart, as a bit so that masks can combine them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Phase(u32);
 
 impl Phase {
+    // Both versions.
     pub const START_AND_END: Phase = Phase(1 << 0);
     pub const INSTANTIATED: Phase = Phase(1 << 1);
     pub const INITIALIZATION_MODE: Phase = Phase(1 << 2);
+    pub const TERMINATED: Phase = Phase(1 << 7);
+    pub const ERROR: Phase = Phase(1 << 8);
+    pub const FATAL: Phase = Phase(1 << 9);
+    // FMI 2.0 only.
     pub const STEP_COMPLETE: Phase = Phase(1 << 3);
     pub const STEP_IN_PROGRESS: Phase = Phase(1 << 4);
     pub const STEP_FAILED: Phase = Phase(1 << 5);
     pub const STEP_CANCELED: Phase = Phase(1 << 6);
-    pub const TERMINATED: Phase = Phase(1 << 7);
-    pub const ERROR: Phase = Phase(1 << 8);
-    pub const FATAL: Phase = Phase(1 << 9);
+    // FMI 3.0 only.
+    pub const CONFIGURATION_MODE: Phase = Phase(1 << 10);
+    pub const EVENT_MODE: Phase = Phase(1 << 11);
+    pub const STEP_MODE: Phase = Phase(1 << 12);
+    pub const STEP_DISCARDED: Phase = Phase(1 << 13);
 
-    const NAMES: [(Phase, &'static str); 10] = [
+    const NAMES: [(Phase, &'static str); 14] = [
         (Phase::START_AND_END, "StartAndEnd"),
+        (Phase::CONFIGURATION_MODE, "ConfigurationMode"),
         (Phase::INSTANTIATED, "Instantiated"),
         (Phase::INITIALIZATION_MODE, "InitializationMode"),
+        (Phase::EVENT_MODE, "EventMode"),
+        (Phase::STEP_MODE, "StepMode"),
+        (Phase::STEP_DISCARDED, "StepDiscarded"),
         (Phase::STEP_COMPLETE, "StepComplete"),
         (Phase::STEP_IN_PROGRESS, "StepInProgress"),
         (Phase::STEP_FAILED, "StepFailed"),
@@ -87,13 +109,18 @@ impl Phase {
         Phase::NAMES.iter().map(|(p, _)| *p).find(|p| p.0 == bits)
     }
 
-    /// True before fmi2ExitInitializationMode succeeded (parameters may still be set).
+    /// True before ExitInitializationMode succeeded (parameters may still be set).
     pub fn is_before_initialization_end(self) -> bool {
-        self.intersects(Phase::INSTANTIATED.or(Phase::INITIALIZATION_MODE))
+        self.intersects(
+            Phase::INSTANTIATED
+                .or(Phase::INITIALIZATION_MODE)
+                .or(Phase::CONFIGURATION_MODE),
+        )
     }
 }
 
-/// Where each FMI function may be called (Reference-FMUs' `MASK_fmi2...` for co-simulation).
+/// Where each function may be called: the co-simulation masks of Reference-FMUs'
+/// `MASK_fmi2...` / `MASK_fmi3...`.
 pub mod mask {
     use super::Phase;
 
@@ -107,64 +134,191 @@ pub mod mask {
         Phase(bits)
     }
 
-    pub const SET_DEBUG_LOGGING: Phase = any(&[
-        Phase::INSTANTIATED,
-        Phase::INITIALIZATION_MODE,
-        Phase::STEP_COMPLETE,
-        Phase::STEP_IN_PROGRESS,
-        Phase::STEP_FAILED,
-        Phase::STEP_CANCELED,
-        Phase::TERMINATED,
-        Phase::ERROR,
-    ]);
-    pub const SETUP_EXPERIMENT: Phase = Phase::INSTANTIATED;
-    pub const ENTER_INITIALIZATION_MODE: Phase = Phase::INSTANTIATED;
-    pub const EXIT_INITIALIZATION_MODE: Phase = Phase::INITIALIZATION_MODE;
-    pub const TERMINATE: Phase = any(&[Phase::STEP_COMPLETE, Phase::STEP_FAILED]);
-    pub const RESET: Phase = any(&[
-        Phase::INSTANTIATED,
-        Phase::INITIALIZATION_MODE,
-        Phase::STEP_COMPLETE,
-        Phase::STEP_FAILED,
-        Phase::STEP_CANCELED,
-        Phase::TERMINATED,
-        Phase::ERROR,
-    ]);
-    pub const GET: Phase = any(&[
-        Phase::INITIALIZATION_MODE,
-        Phase::STEP_COMPLETE,
-        Phase::STEP_FAILED,
-        Phase::STEP_CANCELED,
-        Phase::TERMINATED,
-        Phase::ERROR,
-    ]);
-    pub const SET: Phase = any(&[
-        Phase::INSTANTIATED,
-        Phase::INITIALIZATION_MODE,
-        Phase::STEP_COMPLETE,
-    ]);
-    pub const FMU_STATE: Phase = RESET;
-    pub const INPUT_DERIVATIVES: Phase = any(&[
-        Phase::INSTANTIATED,
-        Phase::INITIALIZATION_MODE,
-        Phase::STEP_COMPLETE,
-    ]);
-    pub const OUTPUT_DERIVATIVES: Phase = any(&[
-        Phase::STEP_COMPLETE,
-        Phase::STEP_FAILED,
-        Phase::STEP_CANCELED,
-        Phase::TERMINATED,
-        Phase::ERROR,
-    ]);
-    pub const DIRECTIONAL_DERIVATIVE: Phase = GET;
-    pub const DO_STEP: Phase = Phase::STEP_COMPLETE;
-    pub const CANCEL_STEP: Phase = Phase::STEP_IN_PROGRESS;
-    pub const GET_STATUS: Phase = any(&[
-        Phase::STEP_COMPLETE,
-        Phase::STEP_IN_PROGRESS,
-        Phase::STEP_FAILED,
-        Phase::TERMINATED,
-    ]);
+    /// FMI 2.0 co-simulation (standard section 4.2.4).
+    pub mod fmi2 {
+        use super::{any, Phase};
+
+        pub const SET_DEBUG_LOGGING: Phase = any(&[
+            Phase::INSTANTIATED,
+            Phase::INITIALIZATION_MODE,
+            Phase::STEP_COMPLETE,
+            Phase::STEP_IN_PROGRESS,
+            Phase::STEP_FAILED,
+            Phase::STEP_CANCELED,
+            Phase::TERMINATED,
+            Phase::ERROR,
+        ]);
+        pub const SETUP_EXPERIMENT: Phase = Phase::INSTANTIATED;
+        pub const ENTER_INITIALIZATION_MODE: Phase = Phase::INSTANTIATED;
+        pub const EXIT_INITIALIZATION_MODE: Phase = Phase::INITIALIZATION_MODE;
+        pub const TERMINATE: Phase = any(&[Phase::STEP_COMPLETE, Phase::STEP_FAILED]);
+        pub const RESET: Phase = any(&[
+            Phase::INSTANTIATED,
+            Phase::INITIALIZATION_MODE,
+            Phase::STEP_COMPLETE,
+            Phase::STEP_FAILED,
+            Phase::STEP_CANCELED,
+            Phase::TERMINATED,
+            Phase::ERROR,
+        ]);
+        pub const GET: Phase = any(&[
+            Phase::INITIALIZATION_MODE,
+            Phase::STEP_COMPLETE,
+            Phase::STEP_FAILED,
+            Phase::STEP_CANCELED,
+            Phase::TERMINATED,
+            Phase::ERROR,
+        ]);
+        pub const SET: Phase = any(&[
+            Phase::INSTANTIATED,
+            Phase::INITIALIZATION_MODE,
+            Phase::STEP_COMPLETE,
+        ]);
+        pub const FMU_STATE: Phase = RESET;
+        pub const INPUT_DERIVATIVES: Phase = any(&[
+            Phase::INSTANTIATED,
+            Phase::INITIALIZATION_MODE,
+            Phase::STEP_COMPLETE,
+        ]);
+        pub const OUTPUT_DERIVATIVES: Phase = any(&[
+            Phase::STEP_COMPLETE,
+            Phase::STEP_FAILED,
+            Phase::STEP_CANCELED,
+            Phase::TERMINATED,
+            Phase::ERROR,
+        ]);
+        pub const DIRECTIONAL_DERIVATIVE: Phase = GET;
+        pub const DO_STEP: Phase = Phase::STEP_COMPLETE;
+        pub const CANCEL_STEP: Phase = Phase::STEP_IN_PROGRESS;
+        pub const GET_STATUS: Phase = any(&[
+            Phase::STEP_COMPLETE,
+            Phase::STEP_IN_PROGRESS,
+            Phase::STEP_FAILED,
+            Phase::TERMINATED,
+        ]);
+    }
+
+    /// FMI 3.0 co-simulation (standard section 4.2.1), without intermediate update and
+    /// scheduled execution (the FMU offers neither).
+    pub mod fmi3 {
+        use super::{any, Phase};
+
+        pub const SET_DEBUG_LOGGING: Phase = any(&[
+            Phase::INSTANTIATED,
+            Phase::CONFIGURATION_MODE,
+            Phase::INITIALIZATION_MODE,
+            Phase::EVENT_MODE,
+            Phase::STEP_MODE,
+            Phase::STEP_DISCARDED,
+            Phase::TERMINATED,
+            Phase::ERROR,
+        ]);
+        pub const ENTER_CONFIGURATION_MODE: Phase = Phase::INSTANTIATED;
+        pub const EXIT_CONFIGURATION_MODE: Phase = Phase::CONFIGURATION_MODE;
+        pub const ENTER_INITIALIZATION_MODE: Phase = Phase::INSTANTIATED;
+        pub const EXIT_INITIALIZATION_MODE: Phase = Phase::INITIALIZATION_MODE;
+        pub const ENTER_EVENT_MODE: Phase = Phase::STEP_MODE;
+        pub const UPDATE_DISCRETE_STATES: Phase = Phase::EVENT_MODE;
+        pub const ENTER_STEP_MODE: Phase = Phase::EVENT_MODE;
+        pub const TERMINATE: Phase =
+            any(&[Phase::EVENT_MODE, Phase::STEP_MODE, Phase::STEP_DISCARDED]);
+        pub const RESET: Phase = any(&[
+            Phase::INSTANTIATED,
+            Phase::CONFIGURATION_MODE,
+            Phase::INITIALIZATION_MODE,
+            Phase::EVENT_MODE,
+            Phase::STEP_MODE,
+            Phase::STEP_DISCARDED,
+            Phase::TERMINATED,
+            Phase::ERROR,
+        ]);
+        pub const GET: Phase = any(&[
+            Phase::CONFIGURATION_MODE,
+            Phase::INITIALIZATION_MODE,
+            Phase::EVENT_MODE,
+            Phase::STEP_MODE,
+            Phase::STEP_DISCARDED,
+            Phase::TERMINATED,
+            Phase::ERROR,
+        ]);
+        pub const SET: Phase = any(&[
+            Phase::INSTANTIATED,
+            Phase::CONFIGURATION_MODE,
+            Phase::INITIALIZATION_MODE,
+            Phase::EVENT_MODE,
+            Phase::STEP_MODE,
+        ]);
+        pub const FMU_STATE: Phase = RESET;
+        pub const DEPENDENCIES: Phase = RESET;
+        pub const INPUT_DERIVATIVES: Phase = any(&[
+            Phase::INSTANTIATED,
+            Phase::INITIALIZATION_MODE,
+            Phase::STEP_MODE,
+        ]);
+        pub const OUTPUT_DERIVATIVES: Phase = any(&[
+            Phase::STEP_MODE,
+            Phase::STEP_DISCARDED,
+            Phase::TERMINATED,
+            Phase::ERROR,
+        ]);
+        pub const DIRECTIONAL_DERIVATIVE: Phase = any(&[
+            Phase::INITIALIZATION_MODE,
+            Phase::EVENT_MODE,
+            Phase::STEP_MODE,
+            Phase::STEP_DISCARDED,
+            Phase::TERMINATED,
+            Phase::ERROR,
+        ]);
+        /// Clock functions: the FMU has no clocks; they are errors wherever they are called.
+        pub const CLOCKS: Phase = RESET;
+        pub const DO_STEP: Phase = Phase::STEP_MODE;
+    }
+}
+
+/// The masks and transitions of one FMI version.
+struct Chart {
+    set_debug_logging: Phase,
+    enter_initialization_mode: Phase,
+    exit_initialization_mode: Phase,
+    terminate: Phase,
+    reset: Phase,
+    get: Phase,
+    set: Phase,
+    fmu_state: Phase,
+    do_step: Phase,
+    /// The phase after a successful ExitInitializationMode (without event mode).
+    stepping: Phase,
+}
+
+impl Chart {
+    fn of(version: FmiVersion) -> Chart {
+        match version {
+            FmiVersion::Fmi2 => Chart {
+                set_debug_logging: mask::fmi2::SET_DEBUG_LOGGING,
+                enter_initialization_mode: mask::fmi2::ENTER_INITIALIZATION_MODE,
+                exit_initialization_mode: mask::fmi2::EXIT_INITIALIZATION_MODE,
+                terminate: mask::fmi2::TERMINATE,
+                reset: mask::fmi2::RESET,
+                get: mask::fmi2::GET,
+                set: mask::fmi2::SET,
+                fmu_state: mask::fmi2::FMU_STATE,
+                do_step: mask::fmi2::DO_STEP,
+                stepping: Phase::STEP_COMPLETE,
+            },
+            FmiVersion::Fmi3 => Chart {
+                set_debug_logging: mask::fmi3::SET_DEBUG_LOGGING,
+                enter_initialization_mode: mask::fmi3::ENTER_INITIALIZATION_MODE,
+                exit_initialization_mode: mask::fmi3::EXIT_INITIALIZATION_MODE,
+                terminate: mask::fmi3::TERMINATE,
+                reset: mask::fmi3::RESET,
+                get: mask::fmi3::GET,
+                set: mask::fmi3::SET,
+                fmu_state: mask::fmi3::FMU_STATE,
+                do_step: mask::fmi3::DO_STEP,
+                stepping: Phase::STEP_MODE,
+            },
+        }
+    }
 }
 
 /// Log categories (the names are those of [`LOG_CATEGORIES`], in that order).
@@ -205,15 +359,26 @@ impl Category {
 pub type LoggerFunction =
     unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
 
+/// The FMI 3 logger: `void logMessage(instanceEnvironment, status, category, message)`.
+pub type Fmi3LoggerFunction =
+    unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+
 /// Where log messages go.
 pub enum LogSink {
-    /// The importer's callback and its component environment.
+    /// The FMI 2 importer's callback and its component environment.
     Callback {
         function: LoggerFunction,
         environment: *mut c_void,
     },
+    /// The FMI 3 importer's callback and its instance environment.
+    Fmi3Callback {
+        function: Fmi3LoggerFunction,
+        environment: *mut c_void,
+    },
     /// Kept in memory (Rust tests of this layer).
     Memory(Vec<(Status, &'static str, String)>),
+    /// Dropped (an FMI 3 importer that passed no logMessage callback).
+    Discard,
 }
 
 /// Formats nothing itself: messages arrive formatted and are handed over as a `"%s"` argument,
@@ -239,7 +404,7 @@ impl Logger {
         self.enabled[category as usize] || self.enabled[Category::All as usize]
     }
 
-    /// fmi2SetDebugLogging: no names means every category.
+    /// SetDebugLogging: no names means every category.
     pub fn set_categories(&mut self, on: bool, names: &[&str]) -> Result<(), String> {
         if names.is_empty() {
             self.enabled = [on; 4];
@@ -289,9 +454,28 @@ impl Logger {
                     );
                 }
             }
+            LogSink::Fmi3Callback {
+                function,
+                environment,
+            } => {
+                let category_name = c_string(category.name());
+                let text = c_string(message);
+                // SAFETY: `function` is the non-null logMessage callback the importer gave to
+                // fmi3InstantiateCoSimulation (checked there) with the C signature of
+                // fmi3LogMessageCallback; both strings are CStrings that outlive the call.
+                unsafe {
+                    function(
+                        *environment,
+                        status.code(),
+                        category_name.as_ptr(),
+                        text.as_ptr(),
+                    );
+                }
+            }
             LogSink::Memory(records) => {
                 records.push((status, category.name(), message.to_string()));
             }
+            LogSink::Discard => {}
         }
     }
 
@@ -299,7 +483,7 @@ impl Logger {
     pub fn records(&self) -> &[(Status, &'static str, String)] {
         match &self.sink {
             LogSink::Memory(records) => records,
-            LogSink::Callback { .. } => &[],
+            LogSink::Callback { .. } | LogSink::Fmi3Callback { .. } | LogSink::Discard => &[],
         }
     }
 }
@@ -314,13 +498,13 @@ fn c_string(text: &str) -> CString {
 pub enum AccessError {
     #[error("unknown value reference {0}")]
     UnknownValueReference(u32),
-    #[error("variable '{name}' (value reference {vr}) is a {actual}, it cannot be accessed with fmi2{access}{requested}")]
+    #[error("variable '{name}' (value reference {vr}) is a {actual}: access it with {functions}")]
     WrongType {
         name: String,
         vr: u32,
         actual: &'static str,
-        requested: &'static str,
-        access: &'static str,
+        /// The functions that do access it, e.g. `fmi2GetReal/fmi2SetReal`.
+        functions: String,
     },
     #[error("variable '{name}' (value reference {vr}) cannot be set: {reason}")]
     NotSettable {
@@ -340,69 +524,89 @@ pub enum AccessError {
 /// What a successful doStep reports back.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct StepOutcome {
-    /// A message for fmi2Warning (the step itself succeeded).
+    /// A message for a Warning status (the step itself succeeded).
     pub warning: Option<String>,
     /// Events (control ticks) processed during the step, for the `logEvents` category.
     pub events: u64,
+    /// The step ended before `t + h`, at [`Model::last_successful_time`] (FMI 3 early return).
+    pub early_return: bool,
 }
 
 /// A co-simulation model behind the generic layer.
 pub trait Model {
-    /// Everything `fmi2GetFMUstate` must capture (besides the call phase).
+    /// Everything GetFMUState must capture (besides the call phase).
     type State: Clone + Serialize + DeserializeOwned;
 
-    /// The GUID of the model description this model implements.
+    /// The GUID (FMI 3: instantiation token) of the model description this model implements.
     fn guid(&self) -> &str;
     fn setup_experiment(&mut self, start_time: f64) -> Result<(), String>;
     /// Checks the parameters and builds what the simulation needs.
     fn exit_initialization(&mut self) -> Result<(), String>;
-    fn do_step(&mut self, current_time: f64, step_size: f64) -> Result<StepOutcome, String>;
+    /// Advances from `current_time` by `step_size`; with `early_return_allowed` the model may
+    /// stop earlier (reported in [`StepOutcome::early_return`]).
+    fn do_step(
+        &mut self,
+        current_time: f64,
+        step_size: f64,
+        early_return_allowed: bool,
+    ) -> Result<StepOutcome, String>;
     /// Time of the last successful communication point.
     fn last_successful_time(&self) -> f64;
     /// Back to the freshly instantiated state.
     fn reset(&mut self);
 
-    fn get_real(&self, vr: u32) -> Result<f64, AccessError>;
-    fn get_integer(&self, vr: u32) -> Result<i32, AccessError>;
-    fn get_boolean(&self, vr: u32) -> Result<bool, AccessError>;
-    /// String variables: none unless a model overrides this.
-    fn get_string(&self, vr: u32) -> Result<&std::ffi::CStr, AccessError> {
-        Err(self.string_access_error(vr))
-    }
-    /// `initialized` is false before fmi2ExitInitializationMode succeeded.
-    fn set_real(&mut self, vr: u32, value: f64, initialized: bool) -> Result<(), AccessError>;
-    fn set_integer(&mut self, vr: u32, value: i32, initialized: bool) -> Result<(), AccessError>;
-    fn set_boolean(&mut self, vr: u32, value: bool, initialized: bool) -> Result<(), AccessError>;
-    fn set_string(&mut self, vr: u32, _value: &str, _initialized: bool) -> Result<(), AccessError> {
-        Err(self.string_access_error(vr))
-    }
-    /// The error for a String access to `vr` (unknown or wrong type).
-    fn string_access_error(&self, vr: u32) -> AccessError;
+    /// Number of values of variable `vr` (its array length; 1 for scalars and unknown `vr`,
+    /// whose access then reports the error).
+    fn value_count(&self, vr: u32) -> usize;
+    /// Element `element` of variable `vr` read with a function of family `access`, as a number
+    /// (exact for every integer and Boolean the FMU has).
+    fn get(&self, vr: u32, element: usize, access: Access) -> Result<f64, AccessError>;
+    /// Writes element `element` of `vr`; `initialized` is false before ExitInitializationMode.
+    fn set(
+        &mut self,
+        vr: u32,
+        element: usize,
+        access: Access,
+        value: f64,
+        initialized: bool,
+    ) -> Result<(), AccessError>;
 
     fn save_state(&self) -> Self::State;
     fn restore_state(&mut self, state: &Self::State) -> Result<(), String>;
 }
 
 const INSTANCE_MAGIC: u64 = 0x544d_465f_494e_5354; // "TMF_INST"
-const STATE_MAGIC: u64 = 0x544d_465f_5354_4154; // "TMF_STAT"
 const SERIALIZATION_FORMAT: u32 = 1;
 
-/// A saved FMU state (what an fmi2FMUstate points to).
+/// Saved states alive in this process (all instances), for leak tests.
+static LIVE_SAVED_STATES: AtomicUsize = AtomicUsize::new(0);
+
+/// Number of FMU states handed out and not yet freed, over all instances of the process.
+pub fn live_saved_states() -> usize {
+    LIVE_SAVED_STATES.load(Ordering::Relaxed)
+}
+
+/// A saved FMU state; the C handle is its address.
 pub struct SavedState<S> {
-    magic: u64,
     phase: Phase,
     model: S,
 }
 
 impl<S> SavedState<S> {
-    /// True for a live state created by this layer (guards against foreign pointers).
-    pub fn is_valid(&self) -> bool {
-        self.magic == STATE_MAGIC
+    fn new(phase: Phase, model: S) -> SavedState<S> {
+        LIVE_SAVED_STATES.fetch_add(1, Ordering::Relaxed);
+        SavedState { phase, model }
     }
 
-    /// Marks the state as freed, so that a dangling second free is detected.
-    pub fn invalidate(&mut self) {
-        self.magic = 0;
+    /// The handle the importer holds.
+    fn handle(&self) -> usize {
+        self as *const SavedState<S> as usize
+    }
+}
+
+impl<S> Drop for SavedState<S> {
+    fn drop(&mut self) {
+        LIVE_SAVED_STATES.fetch_sub(1, Ordering::Relaxed);
     }
 }
 
@@ -416,23 +620,41 @@ struct SerializedState<S> {
     model: S,
 }
 
-/// One FMU instance: phase, logger and model.
+/// One FMU instance: version, phase, logger, model and the FMU states it handed out.
 pub struct Instance<M: Model> {
     magic: u64,
+    version: FmiVersion,
+    chart: Chart,
+    event_mode_used: bool,
+    early_return_allowed: bool,
     phase: Phase,
     logger: Logger,
     model: M,
+    states: Vec<Box<SavedState<M::State>>>,
 }
 
 impl<M: Model> Instance<M> {
-    /// A new instance in phase Instantiated.
-    pub fn new(model: M, logger: Logger) -> Instance<M> {
+    /// A new instance of `version` in phase Instantiated.
+    pub fn new(model: M, logger: Logger, version: FmiVersion) -> Instance<M> {
         Instance {
             magic: INSTANCE_MAGIC,
+            version,
+            chart: Chart::of(version),
+            event_mode_used: false,
+            early_return_allowed: false,
             phase: Phase::INSTANTIATED,
             logger,
             model,
+            states: Vec::new(),
         }
+    }
+
+    /// FMI 3 instantiation options: `eventModeUsed` (ExitInitializationMode then leads to Event
+    /// Mode) and `earlyReturnAllowed` (doStep may stop at a valve edge).
+    pub fn with_fmi3_options(mut self, event_mode_used: bool, early_return_allowed: bool) -> Self {
+        self.event_mode_used = event_mode_used;
+        self.early_return_allowed = early_return_allowed;
+        self
     }
 
     /// True for a live instance created by this layer.
@@ -443,6 +665,10 @@ impl<M: Model> Instance<M> {
     /// Marks the instance as freed.
     pub fn invalidate(&mut self) {
         self.magic = 0;
+    }
+
+    pub fn version(&self) -> FmiVersion {
+        self.version
     }
 
     pub fn phase(&self) -> Phase {
@@ -457,14 +683,19 @@ impl<M: Model> Instance<M> {
         &self.logger
     }
 
-    /// Logs an error of `function` and returns fmi2Error.
+    /// FMU states handed out by this instance and not freed yet.
+    pub fn live_states(&self) -> usize {
+        self.states.len()
+    }
+
+    /// Logs an error of `function` and returns Error.
     pub fn error(&mut self, function: &str, message: &str) -> Status {
         self.logger
             .log(Status::Error, &format!("{function}: {message}"));
         Status::Error
     }
 
-    /// Logs why `function` returns fmi2Discard and returns it.
+    /// Logs why `function` returns Discard and returns it.
     pub fn discard(&mut self, function: &str, message: &str) -> Status {
         self.logger
             .log(Status::Discard, &format!("{function}: {message}"));
@@ -484,6 +715,14 @@ impl<M: Model> Instance<M> {
         Err(self.error(function, &message))
     }
 
+    /// A function the FMU does not provide: Error with `reason`, after the phase check.
+    pub fn unsupported(&mut self, function: &str, allowed: Phase, reason: &str) -> Status {
+        match self.check_phase(function, allowed) {
+            Ok(()) => self.error(function, &format!("not supported ({reason})")),
+            Err(status) => status,
+        }
+    }
+
     /// Called after a panic was caught in an entry point: the instance can only be reset or
     /// freed from now on.
     pub fn panicked(&mut self, function: &str, message: &str) -> Status {
@@ -491,64 +730,121 @@ impl<M: Model> Instance<M> {
         self.error(function, &format!("internal error: {message}"))
     }
 
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Status {
-        const F: &str = "fmi2SetDebugLogging";
-        if let Err(status) = self.check_phase(F, mask::SET_DEBUG_LOGGING) {
+    pub fn set_debug_logging(&mut self, function: &str, on: bool, categories: &[&str]) -> Status {
+        if let Err(status) = self.check_phase(function, self.chart.set_debug_logging) {
             return status;
         }
         match self.logger.set_categories(on, categories) {
             Ok(()) => Status::Ok,
-            Err(message) => self.error(F, &message),
+            Err(message) => self.error(function, &message),
         }
     }
 
-    pub fn setup_experiment(&mut self, start_time: f64) -> Status {
-        const F: &str = "fmi2SetupExperiment";
-        if let Err(status) = self.check_phase(F, mask::SETUP_EXPERIMENT) {
+    /// fmi2SetupExperiment.
+    pub fn setup_experiment(&mut self, function: &str, start_time: f64) -> Status {
+        if let Err(status) = self.check_phase(function, mask::fmi2::SETUP_EXPERIMENT) {
             return status;
         }
         match self.model.setup_experiment(start_time) {
             Ok(()) => Status::Ok,
-            Err(message) => self.error(F, &message),
+            Err(message) => self.error(function, &message),
         }
     }
 
-    pub fn enter_initialization_mode(&mut self) -> Status {
-        const F: &str = "fmi2EnterInitializationMode";
-        if let Err(status) = self.check_phase(F, mask::ENTER_INITIALIZATION_MODE) {
+    /// EnterInitializationMode; FMI 3 passes the start time here (`Some`), FMI 2 passed it to
+    /// fmi2SetupExperiment before (`None`).
+    pub fn enter_initialization_mode(&mut self, function: &str, start_time: Option<f64>) -> Status {
+        if let Err(status) = self.check_phase(function, self.chart.enter_initialization_mode) {
             return status;
+        }
+        if let Some(start) = start_time {
+            if let Err(message) = self.model.setup_experiment(start) {
+                return self.error(function, &message);
+            }
         }
         self.phase = Phase::INITIALIZATION_MODE;
         Status::Ok
     }
 
-    pub fn exit_initialization_mode(&mut self) -> Status {
-        const F: &str = "fmi2ExitInitializationMode";
-        if let Err(status) = self.check_phase(F, mask::EXIT_INITIALIZATION_MODE) {
+    pub fn exit_initialization_mode(&mut self, function: &str) -> Status {
+        if let Err(status) = self.check_phase(function, self.chart.exit_initialization_mode) {
             return status;
         }
         match self.model.exit_initialization() {
             Ok(()) => {
-                self.phase = Phase::STEP_COMPLETE;
+                self.phase = if self.event_mode_used {
+                    Phase::EVENT_MODE
+                } else {
+                    self.chart.stepping
+                };
                 Status::Ok
             }
             Err(message) => {
                 self.phase = Phase::ERROR;
-                self.error(F, &message)
+                self.error(function, &message)
             }
         }
     }
 
-    pub fn terminate(&mut self) -> Status {
-        if let Err(status) = self.check_phase("fmi2Terminate", mask::TERMINATE) {
+    /// A transition of the FMI 3 chart that has no effect on the model (configuration, event
+    /// and step mode): checks `allowed`, then moves to `to`.
+    pub fn transition(&mut self, function: &str, allowed: Phase, to: Phase) -> Status {
+        if let Err(status) = self.check_phase(function, allowed) {
+            return status;
+        }
+        self.phase = to;
+        Status::Ok
+    }
+
+    /// fmi3EnterEventMode (co-simulation with `eventModeUsed` only).
+    pub fn enter_event_mode(&mut self, function: &str) -> Status {
+        if let Err(status) = self.check_phase(function, mask::fmi3::ENTER_EVENT_MODE) {
+            return status;
+        }
+        if !self.event_mode_used {
+            return self.error(
+                function,
+                "the instance was created with eventModeUsed = false (fmi3InstantiateCoSimulation)",
+            );
+        }
+        self.phase = Phase::EVENT_MODE;
+        Status::Ok
+    }
+
+    /// Get or set calls of a type the FMU has no variable of: Ok for no value references, else
+    /// the error for the first one (unknown, or of another type).
+    pub fn reject_type(
+        &mut self,
+        function: &str,
+        setting: bool,
+        vrs: &[u32],
+        access: Access,
+    ) -> Status {
+        let allowed = if setting {
+            self.chart.set
+        } else {
+            self.chart.get
+        };
+        if let Err(status) = self.check_phase(function, allowed) {
+            return status;
+        }
+        match vrs.first().map(|&vr| self.model.get(vr, 0, access)) {
+            Some(Err(e)) => self.error(function, &e.to_string()),
+            Some(Ok(_)) => self.error(function, "no variable of this type"),
+            None => Status::Ok,
+        }
+    }
+
+    pub fn terminate(&mut self, function: &str) -> Status {
+        if let Err(status) = self.check_phase(function, self.chart.terminate) {
             return status;
         }
         self.phase = Phase::TERMINATED;
         Status::Ok
     }
 
-    pub fn reset(&mut self) -> Status {
-        if let Err(status) = self.check_phase("fmi2Reset", mask::RESET) {
+    pub fn reset(&mut self, function: &str) -> Status {
+        if let Err(status) = self.check_phase(function, self.chart.reset) {
             return status;
         }
         self.model.reset();
@@ -556,117 +852,198 @@ impl<M: Model> Instance<M> {
         Status::Ok
     }
 
-    pub fn do_step(&mut self, current_time: f64, step_size: f64) -> Status {
-        const F: &str = "fmi2DoStep";
-        if let Err(status) = self.check_phase(F, mask::DO_STEP) {
-            return status;
+    /// DoStep; the flag is true for an early return (at [`Model::last_successful_time`]).
+    pub fn do_step(&mut self, function: &str, current_time: f64, step_size: f64) -> (Status, bool) {
+        if let Err(status) = self.check_phase(function, self.chart.do_step) {
+            return (status, false);
         }
-        match self.model.do_step(current_time, step_size) {
+        let early_return_allowed = self.early_return_allowed;
+        match self
+            .model
+            .do_step(current_time, step_size, early_return_allowed)
+        {
             Ok(outcome) => {
                 if outcome.events > 0 && self.logger.is_enabled(Category::Events) {
                     let message = format!(
-                        "{F}: t = {current_time} s + {step_size} s: {} control tick(s) processed",
-                        outcome.events
+                        "{function}: t = {current_time} s + {step_size} s: {} control tick(s) processed{}",
+                        outcome.events,
+                        if outcome.early_return { ", early return at a valve edge" } else { "" }
                     );
                     self.logger.log(Status::Ok, &message);
                 }
-                match outcome.warning {
+                let status = match outcome.warning {
                     Some(warning) => {
-                        self.logger.log(Status::Warning, &format!("{F}: {warning}"));
+                        self.logger
+                            .log(Status::Warning, &format!("{function}: {warning}"));
                         Status::Warning
                     }
                     None => Status::Ok,
-                }
+                };
+                (status, outcome.early_return)
             }
             Err(message) => {
                 self.phase = Phase::ERROR;
-                self.error(F, &message)
+                (self.error(function, &message), false)
             }
         }
     }
 
-    /// Reads `vr[k]` into `values[k]` with `get`, stopping at the first failure.
+    /// Reads the values of `vrs` into `values` with `get(model, vr, element)`, element by
+    /// element (an array contributes all its elements in order), stopping at the first
+    /// failure. `values` must hold exactly as many values as the variables have.
     pub fn get_values<T>(
         &mut self,
         function: &str,
         vrs: &[u32],
         values: &mut [T],
-        get: impl Fn(&M, u32) -> Result<T, AccessError>,
+        get: impl Fn(&M, u32, usize) -> Result<T, AccessError>,
     ) -> Status {
-        if let Err(status) = self.check_phase(function, mask::GET) {
+        if let Err(status) = self.check_phase(function, self.chart.get) {
             return status;
         }
-        for (value, &vr) in values.iter_mut().zip(vrs) {
-            match get(&self.model, vr) {
-                Ok(v) => *value = v,
-                Err(e) => return self.error(function, &e.to_string()),
+        let mut index = 0;
+        for &vr in vrs {
+            for element in 0..self.model.value_count(vr) {
+                let value = match get(&self.model, vr, element) {
+                    Ok(value) => value,
+                    Err(e) => return self.error(function, &e.to_string()),
+                };
+                match values.get_mut(index) {
+                    Some(slot) => *slot = value,
+                    None => return self.too_few_values(function, vrs, values.len()),
+                }
+                index += 1;
             }
         }
-        Status::Ok
+        self.check_value_count(function, index, values.len())
     }
 
-    /// Writes `values[k]` to `vr[k]` with `set`, stopping at the first failure.
+    /// Writes `values` to `vrs` with `set(model, vr, element, value, initialized)`, element by
+    /// element, stopping at the first failure.
     pub fn set_values<T: Copy>(
         &mut self,
         function: &str,
         vrs: &[u32],
         values: &[T],
-        set: impl Fn(&mut M, u32, T, bool) -> Result<(), AccessError>,
+        set: impl Fn(&mut M, u32, usize, T, bool) -> Result<(), AccessError>,
     ) -> Status {
-        if let Err(status) = self.check_phase(function, mask::SET) {
+        if let Err(status) = self.check_phase(function, self.chart.set) {
             return status;
         }
         let initialized = !self.phase.is_before_initialization_end();
-        for (&value, &vr) in values.iter().zip(vrs) {
-            if let Err(e) = set(&mut self.model, vr, value, initialized) {
-                return self.error(function, &e.to_string());
+        let mut index = 0;
+        for &vr in vrs {
+            for element in 0..self.model.value_count(vr) {
+                let Some(&value) = values.get(index) else {
+                    return self.too_few_values(function, vrs, values.len());
+                };
+                if let Err(e) = set(&mut self.model, vr, element, value, initialized) {
+                    return self.error(function, &e.to_string());
+                }
+                index += 1;
             }
         }
-        Status::Ok
+        self.check_value_count(function, index, values.len())
     }
 
-    /// fmi2GetFMUstate: a new saved state, or `reuse` overwritten.
-    pub fn save_state(
-        &mut self,
-        reuse: Option<&mut SavedState<M::State>>,
-    ) -> Result<Option<Box<SavedState<M::State>>>, Status> {
-        self.check_phase("fmi2GetFMUstate", mask::FMU_STATE)?;
-        let state = SavedState {
-            magic: STATE_MAGIC,
-            phase: self.phase,
-            model: self.model.save_state(),
-        };
-        match reuse {
-            Some(existing) => {
-                *existing = state;
-                Ok(None)
+    fn too_few_values(&mut self, function: &str, vrs: &[u32], given: usize) -> Status {
+        let needed: usize = vrs.iter().map(|&vr| self.model.value_count(vr)).sum();
+        let message = format!(
+            "nValues = {given} is too small: the {} value reference(s) hold {needed} value(s)",
+            vrs.len()
+        );
+        self.error(function, &message)
+    }
+
+    fn check_value_count(&mut self, function: &str, needed: usize, given: usize) -> Status {
+        if needed == given {
+            return Status::Ok;
+        }
+        let message = format!(
+            "nValues = {given} does not match the {needed} value(s) of the value references"
+        );
+        self.error(function, &message)
+    }
+
+    /// The live state with handle `handle`, if this instance handed it out.
+    fn state_position(&self, handle: usize) -> Option<usize> {
+        self.states.iter().position(|s| s.handle() == handle)
+    }
+
+    fn unknown_state(&mut self, function: &str) -> Status {
+        self.error(
+            function,
+            "FMUState is NULL or not a live state of this instance",
+        )
+    }
+
+    /// GetFMUState: overwrites the live state `reuse` (a handle, 0 for none) or creates a new
+    /// one; returns its handle.
+    pub fn save_state(&mut self, function: &str, reuse: usize) -> Result<usize, Status> {
+        self.check_phase(function, self.chart.fmu_state)?;
+        let state = SavedState::new(self.phase, self.model.save_state());
+        Ok(self.store_state(state, reuse))
+    }
+
+    /// Keeps `state`, in place of the live state `reuse` if there is one; returns its handle.
+    fn store_state(&mut self, state: SavedState<M::State>, reuse: usize) -> usize {
+        match self.state_position(reuse) {
+            Some(position) => {
+                *self.states[position] = state;
+                reuse
             }
-            None => Ok(Some(Box::new(state))),
+            None => {
+                let boxed = Box::new(state);
+                let handle = boxed.handle();
+                self.states.push(boxed);
+                handle
+            }
         }
     }
 
-    /// fmi2SetFMUstate: the model state and the call phase of `state`.
-    pub fn restore_state(&mut self, state: &SavedState<M::State>) -> Status {
-        const F: &str = "fmi2SetFMUstate";
-        if let Err(status) = self.check_phase(F, mask::FMU_STATE) {
+    /// SetFMUState: the model state and the call phase of the live state `handle`.
+    pub fn restore_state(&mut self, function: &str, handle: usize) -> Status {
+        if let Err(status) = self.check_phase(function, self.chart.fmu_state) {
             return status;
         }
+        let Some(position) = self.state_position(handle) else {
+            return self.unknown_state(function);
+        };
+        let state = &self.states[position];
+        let phase = state.phase;
         match self.model.restore_state(&state.model) {
             Ok(()) => {
-                self.phase = state.phase;
+                self.phase = phase;
                 Status::Ok
             }
-            Err(message) => self.error(F, &message),
+            Err(message) => self.error(function, &message),
         }
     }
 
-    /// The bytes of fmi2SerializeFMUstate.
-    pub fn serialize_state(
-        &mut self,
-        function: &str,
-        state: &SavedState<M::State>,
-    ) -> Result<Vec<u8>, Status> {
-        self.check_phase(function, mask::FMU_STATE)?;
+    /// FreeFMUState of the live state `handle` (0: nothing to free).
+    pub fn free_state(&mut self, function: &str, handle: usize) -> Status {
+        if let Err(status) = self.check_phase(function, self.chart.fmu_state) {
+            return status;
+        }
+        if handle == 0 {
+            return Status::Ok;
+        }
+        match self.state_position(handle) {
+            Some(position) => {
+                self.states.swap_remove(position);
+                Status::Ok
+            }
+            None => self.unknown_state(function),
+        }
+    }
+
+    /// The bytes of SerializeFMUState for the live state `handle`.
+    pub fn serialize_state(&mut self, function: &str, handle: usize) -> Result<Vec<u8>, Status> {
+        self.check_phase(function, self.chart.fmu_state)?;
+        let Some(position) = self.state_position(handle) else {
+            return Err(self.unknown_state(function));
+        };
+        let state = &self.states[position];
         let document = SerializedState {
             format: SERIALIZATION_FORMAT,
             guid: self.model.guid().to_string(),
@@ -677,18 +1054,27 @@ impl<M: Model> Instance<M> {
             .map_err(|e| self.error(function, &format!("cannot serialize the FMU state: {e}")))
     }
 
-    /// fmi2DeSerializeFMUstate: parses and checks bytes from [`Instance::serialize_state`].
-    pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<SavedState<M::State>, Status> {
-        const F: &str = "fmi2DeSerializeFMUstate";
-        self.check_phase(F, mask::FMU_STATE)?;
-        let document: SerializedState<M::State> = serde_json::from_slice(bytes)
-            .map_err(|e| self.error(F, &format!("not a serialized state of this FMU: {e}")))?;
+    /// DeserializeFMUState: parses and checks bytes from [`Instance::serialize_state`] into
+    /// the live state `reuse` or a new one; returns its handle.
+    pub fn deserialize_state(
+        &mut self,
+        function: &str,
+        bytes: &[u8],
+        reuse: usize,
+    ) -> Result<usize, Status> {
+        self.check_phase(function, self.chart.fmu_state)?;
+        let document: SerializedState<M::State> = serde_json::from_slice(bytes).map_err(|e| {
+            self.error(
+                function,
+                &format!("not a serialized state of this FMU: {e}"),
+            )
+        })?;
         if document.format != SERIALIZATION_FORMAT {
             let message = format!(
                 "serialized state has format {}, this FMU reads format {SERIALIZATION_FORMAT}",
                 document.format
             );
-            return Err(self.error(F, &message));
+            return Err(self.error(function, &message));
         }
         if document.guid != self.model.guid() {
             let message = format!(
@@ -696,21 +1082,29 @@ impl<M: Model> Instance<M> {
                 document.guid,
                 self.model.guid()
             );
-            return Err(self.error(F, &message));
+            return Err(self.error(function, &message));
         }
-        let phase = Phase::from_bits(document.phase)
-            .ok_or_else(|| self.error(F, &format!("invalid phase {} in state", document.phase)))?;
-        Ok(SavedState {
-            magic: STATE_MAGIC,
-            phase,
-            model: document.model,
-        })
+        let Some(phase) = Phase::from_bits(document.phase).filter(|p| self.chart_has(*p)) else {
+            let message = format!("invalid phase {} in state", document.phase);
+            return Err(self.error(function, &message));
+        };
+        Ok(self.store_state(SavedState::new(phase, document.model), reuse))
+    }
+
+    /// True for a phase of this instance's state chart.
+    fn chart_has(&self, phase: Phase) -> bool {
+        phase.intersects(self.chart.fmu_state)
     }
 
     /// fmi2GetRealStatus(fmi2LastSuccessfulTime).
     pub fn last_successful_time(&mut self, function: &str) -> Result<f64, Status> {
-        self.check_phase(function, mask::GET_STATUS)?;
+        self.check_phase(function, mask::fmi2::GET_STATUS)?;
         Ok(self.model.last_successful_time())
+    }
+
+    /// The last successful time without a phase check (fmi3DoStep's output argument).
+    pub fn model_time(&self) -> f64 {
+        self.model.last_successful_time()
     }
 }
 
@@ -718,8 +1112,9 @@ impl<M: Model> Instance<M> {
 mod tests {
     use super::*;
 
-    /// A model with one Real parameter (vr 0), one Real input (vr 1) and one Real output
-    /// (vr 2) that integrates the input over time.
+    /// A model with one Real parameter (vr 0), one Real input (vr 1), one Real output (vr 2)
+    /// that integrates the input over time, and a Real array output of two elements (vr 3:
+    /// the output and twice the output).
     #[derive(Default)]
     struct Integrator {
         gain: f64,
@@ -745,12 +1140,14 @@ mod tests {
                 Ok(())
             }
         }
-        fn do_step(&mut self, t: f64, h: f64) -> Result<StepOutcome, String> {
+        fn do_step(&mut self, t: f64, h: f64, early: bool) -> Result<StepOutcome, String> {
+            let h = if early { h / 2.0 } else { h };
             self.output += self.gain * self.input * h;
             self.time = t + h;
             Ok(StepOutcome {
                 warning: self.input.is_nan().then(|| "NaN input".to_string()),
                 events: 1,
+                early_return: early,
             })
         }
         fn last_successful_time(&self) -> f64 {
@@ -759,25 +1156,37 @@ mod tests {
         fn reset(&mut self) {
             *self = Integrator::default();
         }
-        fn get_real(&self, vr: u32) -> Result<f64, AccessError> {
+        fn value_count(&self, vr: u32) -> usize {
+            if vr == 3 {
+                2
+            } else {
+                1
+            }
+        }
+        fn get(&self, vr: u32, k: usize, access: Access) -> Result<f64, AccessError> {
+            if access != Access::Float64 {
+                return Err(AccessError::UnknownValueReference(vr));
+            }
             match vr {
                 0 => Ok(self.gain),
                 1 => Ok(self.input),
                 2 => Ok(self.output),
+                3 => Ok(self.output * (k + 1) as f64),
                 _ => Err(AccessError::UnknownValueReference(vr)),
             }
         }
-        fn get_integer(&self, vr: u32) -> Result<i32, AccessError> {
-            Err(AccessError::UnknownValueReference(vr))
-        }
-        fn get_boolean(&self, vr: u32) -> Result<bool, AccessError> {
-            Err(AccessError::UnknownValueReference(vr))
-        }
-        fn set_real(&mut self, vr: u32, value: f64, initialized: bool) -> Result<(), AccessError> {
+        fn set(
+            &mut self,
+            vr: u32,
+            _: usize,
+            _: Access,
+            value: f64,
+            initialized: bool,
+        ) -> Result<(), AccessError> {
             match (vr, initialized) {
                 (0, false) => self.gain = value,
                 (1, _) => self.input = value,
-                (0 | 2, _) => {
+                (0 | 2 | 3, _) => {
                     return Err(AccessError::NotSettable {
                         name: format!("v{vr}"),
                         vr,
@@ -788,15 +1197,6 @@ mod tests {
             }
             Ok(())
         }
-        fn set_integer(&mut self, vr: u32, _: i32, _: bool) -> Result<(), AccessError> {
-            Err(AccessError::UnknownValueReference(vr))
-        }
-        fn set_boolean(&mut self, vr: u32, _: bool, _: bool) -> Result<(), AccessError> {
-            Err(AccessError::UnknownValueReference(vr))
-        }
-        fn string_access_error(&self, vr: u32) -> AccessError {
-            AccessError::UnknownValueReference(vr)
-        }
         fn save_state(&self) -> Self::State {
             (self.gain, self.input, self.output, self.time)
         }
@@ -806,35 +1206,61 @@ mod tests {
         }
     }
 
-    fn instance() -> Instance<Integrator> {
+    fn set_real(
+        m: &mut Integrator,
+        vr: u32,
+        k: usize,
+        v: f64,
+        init: bool,
+    ) -> Result<(), AccessError> {
+        m.set(vr, k, Access::Float64, v, init)
+    }
+
+    fn get_real(m: &Integrator, vr: u32, k: usize) -> Result<f64, AccessError> {
+        m.get(vr, k, Access::Float64)
+    }
+
+    fn instance_of(version: FmiVersion) -> Instance<Integrator> {
         Instance::new(
             Integrator::default(),
             Logger::new(LogSink::Memory(Vec::new()), "test", false),
+            version,
         )
+    }
+
+    fn instance() -> Instance<Integrator> {
+        instance_of(FmiVersion::Fmi2)
     }
 
     fn initialized() -> Instance<Integrator> {
         let mut i = instance();
         assert_eq!(
-            i.set_values("fmi2SetReal", &[0], &[2.0], M::set_real),
+            i.set_values("fmi2SetReal", &[0], &[2.0], set_real),
             Status::Ok
         );
-        assert_eq!(i.enter_initialization_mode(), Status::Ok);
-        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        assert_eq!(
+            i.enter_initialization_mode("fmi2EnterInitializationMode", None),
+            Status::Ok
+        );
+        assert_eq!(
+            i.exit_initialization_mode("fmi2ExitInitializationMode"),
+            Status::Ok
+        );
         i
     }
-
-    type M = Integrator;
 
     #[test]
     fn calls_out_of_sequence_are_rejected_and_logged() {
         let mut i = instance();
-        assert_eq!(i.do_step(0.0, 1.0), Status::Error);
-        assert_eq!(i.exit_initialization_mode(), Status::Error);
-        assert_eq!(i.terminate(), Status::Error);
+        assert_eq!(i.do_step("fmi2DoStep", 0.0, 1.0).0, Status::Error);
+        assert_eq!(
+            i.exit_initialization_mode("fmi2ExitInitializationMode"),
+            Status::Error
+        );
+        assert_eq!(i.terminate("fmi2Terminate"), Status::Error);
         let mut v = [0.0];
         assert_eq!(
-            i.get_values("fmi2GetReal", &[2], &mut v, M::get_real),
+            i.get_values("fmi2GetReal", &[2], &mut v, get_real),
             Status::Error
         );
         assert_eq!(
@@ -851,13 +1277,123 @@ mod tests {
             "{message}"
         );
         let mut i = initialized();
-        assert_eq!(i.setup_experiment(0.0), Status::Error);
-        assert_eq!(i.enter_initialization_mode(), Status::Error);
-        assert_eq!(i.terminate(), Status::Ok);
-        assert_eq!(i.do_step(0.0, 1.0), Status::Error);
         assert_eq!(
-            i.get_values("fmi2GetReal", &[2], &mut v, M::get_real),
+            i.setup_experiment("fmi2SetupExperiment", 0.0),
+            Status::Error
+        );
+        assert_eq!(
+            i.enter_initialization_mode("fmi2EnterInitializationMode", None),
+            Status::Error
+        );
+        assert_eq!(i.terminate("fmi2Terminate"), Status::Ok);
+        assert_eq!(i.do_step("fmi2DoStep", 0.0, 1.0).0, Status::Error);
+        assert_eq!(
+            i.get_values("fmi2GetReal", &[2], &mut v, get_real),
             Status::Ok
+        );
+    }
+
+    #[test]
+    fn the_fmi3_chart_has_step_mode_event_mode_and_configuration_mode() {
+        let mut i = instance_of(FmiVersion::Fmi3).with_fmi3_options(true, true);
+        let configure = |i: &mut Instance<Integrator>, f, allowed, to| i.transition(f, allowed, to);
+        assert_eq!(
+            configure(
+                &mut i,
+                "fmi3EnterConfigurationMode",
+                mask::fmi3::ENTER_CONFIGURATION_MODE,
+                Phase::CONFIGURATION_MODE
+            ),
+            Status::Ok
+        );
+        assert_eq!(
+            i.enter_initialization_mode("fmi3EnterInitializationMode", Some(1.0)),
+            Status::Error
+        );
+        let message = &i.logger().records()[0].2;
+        assert!(
+            message.contains("not allowed in state ConfigurationMode (allowed in: Instantiated)"),
+            "{message}"
+        );
+        assert_eq!(
+            configure(
+                &mut i,
+                "fmi3ExitConfigurationMode",
+                mask::fmi3::EXIT_CONFIGURATION_MODE,
+                Phase::INSTANTIATED
+            ),
+            Status::Ok
+        );
+        assert_eq!(
+            i.enter_initialization_mode("fmi3EnterInitializationMode", Some(1.0)),
+            Status::Ok
+        );
+        assert_eq!(
+            i.model().time,
+            1.0,
+            "the start time of fmi3EnterInitializationMode"
+        );
+        assert_eq!(
+            i.exit_initialization_mode("fmi3ExitInitializationMode"),
+            Status::Ok
+        );
+        assert_eq!(i.phase(), Phase::EVENT_MODE, "eventModeUsed");
+        assert_eq!(i.do_step("fmi3DoStep", 1.0, 1.0).0, Status::Error);
+        assert!(i.logger().records()[1].2.contains("allowed in: StepMode"));
+        assert_eq!(
+            configure(
+                &mut i,
+                "fmi3EnterStepMode",
+                mask::fmi3::ENTER_STEP_MODE,
+                Phase::STEP_MODE
+            ),
+            Status::Ok
+        );
+        assert_eq!(
+            i.do_step("fmi3DoStep", 1.0, 1.0),
+            (Status::Ok, true),
+            "earlyReturnAllowed"
+        );
+        assert_eq!(i.terminate("fmi3Terminate"), Status::Ok);
+        assert_eq!(i.reset("fmi3Reset"), Status::Ok);
+        assert_eq!(i.phase(), Phase::INSTANTIATED);
+    }
+
+    #[test]
+    fn arrays_contribute_all_their_elements_and_counts_must_match() {
+        let mut i = initialized();
+        i.set_values("fmi2SetReal", &[1], &[1.0], set_real);
+        i.do_step("fmi2DoStep", 0.0, 1.0);
+        let mut four = [0.0; 4];
+        assert_eq!(
+            i.get_values("fmi3GetFloat64", &[2, 3, 1], &mut four, get_real),
+            Status::Ok
+        );
+        assert_eq!(four, [2.0, 2.0, 4.0, 1.0]);
+        let mut three = [0.0; 3];
+        assert_eq!(
+            i.get_values("fmi3GetFloat64", &[2, 3, 1], &mut three, get_real),
+            Status::Error
+        );
+        let mut five = [0.0; 5];
+        assert_eq!(
+            i.get_values("fmi3GetFloat64", &[2, 3, 1], &mut five, get_real),
+            Status::Error
+        );
+        let records = i.logger().records();
+        assert!(
+            records[0]
+                .2
+                .contains("nValues = 3 is too small: the 3 value reference(s) hold 4"),
+            "{}",
+            records[0].2
+        );
+        assert!(
+            records[1]
+                .2
+                .contains("nValues = 5 does not match the 4 value(s)"),
+            "{}",
+            records[1].2
         );
     }
 
@@ -865,15 +1401,15 @@ mod tests {
     fn parameters_are_settable_only_before_initialization_ends() {
         let mut i = initialized();
         assert_eq!(
-            i.set_values("fmi2SetReal", &[1], &[1.0], M::set_real),
+            i.set_values("fmi2SetReal", &[1], &[1.0], set_real),
             Status::Ok
         );
         assert_eq!(
-            i.set_values("fmi2SetReal", &[0], &[1.0], M::set_real),
+            i.set_values("fmi2SetReal", &[0], &[1.0], set_real),
             Status::Error
         );
         assert_eq!(
-            i.set_values("fmi2SetReal", &[9], &[1.0], M::set_real),
+            i.set_values("fmi2SetReal", &[9], &[1.0], set_real),
             Status::Error
         );
         let records = i.logger().records();
@@ -889,54 +1425,97 @@ mod tests {
     fn failed_initialization_leaves_only_reset() {
         let mut i = instance();
         i.model.fail_init = true;
-        i.enter_initialization_mode();
-        assert_eq!(i.exit_initialization_mode(), Status::Error);
+        i.enter_initialization_mode("fmi2EnterInitializationMode", None);
+        assert_eq!(
+            i.exit_initialization_mode("fmi2ExitInitializationMode"),
+            Status::Error
+        );
         assert_eq!(i.phase(), Phase::ERROR);
         assert!(i.logger().records()[0].2.contains("gain = 0"));
-        assert_eq!(i.do_step(0.0, 1.0), Status::Error);
-        assert_eq!(i.reset(), Status::Ok);
+        assert_eq!(i.do_step("fmi2DoStep", 0.0, 1.0).0, Status::Error);
+        assert_eq!(i.reset("fmi2Reset"), Status::Ok);
         assert_eq!(i.phase(), Phase::INSTANTIATED);
     }
 
     #[test]
     fn warnings_pass_and_events_need_their_category() {
         let mut i = initialized();
-        i.set_values("fmi2SetReal", &[1], &[f64::NAN], M::set_real);
-        assert_eq!(i.do_step(0.0, 1.0), Status::Warning);
+        i.set_values("fmi2SetReal", &[1], &[f64::NAN], set_real);
+        assert_eq!(i.do_step("fmi2DoStep", 0.0, 1.0).0, Status::Warning);
         assert_eq!(i.phase(), Phase::STEP_COMPLETE, "the simulation continues");
         assert_eq!(i.logger().records().len(), 1, "events are off by default");
-        assert_eq!(i.set_debug_logging(true, &["logEvents"]), Status::Ok);
-        assert_eq!(i.set_debug_logging(true, &["logNothing"]), Status::Error);
-        i.set_values("fmi2SetReal", &[1], &[1.0], M::set_real);
-        assert_eq!(i.do_step(1.0, 1.0), Status::Ok);
+        assert_eq!(
+            i.set_debug_logging("fmi2SetDebugLogging", true, &["logEvents"]),
+            Status::Ok
+        );
+        assert_eq!(
+            i.set_debug_logging("fmi2SetDebugLogging", true, &["logNothing"]),
+            Status::Error
+        );
+        i.set_values("fmi2SetReal", &[1], &[1.0], set_real);
+        assert_eq!(i.do_step("fmi2DoStep", 1.0, 1.0).0, Status::Ok);
         let records = i.logger().records();
         assert_eq!(records[2].1, "logEvents", "{records:?}");
-        assert_eq!(i.set_debug_logging(false, &[]), Status::Ok);
-        i.do_step(2.0, 1.0);
+        assert_eq!(
+            i.set_debug_logging("fmi2SetDebugLogging", false, &[]),
+            Status::Ok
+        );
+        i.do_step("fmi2DoStep", 2.0, 1.0);
         assert_eq!(i.logger().records().len(), 3, "all categories off");
     }
 
     #[test]
-    fn saved_states_restore_and_serialize() {
+    fn saved_states_restore_serialize_and_belong_to_their_instance() {
         let mut i = initialized();
-        i.set_values("fmi2SetReal", &[1], &[1.5], M::set_real);
-        i.do_step(0.0, 1.0);
-        let saved = i.save_state(None).unwrap().unwrap();
-        i.do_step(1.0, 1.0);
+        i.set_values("fmi2SetReal", &[1], &[1.5], set_real);
+        i.do_step("fmi2DoStep", 0.0, 1.0);
+        let saved = i.save_state("fmi2GetFMUstate", 0).unwrap();
+        i.do_step("fmi2DoStep", 1.0, 1.0);
         assert_eq!(i.model().output, 6.0);
-        assert_eq!(i.restore_state(&saved), Status::Ok);
+        assert_eq!(i.restore_state("fmi2SetFMUstate", saved), Status::Ok);
         assert_eq!(i.model().output, 3.0);
-        let bytes = i.serialize_state("fmi2SerializeFMUstate", &saved).unwrap();
+        assert_eq!(
+            i.save_state("fmi2GetFMUstate", saved),
+            Ok(saved),
+            "reused in place"
+        );
+        assert_eq!(i.live_states(), 1);
+        let bytes = i.serialize_state("fmi2SerializeFMUstate", saved).unwrap();
         let mut other = instance();
-        let restored = other.deserialize_state(&bytes).unwrap();
-        assert_eq!(other.restore_state(&restored), Status::Ok);
+        assert_eq!(
+            other.restore_state("fmi2SetFMUstate", saved),
+            Status::Error,
+            "not its state"
+        );
+        let restored = other
+            .deserialize_state("fmi2DeSerializeFMUstate", &bytes, 0)
+            .unwrap();
+        assert_eq!(other.restore_state("fmi2SetFMUstate", restored), Status::Ok);
         assert_eq!(other.phase(), Phase::STEP_COMPLETE);
         assert_eq!(other.model().output, 3.0);
-        assert!(other.deserialize_state(b"{}").is_err());
+        assert!(other
+            .deserialize_state("fmi2DeSerializeFMUstate", b"{}", 0)
+            .is_err());
         let foreign = String::from_utf8(bytes)
             .unwrap()
             .replace("{test}", "{other}");
-        assert!(other.deserialize_state(foreign.as_bytes()).is_err());
-        assert!(other.logger().records()[1].2.contains("GUID"));
+        assert!(other
+            .deserialize_state("fmi2DeSerializeFMUstate", foreign.as_bytes(), 0)
+            .is_err());
+        assert!(other.logger().records()[2].2.contains("GUID"));
+        let mut fmi3 = instance_of(FmiVersion::Fmi3);
+        let fmi2_bytes = i.serialize_state("fmi2SerializeFMUstate", saved).unwrap();
+        assert!(
+            fmi3.deserialize_state("fmi3DeserializeFMUState", &fmi2_bytes, 0)
+                .is_err(),
+            "an FMI 2 phase is no phase of the FMI 3 chart"
+        );
+        assert_eq!(i.free_state("fmi2FreeFMUstate", saved), Status::Ok);
+        assert_eq!(
+            i.free_state("fmi2FreeFMUstate", saved),
+            Status::Error,
+            "freed twice"
+        );
+        assert_eq!(i.live_states(), 0);
     }
 }

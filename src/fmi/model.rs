@@ -1,25 +1,34 @@
-//! The TMF as an FMI co-simulation [`Model`]: parameters and inputs are stored as the variable
-//! table describes them; fmi2ExitInitializationMode builds the [`Tmf`] pipeline; fmi2DoStep
-//! advances it to `currentCommunicationPoint + h - t_start` (never a summed time), so the control
-//! ticks at `t_start + k / f_ctrl` and the PWM slots come from its integer counters.
+//! The TMF as an FMI co-simulation [`Model`] of either version: parameters and inputs are stored
+//! as the variable table describes them; ExitInitializationMode builds the [`Tmf`] pipeline;
+//! DoStep advances it to `currentCommunicationPoint + h - t_start` (never a summed time), so the
+//! control ticks at `t_start + k / f_ctrl` and the PWM slots come from its integer counters.
 //!
 //! Inputs are zero-order held: a value set before a step is the one in effect at every control
 //! tick the step starts from or crosses. A NaN or infinite command at a tick switches all
-//! thrusters off for that interval (status 3) and turns the step's status into fmi2Warning.
+//! thrusters off for that interval (status 3) and turns the step's status into a Warning.
+//!
+//! With early return allowed (FMI 3), a step stops at the first valve edge it would cross
+//! ([`Tmf::next_valve_edge`]; an edge on a control tick is found by processing the tick,
+//! [`Tmf::process_due_tick`]); see the module documentation of [`super`].
 
 use super::instance::{AccessError, Model, StepOutcome};
 use super::model_description::{self, ModelDescription};
-use super::variables::{Binding, Setting, VarType, Variable, VariableTable};
+use super::variables::{Access, Binding, Setting, ThrusterQuantity, Variable, VariableTable};
+use super::{ExportOptions, FmiVersion};
 use crate::config::Layout;
 use crate::geometry::{Geometry, Wrench};
 use crate::settings::TmfSettings;
-use crate::tmf::{Tmf, TmfState};
+use crate::tmf::{StepReport, Tmf, TmfState};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
 
 /// Name of the layout file inside the FMU's `resources/` directory.
 pub const LAYOUT_RESOURCE: &str = "layout.json";
+
+/// Name of the export options file inside `resources/` ([`ExportOptions`] as JSON; an FMU
+/// without it has the default options).
+pub const OPTIONS_RESOURCE: &str = "interface.json";
 
 /// Relative tolerance on communication points: importers that compute them as `t += h` drift by
 /// up to an ulp per step (2e-5 slots after one hour of 3 ms steps, measured in
@@ -34,8 +43,14 @@ pub enum ModelError {
     MissingResource { path: String, message: String },
     #[error("the layout resource '{path}' is invalid: {message}")]
     BadLayout { path: String, message: String },
-    #[error("fmuGUID {given} does not match this FMU's GUID {expected} (layout or interface changed: rebuild the FMU)")]
-    GuidMismatch { given: String, expected: String },
+    #[error("the export options resource '{path}' is invalid: {message}")]
+    BadOptions { path: String, message: String },
+    #[error("{argument} {given} does not match this FMU's {expected} (layout, interface or FMI version changed: rebuild the FMU)")]
+    GuidMismatch {
+        argument: &'static str,
+        given: String,
+        expected: String,
+    },
 }
 
 /// The TMF behind the FMI layer.
@@ -65,10 +80,19 @@ pub struct TmfModelState {
 }
 
 impl TmfModel {
-    /// A model for `layout`, with default parameters.
+    /// The FMI 2 model for `layout` with default parameters and export options.
     pub fn new(layout: &Layout) -> Result<TmfModel, crate::config::ConfigError> {
+        TmfModel::of_version(layout, FmiVersion::Fmi2, ExportOptions::default())
+    }
+
+    /// The model of the FMU of `version` with `options` for `layout`, default parameters.
+    pub fn of_version(
+        layout: &Layout,
+        version: FmiVersion,
+        options: ExportOptions,
+    ) -> Result<TmfModel, crate::config::ConfigError> {
         let geometry = Geometry::from_layout(layout)?;
-        let table = VariableTable::new(&geometry.thruster_names);
+        let table = VariableTable::build(&geometry.thruster_names, version, options);
         let description = model_description::generate(layout, &table);
         let n = geometry.n_thrusters();
         Ok(TmfModel {
@@ -84,9 +108,14 @@ impl TmfModel {
         })
     }
 
-    /// The model of an unzipped FMU: reads `layout.json` from its resources directory and checks
-    /// that the importer's GUID is this FMU's.
-    pub fn from_resources(resources: &Path, guid: &str) -> Result<TmfModel, ModelError> {
+    /// The model of an unzipped FMU of `version`: reads `layout.json` (and `interface.json`)
+    /// from its resources directory and checks that the importer's GUID (FMI 3: instantiation
+    /// token) is this FMU's.
+    pub fn from_resources(
+        resources: &Path,
+        guid: &str,
+        version: FmiVersion,
+    ) -> Result<TmfModel, ModelError> {
         let path = resources.join(LAYOUT_RESOURCE);
         let shown = path.display().to_string();
         let text = std::fs::read_to_string(&path).map_err(|e| ModelError::MissingResource {
@@ -98,9 +127,15 @@ impl TmfModel {
             message,
         };
         let layout = Layout::from_json(&text).map_err(|e| bad(e.to_string()))?;
-        let model = TmfModel::new(&layout).map_err(|e| bad(e.to_string()))?;
+        let options = read_options(resources)?;
+        let model =
+            TmfModel::of_version(&layout, version, options).map_err(|e| bad(e.to_string()))?;
         if model.description.guid != guid {
             return Err(ModelError::GuidMismatch {
+                argument: match version {
+                    FmiVersion::Fmi2 => "fmuGUID",
+                    FmiVersion::Fmi3 => "instantiationToken",
+                },
                 given: guid.to_string(),
                 expected: model.description.guid.clone(),
             });
@@ -124,34 +159,31 @@ impl TmfModel {
             .ok_or(AccessError::UnknownValueReference(vr))
     }
 
-    /// The variable `vr`, checked to be accessible with the fmi2Get/Set`family` functions.
-    fn typed(
-        &self,
-        vr: u32,
-        family: &'static str,
-        access: &'static str,
-    ) -> Result<&Variable, AccessError> {
+    /// The variable `vr`, checked to be accessible with functions of family `access`.
+    fn typed(&self, vr: u32, access: Access) -> Result<&Variable, AccessError> {
         let v = self.variable(vr)?;
-        if v.var_type.access_family() == family {
-            Ok(v)
-        } else {
-            Err(AccessError::WrongType {
-                name: v.name.clone(),
-                vr,
-                actual: v.var_type.element(),
-                requested: family,
-                access,
-            })
+        let version = self.table.version();
+        let family = v.var_type.access(version);
+        if family == access {
+            return Ok(v);
         }
+        let prefix = version.prefix();
+        let suffix = family.suffix(version);
+        Err(AccessError::WrongType {
+            name: v.name.clone(),
+            vr,
+            actual: v.var_type.element(version),
+            functions: format!("{prefix}Get{suffix}/{prefix}Set{suffix}"),
+        })
     }
 
     fn settable(
         &self,
         vr: u32,
-        family: &'static str,
+        access: Access,
         initialized: bool,
-    ) -> Result<Binding, AccessError> {
-        let v = self.typed(vr, family, "Set")?;
+    ) -> Result<&Variable, AccessError> {
+        let v = self.typed(vr, access)?;
         let refuse = |reason| AccessError::NotSettable {
             name: v.name.clone(),
             vr,
@@ -159,36 +191,33 @@ impl TmfModel {
         };
         match v.binding {
             Binding::Setting(_) if initialized => Err(refuse(
-                "it is a fixed parameter and initialization has ended (set it before fmi2ExitInitializationMode)",
+                "it is a fixed parameter and initialization has ended (set it before ExitInitializationMode)",
             )),
-            Binding::Setting(_) | Binding::Command(_) | Binding::Available(_) => Ok(v.binding),
+            Binding::Setting(_)
+            | Binding::Command(_)
+            | Binding::NThrusters
+            | Binding::Thruster {
+                quantity: ThrusterQuantity::Available,
+                ..
+            } => Ok(v),
+            Binding::Time => Err(refuse("it is the independent variable")),
             _ => Err(refuse("it is an output")),
         }
     }
 
-    /// The error for an enumeration value outside the items of the variable `vr`.
-    fn not_an_item(&self, vr: u32, value: i32) -> AccessError {
-        let (name, items) = match self.table.get(vr) {
-            Some(Variable {
-                name,
-                var_type: VarType::Enumeration(enumeration),
-                ..
-            }) => (
-                name.clone(),
-                format!(
-                    "{} (1..={})",
-                    enumeration.type_name(),
-                    enumeration.item_count()
-                ),
-            ),
-            other => (
-                other.map_or_else(String::new, |v| v.name.clone()),
-                "?".into(),
-            ),
-        };
+    /// The error for a value outside the items of the enumeration parameter `v`.
+    fn not_an_item(v: &Variable, setting: Setting, value: f64) -> AccessError {
+        let items = setting.enumeration().map_or_else(String::new, |e| {
+            format!(
+                "{} (1..={}: {})",
+                e.type_name(),
+                e.item_count(),
+                e.item_list()
+            )
+        });
         AccessError::InvalidValue {
-            name,
-            vr,
+            name: v.name.clone(),
+            vr: v.value_reference,
             value: value.to_string(),
             reason: format!("not an item of the enumeration {items}"),
         }
@@ -201,18 +230,22 @@ impl TmfModel {
         };
         let o = tmf.outputs();
         match binding {
-            Binding::On(i) => f64::from(u8::from(o.on[i])),
-            Binding::Thrust(i) => o.thrust[i],
-            Binding::Assigned(i) => o.assigned[i],
-            Binding::Impulse(i) => o.impulse[i],
+            Binding::Thruster { quantity, first: i } => match quantity {
+                ThrusterQuantity::On => f64::from(u8::from(o.on[i])),
+                ThrusterQuantity::Thrust => o.thrust[i],
+                ThrusterQuantity::Assigned => o.assigned[i],
+                ThrusterQuantity::Impulse => o.impulse[i],
+                ThrusterQuantity::Available => f64::from(u8::from(self.available[i])),
+            },
             Binding::Applied(axis) => o.applied[axis],
             Binding::Planned(axis) => o.planned[axis],
             Binding::Fuel => o.fuel,
             Binding::NOn => f64::from(o.n_on),
-            Binding::ValveOpenings => o.valve_openings as f64,
+            // saturates rather than wrapping (2^31 openings are years of firing)
+            Binding::ValveOpenings => (o.valve_openings as f64).min(f64::from(i32::MAX)),
             Binding::Status => f64::from(o.status as i32),
             Binding::SolveTime => o.solve_time_us,
-            Binding::Setting(_) | Binding::Command(_) | Binding::Available(_) => 0.0,
+            Binding::Setting(_) | Binding::Command(_) | Binding::NThrusters | Binding::Time => 0.0,
         }
     }
 
@@ -220,7 +253,12 @@ impl TmfModel {
         match binding {
             Binding::Setting(setting) => setting.value(&self.settings),
             Binding::Command(axis) => self.command[axis],
-            Binding::Available(i) => f64::from(u8::from(self.available[i])),
+            Binding::Thruster {
+                quantity: ThrusterQuantity::Available,
+                first: i,
+            } => f64::from(u8::from(self.available[i])),
+            Binding::NThrusters => self.available.len() as f64,
+            Binding::Time => self.last_time,
             other => self.output_value(other),
         }
     }
@@ -287,7 +325,12 @@ impl Model for TmfModel {
         Ok(())
     }
 
-    fn do_step(&mut self, current_time: f64, step_size: f64) -> Result<StepOutcome, String> {
+    fn do_step(
+        &mut self,
+        current_time: f64,
+        step_size: f64,
+        early_return_allowed: bool,
+    ) -> Result<StepOutcome, String> {
         self.check_continuity(current_time, step_size)?;
         let Some(tmf) = &mut self.tmf else {
             return Err("the TMF is not initialized".into());
@@ -295,8 +338,12 @@ impl Model for TmfModel {
         let end = current_time + step_size;
         // The pipeline snaps drifted communication points onto the slot grid itself.
         let target = end - self.start_time;
-        let report = tmf.advance_to(target).map_err(|e| e.to_string())?;
-        self.last_time = end;
+        let (report, early_edge) = if early_return_allowed {
+            advance_to_first_edge(tmf, target)?
+        } else {
+            (tmf.advance_to(target).map_err(|e| e.to_string())?, None)
+        };
+        self.last_time = early_edge.map_or(end, |edge| self.start_time + edge);
         let warning = report.first_invalid_tick_time.map(|tick| {
             format!(
                 "the commanded wrench is NaN or infinite at {} control tick(s), the first at t = {} s: all thrusters off for those intervals (status 3)",
@@ -307,6 +354,7 @@ impl Model for TmfModel {
         Ok(StepOutcome {
             warning,
             events: report.ticks,
+            early_return: early_edge.is_some(),
         })
     }
 
@@ -323,24 +371,32 @@ impl Model for TmfModel {
         self.last_time = 0.0;
     }
 
-    fn get_real(&self, vr: u32) -> Result<f64, AccessError> {
-        let v = self.typed(vr, "Real", "Get")?;
-        Ok(self.value(v.binding))
+    fn value_count(&self, vr: u32) -> usize {
+        self.table.get(vr).map_or(1, Variable::len)
     }
 
-    fn get_integer(&self, vr: u32) -> Result<i32, AccessError> {
-        let v = self.typed(vr, "Integer", "Get")?;
-        // valve_openings saturates rather than wrapping (2^31 openings are years of firing).
-        Ok(self.value(v.binding).min(f64::from(i32::MAX)) as i32)
+    fn get(&self, vr: u32, element: usize, access: Access) -> Result<f64, AccessError> {
+        let v = self.typed(vr, access)?;
+        Ok(self.value(v.binding.element(element)))
     }
 
-    fn get_boolean(&self, vr: u32) -> Result<bool, AccessError> {
-        let v = self.typed(vr, "Boolean", "Get")?;
-        Ok(self.value(v.binding) != 0.0)
-    }
-
-    fn set_real(&mut self, vr: u32, value: f64, initialized: bool) -> Result<(), AccessError> {
-        match self.settable(vr, "Real", initialized)? {
+    fn set(
+        &mut self,
+        vr: u32,
+        element: usize,
+        access: Access,
+        value: f64,
+        initialized: bool,
+    ) -> Result<(), AccessError> {
+        let binding = self.settable(vr, access, initialized)?.binding;
+        match binding.element(element) {
+            Binding::Setting(setting) if setting.enumeration().is_some() => {
+                let item = (value.fract() == 0.0 && value.abs() <= f64::from(i32::MAX))
+                    .then_some(value as i32);
+                if !item.is_some_and(|item| setting.set_enumeration(&mut self.settings, item)) {
+                    return Err(TmfModel::not_an_item(self.variable(vr)?, setting, value));
+                }
+            }
             Binding::Setting(setting) => setting.set_real(&mut self.settings, value),
             Binding::Command(axis) => {
                 self.command[axis] = value;
@@ -348,43 +404,31 @@ impl Model for TmfModel {
                     tmf.set_command(&self.command);
                 }
             }
-            // `settable` returns only settable bindings of the Real family.
+            Binding::Thruster { first: i, .. } => {
+                let available = value != 0.0;
+                self.available[i] = available;
+                if let Some(tmf) = &mut self.tmf {
+                    tmf.set_available(i, available);
+                }
+            }
+            Binding::NThrusters => {
+                let n = self.available.len();
+                if value != n as f64 {
+                    return Err(AccessError::InvalidValue {
+                        name: self.variable(vr)?.name.clone(),
+                        vr,
+                        value: value.to_string(),
+                        reason: format!(
+                            "the layout '{}' has {n} thrusters and the arrays are sized by it (build the FMU of another layout to change it)",
+                            self.geometry.name
+                        ),
+                    });
+                }
+            }
+            // `settable` returns only the bindings above.
             _ => {}
         }
         Ok(())
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32, initialized: bool) -> Result<(), AccessError> {
-        // The only settable Integer variables are the enumeration parameters.
-        if let Binding::Setting(setting) = self.settable(vr, "Integer", initialized)? {
-            if !setting.set_enumeration(&mut self.settings, value) {
-                return Err(self.not_an_item(vr, value));
-            }
-        }
-        Ok(())
-    }
-
-    fn set_boolean(&mut self, vr: u32, value: bool, initialized: bool) -> Result<(), AccessError> {
-        if let Binding::Available(i) = self.settable(vr, "Boolean", initialized)? {
-            self.available[i] = value;
-            if let Some(tmf) = &mut self.tmf {
-                tmf.set_available(i, value);
-            }
-        }
-        Ok(())
-    }
-
-    fn string_access_error(&self, vr: u32) -> AccessError {
-        match self.variable(vr) {
-            Ok(v) => AccessError::WrongType {
-                name: v.name.clone(),
-                vr,
-                actual: v.var_type.element(),
-                requested: "String",
-                access: "Get/Set",
-            },
-            Err(e) => e,
-        }
     }
 
     fn save_state(&self) -> TmfModelState {
@@ -468,6 +512,62 @@ impl TmfModel {
     }
 }
 
+/// Advances `tmf` towards `target` (seconds since the start) and stops at the first valve edge
+/// strictly inside the step; returns the merged report and the edge, if the step stopped there.
+/// Allocates nothing.
+fn advance_to_first_edge(tmf: &mut Tmf, target: f64) -> Result<(StepReport, Option<f64>), String> {
+    let mut report = StepReport::default();
+    // The tick at the step's start, if due, is processed as `advance_to` would; an edge there
+    // is not crossed by this step.
+    tmf.process_due_tick(&mut report);
+    loop {
+        if let Some(edge) = tmf.next_valve_edge(target) {
+            merge(
+                &mut report,
+                tmf.advance_to(edge).map_err(|e| e.to_string())?,
+            );
+            return Ok((report, Some(edge)));
+        }
+        let Some(tick) = tmf.next_tick_before(target) else {
+            break;
+        };
+        merge(
+            &mut report,
+            tmf.advance_to(tick).map_err(|e| e.to_string())?,
+        );
+        match tmf.process_due_tick(&mut report) {
+            Some(true) => return Ok((report, Some(tick))),
+            Some(false) => {}
+            None => break, // not on the tick (cannot happen): finish the step normally
+        }
+    }
+    merge(
+        &mut report,
+        tmf.advance_to(target).map_err(|e| e.to_string())?,
+    );
+    Ok((report, None))
+}
+
+fn merge(total: &mut StepReport, part: StepReport) {
+    total.ticks += part.ticks;
+    total.invalid_input_ticks += part.invalid_input_ticks;
+    total.first_invalid_tick_time = total
+        .first_invalid_tick_time
+        .or(part.first_invalid_tick_time);
+}
+
+/// The export options in `resources/interface.json`, the defaults without that file.
+fn read_options(resources: &Path) -> Result<ExportOptions, ModelError> {
+    let path = resources.join(OPTIONS_RESOURCE);
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(ExportOptions::default());
+    };
+    serde_json::from_str(&text).map_err(|e| ModelError::BadOptions {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
 /// A time for messages: `0.3` rather than `0.30000000000000004`.
 fn rounded_to_nanoseconds(t: f64) -> f64 {
     (t * 1e9).round() / 1e9
@@ -483,35 +583,80 @@ mod tests {
         let vr = |name: &str| model.table().by_name(name).unwrap().value_reference;
         let (u_max, fx, on, allocator) =
             (vr("u_max"), vr("Fx"), vr("thruster[1].on"), vr("allocator"));
-        assert!(model.set_real(u_max, 5.0, false).is_ok());
-        let late = model.set_real(u_max, 5.0, true).unwrap_err().to_string();
+        assert!(model.set(u_max, 0, Access::Float64, 5.0, false).is_ok());
+        let late = model
+            .set(u_max, 0, Access::Float64, 5.0, true)
+            .unwrap_err()
+            .to_string();
         assert!(
             late.contains("u_max") && late.contains("fixed parameter"),
             "{late}"
         );
-        let output = model.set_boolean(on, true, true).unwrap_err().to_string();
+        let output = model
+            .set(on, 0, Access::Boolean, 1.0, true)
+            .unwrap_err()
+            .to_string();
         assert!(
             output.contains("thruster[1].on") && output.contains("output"),
             "{output}"
         );
-        let wrong = model.get_integer(fx).unwrap_err().to_string();
-        assert!(wrong.contains("'Fx'") && wrong.contains("Real"), "{wrong}");
+        let wrong = model.get(fx, 0, Access::Int32).unwrap_err().to_string();
+        assert!(
+            wrong.contains("'Fx'")
+                && wrong.contains("is a Real: access it with fmi2GetReal/fmi2SetReal"),
+            "{wrong}"
+        );
         let item = model
-            .set_integer(allocator, 12, false)
+            .set(allocator, 0, Access::Int32, 12.0, false)
             .unwrap_err()
             .to_string();
-        assert!(item.contains("allocator") && item.contains("12"), "{item}");
+        assert!(
+            item.contains("allocator") && item.contains("12") && item.contains("11 = qp"),
+            "{item}"
+        );
         assert!(matches!(
-            model.get_real(100_000),
+            model.get(100_000, 0, Access::Float64),
             Err(AccessError::UnknownValueReference(100_000))
         ));
+    }
+
+    #[test]
+    fn fmi3_arrays_and_the_structural_parameter() {
+        let layout = Layout::builtin("line2").unwrap();
+        let mut model =
+            TmfModel::of_version(&layout, FmiVersion::Fmi3, ExportOptions::default()).unwrap();
+        let vr = |name: &str| model.table().by_name(name).unwrap().value_reference;
+        let (available, n, allocator) = (vr("available"), vr("n_thrusters"), vr("allocator"));
+        assert_eq!(model.value_count(available), 2);
+        model
+            .set(available, 1, Access::Boolean, 0.0, false)
+            .unwrap();
+        assert_eq!(model.get(available, 0, Access::Boolean).unwrap(), 1.0);
+        assert_eq!(model.get(available, 1, Access::Boolean).unwrap(), 0.0);
+        assert_eq!(model.get(n, 0, Access::UInt64).unwrap(), 2.0);
+        assert!(model.set(n, 0, Access::UInt64, 2.0, false).is_ok());
+        let resized = model
+            .set(n, 0, Access::UInt64, 3.0, false)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            resized.contains("n_thrusters") && resized.contains("has 2 thrusters"),
+            "{resized}"
+        );
+        let int32 = model
+            .get(allocator, 0, Access::Int32)
+            .unwrap_err()
+            .to_string();
+        assert!(int32.contains("fmi3GetInt64/fmi3SetInt64"), "{int32}");
+        model.set(allocator, 0, Access::Int64, 5.0, false).unwrap();
+        assert_eq!(model.get(allocator, 0, Access::Int64).unwrap(), 5.0);
     }
 
     #[test]
     fn invalid_parameters_fail_initialization_with_their_name_and_value() {
         let mut model = TmfModel::new(&Layout::builtin("ref24").unwrap()).unwrap();
         let t_mib = model.table().by_name("t_mib").unwrap().value_reference;
-        model.set_real(t_mib, -0.5, false).unwrap();
+        model.set(t_mib, 0, Access::Float64, -0.5, false).unwrap();
         let message = model.exit_initialization().unwrap_err();
         assert!(
             message.contains("t_mib") && message.contains("-0.5"),

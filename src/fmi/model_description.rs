@@ -1,13 +1,17 @@
-//! `modelDescription.xml` (FMI 2.0 co-simulation) generated from the [`VariableTable`], and the
-//! GUID that ties an FMU binary to it.
+//! `modelDescription.xml` (FMI 2.0 or FMI 3.0 co-simulation, after the version of the
+//! [`VariableTable`]) generated from the table, the GUID (FMI 3: instantiation token) that ties
+//! an FMU binary to it, and FMI 3's `terminalsAndIcons.xml`.
 //!
 //! The GUID is a 128-bit FNV-1a hash of the canonical layout JSON and of the generated
 //! description with the GUID left out, so it changes whenever the layout or the interface
 //! (variables, types, units, start values, capabilities) changes, and is the same on every
 //! machine and toolchain (no `std` hasher, no timestamps).
 
-use super::variables::{EnumType, Start, VarType, Variable, VariableTable, UNITS};
-use super::MODEL_IDENTIFIER;
+use super::variables::{
+    Binding, Causality, EnumType, Start, ThrusterQuantity, VarType, Variable, VariableTable, UNITS,
+};
+use super::{ExportOptions, FmiVersion, MODEL_IDENTIFIER};
+use crate::config::WRENCH_AXES;
 use crate::config::{ConfigError, Layout};
 use crate::geometry::Geometry;
 use crate::settings::TmfSettings;
@@ -16,7 +20,8 @@ use std::fmt::Write;
 /// Placeholder that stands for the GUID while the text to be hashed is generated.
 const GUID_PLACEHOLDER: &str = "{GUID}";
 
-/// Log categories the FMU understands (fmi2SetDebugLogging), with their descriptions.
+/// Log categories the FMU understands (SetDebugLogging), with their descriptions (`{fmi}`
+/// stands for the function prefix, `fmi2` or `fmi3`).
 pub const LOG_CATEGORIES: [(&str, &str); 4] = [
     (
         "logEvents",
@@ -24,9 +29,9 @@ pub const LOG_CATEGORIES: [(&str, &str); 4] = [
     ),
     (
         "logStatusWarning",
-        "Messages of calls that return fmi2Warning",
+        "Messages of calls that return {fmi}Warning",
     ),
-    ("logStatusError", "Messages of calls that return fmi2Error"),
+    ("logStatusError", "Messages of calls that return {fmi}Error"),
     ("logAll", "All messages"),
 ];
 
@@ -37,18 +42,28 @@ pub struct ModelDescription {
     pub xml: String,
 }
 
-/// Validates `layout` and generates the model description of its FMU.
+/// Validates `layout` and generates the model description of its FMI 2 FMU.
 pub fn for_layout(layout: &Layout) -> Result<ModelDescription, ConfigError> {
+    for_export(layout, FmiVersion::Fmi2, ExportOptions::default())
+}
+
+/// Validates `layout` and generates the model description of its FMU of `version`.
+pub fn for_export(
+    layout: &Layout,
+    version: FmiVersion,
+    options: ExportOptions,
+) -> Result<ModelDescription, ConfigError> {
     let geometry = Geometry::from_layout(layout)?;
-    Ok(generate(
-        layout,
-        &VariableTable::new(&geometry.thruster_names),
-    ))
+    let table = VariableTable::build(&geometry.thruster_names, version, options);
+    Ok(generate(layout, &table))
 }
 
 /// Generates the model description of the FMU for `layout` with the variable table `table`.
 pub fn generate(layout: &Layout, table: &VariableTable) -> ModelDescription {
-    let template = render(layout, table);
+    let template = match table.version() {
+        FmiVersion::Fmi2 => render(layout, table),
+        FmiVersion::Fmi3 => render_fmi3(layout, table),
+    };
     let guid = guid_of(&layout.to_json_pretty(), &template);
     let xml = template.replacen(GUID_PLACEHOLDER, &guid, 1);
     ModelDescription { guid, xml }
@@ -115,8 +130,8 @@ fn render(layout: &Layout, table: &VariableTable) -> String {
         r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
     );
     render_units(&mut x);
-    render_type_definitions(&mut x);
-    render_log_categories(&mut x);
+    render_type_definitions(&mut x, table, FmiVersion::Fmi2);
+    render_log_categories(&mut x, FmiVersion::Fmi2);
     let step = 1.0 / TmfSettings::default().f_pwm;
     let _ = writeln!(
         x,
@@ -150,28 +165,63 @@ fn render_units(x: &mut String) {
     let _ = writeln!(x, "  </UnitDefinitions>");
 }
 
-fn render_type_definitions(x: &mut String) {
+/// The enumeration types, if the table declares enumerations (`--enumerations integer` makes
+/// them Integer parameters instead).
+fn render_type_definitions(x: &mut String, table: &VariableTable, version: FmiVersion) {
+    let used = |e: EnumType| {
+        table
+            .variables()
+            .iter()
+            .any(|v| v.var_type == VarType::Enumeration(e))
+    };
+    let enumerations: Vec<EnumType> = EnumType::ALL.into_iter().filter(|e| used(*e)).collect();
+    if enumerations.is_empty() {
+        return;
+    }
     let _ = writeln!(x, "  <TypeDefinitions>");
-    for enumeration in EnumType::ALL {
-        let _ = writeln!(x, r#"    <SimpleType name="{}">"#, enumeration.type_name());
-        let _ = writeln!(x, "      <Enumeration>");
+    for enumeration in enumerations {
+        let (open, close) = match version {
+            FmiVersion::Fmi2 => {
+                let _ = writeln!(x, r#"    <SimpleType name="{}">"#, enumeration.type_name());
+                (
+                    "      <Enumeration>",
+                    "      </Enumeration>\n    </SimpleType>",
+                )
+            }
+            FmiVersion::Fmi3 => {
+                let _ = writeln!(
+                    x,
+                    r#"    <EnumerationType name="{}">"#,
+                    enumeration.type_name()
+                );
+                ("", "    </EnumerationType>")
+            }
+        };
+        if !open.is_empty() {
+            let _ = writeln!(x, "{open}");
+        }
+        let indent = if open.is_empty() {
+            "      "
+        } else {
+            "        "
+        };
         for (k, (name, description)) in enumeration.items().iter().enumerate() {
             let _ = writeln!(
                 x,
-                r#"        <Item name="{name}" value="{}" description="{}"/>"#,
+                r#"{indent}<Item name="{name}" value="{}" description="{}"/>"#,
                 k + 1,
                 escape(description)
             );
         }
-        let _ = writeln!(x, "      </Enumeration>");
-        let _ = writeln!(x, "    </SimpleType>");
+        let _ = writeln!(x, "{close}");
     }
     let _ = writeln!(x, "  </TypeDefinitions>");
 }
 
-fn render_log_categories(x: &mut String) {
+fn render_log_categories(x: &mut String, version: FmiVersion) {
     let _ = writeln!(x, "  <LogCategories>");
     for (name, description) in LOG_CATEGORIES {
+        let description = description.replace("{fmi}", version.prefix());
         let _ = writeln!(
             x,
             r#"    <Category name="{name}" description="{description}"/>"#
@@ -202,6 +252,9 @@ fn render_variable(x: &mut String, v: &Variable) {
     if let Some(unit) = v.unit {
         let _ = write!(attributes, r#" unit="{unit}""#);
     }
+    if let Some((min, max)) = v.range {
+        let _ = write!(attributes, r#" min="{min}" max="{max}""#);
+    }
     match v.start {
         Some(Start::Real(value)) => {
             let _ = write!(attributes, r#" start="{}""#, number(value));
@@ -217,7 +270,7 @@ fn render_variable(x: &mut String, v: &Variable) {
     let _ = writeln!(
         x,
         "<{}{attributes}/></ScalarVariable>",
-        v.var_type.element()
+        v.var_type.element(FmiVersion::Fmi2)
     );
 }
 
@@ -239,6 +292,151 @@ fn render_model_structure(x: &mut String, table: &VariableTable) {
         let _ = writeln!(x, "    </{section}>");
     }
     let _ = writeln!(x, "  </ModelStructure>");
+}
+
+fn render_fmi3(layout: &Layout, table: &VariableTable) -> String {
+    let mut x = String::with_capacity(32 * 1024);
+    let description = format!(
+        "Thruster Management Function for layout '{}' ({} thrusters): wrench allocation and pulse modulation",
+        layout.name,
+        layout.len()
+    );
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="{MODEL_IDENTIFIER}_{}" instantiationToken="{GUID_PLACEHOLDER}" description="{}" generationTool="tmf {}" version="{}" variableNamingConvention="structured">"#,
+        escape(&layout.name),
+        escape(&description),
+        env!("CARGO_PKG_VERSION"),
+        env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="true" providesEvaluateDiscreteStates="false" canHandleVariableCommunicationStepSize="true"/>"#
+    );
+    render_units(&mut x);
+    render_type_definitions(&mut x, table, FmiVersion::Fmi3);
+    render_log_categories(&mut x, FmiVersion::Fmi3);
+    let step = 1.0 / TmfSettings::default().f_pwm;
+    let _ = writeln!(
+        x,
+        r#"  <DefaultExperiment startTime="0" stepSize="{}"/>"#,
+        number(step)
+    );
+    let _ = writeln!(x, "  <ModelVariables>");
+    let dimension_vr = table.n_thrusters_vr();
+    for v in table.variables() {
+        render_fmi3_variable(&mut x, v, dimension_vr);
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+    let _ = writeln!(x, "  <ModelStructure>");
+    let outputs = table
+        .variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output);
+    for v in outputs.clone() {
+        let _ = writeln!(
+            x,
+            r#"    <Output valueReference="{}" dependencies=""/>"#,
+            v.value_reference
+        );
+    }
+    for v in outputs {
+        let _ = writeln!(
+            x,
+            r#"    <InitialUnknown valueReference="{}" dependencies=""/>"#,
+            v.value_reference
+        );
+    }
+    let _ = writeln!(x, "  </ModelStructure>");
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}
+
+fn render_fmi3_variable(x: &mut String, v: &Variable, dimension_vr: Option<u32>) {
+    let element = v.var_type.element(FmiVersion::Fmi3);
+    let _ = write!(
+        x,
+        r#"    <{element} name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
+        escape(&v.name),
+        v.value_reference,
+        escape(&v.description),
+        v.causality.name(),
+        v.variability.name()
+    );
+    if let Some(initial) = v.initial {
+        let _ = write!(x, r#" initial="{}""#, initial.name());
+    }
+    if let VarType::Enumeration(enumeration) = v.var_type {
+        let _ = write!(x, r#" declaredType="{}""#, enumeration.type_name());
+    }
+    if let Some(unit) = v.unit {
+        let _ = write!(x, r#" unit="{unit}""#);
+    }
+    if let Some((min, max)) = v.range {
+        let _ = write!(x, r#" min="{min}" max="{max}""#);
+    }
+    if let Some(start) = v.start {
+        let one = match start {
+            Start::Real(value) => number(value),
+            Start::Integer(value) => value.to_string(),
+            Start::Boolean(value) => value.to_string(),
+        };
+        let all = vec![one; v.len()].join(" ");
+        let _ = write!(x, r#" start="{all}""#);
+    }
+    match (v.dimension, dimension_vr) {
+        (Some(_), Some(vr)) => {
+            let _ = writeln!(x, ">");
+            let _ = writeln!(x, r#"      <Dimension valueReference="{vr}"/>"#);
+            let _ = writeln!(x, "    </{element}>");
+        }
+        _ => {
+            let _ = writeln!(x, "/>");
+        }
+    }
+}
+
+/// FMI 3 `terminalsAndIcons/terminalsAndIcons.xml`: a wrench-command terminal (the inputs
+/// `Fx..Tz`) and a thrusters terminal (the per-thruster arrays).
+pub fn terminals_and_icons(table: &VariableTable) -> String {
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(x, r#"<fmiTerminalsAndIcons fmiVersion="3.0">"#);
+    let _ = writeln!(x, "  <Terminals>");
+    let _ = writeln!(
+        x,
+        r#"    <Terminal name="wrenchCommand" matchingRule="bus" terminalKind="tmf.WrenchCommand" description="Commanded body-frame wrench: force Fx, Fy, Fz [N] and torque Tx, Ty, Tz [N.m]">"#
+    );
+    for v in table.variables() {
+        if let Binding::Command(axis) = v.binding {
+            let _ = writeln!(
+                x,
+                r#"      <TerminalMemberVariable variableName="{}" memberName="{}" variableKind="signal"/>"#,
+                escape(&v.name),
+                WRENCH_AXES[axis]
+            );
+        }
+    }
+    let _ = writeln!(x, "    </Terminal>");
+    let _ = writeln!(
+        x,
+        r#"    <Terminal name="thrusters" matchingRule="bus" terminalKind="tmf.Thrusters" description="Per-thruster signals, arrays of dimension n_thrusters in layout order">"#
+    );
+    for quantity in ThrusterQuantity::ALL {
+        if let Some(v) = table.by_name(quantity.name()) {
+            let _ = writeln!(
+                x,
+                r#"      <TerminalMemberVariable variableName="{}" memberName="{}" variableKind="signal"/>"#,
+                escape(&v.name),
+                quantity.name()
+            );
+        }
+    }
+    let _ = writeln!(x, "    </Terminal>");
+    let _ = writeln!(x, "  </Terminals>");
+    let _ = writeln!(x, "</fmiTerminalsAndIcons>");
+    x
 }
 
 /// Shortest text that reads back as the same double (`Display` of f64 round-trips).
@@ -315,6 +513,38 @@ mod tests {
             "Outputs and InitialUnknowns list every output"
         );
         assert!(md.xml.contains(r#"stepSize="0.003""#), "1 / f_pwm = 3 ms");
+    }
+
+    #[test]
+    fn fmi3_description_declares_arrays_sized_by_n_thrusters() {
+        let line2 = Layout::builtin("line2").unwrap();
+        let md = for_export(&line2, FmiVersion::Fmi3, ExportOptions::default()).unwrap();
+        let fmi2 = for_layout(&line2).unwrap();
+        assert_ne!(md.guid, fmi2.guid, "another interface, another token");
+        assert!(md.xml.contains(r#"fmiVersion="3.0""#));
+        assert!(md
+            .xml
+            .contains(&format!(r#"instantiationToken="{}""#, md.guid)));
+        assert!(md.xml.contains(r#"<UInt64 name="n_thrusters""#));
+        assert!(md.xml.contains(r#"<Boolean name="available""#));
+        assert!(
+            md.xml.contains(r#"start="true true""#),
+            "one start value per element"
+        );
+        assert_eq!(md.xml.matches("<Dimension ").count(), 5);
+        assert!(md.xml.contains(r#"<EnumerationType name="Allocator">"#));
+        assert!(md.xml.contains(r#"<Float64 name="Fx""#));
+        assert!(md.xml.contains("fmi3Warning") && !md.xml.contains("fmi2"));
+        assert_eq!(
+            md.xml.matches("<Output ").count(),
+            md.xml.matches(r#"causality="output""#).count()
+        );
+        let terminals = terminals_and_icons(&VariableTable::build(
+            &["a".into(), "b".into()],
+            FmiVersion::Fmi3,
+            ExportOptions::default(),
+        ));
+        assert_eq!(terminals.matches("<TerminalMemberVariable ").count(), 11);
     }
 
     #[test]

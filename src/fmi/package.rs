@@ -1,12 +1,14 @@
 //! Writing the `.fmu` archive: `modelDescription.xml` (generated), the cdylib as
-//! `binaries/<platform>/tmf.so`, the layout as `resources/layout.json` (the FMU reads it at
-//! fmi2Instantiate) and a short `documentation/index.html`. Entries carry a fixed timestamp, so
-//! the same inputs give the same archive.
+//! `binaries/<platform>/tmf.so` (FMI 2: `linux64`, FMI 3: `x86_64-linux`), the layout as
+//! `resources/layout.json` (the FMU reads it at instantiation), the export options as
+//! `resources/interface.json` (when not the defaults), FMI 3's
+//! `terminalsAndIcons/terminalsAndIcons.xml` and a short `documentation/index.html`. Entries
+//! carry a fixed timestamp, so the same inputs give the same archive.
 
-use super::model::LAYOUT_RESOURCE;
+use super::model::{LAYOUT_RESOURCE, OPTIONS_RESOURCE};
 use super::model_description::{self, escape, ModelDescription};
 use super::variables::VariableTable;
-use super::MODEL_IDENTIFIER;
+use super::{ExportOptions, FmiVersion, MODEL_IDENTIFIER};
 use crate::config::{ConfigError, Layout};
 use crate::geometry::Geometry;
 use std::fs::File;
@@ -27,7 +29,7 @@ pub enum PackageError {
     Io { path: PathBuf, message: String },
 }
 
-/// The FMI platform folder of this build (`linux64` on x86-64 Linux).
+/// The FMI 2 platform folder of this build (`linux64` on x86-64 Linux).
 pub fn platform() -> &'static str {
     match (std::env::consts::OS, std::mem::size_of::<usize>()) {
         ("windows", 8) => "win64",
@@ -35,6 +37,21 @@ pub fn platform() -> &'static str {
         ("macos", _) => "darwin64",
         (_, 4) => "linux32",
         _ => "linux64",
+    }
+}
+
+/// The platform folder of this build for `version`: FMI 3 uses the platform tuple
+/// `<arch>-<os>` (`x86_64-linux`, FMI 3.0 section 2.5.1.1).
+pub fn platform_folder(version: FmiVersion) -> String {
+    match version {
+        FmiVersion::Fmi2 => platform().to_string(),
+        FmiVersion::Fmi3 => {
+            let os = match std::env::consts::OS {
+                "macos" => "darwin",
+                other => other,
+            };
+            format!("{}-{os}", std::env::consts::ARCH)
+        }
     }
 }
 
@@ -52,26 +69,46 @@ pub fn cdylib_name() -> String {
     )
 }
 
-/// Writes the FMU for `layout` to `out`, with `library` (the cdylib) as its binary. Returns the
-/// model description it contains.
+/// Writes the FMI 2 FMU for `layout` to `out` with default options, with `library` (the
+/// cdylib) as its binary. Returns the model description it contains.
 pub fn write_fmu(
     layout: &Layout,
     library: &Path,
     out: &Path,
 ) -> Result<ModelDescription, PackageError> {
-    let description = model_description::for_layout(layout)?;
+    write_fmu_of(
+        layout,
+        library,
+        out,
+        FmiVersion::Fmi2,
+        ExportOptions::default(),
+    )
+}
+
+/// Writes the FMU of `version` with `options` for `layout` to `out`.
+pub fn write_fmu_of(
+    layout: &Layout,
+    library: &Path,
+    out: &Path,
+    version: FmiVersion,
+    options: ExportOptions,
+) -> Result<ModelDescription, PackageError> {
+    let description = model_description::for_export(layout, version, options)?;
     let geometry = Geometry::from_layout(layout)?;
     let binary = std::fs::read(library).map_err(|e| PackageError::Library {
         path: library.to_path_buf(),
         message: e.to_string(),
     })?;
-    let table = VariableTable::new(&geometry.thruster_names);
-    let entries: [(String, Vec<u8>); 4] = [
+    let table = VariableTable::build(&geometry.thruster_names, version, options);
+    let mut entries: Vec<(String, Vec<u8>)> = vec![
         (
             "modelDescription.xml".into(),
             description.xml.clone().into_bytes(),
         ),
-        (format!("binaries/{}/{}", platform(), binary_name()), binary),
+        (
+            format!("binaries/{}/{}", platform_folder(version), binary_name()),
+            binary,
+        ),
         (
             format!("resources/{LAYOUT_RESOURCE}"),
             layout.to_json_pretty().into_bytes(),
@@ -81,6 +118,16 @@ pub fn write_fmu(
             documentation(layout, &table, &description).into_bytes(),
         ),
     ];
+    if options != ExportOptions::default() {
+        let json = serde_json::to_string_pretty(&options).unwrap_or_default();
+        entries.push((format!("resources/{OPTIONS_RESOURCE}"), json.into_bytes()));
+    }
+    if version == FmiVersion::Fmi3 {
+        entries.push((
+            "terminalsAndIcons/terminalsAndIcons.xml".into(),
+            model_description::terminals_and_icons(&table).into_bytes(),
+        ));
+    }
     write_zip(out, &entries).map_err(|message| PackageError::Io {
         path: out.to_path_buf(),
         message,
@@ -109,6 +156,7 @@ fn documentation(layout: &Layout, table: &VariableTable, md: &ModelDescription) 
     let mut rows = String::new();
     for v in table.variables() {
         let later_thruster = v.name.starts_with("thruster[") && !v.name.starts_with("thruster[1].");
+        let version = table.version();
         if later_thruster {
             continue;
         }
@@ -116,7 +164,7 @@ fn documentation(layout: &Layout, table: &VariableTable, md: &ModelDescription) 
             "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(&v.name),
             v.causality.name(),
-            v.var_type.element(),
+            v.var_type.element(version),
             v.unit.unwrap_or(""),
             escape(&v.description)
         ));
@@ -127,7 +175,7 @@ fn documentation(layout: &Layout, table: &VariableTable, md: &ModelDescription) 
 <body>
 <h1>Thruster Management Function &mdash; layout <code>{name}</code></h1>
 <p>{description}</p>
-<p>FMI 2.0 co-simulation FMU (modelIdentifier <code>{MODEL_IDENTIFIER}</code>, GUID <code>{guid}</code>) for
+<p>{version} co-simulation FMU (modelIdentifier <code>{MODEL_IDENTIFIER}</code>, GUID <code>{guid}</code>) for
 {n} thrusters. Every control tick at <code>t_start + k/f_ctrl</code> samples the commanded wrench
 <code>Fx..Tz</code> (body frame, held between communication points), allocates it among the
 available thrusters with the selected <code>allocator</code> and modulates the assignment into valve
@@ -145,9 +193,11 @@ Any communication step size works; the delivered impulse is exact.</p>
 communication point; <code>impulse</code>, <code>fuel</code> and <code>valve_openings</code> are cumulative;
 <code>applied_*</code> is the mean wrench over the last communication step; <code>assigned</code>,
 <code>planned_*</code>, <code>status</code> and <code>solve_time_us</code> belong to the current control interval.
-A NaN or infinite command switches all thrusters off for that interval (status 3, fmi2Warning).</p>
+A NaN or infinite command switches all thrusters off for that interval (status 3, Warning).
+In FMI 3 the per-thruster quantities are arrays of dimension <code>n_thrusters</code> in layout
+order, and with <code>earlyReturnAllowed</code> a step returns early at every valve edge.</p>
 <h2>Variables</h2>
-<p>Thruster blocks <code>thruster[1]</code> .. <code>thruster[{n}]</code> are alike; the first is listed.</p>
+<p>FMI 2 thruster blocks <code>thruster[1]</code> .. <code>thruster[{n}]</code> are alike; the first is listed.</p>
 <table border="1" cellspacing="0" cellpadding="3">
 <tr><th>name</th><th>causality</th><th>type</th><th>unit</th><th>description</th></tr>
 {rows}</table>
@@ -157,6 +207,7 @@ A NaN or infinite command switches all thrusters off for that interval (status 3
         description = escape(&layout.description),
         guid = md.guid,
         n = layout.len(),
+        version = table.version(),
     )
 }
 

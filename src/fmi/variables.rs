@@ -1,7 +1,7 @@
 //! The variable table of the FMU: the single source of truth for value references, names, types,
-//! causality/variability/initial, units and start values. Get/set dispatch in [`super::model`]
-//! and `modelDescription.xml` in [`super::model_description`] are both generated from it, so
-//! they cannot disagree.
+//! causality/variability/initial, units and start values of both FMI versions. Get/set dispatch
+//! in [`super::model`] and both `modelDescription.xml` flavours in [`super::model_description`]
+//! are generated from it, so they cannot disagree.
 //!
 //! Layout of the table (value reference = position in the table):
 //! 1. parameters (`u_max`, `t_mib`, `f_ctrl`, `f_pwm`, `allocator`, `modulator` and the weights
@@ -9,40 +9,86 @@
 //! 2. the commanded wrench `Fx .. Tz` (inputs, body frame);
 //! 3. the scalar outputs (`applied_*`, `planned_*`, `fuel`, `n_on`, `valve_openings`, `status`,
 //!    `solve_time_us`);
-//! 4. one block per thruster `i = 1..n`: `thruster[i].available` (input) and `.on`, `.thrust`,
-//!    `.assigned`, `.impulse` (outputs).
+//! 4. the per-thruster quantities ([`ThrusterQuantity`]: input `available`, outputs `on`,
+//!    `thrust`, `assigned`, `impulse`): in FMI 2 one block `thruster[i].available`, `.on`, ...
+//!    per thruster `i = 1..n`; in FMI 3 the structural parameter `n_thrusters` followed by one
+//!    array of dimension `n_thrusters` per quantity, and the independent variable `time`.
+//!
+//! Parts 1-3 are the same in both versions (same names and value references), so a model can
+//! switch versions without rewiring. To add a scalar input, output or parameter, push one more
+//! [`Variable`] in `add_command_inputs` / `add_scalar_outputs` (or add a [`Setting`]): it appears
+//! in both FMUs.
 
+use super::{EnumerationStyle, ExportOptions, FmiVersion};
 use crate::alloc::Method;
 use crate::config::WRENCH_AXES;
 use crate::modulate::ModulatorKind;
 use crate::settings::TmfSettings;
 
-/// FMI base type of a variable. Enumerations are accessed through the Integer functions.
+/// FMI base type of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum VarType {
     Real,
     Integer,
     Boolean,
     Enumeration(EnumType),
+    /// FMI 3 only: the structural parameter `n_thrusters`.
+    UInt64,
 }
 
 impl VarType {
-    /// The FMI element name (`Real`, `Integer`, ...).
-    pub fn element(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::Enumeration(_) => "Enumeration",
+    /// The element name in `modelDescription.xml` (`Real` / `Float64`, `Integer` / `Int32`, ...).
+    pub fn element(self, version: FmiVersion) -> &'static str {
+        match (self, version) {
+            (VarType::Real, FmiVersion::Fmi2) => "Real",
+            (VarType::Real, FmiVersion::Fmi3) => "Float64",
+            (VarType::Integer, FmiVersion::Fmi2) => "Integer",
+            (VarType::Integer, FmiVersion::Fmi3) => "Int32",
+            (VarType::Boolean, _) => "Boolean",
+            (VarType::Enumeration(_), _) => "Enumeration",
+            (VarType::UInt64, _) => "UInt64",
         }
     }
 
-    /// The fmi2Get/fmi2Set function family that accesses this type.
-    pub fn access_family(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer | VarType::Enumeration(_) => "Integer",
-            VarType::Boolean => "Boolean",
+    /// The family of Get/Set functions that accesses this type in `version` (FMI 2 reads
+    /// enumerations with fmi2GetInteger, FMI 3 with fmi3GetInt64).
+    pub fn access(self, version: FmiVersion) -> Access {
+        match (self, version) {
+            (VarType::Real, _) => Access::Float64,
+            (VarType::Integer, _) | (VarType::Enumeration(_), FmiVersion::Fmi2) => Access::Int32,
+            (VarType::Enumeration(_), FmiVersion::Fmi3) => Access::Int64,
+            (VarType::Boolean, _) => Access::Boolean,
+            (VarType::UInt64, _) => Access::UInt64,
+        }
+    }
+}
+
+/// A family of Get/Set functions (`fmi2GetReal`/`fmi3GetFloat64` are both [`Access::Float64`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Access {
+    Float64,
+    Int32,
+    Int64,
+    UInt64,
+    Boolean,
+    String,
+    /// An FMI 3 type the FMU has no variable of (Float32, Int8, ..., Binary, Clock).
+    Other,
+}
+
+impl Access {
+    /// The suffix of the Get/Set functions of this family in `version`.
+    pub fn suffix(self, version: FmiVersion) -> &'static str {
+        match (self, version) {
+            (Access::Float64, FmiVersion::Fmi2) => "Real",
+            (Access::Float64, FmiVersion::Fmi3) => "Float64",
+            (Access::Int32, FmiVersion::Fmi2) => "Integer",
+            (Access::Int32, FmiVersion::Fmi3) => "Int32",
+            (Access::Int64, _) => "Int64",
+            (Access::UInt64, _) => "UInt64",
+            (Access::Boolean, _) => "Boolean",
+            (Access::String, _) => "String",
+            (Access::Other, _) => "?",
         }
     }
 }
@@ -84,6 +130,17 @@ impl EnumType {
         }
     }
 
+    /// The items as `1 = pinv, 2 = pinv_shift, ...`, for descriptions of Integer parameters.
+    pub fn item_list(self) -> String {
+        let items: Vec<String> = self
+            .items()
+            .iter()
+            .enumerate()
+            .map(|(k, (name, _))| format!("{} = {name}", k + 1))
+            .collect();
+        items.join(", ")
+    }
+
     /// Number of items; valid values are `1..=len`.
     pub fn item_count(self) -> i32 {
         match self {
@@ -108,6 +165,10 @@ pub enum Causality {
     Parameter,
     Input,
     Output,
+    /// FMI 3 only.
+    StructuralParameter,
+    /// FMI 3 only: the time variable.
+    Independent,
 }
 
 impl Causality {
@@ -116,6 +177,8 @@ impl Causality {
             Causality::Parameter => "parameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::StructuralParameter => "structuralParameter",
+            Causality::Independent => "independent",
         }
     }
 }
@@ -220,11 +283,20 @@ impl Setting {
         }
     }
 
-    fn var_type(self) -> VarType {
+    /// The enumeration of the setting's values, for `allocator` and `modulator`.
+    pub fn enumeration(self) -> Option<EnumType> {
         match self {
-            Setting::Allocator => VarType::Enumeration(EnumType::Allocator),
-            Setting::Modulator => VarType::Enumeration(EnumType::Modulator),
-            _ => VarType::Real,
+            Setting::Allocator => Some(EnumType::Allocator),
+            Setting::Modulator => Some(EnumType::Modulator),
+            _ => None,
+        }
+    }
+
+    fn var_type(self, style: EnumerationStyle) -> VarType {
+        match (self.enumeration(), style) {
+            (Some(enumeration), EnumerationStyle::Enumeration) => VarType::Enumeration(enumeration),
+            (Some(_), EnumerationStyle::Integer) => VarType::Integer,
+            (None, _) => VarType::Real,
         }
     }
 
@@ -322,17 +394,105 @@ impl Setting {
     }
 }
 
+/// A per-thruster quantity: `thruster[i].<name>` in FMI 2, the array `<name>` in FMI 3.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ThrusterQuantity {
+    Available,
+    On,
+    Thrust,
+    Assigned,
+    Impulse,
+}
+
+impl ThrusterQuantity {
+    /// Every quantity in table order.
+    pub const ALL: [ThrusterQuantity; 5] = [
+        ThrusterQuantity::Available,
+        ThrusterQuantity::On,
+        ThrusterQuantity::Thrust,
+        ThrusterQuantity::Assigned,
+        ThrusterQuantity::Impulse,
+    ];
+
+    /// The FMI 3 array name and the FMI 2 member name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ThrusterQuantity::Available => "available",
+            ThrusterQuantity::On => "on",
+            ThrusterQuantity::Thrust => "thrust",
+            ThrusterQuantity::Assigned => "assigned",
+            ThrusterQuantity::Impulse => "impulse",
+        }
+    }
+
+    fn var_type(self) -> VarType {
+        match self {
+            ThrusterQuantity::Available | ThrusterQuantity::On => VarType::Boolean,
+            _ => VarType::Real,
+        }
+    }
+
+    fn causality(self) -> Causality {
+        match self {
+            ThrusterQuantity::Available => Causality::Input,
+            _ => Causality::Output,
+        }
+    }
+
+    fn variability(self) -> Variability {
+        match self {
+            ThrusterQuantity::Thrust | ThrusterQuantity::Impulse => Variability::Continuous,
+            _ => Variability::Discrete,
+        }
+    }
+
+    fn unit(self) -> Option<&'static str> {
+        match self {
+            ThrusterQuantity::Thrust | ThrusterQuantity::Assigned => Some("N"),
+            ThrusterQuantity::Impulse => Some("N.s"),
+            _ => None,
+        }
+    }
+
+    /// The description, about `subject` ("T3", or "each thruster").
+    fn description(self, subject: &str) -> String {
+        match self {
+            ThrusterQuantity::Available => format!(
+                "{subject} may be used (false: out of the allocation from the next control tick)"
+            ),
+            ThrusterQuantity::On => {
+                format!("{subject} valve open just before the communication point")
+            }
+            ThrusterQuantity::Thrust => {
+                format!("{subject} thrust just before the communication point")
+            }
+            ThrusterQuantity::Assigned => format!(
+                "{subject} allocation of the current control interval after dead-zone handling"
+            ),
+            ThrusterQuantity::Impulse => format!("{subject} cumulative impulse"),
+        }
+    }
+
+    fn start(self) -> Option<Start> {
+        match self {
+            ThrusterQuantity::Available => Some(Start::Boolean(true)),
+            _ => None,
+        }
+    }
+}
+
 /// What a variable is bound to in the model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Binding {
     Setting(Setting),
     /// Commanded wrench component 0..6 (body frame).
     Command(usize),
-    Available(usize),
-    On(usize),
-    Thrust(usize),
-    Assigned(usize),
-    Impulse(usize),
+    /// A per-thruster quantity, starting at thruster `first` (element `k` of the variable is
+    /// thruster `first + k`).
+    Thruster {
+        quantity: ThrusterQuantity,
+        first: usize,
+    },
     /// Mean body wrench over the last communication step, component 0..6.
     Applied(usize),
     /// Mean body wrench the current control interval delivers, component 0..6.
@@ -342,13 +502,31 @@ pub enum Binding {
     ValveOpenings,
     Status,
     SolveTime,
+    /// FMI 3: the structural parameter `n_thrusters` (the array dimension).
+    NThrusters,
+    /// FMI 3: the independent variable `time`.
+    Time,
 }
 
-/// Start value of a variable as it appears in `modelDescription.xml`.
+impl Binding {
+    /// The binding of element `k` of a variable with this binding (scalars have only `k = 0`).
+    pub fn element(self, k: usize) -> Binding {
+        match self {
+            Binding::Thruster { quantity, first } => Binding::Thruster {
+                quantity,
+                first: first + k,
+            },
+            scalar => scalar,
+        }
+    }
+}
+
+/// Start value of a variable as it appears in `modelDescription.xml` (for an array, the value
+/// of every element).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Start {
     Real(f64),
-    Integer(i32),
+    Integer(i64),
     Boolean(bool),
 }
 
@@ -364,7 +542,23 @@ pub struct Variable {
     pub unit: Option<&'static str>,
     pub description: String,
     pub start: Option<Start>,
+    /// `min` and `max` of an Integer parameter.
+    pub range: Option<(i64, i64)>,
     pub binding: Binding,
+    /// FMI 3 arrays: the number of elements (the value of `n_thrusters`); `None` for scalars.
+    pub dimension: Option<usize>,
+}
+
+impl Variable {
+    /// Number of values the variable holds (1 for a scalar).
+    pub fn len(&self) -> usize {
+        self.dimension.unwrap_or(1)
+    }
+
+    /// True for an array without elements (never: layouts have at least one thruster).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
 }
 
 /// Unit definitions `(name, kg, m, s exponents, factor)` for every unit the table uses.
@@ -380,22 +574,51 @@ pub const UNITS: [(&str, i32, i32, i32, f64); 6] = [
 /// The variables of an FMU for a layout with the given thruster names.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VariableTable {
+    version: FmiVersion,
+    options: ExportOptions,
     variables: Vec<Variable>,
 }
 
 impl VariableTable {
-    /// Builds the table for `thruster_names.len()` thrusters (names only go into descriptions).
+    /// The FMI 2 table with default options for `thruster_names.len()` thrusters (names only
+    /// go into descriptions).
     pub fn new(thruster_names: &[String]) -> VariableTable {
+        VariableTable::build(thruster_names, FmiVersion::Fmi2, ExportOptions::default())
+    }
+
+    /// The table of the FMU of `version` with `options`.
+    pub fn build(
+        thruster_names: &[String],
+        version: FmiVersion,
+        options: ExportOptions,
+    ) -> VariableTable {
         let mut table = VariableTable {
+            version,
+            options,
             variables: Vec::new(),
         };
         table.add_parameters();
         table.add_command_inputs();
         table.add_scalar_outputs();
-        for (i, name) in thruster_names.iter().enumerate() {
-            table.add_thruster(i, name);
+        match version {
+            FmiVersion::Fmi2 => {
+                for (i, name) in thruster_names.iter().enumerate() {
+                    table.add_thruster_block(i, name);
+                }
+            }
+            FmiVersion::Fmi3 => table.add_thruster_arrays(thruster_names),
         }
         table
+    }
+
+    /// The FMI version the table describes.
+    pub fn version(&self) -> FmiVersion {
+        self.version
+    }
+
+    /// The export options the table was built with.
+    pub fn options(&self) -> ExportOptions {
+        self.options
     }
 
     /// All variables in value-reference order.
@@ -419,6 +642,14 @@ impl VariableTable {
         self.variables.iter().find(|v| v.name == name)
     }
 
+    /// The value reference of the FMI 3 structural parameter `n_thrusters`.
+    pub fn n_thrusters_vr(&self) -> Option<u32> {
+        self.variables
+            .iter()
+            .find(|v| v.binding == Binding::NThrusters)
+            .map(|v| v.value_reference)
+    }
+
     fn push(&mut self, mut variable: Variable) {
         variable.value_reference = self.variables.len() as u32;
         self.variables.push(variable);
@@ -427,10 +658,18 @@ impl VariableTable {
     fn add_parameters(&mut self) {
         let defaults = TmfSettings::default();
         for setting in Setting::all() {
-            let var_type = setting.var_type();
+            let var_type = setting.var_type(self.options.enumerations);
+            let value = setting.value(&defaults);
             let start = match var_type {
-                VarType::Real => Start::Real(setting.value(&defaults)),
-                _ => Start::Integer(setting.value(&defaults) as i32),
+                VarType::Real => Start::Real(value),
+                _ => Start::Integer(value as i64),
+            };
+            let (description, range) = match (var_type, setting.enumeration()) {
+                (VarType::Integer, Some(enumeration)) => (
+                    format!("{}: {}", setting.description(), enumeration.item_list()),
+                    Some((1, i64::from(enumeration.item_count()))),
+                ),
+                _ => (setting.description(), None),
             };
             self.push(Variable {
                 name: setting.name(),
@@ -440,9 +679,11 @@ impl VariableTable {
                 variability: Variability::Fixed,
                 initial: Some(Initial::Exact),
                 unit: setting.unit(),
-                description: setting.description(),
+                description,
                 start: Some(start),
+                range,
                 binding: Binding::Setting(setting),
+                dimension: None,
             });
         }
     }
@@ -450,20 +691,15 @@ impl VariableTable {
     fn add_command_inputs(&mut self) {
         for (axis, name) in WRENCH_AXES.iter().enumerate() {
             let kind = if axis < 3 { "force" } else { "torque" };
-            self.push(Variable {
-                name: (*name).to_string(),
-                value_reference: 0,
-                var_type: VarType::Real,
-                causality: Causality::Input,
-                variability: Variability::Continuous,
-                initial: None,
-                unit: Some(axis_unit(axis)),
-                description: format!(
-                    "Commanded {kind} {name}, body frame (sampled at control ticks)"
-                ),
-                start: Some(Start::Real(0.0)),
-                binding: Binding::Command(axis),
-            });
+            self.push(input(
+                (*name).to_string(),
+                VarType::Real,
+                Variability::Continuous,
+                Some(axis_unit(axis)),
+                format!("Commanded {kind} {name}, body frame (sampled at control ticks)"),
+                Start::Real(0.0),
+                Binding::Command(axis),
+            ));
         }
     }
 
@@ -530,56 +766,105 @@ impl VariableTable {
         ));
     }
 
-    fn add_thruster(&mut self, i: usize, thruster: &str) {
-        let prefix = format!("thruster[{}]", i + 1);
+    /// FMI 2: `thruster[i].available`, `.on`, `.thrust`, `.assigned`, `.impulse`.
+    fn add_thruster_block(&mut self, i: usize, thruster: &str) {
+        for quantity in ThrusterQuantity::ALL {
+            let name = format!("thruster[{}].{}", i + 1, quantity.name());
+            self.push(thruster_variable(quantity, name, thruster, i, None));
+        }
+    }
+
+    /// FMI 3: `n_thrusters`, one array per quantity, then `time`.
+    fn add_thruster_arrays(&mut self, thruster_names: &[String]) {
+        let n = thruster_names.len();
         self.push(Variable {
-            name: format!("{prefix}.available"),
+            name: "n_thrusters".into(),
             value_reference: 0,
-            var_type: VarType::Boolean,
-            causality: Causality::Input,
-            variability: Variability::Discrete,
-            initial: None,
+            var_type: VarType::UInt64,
+            causality: Causality::StructuralParameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
             unit: None,
             description: format!(
-                "{thruster} may be used (false: out of the allocation from the next control tick)"
+                "Number of thrusters of the layout, the dimension of the per-thruster arrays (fixed: {n})"
             ),
-            start: Some(Start::Boolean(true)),
-            binding: Binding::Available(i),
+            start: Some(Start::Integer(n as i64)),
+            range: None,
+            binding: Binding::NThrusters,
+            dimension: None,
         });
-        self.push(output(
-            format!("{prefix}.on"),
-            VarType::Boolean,
-            Variability::Discrete,
-            None,
-            format!("{thruster} valve open just before the communication point"),
-            Binding::On(i),
-        ));
-        self.push(output(
-            format!("{prefix}.thrust"),
-            VarType::Real,
-            Variability::Continuous,
-            Some("N"),
-            format!("{thruster} thrust just before the communication point"),
-            Binding::Thrust(i),
-        ));
-        self.push(output(
-            format!("{prefix}.assigned"),
-            VarType::Real,
-            Variability::Discrete,
-            Some("N"),
-            format!(
-                "{thruster} allocation of the current control interval after dead-zone handling"
-            ),
-            Binding::Assigned(i),
-        ));
-        self.push(output(
-            format!("{prefix}.impulse"),
-            VarType::Real,
-            Variability::Continuous,
-            Some("N.s"),
-            format!("{thruster} cumulative impulse"),
-            Binding::Impulse(i),
-        ));
+        let order = format!(
+            "each thruster, in layout order ({})",
+            thruster_names.join(", ")
+        );
+        for quantity in ThrusterQuantity::ALL {
+            let name = quantity.name().to_string();
+            self.push(thruster_variable(quantity, name, &order, 0, Some(n)));
+        }
+        self.push(Variable {
+            name: "time".into(),
+            value_reference: 0,
+            var_type: VarType::Real,
+            causality: Causality::Independent,
+            variability: Variability::Continuous,
+            initial: None,
+            unit: Some("s"),
+            description: "Simulation time".into(),
+            start: None,
+            range: None,
+            binding: Binding::Time,
+            dimension: None,
+        });
+    }
+}
+
+/// The variable of `quantity` for thruster `first` (FMI 2) or for all `dimension` thrusters.
+fn thruster_variable(
+    quantity: ThrusterQuantity,
+    name: String,
+    subject: &str,
+    first: usize,
+    dimension: Option<usize>,
+) -> Variable {
+    let causality = quantity.causality();
+    Variable {
+        name,
+        value_reference: 0,
+        var_type: quantity.var_type(),
+        causality,
+        variability: quantity.variability(),
+        initial: (causality == Causality::Output).then_some(Initial::Calculated),
+        unit: quantity.unit(),
+        description: quantity.description(subject),
+        start: quantity.start(),
+        range: None,
+        binding: Binding::Thruster { quantity, first },
+        dimension,
+    }
+}
+
+fn input(
+    name: String,
+    var_type: VarType,
+    variability: Variability,
+    unit: Option<&'static str>,
+    description: String,
+    start: Start,
+    binding: Binding,
+) -> Variable {
+    Variable {
+        name,
+        value_reference: 0,
+        var_type,
+        causality: Causality::Input,
+        variability,
+        initial: None,
+        unit,
+        description,
+        start: Some(start),
+        range: None,
+        binding,
+        dimension: None,
     }
 }
 
@@ -609,7 +894,9 @@ fn output(
         unit,
         description,
         start: None,
+        range: None,
         binding,
+        dimension: None,
     }
 }
 
@@ -645,6 +932,61 @@ mod tests {
     }
 
     #[test]
+    fn fmi3_has_the_same_scalars_and_one_array_per_thruster_quantity() {
+        let fmi2 = VariableTable::new(&names(24));
+        let fmi3 = VariableTable::build(&names(24), FmiVersion::Fmi3, ExportOptions::default());
+        let scalars: Vec<&Variable> = fmi2
+            .variables()
+            .iter()
+            .filter(|v| !matches!(v.binding, Binding::Thruster { .. }))
+            .collect();
+        for v in &scalars {
+            let same = fmi3
+                .by_name(&v.name)
+                .expect("every FMI 2 scalar exists in FMI 3");
+            assert_eq!(same.value_reference, v.value_reference, "{}", v.name);
+        }
+        let n_vr = fmi3.n_thrusters_vr().unwrap();
+        assert_eq!(fmi3.get(n_vr).unwrap().start, Some(Start::Integer(24)));
+        for quantity in ThrusterQuantity::ALL {
+            let array = fmi3.by_name(quantity.name()).unwrap();
+            assert_eq!((array.dimension, array.len()), (Some(24), 24));
+            assert_eq!(
+                array.binding.element(23),
+                Binding::Thruster {
+                    quantity,
+                    first: 23
+                }
+            );
+        }
+        assert_eq!(fmi3.variables().len(), scalars.len() + 1 + 5 + 1);
+        assert_eq!(
+            fmi3.by_name("time").unwrap().causality,
+            Causality::Independent
+        );
+    }
+
+    #[test]
+    fn integer_style_declares_enumerations_as_integers_with_their_items() {
+        let options = ExportOptions {
+            enumerations: EnumerationStyle::Integer,
+        };
+        for version in [FmiVersion::Fmi2, FmiVersion::Fmi3] {
+            let table = VariableTable::build(&names(2), version, options);
+            let allocator = table.by_name("allocator").unwrap();
+            assert_eq!(allocator.var_type, VarType::Integer);
+            assert_eq!(allocator.range, Some((1, 11)));
+            assert!(
+                allocator.description.contains("8 = milp"),
+                "{}",
+                allocator.description
+            );
+            assert_eq!(allocator.var_type.access(version), Access::Int32);
+            assert_eq!(table.by_name("modulator").unwrap().range, Some((1, 5)));
+        }
+    }
+
+    #[test]
     fn start_values_are_the_documented_defaults() {
         let table = VariableTable::new(&names(2));
         let start = |name: &str| table.by_name(name).unwrap().start;
@@ -676,7 +1018,7 @@ mod tests {
     #[test]
     fn every_real_setting_round_trips_through_the_table() {
         for (k, setting) in Setting::all().into_iter().enumerate() {
-            if setting.var_type() != VarType::Real {
+            if setting.enumeration().is_some() {
                 continue;
             }
             let mut s = TmfSettings::default();

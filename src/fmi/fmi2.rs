@@ -1,0 +1,842 @@
+//! The FMI 2.0 C ABI: exactly the 34 functions of FMI 2.0 for co-simulation (the common
+//! functions of section 2.1 and those of section 4.2), exported unmangled from the cdylib. Each
+//! is a thin translation onto the shared [`super::instance::Instance`]; the pointer checks and
+//! the panic barrier are in [`super::ffi`] (see its safety contract).
+//!
+//! The type names mirror `fmi2TypesPlatform.h` / `fmi2FunctionTypes.h` so that the cbindgen
+//! header (build.rs) declares the functions with the official typedef names and a C compiler can
+//! check them against the official `fmi2Functions.h`.
+
+#![allow(non_camel_case_types, non_snake_case, clippy::not_unsafe_ptr_arg_deref)]
+
+use super::ffi::{
+    free_instance, get_arrays, instantiate_guarded, set_arrays, slice, slice_mut, text,
+    with_instance, write_out, TmfInstance,
+};
+use super::instance::{mask, Instance, LogSink, Logger, Model, Status};
+use super::model::TmfModel;
+use super::resource::resource_directory;
+use super::variables::Access;
+use super::{FmiVersion, MODEL_IDENTIFIER, TYPES_PLATFORM};
+use std::ffi::{c_char, c_int, c_uint, c_void};
+use std::ptr::null_mut;
+
+pub type fmi2Component = *mut c_void;
+pub type fmi2ComponentEnvironment = *mut c_void;
+pub type fmi2FMUstate = *mut c_void;
+pub type fmi2ValueReference = c_uint;
+pub type fmi2Real = f64;
+pub type fmi2Integer = c_int;
+pub type fmi2Boolean = c_int;
+pub type fmi2Char = c_char;
+pub type fmi2String = *const fmi2Char;
+pub type fmi2Byte = c_char;
+/// Received and returned as a plain int: an out-of-range value from C must not become an
+/// invalid Rust enum.
+pub type fmi2Status = c_int;
+pub type fmi2Type = c_int;
+pub type fmi2StatusKind = c_int;
+
+const FMI2_CO_SIMULATION: fmi2Type = 1;
+const FMI2_LAST_SUCCESSFUL_TIME: fmi2StatusKind = 2;
+const FMI2_TERMINATED: fmi2StatusKind = 3;
+
+/// `fmi2CallbackFunctions` of `fmi2FunctionTypes.h`.
+#[repr(C)]
+pub struct fmi2CallbackFunctions {
+    pub logger: Option<super::instance::LoggerFunction>,
+    pub allocateMemory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    pub freeMemory: Option<unsafe extern "C" fn(*mut c_void)>,
+    pub stepFinished: Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>,
+    pub componentEnvironment: fmi2ComponentEnvironment,
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inquire platform and version, logging
+
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    TYPES_PLATFORM.as_ptr()
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    FmiVersion::Fmi2.version_string().as_ptr()
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2SetDebugLogging";
+    with_instance(c, F, |instance| {
+        // SAFETY: `categories` holds `nCategories` C strings (FMI 2.0 section 2.1.5).
+        let pointers = match unsafe { slice(categories, nCategories, "categories[]") } {
+            Ok(p) => p,
+            Err(message) => return instance.error(F, &message),
+        };
+        let mut names = Vec::with_capacity(pointers.len());
+        for &pointer in pointers {
+            // SAFETY: each entry is a NUL-terminated category name per the same contract.
+            match unsafe { text(pointer, "a category name") } {
+                Ok(name) => names.push(name),
+                Err(message) => return instance.error(F, &message),
+            }
+        }
+        instance.set_debug_logging(F, loggingOn != 0, &names)
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Creation and destruction
+
+#[no_mangle]
+pub extern "C" fn fmi2Instantiate(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    loggingOn: fmi2Boolean,
+) -> fmi2Component {
+    instantiate_guarded(|| {
+        instantiate(
+            instanceName,
+            fmuType,
+            fmuGUID,
+            fmuResourceLocation,
+            functions,
+            loggingOn != 0,
+        )
+    })
+}
+
+fn instantiate(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    logging_on: bool,
+) -> Option<Box<TmfInstance>> {
+    if functions.is_null() {
+        return None;
+    }
+    // SAFETY: non-null, and the importer passes a valid fmi2CallbackFunctions that lives at
+    // least until fmi2FreeInstance (FMI 2.0 section 2.1.5); we copy out what we keep.
+    let functions = unsafe { &*functions };
+    let function = functions.logger?;
+    // SAFETY: instanceName is NULL or a NUL-terminated string per the same section.
+    let name = unsafe { text(instance_name, "instanceName") };
+    let mut logger = Logger::new(
+        LogSink::Callback {
+            function,
+            environment: functions.componentEnvironment,
+        },
+        name.as_ref().map_or("?", |n| n),
+        logging_on,
+    );
+    match name.and_then(|_| create_model(fmu_type, guid, resource_location)) {
+        Ok(model) => Some(Box::new(Instance::new(model, logger, FmiVersion::Fmi2))),
+        Err(message) => {
+            logger.log(Status::Error, &format!("fmi2Instantiate: {message}"));
+            None
+        }
+    }
+}
+
+/// The model for the arguments of fmi2Instantiate, or the reason why there is none.
+fn create_model(
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    resource_location: fmi2String,
+) -> Result<TmfModel, String> {
+    if fmu_type != FMI2_CO_SIMULATION {
+        return Err(format!(
+            "fmuType = {fmu_type}: the FMU '{MODEL_IDENTIFIER}' supports only co-simulation (fmi2CoSimulation = {FMI2_CO_SIMULATION})"
+        ));
+    }
+    // SAFETY: fmuGUID and fmuResourceLocation are NULL or NUL-terminated strings (section 2.1.5).
+    let (guid, location) = unsafe {
+        (
+            text(guid, "fmuGUID")?,
+            text(resource_location, "fmuResourceLocation")?,
+        )
+    };
+    let directory = resource_directory(location).map_err(|e| e.to_string())?;
+    TmfModel::from_resources(&directory, guid, FmiVersion::Fmi2).map_err(|e| e.to_string())
+}
+
+/// Frees the instance and every FMU state it handed out that the importer did not free.
+#[no_mangle]
+pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    free_instance(c);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Initialization, termination, reset
+
+#[no_mangle]
+pub extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    _toleranceDefined: fmi2Boolean,
+    _tolerance: fmi2Real,
+    startTime: fmi2Real,
+    _stopTimeDefined: fmi2Boolean,
+    _stopTime: fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2SetupExperiment";
+    with_instance(c, F, |i| i.setup_experiment(F, startTime))
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    const F: &str = "fmi2EnterInitializationMode";
+    with_instance(c, F, |i| i.enter_initialization_mode(F, None))
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    const F: &str = "fmi2ExitInitializationMode";
+    with_instance(c, F, |i| i.exit_initialization_mode(F))
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    const F: &str = "fmi2Terminate";
+    with_instance(c, F, |i| i.terminate(F))
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    const F: &str = "fmi2Reset";
+    with_instance(c, F, |i| i.reset(F))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Getting and setting variable values
+
+/// A get function: `nvr` values of family `access`, converted to `T` by `convert`.
+fn get<T>(
+    c: fmi2Component,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    access: Access,
+    convert: fn(f64) -> T,
+) -> fmi2Status {
+    with_instance(c, function, |i| {
+        // SAFETY: FMI 2.0 section 2.1.7: vr and value are arrays of nvr elements.
+        match unsafe { get_arrays(i, function, vr, nvr, value, nvr) } {
+            Ok((vrs, values)) => i.get_values(function, vrs, values, |m, r, k| {
+                m.get(r, k, access).map(convert)
+            }),
+            Err(status) => status,
+        }
+    })
+}
+
+/// A set function: `nvr` values of family `access`, converted from `T` by `convert`.
+fn set<T: Copy>(
+    c: fmi2Component,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    access: Access,
+    convert: fn(T) -> f64,
+) -> fmi2Status {
+    with_instance(c, function, |i| {
+        // SAFETY: FMI 2.0 section 2.1.7: vr and value are arrays of nvr elements.
+        match unsafe { set_arrays(i, function, vr, nvr, value, nvr) } {
+            Ok((vrs, values)) => i.set_values(function, vrs, values, |m, r, k, v, init| {
+                m.set(r, k, access, convert(v), init)
+            }),
+            Err(status) => status,
+        }
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    get(c, "fmi2GetReal", vr, nvr, value, Access::Float64, |v| v)
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    get(c, "fmi2GetInteger", vr, nvr, value, Access::Int32, |v| {
+        v as fmi2Integer
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    get(c, "fmi2GetBoolean", vr, nvr, value, Access::Boolean, |v| {
+        fmi2Boolean::from(v != 0.0)
+    })
+}
+
+/// The FMU has no String variables: every non-empty call reports why.
+#[no_mangle]
+pub extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    get(c, "fmi2GetString", vr, nvr, value, Access::String, |_| {
+        std::ptr::null()
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    set(c, "fmi2SetReal", vr, nvr, value, Access::Float64, |v| v)
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    set(
+        c,
+        "fmi2SetInteger",
+        vr,
+        nvr,
+        value,
+        Access::Int32,
+        f64::from,
+    )
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    set(c, "fmi2SetBoolean", vr, nvr, value, Access::Boolean, |v| {
+        f64::from(u8::from(v != 0))
+    })
+}
+
+/// The FMU has no String variables: every non-empty call reports why (the strings themselves
+/// are never read).
+#[no_mangle]
+pub extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    set(c, "fmi2SetString", vr, nvr, value, Access::String, |_| 0.0)
+}
+
+// ---------------------------------------------------------------------------------------------
+// FMU state
+
+#[no_mangle]
+pub extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+    const F: &str = "fmi2GetFMUstate";
+    with_instance(c, F, |i| {
+        if FMUstate.is_null() {
+            return i.error(F, "FMUstate is NULL");
+        }
+        // SAFETY: FMUstate is a non-null, readable and writable fmi2FMUstate* from the importer.
+        let reuse = unsafe { *FMUstate } as usize;
+        match i.save_state(F, reuse) {
+            Ok(handle) => {
+                // SAFETY: as above.
+                unsafe { *FMUstate = handle as fmi2FMUstate };
+                Status::Ok
+            }
+            Err(status) => status,
+        }
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    const F: &str = "fmi2SetFMUstate";
+    with_instance(c, F, |i| i.restore_state(F, FMUstate as usize))
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+    const F: &str = "fmi2FreeFMUstate";
+    with_instance(c, F, |i| {
+        if let Err(status) = i.check_phase(F, mask::fmi2::FMU_STATE) {
+            return status;
+        }
+        if FMUstate.is_null() {
+            return i.error(F, "FMUstate is NULL");
+        }
+        // SAFETY: FMUstate is a non-null, readable and writable fmi2FMUstate* from the importer.
+        let handle = unsafe { *FMUstate } as usize;
+        let status = i.free_state(F, handle);
+        if status == Status::Ok {
+            // SAFETY: as above; the importer's handle is cleared.
+            unsafe { *FMUstate = null_mut() };
+        }
+        status
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    const F: &str = "fmi2SerializedFMUstateSize";
+    with_instance(c, F, |i| match i.serialize_state(F, FMUstate as usize) {
+        // SAFETY: `size` is NULL or a writable size_t* from the importer.
+        Ok(bytes) => unsafe { write_out(i, F, size, "size", bytes.len()) },
+        Err(status) => status,
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    const F: &str = "fmi2SerializeFMUstate";
+    with_instance(c, F, |i| {
+        // SAFETY: the importer provides `size` writable bytes at serializedState.
+        unsafe { serialize_into(i, F, FMUstate as usize, serializedState as *mut u8, size) }
+    })
+}
+
+/// Serializes the state `handle` into the importer's buffer of `size` bytes (shared with
+/// FMI 3), padding a larger buffer with NULs.
+///
+/// # Safety
+/// `buffer` must be NULL or `size` writable bytes.
+pub(crate) unsafe fn serialize_into(
+    i: &mut TmfInstance,
+    function: &str,
+    handle: usize,
+    buffer: *mut u8,
+    size: usize,
+) -> Status {
+    let bytes = match i.serialize_state(function, handle) {
+        Ok(bytes) => bytes,
+        Err(status) => return status,
+    };
+    if size < bytes.len() {
+        let message = format!(
+            "size = {size} is too small: the state needs {} bytes (SerializedFMUStateSize)",
+            bytes.len()
+        );
+        return i.error(function, &message);
+    }
+    // SAFETY: forwarded contract of this function.
+    match unsafe { slice_mut(buffer, size, "serializedState") } {
+        Ok(out) => {
+            out[..bytes.len()].copy_from_slice(&bytes);
+            out[bytes.len()..].fill(0);
+            Status::Ok
+        }
+        Err(message) => i.error(function, &message),
+    }
+}
+
+/// Deserializes `size` bytes into the state at `*target` (reused if live), shared with FMI 3.
+///
+/// # Safety
+/// `bytes` must be NULL or `size` readable bytes, `target` NULL or a readable and writable
+/// state handle.
+pub(crate) unsafe fn deserialize_from(
+    i: &mut TmfInstance,
+    function: &str,
+    bytes: *const u8,
+    size: usize,
+    target: *mut *mut c_void,
+) -> Status {
+    if target.is_null() {
+        return i.error(function, "FMUstate is NULL");
+    }
+    // SAFETY: forwarded contract of this function.
+    let bytes = match unsafe { slice(bytes, size, "serializedState") } {
+        Ok(bytes) => bytes,
+        Err(message) => return i.error(function, &message),
+    };
+    // SerializeFMUState pads a larger buffer with NULs.
+    let end = bytes.iter().rposition(|&b| b != 0).map_or(0, |p| p + 1);
+    // SAFETY: `target` is non-null and readable per the contract.
+    let reuse = unsafe { *target } as usize;
+    match i.deserialize_state(function, &bytes[..end], reuse) {
+        Ok(handle) => {
+            // SAFETY: `target` is non-null and writable per the contract.
+            unsafe { *target = handle as *mut c_void };
+            Status::Ok
+        }
+        Err(status) => status,
+    }
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    const F: &str = "fmi2DeSerializeFMUstate";
+    with_instance(c, F, |i| {
+        // SAFETY: the importer provides `size` readable bytes and a valid fmi2FMUstate*.
+        unsafe { deserialize_from(i, F, serializedState as *const u8, size, FMUstate) }
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Derivatives (not provided: the capability flags say so)
+
+#[no_mangle]
+pub extern "C" fn fmi2GetDirectionalDerivative(
+    c: fmi2Component,
+    _vUnknown_ref: *const fmi2ValueReference,
+    _nUnknown: usize,
+    _vKnown_ref: *const fmi2ValueReference,
+    _nKnown: usize,
+    _dvKnown: *const fmi2Real,
+    _dvUnknown: *mut fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2GetDirectionalDerivative";
+    with_instance(c, F, |i| {
+        i.unsupported(
+            F,
+            mask::fmi2::DIRECTIONAL_DERIVATIVE,
+            "providesDirectionalDerivative=\"false\"",
+        )
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *const fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2SetRealInputDerivatives";
+    with_instance(c, F, |i| {
+        i.unsupported(
+            F,
+            mask::fmi2::INPUT_DERIVATIVES,
+            "canInterpolateInputs=\"false\"",
+        )
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *mut fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2GetRealOutputDerivatives";
+    with_instance(c, F, |i| {
+        i.unsupported(
+            F,
+            mask::fmi2::OUTPUT_DERIVATIVES,
+            "maxOutputDerivativeOrder=\"0\"",
+        )
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Stepping and status
+
+#[no_mangle]
+pub extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
+    const F: &str = "fmi2DoStep";
+    with_instance(c, F, |i| {
+        i.do_step(F, currentCommunicationPoint, communicationStepSize)
+            .0
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    const F: &str = "fmi2CancelStep";
+    with_instance(c, F, |i| {
+        if let Err(status) = i.check_phase(F, mask::fmi2::CANCEL_STEP) {
+            return status;
+        }
+        i.error(
+            F,
+            "doStep never runs asynchronously (canRunAsynchronuously=\"false\")",
+        )
+    })
+}
+
+/// Writes `value` through `out` after the phase check, or reports a NULL `out`.
+fn write_status<T>(
+    i: &mut TmfInstance,
+    function: &str,
+    out: *mut T,
+    value: impl FnOnce(&mut TmfInstance) -> Result<T, Status>,
+) -> Status {
+    if let Err(status) = i.check_phase(function, mask::fmi2::GET_STATUS) {
+        return status;
+    }
+    if out.is_null() {
+        return i.error(function, "value is NULL");
+    }
+    match value(i) {
+        // SAFETY: `out` is a non-null, writable pointer provided by the importer.
+        Ok(v) => unsafe { write_out(i, function, out, "value", v) },
+        Err(status) => status,
+    }
+}
+
+/// fmi2Discard with a message: this status kind is not available (FMI 2.0 section 4.2.3).
+fn not_available(i: &mut TmfInstance, function: &str, kind: fmi2StatusKind) -> Status {
+    i.discard(
+        function,
+        &format!("status kind {kind} is not available for this FMU"),
+    )
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
+    const F: &str = "fmi2GetStatus";
+    with_instance(c, F, |i| {
+        // No asynchronous doStep: fmi2DoStepStatus and fmi2PendingStatus never apply.
+        write_status(i, F, value, |i| Err(not_available(i, F, s)))
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2GetRealStatus";
+    with_instance(c, F, |i| {
+        write_status(i, F, value, |i| match s {
+            FMI2_LAST_SUCCESSFUL_TIME => i.last_successful_time(F),
+            _ => Err(not_available(i, F, s)),
+        })
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    const F: &str = "fmi2GetIntegerStatus";
+    with_instance(c, F, |i| {
+        write_status(i, F, value, |i| Err(not_available(i, F, s)))
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    const F: &str = "fmi2GetBooleanStatus";
+    with_instance(c, F, |i| {
+        write_status(i, F, value, |i| match s {
+            // The TMF never asks the master to end the simulation.
+            FMI2_TERMINATED => Ok(0),
+            _ => Err(not_available(i, F, s)),
+        })
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2GetStringStatus";
+    with_instance(c, F, |i| {
+        write_status(i, F, value, |i| Err(not_available(i, F, s)))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Layout;
+    use crate::fmi::ffi::{instance_ref, into_handle};
+    use crate::fmi::instance::Phase;
+
+    const FMI2_ERROR: fmi2Status = 3;
+
+    fn leaked_instance() -> fmi2Component {
+        let model = TmfModel::new(&Layout::builtin("line2").unwrap()).unwrap();
+        let logger = Logger::new(LogSink::Memory(Vec::new()), "test", false);
+        into_handle(Box::new(Instance::new(model, logger, FmiVersion::Fmi2)))
+    }
+
+    fn messages(c: fmi2Component) -> Vec<String> {
+        instance_ref(c)
+            .unwrap()
+            .logger()
+            .records()
+            .iter()
+            .map(|r| r.2.clone())
+            .collect()
+    }
+
+    #[test]
+    fn a_panic_inside_an_entry_point_becomes_fmi2_error() {
+        let c = leaked_instance();
+        let status = with_instance(c, "fmi2Test", |_| panic!("boom"));
+        assert_eq!(status, FMI2_ERROR);
+        let instance = instance_ref(c).unwrap();
+        assert_eq!(instance.phase(), Phase::ERROR);
+        let (_, category, message) = &instance.logger().records()[0];
+        assert_eq!(*category, "logStatusError");
+        assert_eq!(message, "fmi2Test: internal error: panic: boom");
+        assert_eq!(fmi2Reset(c), Status::Ok.code(), "reset still works");
+        fmi2FreeInstance(c);
+    }
+
+    #[test]
+    fn null_components_and_arrays_are_rejected() {
+        assert_eq!(fmi2DoStep(null_mut(), 0.0, 1.0, 1), FMI2_ERROR);
+        assert_eq!(
+            fmi2GetReal(null_mut(), std::ptr::null(), 0, null_mut()),
+            FMI2_ERROR
+        );
+        fmi2FreeInstance(null_mut());
+        let c = leaked_instance();
+        assert_eq!(fmi2EnterInitializationMode(c), 0);
+        let vr = [0u32];
+        assert_eq!(fmi2GetReal(c, vr.as_ptr(), 1, null_mut()), FMI2_ERROR);
+        assert_eq!(
+            fmi2GetReal(c, std::ptr::null(), 1, [0.0].as_mut_ptr()),
+            FMI2_ERROR
+        );
+        let mut value = [0.0];
+        assert_eq!(fmi2GetReal(c, vr.as_ptr(), 1, value.as_mut_ptr()), 0);
+        assert_eq!(value[0], 10.0, "u_max defaults to 10 N");
+        assert_eq!(
+            fmi2GetReal(c, std::ptr::null(), 0, null_mut()),
+            0,
+            "nvr = 0 needs no arrays"
+        );
+        assert_eq!(
+            messages(c),
+            ["fmi2GetReal: value[] is NULL", "fmi2GetReal: vr[] is NULL"]
+        );
+        assert_eq!(
+            fmi2Instantiate(
+                null_mut(),
+                1,
+                null_mut(),
+                null_mut(),
+                std::ptr::null(),
+                0,
+                0
+            ),
+            null_mut()
+        );
+        fmi2FreeInstance(c);
+    }
+
+    #[test]
+    fn fmu_states_survive_a_round_trip_through_the_abi() {
+        let c = leaked_instance();
+        assert_eq!(fmi2EnterInitializationMode(c), 0);
+        assert_eq!(fmi2ExitInitializationMode(c), 0);
+        let fx = [instance_ref(c)
+            .unwrap()
+            .model()
+            .table()
+            .by_name("Fx")
+            .unwrap()
+            .value_reference];
+        assert_eq!(fmi2SetReal(c, fx.as_ptr(), 1, [f64::NAN].as_ptr()), 0);
+        let mut state: fmi2FMUstate = null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut state), 0);
+        assert!(!state.is_null());
+        let mut size = 0usize;
+        assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), 0);
+        let mut bytes = vec![0 as fmi2Byte; size + 8];
+        assert_eq!(
+            fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size - 1),
+            FMI2_ERROR
+        );
+        assert_eq!(
+            fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), bytes.len()),
+            0
+        );
+        assert_eq!(fmi2SetReal(c, fx.as_ptr(), 1, [1.0].as_ptr()), 0);
+        let mut copy: fmi2FMUstate = null_mut();
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), &mut copy),
+            0
+        );
+        assert_eq!(fmi2SetFMUstate(c, copy), 0);
+        let mut value = [0.0];
+        assert_eq!(fmi2GetReal(c, fx.as_ptr(), 1, value.as_mut_ptr()), 0);
+        assert!(value[0].is_nan(), "a NaN input survives serialization");
+        assert_eq!(fmi2FreeFMUstate(c, &mut copy), 0);
+        assert!(copy.is_null());
+        assert_eq!(fmi2FreeFMUstate(c, &mut state), 0);
+        assert_eq!(fmi2SetFMUstate(c, null_mut()), FMI2_ERROR);
+        let mut dangling = 0x1234usize as fmi2FMUstate;
+        assert_eq!(fmi2SetFMUstate(c, dangling), FMI2_ERROR, "a foreign handle");
+        assert_eq!(fmi2FreeFMUstate(c, &mut dangling), FMI2_ERROR);
+        assert!(messages(c)
+            .last()
+            .unwrap()
+            .contains("not a live state of this instance"));
+        fmi2FreeInstance(c);
+    }
+}
