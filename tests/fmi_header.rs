@@ -1,12 +1,15 @@
-//! The exported C ABI against the FMI 2.0 standard: the cbindgen header (build.rs) and every
-//! export are compiled together with the official `fmi2Functions.h` shipped by fmpy, the
-//! resulting program runs against the cdylib, and the dynamic symbol table holds exactly the 34
-//! FMI 2.0 co-simulation functions. Also checks that the committed top-level
+//! The exported C ABIs against the FMI 2.0 and FMI 3.0 standards: each cbindgen header
+//! (build.rs) and every export are compiled together with the official `fmi2Functions.h` /
+//! `fmi3Functions.h` shipped by fmpy, the resulting programs run against the cdylib (the FMI 3
+//! one under valgrind when it is installed), and the dynamic symbol table holds exactly the 34
+//! FMI 2.0 and the 64 FMI 3.0 co-simulation functions. Also checks that the committed top-level
 //! `modelDescription.xml` is the one the code generates for `ref24`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use tmf::fmi::model_description;
+use tmf::fmi::variables::VariableTable;
+use tmf::fmi::{ExportOptions, FmiVersion};
 use tmf::Layout;
 
 /// The 34 functions of FMI 2.0 for co-simulation (standard sections 2.1 and 4.2).
@@ -47,6 +50,75 @@ const FMI2_CO_SIMULATION_FUNCTIONS: [&str; 34] = [
     "fmi2GetStringStatus",
 ];
 
+/// The common and co-simulation functions of FMI 3.0 (`fmi3Functions.h`: "Common Functions"
+/// and "Functions for Co-Simulation").
+const FMI3_CO_SIMULATION_FUNCTIONS: [&str; 64] = [
+    "fmi3GetVersion",
+    "fmi3SetDebugLogging",
+    "fmi3InstantiateModelExchange",
+    "fmi3InstantiateCoSimulation",
+    "fmi3InstantiateScheduledExecution",
+    "fmi3FreeInstance",
+    "fmi3EnterInitializationMode",
+    "fmi3ExitInitializationMode",
+    "fmi3EnterEventMode",
+    "fmi3Terminate",
+    "fmi3Reset",
+    "fmi3GetFloat32",
+    "fmi3GetFloat64",
+    "fmi3GetInt8",
+    "fmi3GetUInt8",
+    "fmi3GetInt16",
+    "fmi3GetUInt16",
+    "fmi3GetInt32",
+    "fmi3GetUInt32",
+    "fmi3GetInt64",
+    "fmi3GetUInt64",
+    "fmi3GetBoolean",
+    "fmi3GetString",
+    "fmi3GetBinary",
+    "fmi3GetClock",
+    "fmi3SetFloat32",
+    "fmi3SetFloat64",
+    "fmi3SetInt8",
+    "fmi3SetUInt8",
+    "fmi3SetInt16",
+    "fmi3SetUInt16",
+    "fmi3SetInt32",
+    "fmi3SetUInt32",
+    "fmi3SetInt64",
+    "fmi3SetUInt64",
+    "fmi3SetBoolean",
+    "fmi3SetString",
+    "fmi3SetBinary",
+    "fmi3SetClock",
+    "fmi3GetNumberOfVariableDependencies",
+    "fmi3GetVariableDependencies",
+    "fmi3GetFMUState",
+    "fmi3SetFMUState",
+    "fmi3FreeFMUState",
+    "fmi3SerializedFMUStateSize",
+    "fmi3SerializeFMUState",
+    "fmi3DeserializeFMUState",
+    "fmi3GetDirectionalDerivative",
+    "fmi3GetAdjointDerivative",
+    "fmi3EnterConfigurationMode",
+    "fmi3ExitConfigurationMode",
+    "fmi3GetIntervalDecimal",
+    "fmi3GetIntervalFraction",
+    "fmi3GetShiftDecimal",
+    "fmi3GetShiftFraction",
+    "fmi3SetIntervalDecimal",
+    "fmi3SetIntervalFraction",
+    "fmi3SetShiftDecimal",
+    "fmi3SetShiftFraction",
+    "fmi3EvaluateDiscreteStates",
+    "fmi3UpdateDiscreteStates",
+    "fmi3EnterStepMode",
+    "fmi3GetOutputDerivatives",
+    "fmi3DoStep",
+];
+
 fn manifest_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
@@ -78,7 +150,7 @@ fn official_headers() -> PathBuf {
         entries
             .filter_map(Result::ok)
             .map(|e| e.path().join("site-packages/fmpy/c-code"))
-            .find(|p| p.join("fmi2Functions.h").exists())
+            .find(|p| p.join("fmi2Functions.h").exists() && p.join("fmi3Functions.h").exists())
     });
     found.unwrap_or_else(|| {
         panic!(
@@ -109,26 +181,7 @@ fn exports_compile_against_the_official_header_and_run() {
         .expect("Fx in the model description")
         .to_string();
 
-    let program = work.join("fmi_abi_check");
-    let lib = cdylib();
-    let compiled = Command::new("gcc")
-        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"])
-        .arg("-I")
-        .arg(official_headers())
-        .arg("-I")
-        .arg(env!("OUT_DIR"))
-        .arg(manifest_dir().join("tests/c/fmi_abi_check.c"))
-        .arg("-o")
-        .arg(&program)
-        .arg(&lib)
-        .arg(format!("-Wl,-rpath,{}", lib.parent().unwrap().display()))
-        .output()
-        .expect("gcc runs");
-    assert!(
-        compiled.status.success(),
-        "the exports do not match fmi2Functions.h:\n{}",
-        String::from_utf8_lossy(&compiled.stderr)
-    );
+    let program = compile_check(&work, "fmi_abi_check");
     let run = Command::new(&program)
         .args([&uri, &md.guid, &fx_vr])
         .output()
@@ -151,8 +204,93 @@ fn exports_compile_against_the_official_header_and_run() {
     std::fs::remove_dir_all(&work).unwrap();
 }
 
+/// Compiles `tests/c/<name>.c` against the official headers, the generated ones and the
+/// cdylib; panics with the compiler's messages when a signature does not match.
+fn compile_check(work: &Path, name: &str) -> PathBuf {
+    let program = work.join(name);
+    let lib = cdylib();
+    let compiled = Command::new("gcc")
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"])
+        .arg("-I")
+        .arg(official_headers())
+        .arg("-I")
+        .arg(env!("OUT_DIR"))
+        .arg(manifest_dir().join(format!("tests/c/{name}.c")))
+        .arg("-o")
+        .arg(&program)
+        .arg(&lib)
+        .arg(format!("-Wl,-rpath,{}", lib.parent().unwrap().display()))
+        .output()
+        .expect("gcc runs");
+    assert!(
+        compiled.status.success(),
+        "the exports do not match the official headers:\n{}",
+        String::from_utf8_lossy(&compiled.stderr)
+    );
+    program
+}
+
 #[test]
-fn exactly_the_34_fmi_functions_are_exported() {
+fn fmi3_exports_compile_against_the_official_header_and_run() {
+    let work = std::env::temp_dir().join(format!("tmf-abi3-{}", std::process::id()));
+    let resources = work.join("resources dir");
+    std::fs::create_dir_all(&resources).unwrap();
+    let layout = Layout::builtin("ref24").unwrap();
+    std::fs::write(resources.join("layout.json"), layout.to_json_pretty()).unwrap();
+    let md =
+        model_description::for_export(&layout, FmiVersion::Fmi3, ExportOptions::default()).unwrap();
+    let names: Vec<String> = layout.thrusters.iter().map(|t| t.name.clone()).collect();
+    let table = VariableTable::build(&names, FmiVersion::Fmi3, ExportOptions::default());
+    let vr = |name: &str| table.by_name(name).unwrap().value_reference.to_string();
+    let program = compile_check(&work, "fmi3_abi_check");
+    let args = [
+        format!("{}/", resources.display()),
+        md.guid.clone(),
+        vr("Fx"),
+        vr("thrust"),
+        vr("available"),
+        vr("n_thrusters"),
+        names.len().to_string(),
+    ];
+    let valgrind = Command::new("valgrind").arg("--version").output().is_ok();
+    let run = if valgrind {
+        Command::new("valgrind")
+            .args([
+                "--error-exitcode=97",
+                "--leak-check=full",
+                "--errors-for-leak-kinds=definite",
+            ])
+            .arg(&program)
+            .args(&args)
+            .output()
+    } else {
+        Command::new(&program).args(&args).output()
+    }
+    .expect("the check program runs");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stdout}\n{stderr}");
+    assert!(stdout.contains("ABI OK"), "{stdout}");
+    for logged in [
+        "fmi3InstantiateModelExchange: the FMU 'tmf' supports only co-simulation",
+        "instantiationToken {wrong} does not match",
+        "unknown log category '100%d%s'",
+        "n_thrusters",
+    ] {
+        assert!(stdout.contains(logged), "'{logged}' is logged: {stdout}");
+    }
+    if valgrind {
+        assert!(
+            stderr.contains("definitely lost: 0 bytes")
+                || stderr.contains("All heap blocks were freed"),
+            "{stderr}"
+        );
+    }
+    std::fs::remove_dir_all(&work).unwrap();
+}
+
+#[test]
+fn exactly_the_fmi_co_simulation_functions_are_exported() {
     let output = Command::new("nm")
         .args(["-D", "--defined-only"])
         .arg(cdylib())
@@ -175,6 +313,7 @@ fn exactly_the_34_fmi_functions_are_exported() {
     exported.sort();
     let mut expected: Vec<String> = FMI2_CO_SIMULATION_FUNCTIONS
         .iter()
+        .chain(FMI3_CO_SIMULATION_FUNCTIONS.iter())
         .map(|s| s.to_string())
         .collect();
     expected.sort();
