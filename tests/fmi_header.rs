@@ -2,7 +2,7 @@
 //! (build.rs) and every export are compiled together with the official `fmi2Functions.h` /
 //! `fmi3Functions.h` shipped by fmpy, the resulting programs run against the cdylib (the FMI 3
 //! one under valgrind when it is installed), and the dynamic symbol table holds exactly the 34
-//! FMI 2.0 and the 64 FMI 3.0 co-simulation functions. Also checks that the committed top-level
+//! FMI 2.0 co-simulation functions and the 75 functions of FMI 3.0. Also checks that the committed top-level
 //! `modelDescription.xml` is the one the code generates for `ref24`.
 
 use std::path::{Path, PathBuf};
@@ -50,9 +50,10 @@ const FMI2_CO_SIMULATION_FUNCTIONS: [&str; 34] = [
     "fmi2GetStringStatus",
 ];
 
-/// The common and co-simulation functions of FMI 3.0 (`fmi3Functions.h`: "Common Functions"
-/// and "Functions for Co-Simulation").
-const FMI3_CO_SIMULATION_FUNCTIONS: [&str; 64] = [
+/// Every function of `fmi3Functions.h`: a co-simulation FMU needs the common and co-simulation
+/// ones; the model exchange and scheduled execution ones are there because importers (fmpy)
+/// load all of them.
+const FMI3_FUNCTIONS: [&str; 75] = [
     "fmi3GetVersion",
     "fmi3SetDebugLogging",
     "fmi3InstantiateModelExchange",
@@ -117,6 +118,17 @@ const FMI3_CO_SIMULATION_FUNCTIONS: [&str; 64] = [
     "fmi3EnterStepMode",
     "fmi3GetOutputDerivatives",
     "fmi3DoStep",
+    "fmi3EnterContinuousTimeMode",
+    "fmi3CompletedIntegratorStep",
+    "fmi3SetTime",
+    "fmi3SetContinuousStates",
+    "fmi3GetContinuousStateDerivatives",
+    "fmi3GetEventIndicators",
+    "fmi3GetContinuousStates",
+    "fmi3GetNominalsOfContinuousStates",
+    "fmi3GetNumberOfEventIndicators",
+    "fmi3GetNumberOfContinuousStates",
+    "fmi3ActivateModelPartition",
 ];
 
 fn manifest_dir() -> PathBuf {
@@ -313,7 +325,7 @@ fn exactly_the_fmi_co_simulation_functions_are_exported() {
     exported.sort();
     let mut expected: Vec<String> = FMI2_CO_SIMULATION_FUNCTIONS
         .iter()
-        .chain(FMI3_CO_SIMULATION_FUNCTIONS.iter())
+        .chain(FMI3_FUNCTIONS.iter())
         .map(|s| s.to_string())
         .collect();
     expected.sort();

@@ -1,9 +1,11 @@
-//! The FMI 3.0 C ABI: the common functions and the co-simulation functions of FMI 3.0 (the
-//! "Common Functions" and "Functions for Co-Simulation" of `fmi3Functions.h`), exported
-//! unmangled from the same cdylib as the FMI 2 ABI. Each is a thin translation onto the shared
+//! The FMI 3.0 C ABI: every function of `fmi3Functions.h` (the common, co-simulation, model
+//! exchange and scheduled execution functions), exported unmangled from the same cdylib as the
+//! FMI 2 ABI. Each is a thin translation onto the shared
 //! [`super::instance::Instance`]; the pointer checks and the panic barrier are in
 //! [`super::ffi`] (see its safety contract). Model exchange and scheduled execution are not
-//! offered: their Instantiate functions log why and return NULL.
+//! offered: their Instantiate functions log why and return NULL, and their other functions
+//! (exported because importers such as fmpy load all 75 functions of `fmi3Functions.h`) are
+//! errors.
 //!
 //! Values: Float64, Int32, Boolean, Int64 (enumerations) and UInt64 (`n_thrusters`); the other
 //! types have no variables, so their Get/Set functions report the variable's real type.
@@ -1304,6 +1306,130 @@ pub extern "C" fn fmi3DoStep(
         }
         status
     })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Functions for Model Exchange and Scheduled Execution: exported because importers (fmpy) load
+// every function of `fmi3Functions.h`; an instance of this FMU is always a co-simulation one.
+
+/// The error of every model exchange and scheduled execution function.
+fn not_this_interface(
+    instance: fmi3Instance,
+    function: &'static str,
+    interface: &str,
+) -> fmi3Status {
+    with_instance(instance, function, |i| {
+        i.error(
+            function,
+            &format!("{interface} is not supported: this is a co-simulation instance"),
+        )
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
+    not_this_interface(instance, "fmi3EnterContinuousTimeMode", "model exchange")
+}
+
+#[no_mangle]
+pub extern "C" fn fmi3CompletedIntegratorStep(
+    instance: fmi3Instance,
+    _noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+    _enterEventMode: *mut fmi3Boolean,
+    _terminateSimulation: *mut fmi3Boolean,
+) -> fmi3Status {
+    not_this_interface(instance, "fmi3CompletedIntegratorStep", "model exchange")
+}
+
+#[no_mangle]
+pub extern "C" fn fmi3SetTime(instance: fmi3Instance, _time: fmi3Float64) -> fmi3Status {
+    not_this_interface(instance, "fmi3SetTime", "model exchange")
+}
+
+#[no_mangle]
+pub extern "C" fn fmi3SetContinuousStates(
+    instance: fmi3Instance,
+    _continuousStates: *const fmi3Float64,
+    _nContinuousStates: usize,
+) -> fmi3Status {
+    not_this_interface(instance, "fmi3SetContinuousStates", "model exchange")
+}
+
+#[no_mangle]
+pub extern "C" fn fmi3GetContinuousStateDerivatives(
+    instance: fmi3Instance,
+    _derivatives: *mut fmi3Float64,
+    _nContinuousStates: usize,
+) -> fmi3Status {
+    not_this_interface(
+        instance,
+        "fmi3GetContinuousStateDerivatives",
+        "model exchange",
+    )
+}
+
+#[no_mangle]
+pub extern "C" fn fmi3GetEventIndicators(
+    instance: fmi3Instance,
+    _eventIndicators: *mut fmi3Float64,
+    _nEventIndicators: usize,
+) -> fmi3Status {
+    not_this_interface(instance, "fmi3GetEventIndicators", "model exchange")
+}
+
+#[no_mangle]
+pub extern "C" fn fmi3GetContinuousStates(
+    instance: fmi3Instance,
+    _continuousStates: *mut fmi3Float64,
+    _nContinuousStates: usize,
+) -> fmi3Status {
+    not_this_interface(instance, "fmi3GetContinuousStates", "model exchange")
+}
+
+#[no_mangle]
+pub extern "C" fn fmi3GetNominalsOfContinuousStates(
+    instance: fmi3Instance,
+    _nominals: *mut fmi3Float64,
+    _nContinuousStates: usize,
+) -> fmi3Status {
+    not_this_interface(
+        instance,
+        "fmi3GetNominalsOfContinuousStates",
+        "model exchange",
+    )
+}
+
+#[no_mangle]
+pub extern "C" fn fmi3GetNumberOfEventIndicators(
+    instance: fmi3Instance,
+    _nEventIndicators: *mut usize,
+) -> fmi3Status {
+    not_this_interface(instance, "fmi3GetNumberOfEventIndicators", "model exchange")
+}
+
+#[no_mangle]
+pub extern "C" fn fmi3GetNumberOfContinuousStates(
+    instance: fmi3Instance,
+    _nContinuousStates: *mut usize,
+) -> fmi3Status {
+    not_this_interface(
+        instance,
+        "fmi3GetNumberOfContinuousStates",
+        "model exchange",
+    )
+}
+
+#[no_mangle]
+pub extern "C" fn fmi3ActivateModelPartition(
+    instance: fmi3Instance,
+    _clockReference: fmi3ValueReference,
+    _activationTime: fmi3Float64,
+) -> fmi3Status {
+    not_this_interface(
+        instance,
+        "fmi3ActivateModelPartition",
+        "scheduled execution",
+    )
 }
 
 #[cfg(test)]

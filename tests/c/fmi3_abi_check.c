@@ -75,6 +75,17 @@ CHECK_TYPE(fmi3UpdateDiscreteStates)
 CHECK_TYPE(fmi3EnterStepMode)
 CHECK_TYPE(fmi3GetOutputDerivatives)
 CHECK_TYPE(fmi3DoStep)
+CHECK_TYPE(fmi3EnterContinuousTimeMode)
+CHECK_TYPE(fmi3CompletedIntegratorStep)
+CHECK_TYPE(fmi3SetTime)
+CHECK_TYPE(fmi3SetContinuousStates)
+CHECK_TYPE(fmi3GetContinuousStateDerivatives)
+CHECK_TYPE(fmi3GetEventIndicators)
+CHECK_TYPE(fmi3GetContinuousStates)
+CHECK_TYPE(fmi3GetNominalsOfContinuousStates)
+CHECK_TYPE(fmi3GetNumberOfEventIndicators)
+CHECK_TYPE(fmi3GetNumberOfContinuousStates)
+CHECK_TYPE(fmi3ActivateModelPartition)
 
 static int messages = 0;
 
@@ -141,6 +152,8 @@ int main(int argc, char **argv) {
     EXPECT(available[0] && available[n_thrusters - 1]);
     EXPECT(p_fmi3GetFMUState(c, &state) == fmi3OK && state != NULL);
     EXPECT(p_fmi3SerializedFMUStateSize(c, state, &size) == fmi3OK && size > 0);
+    EXPECT(p_fmi3SetTime(c, 1.0) == fmi3Error);
+    EXPECT(p_fmi3ActivateModelPartition(c, 0, 1.0) == fmi3Error);
     EXPECT(p_fmi3Terminate(c) == fmi3OK);
     /* The state is left to fmi3FreeInstance. */
     p_fmi3FreeInstance(c);

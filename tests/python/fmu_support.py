@@ -47,10 +47,11 @@ def cargo_build() -> None:
     assert TMF.exists() and LIBRARY.exists()
 
 
-def build_fmu(layout: str, output: Path) -> Path:
-    """`tmf fmu --layout LAYOUT --output OUTPUT`, as a user runs it."""
+def build_fmu(layout: str, output: Path, *options: str) -> Path:
+    """`tmf fmu --layout LAYOUT --output OUTPUT [OPTIONS]`, as a user runs it (options such as
+    `--fmi-version 3` or `--enumerations integer`)."""
     subprocess.run(
-        [str(TMF), "fmu", "--layout", layout, "--output", str(output)],
+        [str(TMF), "fmu", "--layout", layout, "--output", str(output), *options],
         cwd=ROOT, check=True, capture_output=True, text=True,
     )
     return output

@@ -1,0 +1,301 @@
+"""The FMI 3.0 FMU (`tmf fmu --fmi-version 3`) through fmpy, as its users run it: validation of
+the archive, the description and the terminals; bit-identical outputs with the FMI 2.0 FMU for
+the same inputs (fixed and random steps); early return exactly at every valve edge of a 10 s
+run; call order, array sizes, the structural parameter, FMU states and reset."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import zipfile
+
+import fmpy
+import numpy as np
+import pytest
+from fmpy.fmi1 import FMICallException
+from fmpy.validation import validate_fmu
+from lxml import etree
+
+from fmu3_support import Fmu3
+from fmu_support import AXES, F_CTRL, F_PWM, ROOT, Fmu, build_fmu
+
+H = 1.0 / F_PWM
+
+
+@pytest.fixture(scope="session")
+def fmu3_path(tmf_built, tmp_path_factory):
+    return build_fmu("ref24", tmp_path_factory.mktemp("fmu3") / "tmf3.fmu", "--fmi-version", "3")
+
+
+@pytest.fixture(scope="session")
+def fmu3_dir(fmu3_path, tmp_path_factory):
+    target = tmp_path_factory.mktemp("unzipped3")
+    fmpy.extract(str(fmu3_path), str(target))
+    return target
+
+
+@pytest.fixture
+def new_fmu3(fmu3_dir):
+    created = []
+
+    def make(**kwargs) -> Fmu3:
+        fmu = Fmu3(fmu3_dir, **kwargs).instantiate()
+        created.append(fmu)
+        return fmu
+
+    yield make
+    for fmu in created:
+        fmu.free()
+
+
+# -------------------------------------------------------------------------------------------
+# the FMU as a file
+
+
+def test_fmu3_validates_and_has_the_fmi3_layout(fmu3_path):
+    assert validate_fmu(str(fmu3_path)) == []
+    with zipfile.ZipFile(fmu3_path) as archive:
+        names = set(archive.namelist())
+        terminals = archive.read("terminalsAndIcons/terminalsAndIcons.xml")
+    assert names == {
+        "modelDescription.xml", "binaries/x86_64-linux/tmf.so", "resources/layout.json",
+        "documentation/index.html", "terminalsAndIcons/terminalsAndIcons.xml",
+    }
+    schema_dir = os.path.join(os.path.dirname(fmpy.__file__), "schema", "fmi3")
+    schema = etree.XMLSchema(file=os.path.join(schema_dir, "fmi3TerminalsAndIcons.xsd"))
+    document = etree.fromstring(terminals)
+    assert schema.validate(document), schema.error_log
+    members = {t.get("name"): [m.get("variableName") for m in t] for t in document.iter("Terminal")}
+    assert members == {"wrenchCommand": AXES,
+                       "thrusters": ["available", "on", "thrust", "assigned", "impulse"]}
+
+
+def test_fmutool_finds_the_fmu3_compliant(fmu3_path):
+    result = subprocess.run(
+        [str(ROOT / ".venv" / "bin" / "fmutool"), "-input", str(fmu3_path), "-check"],
+        capture_output=True, text=True,
+    )
+    log = result.stdout + result.stderr
+    assert result.returncode == 0 and "compliant with FMI-3.0" in log, log
+    assert "No semantic error" in log and "ERROR" not in log, log
+
+
+def test_fmi3_interface_keeps_the_fmi2_scalars_and_sizes_arrays_by_n_thrusters(fmu3_path, fmu_path):
+    md3 = fmpy.read_model_description(str(fmu3_path))
+    md2 = fmpy.read_model_description(str(fmu_path))
+    v3 = {v.name: v for v in md3.modelVariables}
+    cs = md3.coSimulation
+    assert cs.mightReturnEarlyFromDoStep and cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
+    assert cs.canHandleVariableCommunicationStepSize and cs.hasEventMode
+    n = v3["n_thrusters"]
+    assert (n.type, n.causality, n.variability, n.start) == ("UInt64", "structuralParameter",
+                                                             "fixed", "24")
+    for name in ["available", "on", "thrust", "assigned", "impulse"]:
+        array = v3[name]
+        assert array.shape == (24,) and array.dimensions[0].valueReference == n.valueReference
+    assert v3["available"].type == "Boolean" and v3["available"].causality == "input"
+    assert v3["thrust"].type == "Float64" and v3["impulse"].unit == "N.s"
+    for v in md2.modelVariables:
+        if not v.name.startswith("thruster["):
+            same = v3[v.name]
+            assert same.valueReference == v.valueReference, v.name
+            assert same.causality == v.causality and same.unit == v.unit, v.name
+    assert v3["allocator"].type == "Enumeration" and v3["n_on"].type == "Int32"
+    assert v3["time"].causality == "independent"
+
+
+# -------------------------------------------------------------------------------------------
+# the same inputs through FMI 2 and FMI 3
+
+
+def wrench_schedule(seed: int, n_blocks: int, block: float, scale: float = 1.0):
+    """Random wrenches, each held for `block` seconds."""
+    rng = np.random.default_rng(seed)
+    wrenches = rng.uniform(-1, 1, size=(n_blocks, 6)) * np.multiply([8, 8, 8, 2, 2, 2], scale)
+    return lambda t: wrenches[min(int(t / block + 1e-9), n_blocks - 1)]
+
+
+def run_fmi2(fmu_dir, points, wrench_at, **parameters):
+    fmu = Fmu(fmu_dir).instantiate().initialize(**parameters)
+    rows = []
+    for t in points[1:]:
+        fmu.set_wrench(wrench_at(fmu.time))
+        fmu.step_to(t)
+        rows.append(
+            (fmu.thrusters("impulse"), fmu.get("fuel"), [fmu.get(f"applied_{a}") for a in AXES],
+             [fmu.get(f"planned_{a}") for a in AXES], fmu.thrusters("on")))
+    fmu.free()
+    return rows
+
+
+def run_fmi3(fmu3_dir, points, wrench_at, **parameters):
+    fmu = Fmu3(fmu3_dir).instantiate().initialize(**parameters)
+    rows = []
+    for t in points[1:]:
+        fmu.set_wrench(wrench_at(fmu.time))
+        assert fmu.step_to(t) == (0, False)
+        rows.append(
+            (fmu.get("impulse"), fmu.get("fuel"), [fmu.get(f"applied_{a}") for a in AXES],
+             [fmu.get(f"planned_{a}") for a in AXES], fmu.get("on")))
+    fmu.free()
+    return rows
+
+
+@pytest.mark.parametrize("steps, allocator, modulator", [
+    ("fixed", "milp", "pwm"), ("random", "qp", "pwpf"), ("random", "lp", "sigma_delta"),
+])
+def test_fmi2_and_fmi3_give_bit_identical_outputs(fmu_dir, fmu3_dir, steps, allocator, modulator):
+    rng = np.random.default_rng(7)
+    if steps == "fixed":
+        points = [k * H for k in range(0, 600)]
+    else:
+        points = list(np.cumsum(np.concatenate([[0.0], rng.uniform(0.2, 12.0, 400) * H])))
+    wrench_at = wrench_schedule(3, 20, 0.1)
+    parameters = {"allocator": allocator, "modulator": modulator}
+    fmi2 = run_fmi2(fmu_dir, points, wrench_at, **parameters)
+    fmi3 = run_fmi3(fmu3_dir, points, wrench_at, **parameters)
+    assert fmi2 == fmi3  # floats compare exactly
+    assert fmi2[-1][1] > 0, "the run fired thrusters"
+
+
+# -------------------------------------------------------------------------------------------
+# early return at valve edges
+
+
+def slot_reference(fmu3_dir, wrench_at, t_end):
+    """Slot-by-slot run without early return: `on` of every slot that begins before t_end."""
+    fmu = Fmu3(fmu3_dir).instantiate().initialize(allocator="milp")
+    on = []
+    for k in range(int(t_end * F_PWM) + 1):
+        fmu.set_wrench(wrench_at(fmu.time))
+        fmu.step_to((k + 1) / F_PWM)
+        on.append(tuple(fmu.get("on")))
+    fmu.free()
+    return on
+
+
+def grid_run(fmu3_dir, wrench_at, points, early_return):
+    """Steps to each of `points`; returns the early-return times and the final impulses, and
+    checks that the thrust is constant between two communication points."""
+    fmu = Fmu3(fmu3_dir, early_return=early_return).instantiate().initialize(allocator="milp")
+    returns, k = [], 1
+    while k < len(points):
+        before, t0 = fmu.get("impulse"), fmu.time
+        fmu.set_wrench(wrench_at(fmu.time))
+        status, early = fmu.step_to(points[k])
+        assert status == 0
+        if early:
+            returns.append(fmu.time)
+            thrust, after = fmu.get("thrust"), fmu.get("impulse")
+            assert np.allclose(np.subtract(after, before), np.multiply(thrust, fmu.time - t0),
+                               rtol=0, atol=1e-12), "thrust constant during the step"
+        else:
+            k += 1
+    impulse = fmu.get("impulse")
+    fmu.free()
+    return returns, impulse
+
+
+def test_early_return_hits_every_valve_edge_of_a_10_s_run(fmu3_dir):
+    t_end = 10.0
+    points = [0.2 * k for k in range(51)]  # master steps of 0.2 s cross every other tick
+    # changes on master points that are ticks; strong enough to keep valves open across ticks
+    wrench_at = wrench_schedule(11, 17, 0.6, scale=3.0)
+    on = slot_reference(fmu3_dir, wrench_at, t_end)
+    edges = {b for b in range(1, len(on)) if on[b] != on[b - 1] and b < t_end * F_PWM}
+    on_points = {round(p * F_PWM) for p in points if abs(p * F_PWM - round(p * F_PWM)) < 1e-6}
+    assert len(edges) > 50
+
+    returns, impulse = grid_run(fmu3_dir, wrench_at, points, early_return=True)
+    boundaries = [round(t * F_PWM) for t in returns]
+    assert all(t == b / F_PWM for t, b in zip(returns, boundaries)), "exactly the slot boundary"
+    assert set(boundaries) == edges - on_points, "every edge inside a step, and only those"
+    assert len(boundaries) == len(set(boundaries)) == len(edges - on_points)
+    assert any(b % 100 == 0 for b in boundaries), "some edges fall on control ticks"
+    no_returns, plain_impulse = grid_run(fmu3_dir, wrench_at, points, early_return=False)
+    assert no_returns == [] and impulse == plain_impulse
+
+
+def test_without_early_return_steps_are_those_of_fmi2(new_fmu3):
+    fmu = new_fmu3(early_return=False).initialize(allocator="pinv")
+    fmu.set_wrench([6.0, 0, 0, 0, 0, 0])
+    assert fmu.step_to(1.0) == (0, False)
+    assert fmu.time == 1.0 and fmu.get("fuel") > 0
+
+
+def test_fmpy_simulate_fmu_with_early_return(fmu3_path):
+    plain = fmpy.simulate_fmu(str(fmu3_path), stop_time=0.9, output_interval=0.3,
+                              start_values={"Fx": 8.0, "allocator": 1}, output=["fuel"])
+    early = fmpy.simulate_fmu(str(fmu3_path), stop_time=0.9, output_interval=0.3,
+                              start_values={"Fx": 8.0, "allocator": 1}, output=["fuel"],
+                              early_return_allowed=True)
+    events = fmpy.simulate_fmu(str(fmu3_path), stop_time=0.9, output_interval=0.3,
+                               start_values={"Fx": 8.0, "allocator": 1}, output=["fuel"],
+                               use_event_mode=True)
+    assert len(early) > len(plain)
+    assert early["fuel"][-1] == plain["fuel"][-1] == events["fuel"][-1] > 0
+
+
+# -------------------------------------------------------------------------------------------
+# robustness of the FMI 3 ABI
+
+
+def test_fmi3_call_order_array_sizes_and_structural_parameter_errors(new_fmu3):
+    fmu = new_fmu3()
+    with pytest.raises(FMICallException):
+        fmu.do_step(0.0, H)
+    assert fmu.errors()[-1] == (
+        "fmi3DoStep: illegal call sequence: not allowed in state Instantiated "
+        "(allowed in: StepMode)")
+    with pytest.raises(FMICallException):
+        fmu.set("n_thrusters", 25)
+    assert "n_thrusters" in fmu.errors()[-1] and "24 thrusters" in fmu.errors()[-1]
+    with pytest.raises(FMICallException):
+        fmu.set("allocator", 12)
+    assert "allocator" in fmu.errors()[-1] and "12" in fmu.errors()[-1]
+    fmu.initialize(allocator="pinv")
+    with pytest.raises(FMICallException):
+        fmu.slave.getFloat64([fmu.vr["thrust"]], 23)
+    assert "nValues = 23 is too small" in fmu.errors()[-1]
+    with pytest.raises(FMICallException):
+        fmu.slave.getFloat64([fmu.vr["thrust"], fmu.vr["fuel"]], 26)
+    assert "nValues = 26 does not match the 25 value(s)" in fmu.errors()[-1]
+    with pytest.raises(FMICallException):
+        fmu.slave.getInt32([fmu.vr["allocator"]])
+    assert "fmi3GetInt64/fmi3SetInt64" in fmu.errors()[-1]
+    with pytest.raises(FMICallException):
+        fmu.set("u_max", 5.0)
+    assert "fixed parameter" in fmu.errors()[-1]
+    with pytest.raises(FMICallException):
+        fmu.slave.getFloat32([fmu.vr["fuel"]])
+    assert "'fuel'" in fmu.errors()[-1] and "is a Float64" in fmu.errors()[-1]
+    with pytest.raises(FMICallException):
+        fmu.do_step(0.5, H)
+    assert "does not continue" in fmu.errors()[-1]
+
+
+def test_fmi3_states_restore_bit_identically_and_reset(new_fmu3):
+    fmu = new_fmu3().initialize(allocator="qp", modulator="pwpf")
+    fmu.set("available", [i != 3 for i in range(24)])
+    fmu.set_wrench([5.0, 3.0, -4.0, 1.0, -1.0, 2.0])
+    fmu.step_to(0.4)
+    state = fmu.slave.getFMUState()
+    serialized = fmu.slave.serializeFMUState(state)
+    fmu.step_to(0.9)
+    first = (fmu.get("impulse"), fmu.get("assigned"))
+    fmu.slave.setFMUState(state)
+    fmu.time = 0.4
+    fmu.step_to(0.9)
+    assert (fmu.get("impulse"), fmu.get("assigned")) == first
+    other = new_fmu3()
+    restored = other.slave.deserializeFMUState(serialized)
+    other.slave.setFMUState(restored)
+    other.time = 0.4
+    other.step_to(0.9)
+    assert (other.get("impulse"), other.get("assigned")) == first
+    assert first[1][3] == 0.0, "thruster 4 unavailable"
+    fmu.slave.freeFMUState(state)
+    fmu.slave.reset()
+    fmu.slave.enterInitializationMode(startTime=0.0)
+    assert fmu.get("allocator") == 8 and fmu.get("available") == [True] * 24
+    assert fmu.get("fuel") == 0.0
