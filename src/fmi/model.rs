@@ -45,9 +45,10 @@ pub enum ModelError {
     BadLayout { path: String, message: String },
     #[error("the export options resource '{path}' is invalid: {message}")]
     BadOptions { path: String, message: String },
-    #[error("{argument} {given} does not match this FMU's {expected} (layout, interface or FMI version changed: rebuild the FMU)")]
+    #[error("{argument} {given} does not match this FMU's {kind} {expected} (layout, interface or FMI version changed: rebuild the FMU)")]
     GuidMismatch {
         argument: &'static str,
+        kind: &'static str,
         given: String,
         expected: String,
     },
@@ -135,6 +136,10 @@ impl TmfModel {
                 argument: match version {
                     FmiVersion::Fmi2 => "fmuGUID",
                     FmiVersion::Fmi3 => "instantiationToken",
+                },
+                kind: match version {
+                    FmiVersion::Fmi2 => "GUID",
+                    FmiVersion::Fmi3 => "instantiation token",
                 },
                 given: guid.to_string(),
                 expected: model.description.guid.clone(),

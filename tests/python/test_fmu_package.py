@@ -5,8 +5,10 @@ repository's top-level modelDescription.xml for ref24."""
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import zipfile
+from pathlib import Path
 
 import fmpy
 import pytest
@@ -100,7 +102,15 @@ def test_model_description_interface(fmu_path):
     assert {"logEvents", "logStatusWarning", "logStatusError", "logAll"} <= categories
 
 
-def test_exactly_the_34_fmi_functions_are_exported(fmu_path, tmp_path):
+def fmi3_functions() -> set[str]:
+    """Every function `fmi3Functions.h` (fmpy's copy of the official header) declares."""
+    header = Path(fmpy.__file__).parent / "c-code" / "fmi3Functions.h"
+    return set(re.findall(r"^FMI3_Export\s+\w+TYPE\s+(fmi3\w+);", header.read_text(), re.M))
+
+
+def test_exactly_the_fmi2_and_fmi3_functions_are_exported(fmu_path, tmp_path):
+    """One binary serves both FMUs: the 34 FMI 2.0 co-simulation functions and every function
+    of fmi3Functions.h (importers such as fmpy load all of them)."""
     with zipfile.ZipFile(fmu_path) as archive:
         archive.extract("binaries/linux64/tmf.so", tmp_path)
     nm = subprocess.run(
@@ -108,7 +118,8 @@ def test_exactly_the_34_fmi_functions_are_exported(fmu_path, tmp_path):
         capture_output=True, text=True, check=True,
     )
     exported = {line.split()[-1] for line in nm.stdout.splitlines() if line.split()[1].isupper()}
-    assert exported == FMI2_CO_SIMULATION_FUNCTIONS
+    assert len(fmi3_functions()) == 75
+    assert exported == FMI2_CO_SIMULATION_FUNCTIONS | fmi3_functions()
 
 
 def test_committed_model_description_is_the_generated_one(tmf_built, tmp_path):
