@@ -16,8 +16,9 @@
 
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
-use super::instance::{Instance, Status};
+use super::instance::{Instance, Model, Phase, Status};
 use super::model::TmfModel;
+use super::variables::Access;
 use std::ffi::{c_char, c_int, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -211,4 +212,164 @@ pub unsafe fn write_out<T>(
     // SAFETY: non-null and writable per the contract.
     unsafe { out.write(value) };
     Status::Ok
+}
+
+/// A Get call of family `access`: `n_values` values converted to `T` by `convert` (FMI 2
+/// passes `n_values = nvr`).
+#[allow(clippy::too_many_arguments)]
+pub fn get_call<T>(
+    handle: *mut c_void,
+    function: &'static str,
+    vr: *const u32,
+    nvr: usize,
+    values: *mut T,
+    n_values: usize,
+    access: Access,
+    convert: fn(f64) -> T,
+) -> c_int {
+    with_instance(handle, function, |i| {
+        // SAFETY: the FMI caller's guarantee: vr holds nvr and values n_values elements.
+        match unsafe { get_arrays(i, function, vr, nvr, values, n_values) } {
+            Ok((vrs, out)) => i.get_values(function, vrs, out, |m, r, k| {
+                m.get(r, k, access).map(convert)
+            }),
+            Err(status) => status,
+        }
+    })
+}
+
+/// A Set call of family `access`: `n_values` values converted from `T` by `convert`.
+#[allow(clippy::too_many_arguments)]
+pub fn set_call<T: Copy>(
+    handle: *mut c_void,
+    function: &'static str,
+    vr: *const u32,
+    nvr: usize,
+    values: *const T,
+    n_values: usize,
+    access: Access,
+    convert: fn(T) -> f64,
+) -> c_int {
+    with_instance(handle, function, |i| {
+        // SAFETY: the FMI caller's guarantee: vr holds nvr and values n_values elements.
+        match unsafe { set_arrays(i, function, vr, nvr, values, n_values) } {
+            Ok((vrs, input)) => i.set_values(function, vrs, input, |m, r, k, v, init| {
+                m.set(r, k, access, convert(v), init)
+            }),
+            Err(status) => status,
+        }
+    })
+}
+
+/// GetFMUState: saves into the live state at `*target` or a new one, stored at `*target`.
+///
+/// # Safety
+/// `target` must be NULL or a readable and writable state handle.
+pub unsafe fn get_state(i: &mut TmfInstance, function: &str, target: *mut *mut c_void) -> Status {
+    if target.is_null() {
+        return i.error(function, "FMUstate is NULL");
+    }
+    // SAFETY: non-null and readable per the contract.
+    let reuse = unsafe { *target } as usize;
+    match i.save_state(function, reuse) {
+        Ok(handle) => {
+            // SAFETY: non-null and writable per the contract.
+            unsafe { *target = handle as *mut c_void };
+            Status::Ok
+        }
+        Err(status) => status,
+    }
+}
+
+/// FreeFMUState of the state at `*target` (allowed in `allowed`), clearing the handle.
+///
+/// # Safety
+/// `target` must be NULL or a readable and writable state handle.
+pub unsafe fn free_state(
+    i: &mut TmfInstance,
+    function: &str,
+    allowed: Phase,
+    target: *mut *mut c_void,
+) -> Status {
+    if let Err(status) = i.check_phase(function, allowed) {
+        return status;
+    }
+    if target.is_null() {
+        return i.error(function, "FMUstate is NULL");
+    }
+    // SAFETY: non-null and readable per the contract.
+    let handle = unsafe { *target } as usize;
+    let status = i.free_state(function, handle);
+    if status == Status::Ok {
+        // SAFETY: non-null and writable per the contract; the importer's handle is cleared.
+        unsafe { *target = std::ptr::null_mut() };
+    }
+    status
+}
+
+/// Serializes the state `handle` into the importer's buffer of `size` bytes , padding a larger buffer with NULs.
+///
+/// # Safety
+/// `buffer` must be NULL or `size` writable bytes.
+pub unsafe fn serialize_into(
+    i: &mut TmfInstance,
+    function: &str,
+    handle: usize,
+    buffer: *mut u8,
+    size: usize,
+) -> Status {
+    let bytes = match i.serialize_state(function, handle) {
+        Ok(bytes) => bytes,
+        Err(status) => return status,
+    };
+    if size < bytes.len() {
+        let message = format!(
+            "size = {size} is too small: the state needs {} bytes (SerializedFMUStateSize)",
+            bytes.len()
+        );
+        return i.error(function, &message);
+    }
+    // SAFETY: forwarded contract of this function.
+    match unsafe { slice_mut(buffer, size, "serializedState") } {
+        Ok(out) => {
+            out[..bytes.len()].copy_from_slice(&bytes);
+            out[bytes.len()..].fill(0);
+            Status::Ok
+        }
+        Err(message) => i.error(function, &message),
+    }
+}
+
+/// Deserializes `size` bytes into the state at `*target` (reused if live).
+///
+/// # Safety
+/// `bytes` must be NULL or `size` readable bytes, `target` NULL or a readable and writable
+/// state handle.
+pub unsafe fn deserialize_from(
+    i: &mut TmfInstance,
+    function: &str,
+    bytes: *const u8,
+    size: usize,
+    target: *mut *mut c_void,
+) -> Status {
+    if target.is_null() {
+        return i.error(function, "FMUstate is NULL");
+    }
+    // SAFETY: forwarded contract of this function.
+    let bytes = match unsafe { slice(bytes, size, "serializedState") } {
+        Ok(bytes) => bytes,
+        Err(message) => return i.error(function, &message),
+    };
+    // SerializeFMUState pads a larger buffer with NULs.
+    let end = bytes.iter().rposition(|&b| b != 0).map_or(0, |p| p + 1);
+    // SAFETY: `target` is non-null and readable per the contract.
+    let reuse = unsafe { *target } as usize;
+    match i.deserialize_state(function, &bytes[..end], reuse) {
+        Ok(handle) => {
+            // SAFETY: `target` is non-null and writable per the contract.
+            unsafe { *target = handle as *mut c_void };
+            Status::Ok
+        }
+        Err(status) => status,
+    }
 }

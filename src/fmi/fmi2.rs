@@ -10,16 +10,15 @@
 #![allow(non_camel_case_types, non_snake_case, clippy::not_unsafe_ptr_arg_deref)]
 
 use super::ffi::{
-    free_instance, get_arrays, instantiate_guarded, set_arrays, slice, slice_mut, text,
-    with_instance, write_out, TmfInstance,
+    deserialize_from, free_instance, free_state, get_call, get_state, instantiate_guarded,
+    serialize_into, set_call, slice, text, with_instance, write_out, TmfInstance,
 };
-use super::instance::{mask, Instance, LogSink, Logger, Model, Status};
+use super::instance::{mask, Instance, LogSink, Logger, Status};
 use super::model::TmfModel;
 use super::resource::resource_directory;
 use super::variables::Access;
 use super::{FmiVersion, MODEL_IDENTIFIER, TYPES_PLATFORM};
 use std::ffi::{c_char, c_int, c_uint, c_void};
-use std::ptr::null_mut;
 
 pub type fmi2Component = *mut c_void;
 pub type fmi2ComponentEnvironment = *mut c_void;
@@ -220,48 +219,6 @@ pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 // ---------------------------------------------------------------------------------------------
 // Getting and setting variable values
 
-/// A get function: `nvr` values of family `access`, converted to `T` by `convert`.
-fn get<T>(
-    c: fmi2Component,
-    function: &'static str,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut T,
-    access: Access,
-    convert: fn(f64) -> T,
-) -> fmi2Status {
-    with_instance(c, function, |i| {
-        // SAFETY: FMI 2.0 section 2.1.7: vr and value are arrays of nvr elements.
-        match unsafe { get_arrays(i, function, vr, nvr, value, nvr) } {
-            Ok((vrs, values)) => i.get_values(function, vrs, values, |m, r, k| {
-                m.get(r, k, access).map(convert)
-            }),
-            Err(status) => status,
-        }
-    })
-}
-
-/// A set function: `nvr` values of family `access`, converted from `T` by `convert`.
-fn set<T: Copy>(
-    c: fmi2Component,
-    function: &'static str,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const T,
-    access: Access,
-    convert: fn(T) -> f64,
-) -> fmi2Status {
-    with_instance(c, function, |i| {
-        // SAFETY: FMI 2.0 section 2.1.7: vr and value are arrays of nvr elements.
-        match unsafe { set_arrays(i, function, vr, nvr, value, nvr) } {
-            Ok((vrs, values)) => i.set_values(function, vrs, values, |m, r, k, v, init| {
-                m.set(r, k, access, convert(v), init)
-            }),
-            Err(status) => status,
-        }
-    })
-}
-
 #[no_mangle]
 pub extern "C" fn fmi2GetReal(
     c: fmi2Component,
@@ -269,7 +226,16 @@ pub extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    get(c, "fmi2GetReal", vr, nvr, value, Access::Float64, |v| v)
+    get_call(
+        c,
+        "fmi2GetReal",
+        vr,
+        nvr,
+        value,
+        nvr,
+        Access::Float64,
+        |v| v,
+    )
 }
 
 #[no_mangle]
@@ -279,9 +245,16 @@ pub extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    get(c, "fmi2GetInteger", vr, nvr, value, Access::Int32, |v| {
-        v as fmi2Integer
-    })
+    get_call(
+        c,
+        "fmi2GetInteger",
+        vr,
+        nvr,
+        value,
+        nvr,
+        Access::Int32,
+        |v| v as fmi2Integer,
+    )
 }
 
 #[no_mangle]
@@ -291,9 +264,16 @@ pub extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    get(c, "fmi2GetBoolean", vr, nvr, value, Access::Boolean, |v| {
-        fmi2Boolean::from(v != 0.0)
-    })
+    get_call(
+        c,
+        "fmi2GetBoolean",
+        vr,
+        nvr,
+        value,
+        nvr,
+        Access::Boolean,
+        |v| fmi2Boolean::from(v != 0.0),
+    )
 }
 
 /// The FMU has no String variables: every non-empty call reports why.
@@ -304,9 +284,16 @@ pub extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    get(c, "fmi2GetString", vr, nvr, value, Access::String, |_| {
-        std::ptr::null()
-    })
+    get_call(
+        c,
+        "fmi2GetString",
+        vr,
+        nvr,
+        value,
+        nvr,
+        Access::String,
+        |_| std::ptr::null(),
+    )
 }
 
 #[no_mangle]
@@ -316,7 +303,16 @@ pub extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    set(c, "fmi2SetReal", vr, nvr, value, Access::Float64, |v| v)
+    set_call(
+        c,
+        "fmi2SetReal",
+        vr,
+        nvr,
+        value,
+        nvr,
+        Access::Float64,
+        |v| v,
+    )
 }
 
 #[no_mangle]
@@ -326,12 +322,13 @@ pub extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    set(
+    set_call(
         c,
         "fmi2SetInteger",
         vr,
         nvr,
         value,
+        nvr,
         Access::Int32,
         f64::from,
     )
@@ -344,9 +341,16 @@ pub extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    set(c, "fmi2SetBoolean", vr, nvr, value, Access::Boolean, |v| {
-        f64::from(u8::from(v != 0))
-    })
+    set_call(
+        c,
+        "fmi2SetBoolean",
+        vr,
+        nvr,
+        value,
+        nvr,
+        Access::Boolean,
+        |v| f64::from(u8::from(v != 0)),
+    )
 }
 
 /// The FMU has no String variables: every non-empty call reports why (the strings themselves
@@ -358,7 +362,16 @@ pub extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    set(c, "fmi2SetString", vr, nvr, value, Access::String, |_| 0.0)
+    set_call(
+        c,
+        "fmi2SetString",
+        vr,
+        nvr,
+        value,
+        nvr,
+        Access::String,
+        |_| 0.0,
+    )
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -367,21 +380,8 @@ pub extern "C" fn fmi2SetString(
 #[no_mangle]
 pub extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2GetFMUstate";
-    with_instance(c, F, |i| {
-        if FMUstate.is_null() {
-            return i.error(F, "FMUstate is NULL");
-        }
-        // SAFETY: FMUstate is a non-null, readable and writable fmi2FMUstate* from the importer.
-        let reuse = unsafe { *FMUstate } as usize;
-        match i.save_state(F, reuse) {
-            Ok(handle) => {
-                // SAFETY: as above.
-                unsafe { *FMUstate = handle as fmi2FMUstate };
-                Status::Ok
-            }
-            Err(status) => status,
-        }
-    })
+    // SAFETY: FMUstate is NULL or a readable and writable fmi2FMUstate* from the importer.
+    with_instance(c, F, |i| unsafe { get_state(i, F, FMUstate) })
 }
 
 #[no_mangle]
@@ -393,21 +393,9 @@ pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> f
 #[no_mangle]
 pub extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2FreeFMUstate";
-    with_instance(c, F, |i| {
-        if let Err(status) = i.check_phase(F, mask::fmi2::FMU_STATE) {
-            return status;
-        }
-        if FMUstate.is_null() {
-            return i.error(F, "FMUstate is NULL");
-        }
-        // SAFETY: FMUstate is a non-null, readable and writable fmi2FMUstate* from the importer.
-        let handle = unsafe { *FMUstate } as usize;
-        let status = i.free_state(F, handle);
-        if status == Status::Ok {
-            // SAFETY: as above; the importer's handle is cleared.
-            unsafe { *FMUstate = null_mut() };
-        }
-        status
+    // SAFETY: FMUstate is NULL or a readable and writable fmi2FMUstate* from the importer.
+    with_instance(c, F, |i| unsafe {
+        free_state(i, F, mask::fmi2::FMU_STATE, FMUstate)
     })
 }
 
@@ -437,74 +425,6 @@ pub extern "C" fn fmi2SerializeFMUstate(
         // SAFETY: the importer provides `size` writable bytes at serializedState.
         unsafe { serialize_into(i, F, FMUstate as usize, serializedState as *mut u8, size) }
     })
-}
-
-/// Serializes the state `handle` into the importer's buffer of `size` bytes (shared with
-/// FMI 3), padding a larger buffer with NULs.
-///
-/// # Safety
-/// `buffer` must be NULL or `size` writable bytes.
-pub(crate) unsafe fn serialize_into(
-    i: &mut TmfInstance,
-    function: &str,
-    handle: usize,
-    buffer: *mut u8,
-    size: usize,
-) -> Status {
-    let bytes = match i.serialize_state(function, handle) {
-        Ok(bytes) => bytes,
-        Err(status) => return status,
-    };
-    if size < bytes.len() {
-        let message = format!(
-            "size = {size} is too small: the state needs {} bytes (SerializedFMUStateSize)",
-            bytes.len()
-        );
-        return i.error(function, &message);
-    }
-    // SAFETY: forwarded contract of this function.
-    match unsafe { slice_mut(buffer, size, "serializedState") } {
-        Ok(out) => {
-            out[..bytes.len()].copy_from_slice(&bytes);
-            out[bytes.len()..].fill(0);
-            Status::Ok
-        }
-        Err(message) => i.error(function, &message),
-    }
-}
-
-/// Deserializes `size` bytes into the state at `*target` (reused if live), shared with FMI 3.
-///
-/// # Safety
-/// `bytes` must be NULL or `size` readable bytes, `target` NULL or a readable and writable
-/// state handle.
-pub(crate) unsafe fn deserialize_from(
-    i: &mut TmfInstance,
-    function: &str,
-    bytes: *const u8,
-    size: usize,
-    target: *mut *mut c_void,
-) -> Status {
-    if target.is_null() {
-        return i.error(function, "FMUstate is NULL");
-    }
-    // SAFETY: forwarded contract of this function.
-    let bytes = match unsafe { slice(bytes, size, "serializedState") } {
-        Ok(bytes) => bytes,
-        Err(message) => return i.error(function, &message),
-    };
-    // SerializeFMUState pads a larger buffer with NULs.
-    let end = bytes.iter().rposition(|&b| b != 0).map_or(0, |p| p + 1);
-    // SAFETY: `target` is non-null and readable per the contract.
-    let reuse = unsafe { *target } as usize;
-    match i.deserialize_state(function, &bytes[..end], reuse) {
-        Ok(handle) => {
-            // SAFETY: `target` is non-null and writable per the contract.
-            unsafe { *target = handle as *mut c_void };
-            Status::Ok
-        }
-        Err(status) => status,
-    }
 }
 
 #[no_mangle]
@@ -713,6 +633,7 @@ mod tests {
     use crate::config::Layout;
     use crate::fmi::ffi::{instance_ref, into_handle};
     use crate::fmi::instance::Phase;
+    use std::ptr::null_mut;
 
     const FMI2_ERROR: fmi2Status = 3;
 

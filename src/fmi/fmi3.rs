@@ -19,11 +19,10 @@
 #![allow(non_camel_case_types, non_snake_case, clippy::not_unsafe_ptr_arg_deref)]
 
 use super::ffi::{
-    free_instance, get_arrays, instantiate_guarded, set_arrays, slice, text, with_instance,
-    write_out, TmfInstance,
+    deserialize_from, free_instance, free_state, get_call, get_state, instantiate_guarded,
+    serialize_into, set_call, slice, text, with_instance, write_out, TmfInstance,
 };
-use super::fmi2::{deserialize_from, serialize_into};
-use super::instance::{mask, Instance, LogSink, Logger, Model, Phase, Status};
+use super::instance::{mask, Instance, LogSink, Logger, Phase, Status};
 use super::model::TmfModel;
 use super::resource::resource_directory;
 use super::variables::Access;
@@ -290,52 +289,6 @@ pub extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
 // ---------------------------------------------------------------------------------------------
 // Getting and setting variable values
 
-/// A get function of family `access`: values converted to `T` by `convert`.
-#[allow(clippy::too_many_arguments)]
-fn get<T>(
-    instance: fmi3Instance,
-    function: &'static str,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut T,
-    n_values: usize,
-    access: Access,
-    convert: fn(f64) -> T,
-) -> fmi3Status {
-    with_instance(instance, function, |i| {
-        // SAFETY: FMI 3.0 section 2.3.3: vr holds nvr and values nValues elements.
-        match unsafe { get_arrays(i, function, vr, nvr, values, n_values) } {
-            Ok((vrs, out)) => i.get_values(function, vrs, out, |m, r, k| {
-                m.get(r, k, access).map(convert)
-            }),
-            Err(status) => status,
-        }
-    })
-}
-
-/// A set function of family `access`: values converted from `T` by `convert`.
-#[allow(clippy::too_many_arguments)]
-fn set<T: Copy>(
-    instance: fmi3Instance,
-    function: &'static str,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const T,
-    n_values: usize,
-    access: Access,
-    convert: fn(T) -> f64,
-) -> fmi3Status {
-    with_instance(instance, function, |i| {
-        // SAFETY: FMI 3.0 section 2.3.3: vr holds nvr and values nValues elements.
-        match unsafe { set_arrays(i, function, vr, nvr, values, n_values) } {
-            Ok((vrs, input)) => i.set_values(function, vrs, input, |m, r, k, v, init| {
-                m.set(r, k, access, convert(v), init)
-            }),
-            Err(status) => status,
-        }
-    })
-}
-
 /// A Get or Set function of a type the FMU has no variable of.
 fn no_variables_of_type(
     instance: fmi3Instance,
@@ -361,7 +314,7 @@ pub extern "C" fn fmi3GetFloat64(
     values: *mut fmi3Float64,
     nValues: usize,
 ) -> fmi3Status {
-    get(
+    get_call(
         instance,
         "fmi3GetFloat64",
         valueReferences,
@@ -381,7 +334,7 @@ pub extern "C" fn fmi3GetInt32(
     values: *mut fmi3Int32,
     nValues: usize,
 ) -> fmi3Status {
-    get(
+    get_call(
         instance,
         "fmi3GetInt32",
         valueReferences,
@@ -401,7 +354,7 @@ pub extern "C" fn fmi3GetInt64(
     values: *mut fmi3Int64,
     nValues: usize,
 ) -> fmi3Status {
-    get(
+    get_call(
         instance,
         "fmi3GetInt64",
         valueReferences,
@@ -421,7 +374,7 @@ pub extern "C" fn fmi3GetUInt64(
     values: *mut fmi3UInt64,
     nValues: usize,
 ) -> fmi3Status {
-    get(
+    get_call(
         instance,
         "fmi3GetUInt64",
         valueReferences,
@@ -441,7 +394,7 @@ pub extern "C" fn fmi3GetBoolean(
     values: *mut fmi3Boolean,
     nValues: usize,
 ) -> fmi3Status {
-    get(
+    get_call(
         instance,
         "fmi3GetBoolean",
         valueReferences,
@@ -461,7 +414,7 @@ pub extern "C" fn fmi3GetString(
     values: *mut fmi3String,
     nValues: usize,
 ) -> fmi3Status {
-    get(
+    get_call(
         instance,
         "fmi3GetString",
         valueReferences,
@@ -481,7 +434,7 @@ pub extern "C" fn fmi3SetFloat64(
     values: *const fmi3Float64,
     nValues: usize,
 ) -> fmi3Status {
-    set(
+    set_call(
         instance,
         "fmi3SetFloat64",
         valueReferences,
@@ -501,7 +454,7 @@ pub extern "C" fn fmi3SetInt32(
     values: *const fmi3Int32,
     nValues: usize,
 ) -> fmi3Status {
-    set(
+    set_call(
         instance,
         "fmi3SetInt32",
         valueReferences,
@@ -521,7 +474,7 @@ pub extern "C" fn fmi3SetInt64(
     values: *const fmi3Int64,
     nValues: usize,
 ) -> fmi3Status {
-    set(
+    set_call(
         instance,
         "fmi3SetInt64",
         valueReferences,
@@ -541,7 +494,7 @@ pub extern "C" fn fmi3SetUInt64(
     values: *const fmi3UInt64,
     nValues: usize,
 ) -> fmi3Status {
-    set(
+    set_call(
         instance,
         "fmi3SetUInt64",
         valueReferences,
@@ -561,7 +514,7 @@ pub extern "C" fn fmi3SetBoolean(
     values: *const fmi3Boolean,
     nValues: usize,
 ) -> fmi3Status {
-    set(
+    set_call(
         instance,
         "fmi3SetBoolean",
         valueReferences,
@@ -926,21 +879,8 @@ pub extern "C" fn fmi3GetFMUState(
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
     const F: &str = "fmi3GetFMUState";
-    with_instance(instance, F, |i| {
-        if FMUState.is_null() {
-            return i.error(F, "FMUState is NULL");
-        }
-        // SAFETY: FMUState is a non-null, readable and writable fmi3FMUState* from the importer.
-        let reuse = unsafe { *FMUState } as usize;
-        match i.save_state(F, reuse) {
-            Ok(handle) => {
-                // SAFETY: as above.
-                unsafe { *FMUState = handle as fmi3FMUState };
-                Status::Ok
-            }
-            Err(status) => status,
-        }
-    })
+    // SAFETY: FMUState is NULL or a readable and writable fmi3FMUState* from the importer.
+    with_instance(instance, F, |i| unsafe { get_state(i, F, FMUState) })
 }
 
 #[no_mangle]
@@ -955,21 +895,9 @@ pub extern "C" fn fmi3FreeFMUState(
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
     const F: &str = "fmi3FreeFMUState";
-    with_instance(instance, F, |i| {
-        if let Err(status) = i.check_phase(F, mask::fmi3::FMU_STATE) {
-            return status;
-        }
-        if FMUState.is_null() {
-            return i.error(F, "FMUState is NULL");
-        }
-        // SAFETY: FMUState is a non-null, readable and writable fmi3FMUState* from the importer.
-        let handle = unsafe { *FMUState } as usize;
-        let status = i.free_state(F, handle);
-        if status == Status::Ok {
-            // SAFETY: as above; the importer's handle is cleared.
-            unsafe { *FMUState = null_mut() };
-        }
-        status
+    // SAFETY: FMUState is NULL or a readable and writable fmi3FMUState* from the importer.
+    with_instance(instance, F, |i| unsafe {
+        free_state(i, F, mask::fmi3::FMU_STATE, FMUState)
     })
 }
 
