@@ -29,6 +29,14 @@ pub enum SettingsError {
     PwmSlowerThanControl { f_pwm: f64, f_ctrl: f64 },
     #[error("n_disc = f_pwm / f_ctrl = {ratio} is not an integer (eq. 2.52): choose f_pwm as a whole multiple of f_ctrl")]
     NonIntegerSlots { ratio: f64 },
+    #[error("f_pwm = {f_pwm} Hz and f_ctrl = {f_ctrl} Hz give n_disc = {n_disc} PWM slots per control interval, {cells} slot-plan cells for {n} thruster(s): more than the limit of {max} (MAX_PLAN_CELLS); lower f_pwm or raise f_ctrl", max = MAX_PLAN_CELLS)]
+    PlanTooLarge {
+        f_pwm: f64,
+        f_ctrl: f64,
+        n_disc: f64,
+        n: usize,
+        cells: f64,
+    },
     #[error("{method} needs antagonistic thruster pairs and layout '{layout}' has none for thruster '{thruster}'")]
     NoAntagonist {
         method: &'static str,
@@ -152,13 +160,146 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), Setting
     }
 }
 
+/// The documented range of a scalar setting: `[min, max]`, either end possibly open.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    pub min: f64,
+    pub max: f64,
+    /// `min` itself is excluded.
+    pub min_open: bool,
+    /// `max` itself is excluded.
+    pub max_open: bool,
+}
+
+impl Range {
+    /// `[min, max]`.
+    pub const fn closed(min: f64, max: f64) -> Range {
+        Range {
+            min,
+            max,
+            min_open: false,
+            max_open: false,
+        }
+    }
+
+    /// `(min, max)`.
+    pub const fn open(min: f64, max: f64) -> Range {
+        Range {
+            min,
+            max,
+            min_open: true,
+            max_open: true,
+        }
+    }
+
+    /// True when `value` is a finite number inside the range.
+    pub fn contains(&self, value: f64) -> bool {
+        let above_min = if self.min_open {
+            value > self.min
+        } else {
+            value >= self.min
+        };
+        let below_max = if self.max_open {
+            value < self.max
+        } else {
+            value <= self.max
+        };
+        value.is_finite() && above_min && below_max
+    }
+
+    /// `Ok` inside the range, else an error naming the setting, its value and the range.
+    pub fn check(&self, name: &'static str, value: f64) -> Result<(), SettingsError> {
+        if self.contains(value) {
+            return Ok(());
+        }
+        Err(SettingsError::Invalid {
+            name,
+            value,
+            reason: format!("must be a finite number in {self}"),
+        })
+    }
+}
+
+impl std::fmt::Display for Range {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let open = if self.min_open { '(' } else { '[' };
+        let close = if self.max_open { ')' } else { ']' };
+        write!(f, "{open}{}, {}{close}", self.min, self.max)
+    }
+}
+
+/// Thrusts, cut-offs and tolerances [N, N m]: from a nano-newton thruster to far beyond any
+/// spacecraft. Outside, the squares and products the solvers form leave the range of doubles.
+pub const FORCE_RANGE: Range = Range::closed(1e-9, 1e9);
+/// Durations [s].
+pub const DURATION_RANGE: Range = Range::closed(1e-9, 1e6);
+/// Frequencies [Hz]: one tick per 11.6 days up to 1 THz (`n_disc` is limited separately, by
+/// [`MAX_PLAN_CELLS`]).
+pub const FREQUENCY_RANGE: Range = Range::closed(1e-6, 1e12);
+/// Cost weights and tolerances that may be zero.
+pub const WEIGHT_RANGE: Range = Range::closed(0.0, 1e9);
+/// Weights that must be positive.
+pub const POSITIVE_WEIGHT_RANGE: Range = Range::closed(1e-9, 1e9);
+/// Fractions strictly between 0 and 1.
+pub const FRACTION_RANGE: Range = Range::open(0.0, 1.0);
+
+/// Largest slot plan `n x n_disc` (thrusters times PWM slots per control interval) a TMF
+/// builds: 2^22 = 4,194,304 cells (32 MiB). The plan of an interval holds one level per slot and
+/// thruster, and the modulators and the slot clock walk it slot by slot, so both memory and the
+/// work per tick grow with `n_disc`; the thesis' finest setting (24 thrusters, 33.3 kHz PWM at
+/// 1.11 Hz) needs 720,000 cells. Larger settings are refused up front
+/// ([`SettingsError::PlanTooLarge`]) rather than letting an FMU abort its host on an allocation
+/// of many gigabytes (issue 9: `f_pwm = 1e9` at `f_ctrl = 1` asked for 192 GB).
+pub const MAX_PLAN_CELLS: u64 = 1 << 22;
+
+/// Names of the entries of `qp_weights` in messages (with the FMU parameter names).
+const QP_WEIGHT_NAMES: [&str; 6] = [
+    "qp_weights[0] (qp_w_Fx)",
+    "qp_weights[1] (qp_w_Fy)",
+    "qp_weights[2] (qp_w_Fz)",
+    "qp_weights[3] (qp_w_Tx)",
+    "qp_weights[4] (qp_w_Ty)",
+    "qp_weights[5] (qp_w_Tz)",
+];
+
 impl TmfSettings {
-    /// Checks every setting and their combinations; the error names the offending setting.
+    /// Every scalar setting with its name and documented range, the first thing
+    /// [`TmfSettings::validate`] checks. A new setting is one more line here.
+    pub fn scalar_ranges(&self) -> Vec<(&'static str, f64, Range)> {
+        let a = &self.alloc;
+        let m = &self.modulation;
+        let mut ranges = vec![
+            ("u_max", self.u_max, FORCE_RANGE),
+            ("t_mib", self.t_mib, DURATION_RANGE),
+            ("f_ctrl", self.f_ctrl, FREQUENCY_RANGE),
+            ("f_pwm", self.f_pwm, FREQUENCY_RANGE),
+            ("k1", a.k1, WEIGHT_RANGE),
+            ("k2", a.k2, WEIGHT_RANGE),
+            ("qp_k", a.qp_k, WEIGHT_RANGE),
+            ("milp_tol_force", a.milp_tol_force, WEIGHT_RANGE),
+            ("milp_tol_torque", a.milp_tol_torque, WEIGHT_RANGE),
+            ("c_num_fraction", a.c_num_fraction, FRACTION_RANGE),
+            ("u_cut", m.u_cut, WEIGHT_RANGE),
+            ("r_min", m.r_min, FRACTION_RANGE),
+        ];
+        ranges.extend(
+            QP_WEIGHT_NAMES
+                .iter()
+                .zip(a.qp_weights)
+                .map(|(&name, w)| (name, w, POSITIVE_WEIGHT_RANGE)),
+        );
+        ranges
+    }
+
+    /// Checks every setting against its documented range ([`TmfSettings::scalar_ranges`]),
+    /// then their combinations (eqs. 2.48-2.52) and the derived counts; the error names the
+    /// offending setting. Settings that pass are safe for every part of the crate (no overflow,
+    /// no unbounded memory); [`TmfSettings::check_plan_size`] adds the limit that depends on the
+    /// number of thrusters.
     pub fn validate(&self) -> Result<(), SettingsError> {
-        positive("u_max", self.u_max)?;
-        positive("t_mib", self.t_mib)?;
-        positive("f_ctrl", self.f_ctrl)?;
-        positive("f_pwm", self.f_pwm)?;
+        for (name, value, range) in self.scalar_ranges() {
+            range.check(name, value)?;
+        }
         let max = 1.0 / self.t_mib;
         if self.f_ctrl > max * (1.0 + INTEGER_RATIO_TOLERANCE) {
             return Err(SettingsError::ControlTooFast {
@@ -176,24 +317,7 @@ impl TmfSettings {
         if (ratio - ratio.round()).abs() > INTEGER_RATIO_TOLERANCE * ratio {
             return Err(SettingsError::NonIntegerSlots { ratio });
         }
-        let a = &self.alloc;
-        non_negative("k1", a.k1)?;
-        non_negative("k2", a.k2)?;
-        non_negative("qp_k", a.qp_k)?;
-        for w in a.qp_weights {
-            positive("qp_weights", w)?;
-        }
-        non_negative("milp_tol_force", a.milp_tol_force)?;
-        non_negative("milp_tol_torque", a.milp_tol_torque)?;
-        positive("c_num_fraction", a.c_num_fraction)?;
-        if a.c_num_fraction >= 1.0 {
-            return Err(SettingsError::Invalid {
-                name: "c_num_fraction",
-                value: a.c_num_fraction,
-                reason: "must be < 1 (eq. 2.23: c_num < u_dead)".into(),
-            });
-        }
-        non_negative("u_cut", self.modulation.u_cut)?;
+        self.check_plan_size(1)?;
         if self.modulation.u_cut >= self.u_max {
             return Err(SettingsError::Invalid {
                 name: "u_cut",
@@ -201,15 +325,23 @@ impl TmfSettings {
                 reason: format!("must be below u_max = {}", self.u_max),
             });
         }
-        let r_min = self.modulation.r_min;
-        if !(r_min.is_finite() && r_min > 0.0 && r_min < 1.0) {
-            return Err(SettingsError::Invalid {
-                name: "r_min",
-                value: r_min,
-                reason: "must lie in (0, 1) (fraction of u_max, eq. 2.64)".into(),
-            });
-        }
         Ok(())
+    }
+
+    /// Refuses a slot plan of more than [`MAX_PLAN_CELLS`] cells for `n` thrusters.
+    pub fn check_plan_size(&self, n: usize) -> Result<(), SettingsError> {
+        let n_disc = (self.f_pwm / self.f_ctrl).round();
+        let cells = n_disc * n.max(1) as f64;
+        if n_disc.is_finite() && cells <= MAX_PLAN_CELLS as f64 {
+            return Ok(());
+        }
+        Err(SettingsError::PlanTooLarge {
+            f_pwm: self.f_pwm,
+            f_ctrl: self.f_ctrl,
+            n_disc,
+            n,
+            cells,
+        })
     }
 
     /// `n_disc = f_pwm / f_ctrl` (eq. 2.52), rounded to the integer it must be.

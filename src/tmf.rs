@@ -7,9 +7,14 @@
 //! - Control ticks happen at `k / f_ctrl` (k = 0, 1, ...). Each control interval holds
 //!   `n_disc = f_pwm / f_ctrl` PWM slots of `1 / f_pwm` (eq. 2.52). All timing comes from integer
 //!   counters (completed slots plus the fraction of the current slot), never from summed step
-//!   sizes; a target time is converted to a slot position `s = t f_pwm` and snapped to the nearest
-//!   integer when it lies within a small tolerance of it ([`snap_slot_position`]), because
-//!   importers accumulate their communication points as `t += h`.
+//!   sizes. A step ([`MasterStep`]: the caller's start time, the end of the step and its length
+//!   `h`) becomes a slot position in two ways, `s_step = s_now + h f_pwm` and
+//!   `s_abs = (end - start) f_pwm`; the target is the nearest slot boundary when either lies
+//!   within the floating-point rounding of the times passed ([`time_rounding`]: a few ulps of
+//!   `|end|` and `|start|`, in slots), else `s_step`. So a master that sums `t += h` (whose
+//!   clock drifts from `start + k h` by an ulp per step, however large the start time) and one
+//!   that computes `start + k h` both hit every slot boundary they mean, and a point that really
+//!   lies inside a slot is never moved by more than the rounding of the times themselves.
 //! - Tick k is processed lazily, when the simulation advances *from* the instant `k / f_ctrl`, so
 //!   it samples the command in effect at that instant (zero-order hold: the master sets inputs,
 //!   then steps). Processing maps the body command to the geometry frame (eq. 2.4), allocates
@@ -28,8 +33,19 @@
 //! interval of the last processed tick; `impulse`, `fuel` and `valve_openings` are cumulative;
 //! `applied` is the mean body-frame wrench over the last `advance_to` step. `solve_time_us` is
 //! measured with [`std::time::Instant`] and is the only output that is not deterministic.
+//! Torques, `applied` and `planned` are about the current centre of mass.
 //!
-//! After [`Tmf::new`] nothing in [`Tmf::advance_to`] allocates memory.
+//! # Centre of mass
+//!
+//! [`Tmf::set_center_of_mass`] moves the torque reference point (body frame; default the
+//! layout's `center_of_mass`). Like the availability mask it takes effect at the next control
+//! tick: the tick moves the geometry's allocation matrix to the new point (torque columns
+//! `(r_i - c) x d_i`, [`Geometry::set_center_of_mass`]) and hands it to the allocator
+//! ([`Allocator::update_geometry`]) before allocating.
+//!
+//! After [`Tmf::new`] nothing in [`Tmf::advance_to`] and [`Tmf::advance`] allocates memory,
+//! a moving centre of mass included (except with `qp`, whose solver still allocates in
+//! `update_geometry`).
 
 use crate::alloc::{self, AllocContext, AllocStatus, Allocation, Allocator};
 use crate::config::ConfigError;
@@ -41,38 +57,45 @@ use serde::{Deserialize, Serialize};
 use std::time::Instant;
 use thiserror::Error;
 
-/// A slot position within this many slots of an integer is taken to be that integer (at least;
-/// the tolerance grows with the position, see [`snap_slot_position`]).
-pub const SLOT_SNAP_TOLERANCE: f64 = 1e-6;
+/// Units of [`f64::EPSILON`] (about one to two ulps each) within which a time passed by the
+/// caller is taken to be exact: the rounding of `start + k h` or `t + h` is at most a few ulps.
+pub const TIME_ROUNDING_ULPS: f64 = 4.0;
 
-/// Relative part of the snap tolerance: importers that compute communication points as
-/// `t += h` drift by about an ulp per step (2e-5 slots after one hour of 3 ms steps).
-pub const SLOT_SNAP_RELATIVE: f64 = 1e-9;
-
-/// The snap never moves a position by more than this fraction of a slot, so that sub-slot
-/// steps keep working in runs of days.
+/// A snap onto the slot boundary suggested by the absolute time (`s_abs`) never moves the
+/// position more than this fraction of a slot away from the one the step length gives
+/// (`s_step`), so that a master whose summed clock drifted far cannot pull the clock a slot.
 pub const MAX_SLOT_SNAP: f64 = 0.01;
 
-/// The slot position `s` moved onto the nearest slot boundary when it lies within
-/// `max(SLOT_SNAP_TOLERANCE, SLOT_SNAP_RELATIVE s)` (at most [`MAX_SLOT_SNAP`]) of it, so that
-/// a drifting importer clock neither splits a slot nor lets an input set "at a tick" miss it.
-pub fn snap_slot_position(s: f64) -> f64 {
-    let tolerance = (SLOT_SNAP_RELATIVE * s.abs()).clamp(SLOT_SNAP_TOLERANCE, MAX_SLOT_SNAP);
-    let nearest = s.round();
-    if (s - nearest).abs() <= tolerance {
-        nearest
-    } else {
-        s
-    }
+/// The floating-point resolution of times of magnitude up to `scale` [s]: how far apart two
+/// communication points may lie and still be the same instant ([`TIME_ROUNDING_ULPS`] ulps).
+pub fn time_rounding(scale: f64) -> f64 {
+    TIME_ROUNDING_ULPS * f64::EPSILON * scale.abs()
 }
 
 /// Largest slot position the clock accepts: beyond 2^52 slots a double no longer resolves
 /// fractions of a slot.
 const MAX_SLOTS: f64 = 4_503_599_627_370_496.0;
 
-/// A target this many slots before the current position counts as "now" rather than as a
-/// time reversal (rounding of the importer's `t + h`).
-const REVERSAL_TOLERANCE: f64 = 1e-9;
+/// Largest distance of the centre of mass from the body origin per component [m].
+pub const MAX_CENTER_OF_MASS: f64 = 1e6;
+
+/// Names of the centre-of-mass components (the FMU's input names).
+pub const CENTER_OF_MASS_NAMES: [&str; 3] = ["com_x", "com_y", "com_z"];
+
+/// One step as the caller's clock describes it, all in seconds: the simulation started at
+/// `start`, the step ends at `end` (the caller's own `t + h`) and is `step` long (its `h`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MasterStep {
+    pub start: f64,
+    pub end: f64,
+    pub step: f64,
+}
+
+/// The slot boundary nearest to `s`, if `s` lies within `tolerance` of it.
+fn nearest_boundary(s: f64, tolerance: f64) -> Option<f64> {
+    let nearest = s.round();
+    ((s - nearest).abs() <= tolerance).then_some(nearest)
+}
 
 /// Errors of the pipeline. Each names the offending setting, field or value.
 #[derive(Debug, Error)]
@@ -87,6 +110,8 @@ pub enum TmfError {
     NotFinite { field: &'static str, value: f64 },
     #[error("t = {t} s is beyond the slot clock's exact range (t <= {max} s)")]
     TimeOutOfRange { t: f64, max: f64 },
+    #[error("{field} = {value} m is invalid: the centre of mass must be finite and within {max} m of the body origin", max = MAX_CENTER_OF_MASS)]
+    CenterOfMass { field: &'static str, value: f64 },
     #[error("cannot restore TMF state: {0}")]
     BadState(String),
 }
@@ -143,6 +168,14 @@ pub struct TmfState {
     slots_done: u64,
     #[serde(with = "float_bits")]
     slot_fraction: Vec<f64>,
+    /// The caller's time of the current position (seconds since its start), as passed.
+    #[serde(with = "float_bits")]
+    caller_time: Vec<f64>,
+    /// Centre of mass in effect (the allocation matrix's) and as last set (next tick's).
+    #[serde(with = "float_bits")]
+    center_of_mass: Vec<f64>,
+    #[serde(with = "float_bits")]
+    pending_center_of_mass: Vec<f64>,
     ticks_processed: u64,
     #[serde(with = "float_bits")]
     level_sums: Vec<f64>,
@@ -213,8 +246,14 @@ pub struct Tmf {
     n_disc: u64,
     f_pwm: f64,
     u_max: f64,
+    /// The layout's centre of mass: where [`Tmf::reset`] puts it back.
+    layout_center_of_mass: [f64; 3],
     // --- state ---
     position: SlotPosition,
+    /// The caller's time of `position` (seconds since its start), as it passed it.
+    caller_time: f64,
+    /// Centre of mass as last set; moved into the geometry at the next tick.
+    pending_center_of_mass: [f64; 3],
     ticks_processed: u64,
     /// Per thruster: sum of the levels of all completed slots.
     level_sums: Vec<f64>,
@@ -240,6 +279,7 @@ impl Tmf {
     /// Validates the settings, builds the allocator and the modulator and sizes every buffer.
     pub fn new(geometry: Geometry, settings: TmfSettings) -> Result<Tmf, TmfError> {
         settings.validate()?;
+        settings.check_plan_size(geometry.n_thrusters())?;
         let context = AllocContext::new(&geometry, &settings);
         let allocator = alloc::build(settings.method, &context)?;
         let n = geometry.n_thrusters();
@@ -263,7 +303,11 @@ impl Tmf {
             impulse: vec![0.0; n],
             ..Outputs::default()
         };
+        let layout_center_of_mass = geometry.center_of_mass();
         let mut tmf = Tmf {
+            layout_center_of_mass,
+            caller_time: 0.0,
+            pending_center_of_mass: layout_center_of_mass,
             command_allocation: DVector::zeros(geometry.n_axes()),
             n_disc,
             f_pwm: settings.f_pwm,
@@ -316,6 +360,21 @@ impl Tmf {
         }
     }
 
+    /// Moves the centre of mass (torque reference point, body frame, m) from the next control
+    /// tick on: allocation, `planned` and `applied` then take torques about it. Rejects a
+    /// non-finite component or one beyond [`MAX_CENTER_OF_MASS`], naming it (`com_x`, ...),
+    /// and keeps the previous value. Allocates no memory.
+    pub fn set_center_of_mass(&mut self, c: [f64; 3]) -> Result<(), TmfError> {
+        check_center_of_mass(c)?;
+        self.pending_center_of_mass = c;
+        Ok(())
+    }
+
+    /// The centre of mass the current interval was allocated about (body frame, m).
+    pub fn center_of_mass(&self) -> [f64; 3] {
+        self.geometry.center_of_mass()
+    }
+
     /// Simulation time [s], derived from the slot counters.
     pub fn time(&self) -> f64 {
         (self.position.slots as f64 + self.position.fraction) / self.f_pwm
@@ -334,6 +393,9 @@ impl Tmf {
     /// Back to the state right after [`Tmf::new`].
     pub fn reset(&mut self) {
         self.position = SlotPosition::START;
+        self.caller_time = 0.0;
+        self.pending_center_of_mass = self.layout_center_of_mass;
+        self.move_center_of_mass();
         self.ticks_processed = 0;
         self.level_sums.fill(0.0);
         self.entered_levels.fill(0.0);
@@ -351,9 +413,31 @@ impl Tmf {
     }
 
     /// Advances the simulation to `t` seconds since the start (`t >= time()`), processing every
-    /// control tick the step starts from or crosses. Allocates no memory.
+    /// control tick the step starts from or crosses: a step of `t - t_last` from the time last
+    /// passed (see [`Tmf::advance`] for how the slot position is found). Allocates no memory.
     pub fn advance_to(&mut self, t: f64) -> Result<StepReport, TmfError> {
-        let target = self.slot_position_of(t)?;
+        if !t.is_finite() {
+            return Err(TmfError::NotFinite {
+                field: "t",
+                value: t,
+            });
+        }
+        self.advance(MasterStep {
+            start: 0.0,
+            end: t,
+            step: t - self.caller_time,
+        })
+    }
+
+    /// Advances the simulation by one step of a co-simulation master, processing every control
+    /// tick the step starts from or crosses. The target slot position is the slot boundary
+    /// nearest to `s_step = s_now + step f_pwm` or to `s_abs = (end - start) f_pwm` when one of
+    /// them lies within the rounding of the times passed ([`time_rounding`] of `|end| + |start|`,
+    /// plus that of the slot count, in slots; a boundary from `s_abs` at most [`MAX_SLOT_SNAP`]
+    /// from `s_step`), else `s_step`. Allocates no memory.
+    pub fn advance(&mut self, step: MasterStep) -> Result<StepReport, TmfError> {
+        let target = self.target_position(step)?;
+        self.caller_time = step.end - step.start;
         let mut report = StepReport::default();
         if target <= self.position {
             return Ok(report);
@@ -379,38 +463,66 @@ impl Tmf {
         Ok(report)
     }
 
-    /// Converts `t` to a slot position, snapping to whole slots within the tolerance and
-    /// rejecting non-finite times and time reversal.
-    fn slot_position_of(&self, t: f64) -> Result<SlotPosition, TmfError> {
-        if !t.is_finite() {
-            return Err(TmfError::NotFinite {
-                field: "t",
-                value: t,
-            });
+    /// The slot position a step ends at (see [`Tmf::advance`]); rejects non-finite times, time
+    /// reversal and positions beyond the clock's range.
+    fn target_position(&self, step: MasterStep) -> Result<SlotPosition, TmfError> {
+        for (field, value) in [("t", step.end), ("start", step.start), ("h", step.step)] {
+            if !value.is_finite() {
+                return Err(TmfError::NotFinite { field, value });
+            }
         }
-        let mut s = t * self.f_pwm;
-        if s > MAX_SLOTS {
+        let since_start = step.end - step.start;
+        let s_abs = since_start * self.f_pwm;
+        if s_abs > MAX_SLOTS {
             return Err(TmfError::TimeOutOfRange {
-                t,
+                t: since_start,
                 max: MAX_SLOTS / self.f_pwm,
             });
         }
-        s = snap_slot_position(s);
         let current = self.position.slots as f64 + self.position.fraction;
-        if s < current - REVERSAL_TOLERANCE || s < 0.0 {
+        let s_step = current + step.step * self.f_pwm;
+        let tolerance = time_rounding(step.end.abs() + step.start.abs()) * self.f_pwm
+            + time_rounding(s_abs.abs().max(s_step.abs()));
+        let from_absolute = nearest_boundary(s_abs, tolerance)
+            .filter(|boundary| (boundary - s_step).abs() <= MAX_SLOT_SNAP);
+        let s = nearest_boundary(s_step, tolerance)
+            .or(from_absolute)
+            .unwrap_or(s_step);
+        if s < current - tolerance || s < 0.0 {
             return Err(TmfError::TimeReversal {
                 from: self.time(),
-                to: t,
+                to: since_start,
             });
         }
         if s <= current {
             return Ok(self.position);
+        }
+        if s > MAX_SLOTS {
+            return Err(TmfError::TimeOutOfRange {
+                t: s / self.f_pwm,
+                max: MAX_SLOTS / self.f_pwm,
+            });
         }
         let slots = s.floor();
         Ok(SlotPosition {
             slots: slots as u64,
             fraction: s - slots,
         })
+    }
+
+    /// Puts the geometry and the allocator on the pending centre of mass, if it moved.
+    fn move_center_of_mass(&mut self) {
+        let pending = self.pending_center_of_mass;
+        let current = self.geometry.center_of_mass();
+        if pending
+            .iter()
+            .zip(&current)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+        {
+            return;
+        }
+        self.geometry.set_center_of_mass(pending);
+        self.allocator.update_geometry(&self.geometry);
     }
 
     /// Tick `ticks_processed`: sample the held command, allocate, plan the interval's slots.
@@ -420,6 +532,7 @@ impl Tmf {
         report.ticks += 1;
         self.active_available
             .copy_from_slice(&self.pending_available);
+        self.move_center_of_mass();
         let started = Instant::now();
         let command_is_finite = self.command.iter().all(|v| v.is_finite());
         if command_is_finite {
@@ -559,6 +672,9 @@ impl Tmf {
             geometry_to_body: self.geometry.geometry_to_body.as_slice().to_vec(),
             slots_done: self.position.slots,
             slot_fraction: vec![self.position.fraction],
+            caller_time: vec![self.caller_time],
+            center_of_mass: self.geometry.center_of_mass().to_vec(),
+            pending_center_of_mass: self.pending_center_of_mass.to_vec(),
             ticks_processed: self.ticks_processed,
             level_sums: self.level_sums.clone(),
             entered_levels: self.entered_levels.clone(),
@@ -591,6 +707,10 @@ impl Tmf {
             slots: state.slots_done,
             fraction: state.slot_fraction[0],
         };
+        self.caller_time = state.caller_time[0];
+        self.pending_center_of_mass = three(&state.center_of_mass);
+        self.move_center_of_mass();
+        self.pending_center_of_mass = three(&state.pending_center_of_mass);
         self.ticks_processed = state.ticks_processed;
         self.level_sums.copy_from_slice(&state.level_sums);
         self.entered_levels.copy_from_slice(&state.entered_levels);
@@ -648,6 +768,13 @@ impl Tmf {
             ("command", state.command.len(), 6),
             ("applied", state.applied.len(), 6),
             ("slot_fraction", state.slot_fraction.len(), 1),
+            ("caller_time", state.caller_time.len(), 1),
+            ("center_of_mass", state.center_of_mass.len(), 3),
+            (
+                "pending_center_of_mass",
+                state.pending_center_of_mass.len(),
+                3,
+            ),
             ("corrected", state.corrected.len(), 1),
             ("solve_time_us", state.solve_time_us.len(), 1),
         ];
@@ -657,6 +784,12 @@ impl Tmf {
                     "field '{field}' has {found} entries, expected {expected}"
                 )));
             }
+        }
+        for c in [&state.center_of_mass, &state.pending_center_of_mass] {
+            check_center_of_mass(three(c)).map_err(|e| bad_state(&e.to_string()))?;
+        }
+        if !state.caller_time[0].is_finite() {
+            return Err(bad_state("caller_time is not finite"));
         }
         let fraction = state.slot_fraction[0];
         if !(0.0..1.0).contains(&fraction) {
@@ -686,6 +819,21 @@ fn ticks_for_position(slots: u64, fraction: f64, n_disc: u64) -> u64 {
     last_slot_touched.map_or(0, |slot| slot / n_disc + 1)
 }
 
+/// Rejects a centre of mass with a non-finite component or one beyond [`MAX_CENTER_OF_MASS`].
+fn check_center_of_mass(c: [f64; 3]) -> Result<(), TmfError> {
+    for (&value, field) in c.iter().zip(CENTER_OF_MASS_NAMES) {
+        if !(value.is_finite() && value.abs() <= MAX_CENTER_OF_MASS) {
+            return Err(TmfError::CenterOfMass { field, value });
+        }
+    }
+    Ok(())
+}
+
+/// The first three values (the caller checked the length).
+fn three(values: &[f64]) -> [f64; 3] {
+    [values[0], values[1], values[2]]
+}
+
 fn settings_fingerprint(settings: &TmfSettings) -> String {
     serde_json::to_string(settings).unwrap_or_default()
 }
@@ -705,23 +853,54 @@ mod tests {
     use super::*;
 
     #[test]
-    fn drifted_positions_snap_to_the_slot_boundary() {
-        // After 1.2e6 summed steps of 3 ms an importer stands 6.2e-8 s (2e-5 slots) past 3600 s.
-        let f_pwm = 1000.0 / 3.0;
-        let boundary = 1_200_000.0;
-        assert_eq!(snap_slot_position((3600.0 + 6.2e-8) * f_pwm), boundary);
-        assert_eq!(snap_slot_position((3600.0 - 6.2e-8) * f_pwm), boundary);
-        // Points inside a slot are kept: half a slot, and 1 % of a slot after an hour.
-        assert_eq!(snap_slot_position(0.5), 0.5);
-        assert_eq!(snap_slot_position(boundary + 0.01), boundary + 0.01);
-        // After 11 days the relative tolerance is capped at 1 % of a slot.
-        let far = 333_333_000.0;
-        assert_eq!(snap_slot_position(far + 0.1), far + 0.1);
-        assert_eq!(snap_slot_position(far + 1e-5), far);
-        // Near the start the absolute tolerance applies.
-        assert_eq!(snap_slot_position(3.0 + 5e-7), 3.0);
-        assert_eq!(snap_slot_position(3.0 + 5e-6), 3.0 + 5e-6);
+    fn the_rounding_of_the_times_passed_sets_the_snap() {
+        // 4 ulps-ish: at 1e8 s the resolution is 1.5e-8 s, at 1 s it is 2.2e-16 s.
+        assert_eq!(time_rounding(1e8), 4.0 * f64::EPSILON * 1e8);
+        assert!(time_rounding(1e8) < 1e-7 && time_rounding(1e8) > 3e-8);
+        assert_eq!(nearest_boundary(3.0 + 1e-12, 1e-11), Some(3.0));
+        assert_eq!(nearest_boundary(3.0 - 1e-12, 1e-11), Some(3.0));
+        assert_eq!(nearest_boundary(3.0 + 5e-7, 1e-11), None);
+        assert_eq!(nearest_boundary(0.5, 0.1), None);
     }
+
+    #[test]
+    fn points_inside_a_slot_are_kept_and_boundaries_snap_within_rounding() {
+        let mut tmf = stand_in();
+        // 100 Hz slots. A point 5e-7 slot after a boundary is a real point inside the slot.
+        let t = (3.0 + 5e-7) / 100.0;
+        tmf.advance_to(t).unwrap();
+        assert_eq!(tmf.position.slots, 3);
+        assert!(tmf.position.fraction > 4e-7, "{:?}", tmf.position);
+        // An absolute time one ulp off a boundary is that boundary.
+        let boundary: f64 = 7.0 / 100.0;
+        tmf.advance_to(f64::from_bits(boundary.to_bits() + 1))
+            .unwrap();
+        assert_eq!(
+            tmf.position,
+            SlotPosition {
+                slots: 7,
+                fraction: 0.0
+            }
+        );
+        // A master far from its start: s_step is exact, s_abs carries the rounding of 1e8.
+        let mut far = stand_in();
+        let start = 1e8;
+        let mut current = start;
+        for k in 1..=35u32 {
+            let end = start + f64::from(k) * 0.01;
+            far.advance(MasterStep {
+                start,
+                end,
+                step: end - current,
+            })
+            .unwrap();
+            current = end;
+            assert_eq!(far.position.fraction, 0.0, "step {k}");
+            assert_eq!(far.position.slots, u64::from(k), "step {k}");
+        }
+        assert_eq!(far.ticks_processed(), 4);
+    }
+
     use crate::alloc::Method;
     use crate::modulate::ModulatorKind;
 

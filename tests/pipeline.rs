@@ -718,7 +718,8 @@ fn one_hour_slot_by_slot_keeps_exact_tick_count() {
     let intervals = (3600.0 * s.f_ctrl).round() as u64;
     let drift = t * s.f_pwm - steps as f64;
     assert!(drift.abs() < 1e-3, "importer drift {drift} slots");
-    // The relative snap (1e-9 of the position) absorbs the summed-step drift: no early tick.
+    // Each step is one slot long (h f_pwm is 1 within an ulp), whatever the drift of the
+    // summed clock: no early tick.
     let expected = intervals;
     assert_eq!(ticks, expected, "drift {drift} slots");
     // Half a slot later the tick at t = 1 h has been processed: floor(t f_ctrl) + 1.
@@ -733,9 +734,9 @@ fn one_hour_slot_by_slot_keeps_exact_tick_count() {
     assert_eq!(tmf.outputs().valve_openings, intervals);
 }
 
-/// `t f_pwm` of a communication point that is meant to be a slot boundary: the drift of summed
-/// steps (a relative ~1e-10 here) stays inside the pipeline's snap tolerance (relative 1e-9,
-/// at least 1e-6 slot), so the pipeline sees the whole slot.
+/// `t f_pwm` of a communication point that is meant to be a slot boundary: the summed clock
+/// drifts (a relative ~1e-10 here), but every step of `t - t_last` is a whole slot within the
+/// rounding of `t`, so the pipeline sees the whole slot.
 fn snapped_slots(t: f64, f_pwm: f64) -> f64 {
     (t * f_pwm).round()
 }

@@ -13,19 +13,13 @@ use super::variables::{Binding, Setting, VarType, Variable, VariableTable};
 use crate::config::Layout;
 use crate::geometry::{Geometry, Wrench};
 use crate::settings::TmfSettings;
-use crate::tmf::{Tmf, TmfState};
+use crate::tmf::{time_rounding, MasterStep, Tmf, TmfState};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
 
 /// Name of the layout file inside the FMU's `resources/` directory.
 pub const LAYOUT_RESOURCE: &str = "layout.json";
-
-/// Relative tolerance on communication points: importers that compute them as `t += h` drift by
-/// up to an ulp per step (2e-5 slots after one hour of 3 ms steps, measured in
-/// `tests/python/test_fmu_timing.py`). Within it, a point continues the last one and a point
-/// next to a slot boundary is that boundary.
-const TIME_TOLERANCE: f64 = 1e-9;
 
 /// Why a model could not be created.
 #[derive(Debug, Error)]
@@ -246,10 +240,14 @@ impl TmfModel {
                 "communicationStepSize = {step_size} is invalid: it must be a finite number > 0"
             ));
         }
-        let tolerance = TIME_TOLERANCE * current_time.abs().max(1.0);
-        if (current_time - self.last_time).abs() > tolerance {
+        // The master computes its points as `start + k h` or `t += h`: both round by a few ulps
+        // of the times involved, and nothing else may separate two consecutive points.
+        let scale = current_time.abs().max(self.last_time.abs()) + self.start_time.abs();
+        let tolerance = time_rounding(scale);
+        let gap = current_time - self.last_time;
+        if gap.abs() > tolerance {
             return Err(format!(
-                "currentCommunicationPoint = {current_time} s does not continue the last communication point {} s",
+                "currentCommunicationPoint = {current_time} s does not continue the last communication point {} s: they differ by {gap:e} s, more than the rounding ({tolerance:e} s) of these times (a step was skipped or repeated)",
                 self.last_time
             ));
         }
@@ -293,9 +291,14 @@ impl Model for TmfModel {
             return Err("the TMF is not initialized".into());
         };
         let end = current_time + step_size;
-        // The pipeline snaps drifted communication points onto the slot grid itself.
-        let target = end - self.start_time;
-        let report = tmf.advance_to(target).map_err(|e| e.to_string())?;
+        // The pipeline snaps communication points onto the slot grid within their rounding.
+        let report = tmf
+            .advance(MasterStep {
+                start: self.start_time,
+                end,
+                step: step_size,
+            })
+            .map_err(|e| e.to_string())?;
         self.last_time = end;
         let warning = report.first_invalid_tick_time.map(|tick| {
             format!(
