@@ -1,6 +1,6 @@
 //! The per-step hot path of the FMU (fmi2SetReal, fmi2DoStep, fmi2GetReal/Boolean/Integer
-//! through the generic FMI layer) allocates no memory once initialized, counted with a
-//! counting global allocator on this test's thread.
+//! through the generic FMI layer), a moving centre of mass included, allocates no memory once
+//! initialized, counted with a counting global allocator on this test's thread.
 
 use std::alloc::{GlobalAlloc, Layout as AllocLayout, System};
 use std::cell::Cell;
@@ -48,6 +48,7 @@ fn stepping_and_reading_outputs_allocates_nothing() {
     let table = model.table().clone();
     let vr = |name: &str| table.by_name(name).unwrap().value_reference;
     let wrench_vrs: Vec<u32> = ["Fx", "Fy", "Fz", "Tx", "Ty", "Tz"].map(vr).to_vec();
+    let com_vrs: Vec<u32> = ["com_x", "com_y", "com_z"].map(vr).to_vec();
     let real_outputs: Vec<u32> = (1..=24)
         .flat_map(|i| {
             [
@@ -85,6 +86,14 @@ fn stepping_and_reading_outputs_allocates_nothing() {
             let wrench = [5.0 * sign, 3.0, -4.0, 1.0, -sign, 2.0];
             assert_eq!(
                 fmu.set_values("fmi2SetReal", &wrench_vrs, &wrench, TmfModel::set_real),
+                Status::Ok
+            );
+            // The centre of mass moves every 70 steps (taken at the next tick, pinv refreshes
+            // B+ in place).
+            let phase = (k / 70) as f64;
+            let com = [0.02 * phase.sin(), -0.01 * phase.cos(), 0.005 * phase];
+            assert_eq!(
+                fmu.set_values("fmi2SetReal", &com_vrs, &com, TmfModel::set_real),
                 Status::Ok
             );
             assert_eq!(fmu.do_step(k as f64 * h, h), Status::Ok);

@@ -4,7 +4,10 @@
 //! ticks at `t_start + k / f_ctrl` and the PWM slots come from its integer counters.
 //!
 //! Inputs are zero-order held: a value set before a step is the one in effect at every control
-//! tick the step starts from or crosses. A NaN or infinite command at a tick switches all
+//! tick the step starts from or crosses. The centre of mass `com_x..com_z` is an input too
+//! (start: the layout's `center_of_mass`); a non-finite value, or one beyond
+//! [`MAX_CENTER_OF_MASS`], is refused by fmi2SetReal with fmi2Error naming it, and the previous
+//! value stays in effect. A NaN or infinite command at a tick switches all
 //! thrusters off for that interval (status 3) and turns the step's status into fmi2Warning.
 
 use super::instance::{AccessError, Model, StepOutcome};
@@ -13,7 +16,7 @@ use super::variables::{Binding, Setting, VarType, Variable, VariableTable};
 use crate::config::Layout;
 use crate::geometry::{Geometry, Wrench};
 use crate::settings::TmfSettings;
-use crate::tmf::{time_rounding, MasterStep, Tmf, TmfState};
+use crate::tmf::{time_rounding, MasterStep, Tmf, TmfState, MAX_CENTER_OF_MASS};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
@@ -40,6 +43,8 @@ pub struct TmfModel {
     settings: TmfSettings,
     command: Wrench,
     available: Vec<bool>,
+    /// The centre of mass as last set (body frame, m).
+    center_of_mass: [f64; 3],
     tmf: Option<Tmf>,
     start_time: f64,
     /// The master's time at the end of the last successful step (`t + h` as it passed them).
@@ -53,6 +58,7 @@ pub struct TmfModelState {
     settings: Vec<u64>,
     command: Vec<u64>,
     available: Vec<bool>,
+    center_of_mass: Vec<u64>,
     start_time: u64,
     last_time: u64,
     tmf: Option<TmfState>,
@@ -62,9 +68,10 @@ impl TmfModel {
     /// A model for `layout`, with default parameters.
     pub fn new(layout: &Layout) -> Result<TmfModel, crate::config::ConfigError> {
         let geometry = Geometry::from_layout(layout)?;
-        let table = VariableTable::new(&geometry.thruster_names);
+        let table = VariableTable::new(&geometry.thruster_names, geometry.center_of_mass());
         let description = model_description::generate(layout, &table);
         let n = geometry.n_thrusters();
+        let center_of_mass = geometry.center_of_mass();
         Ok(TmfModel {
             description,
             table,
@@ -72,6 +79,7 @@ impl TmfModel {
             settings: TmfSettings::default(),
             command: Wrench::zeros(),
             available: vec![true; n],
+            center_of_mass,
             tmf: None,
             start_time: 0.0,
             last_time: 0.0,
@@ -155,7 +163,10 @@ impl TmfModel {
             Binding::Setting(_) if initialized => Err(refuse(
                 "it is a fixed parameter and initialization has ended (set it before fmi2ExitInitializationMode)",
             )),
-            Binding::Setting(_) | Binding::Command(_) | Binding::Available(_) => Ok(v.binding),
+            Binding::Setting(_)
+            | Binding::Command(_)
+            | Binding::CenterOfMass(_)
+            | Binding::Available(_) => Ok(v.binding),
             _ => Err(refuse("it is an output")),
         }
     }
@@ -206,7 +217,10 @@ impl TmfModel {
             Binding::ValveOpenings => o.valve_openings as f64,
             Binding::Status => f64::from(o.status as i32),
             Binding::SolveTime => o.solve_time_us,
-            Binding::Setting(_) | Binding::Command(_) | Binding::Available(_) => 0.0,
+            Binding::Setting(_)
+            | Binding::Command(_)
+            | Binding::CenterOfMass(_)
+            | Binding::Available(_) => 0.0,
         }
     }
 
@@ -214,6 +228,7 @@ impl TmfModel {
         match binding {
             Binding::Setting(setting) => setting.value(&self.settings),
             Binding::Command(axis) => self.command[axis],
+            Binding::CenterOfMass(axis) => self.center_of_mass[axis],
             Binding::Available(i) => f64::from(u8::from(self.available[i])),
             other => self.output_value(other),
         }
@@ -225,7 +240,32 @@ impl TmfModel {
             for (i, &available) in self.available.iter().enumerate() {
                 tmf.set_available(i, available);
             }
+            // Every component was checked when it was set.
+            let _ = tmf.set_center_of_mass(self.center_of_mass);
         }
+    }
+
+    /// Stores one centre-of-mass component; a non-finite or far-off value is refused by name.
+    fn set_center_of_mass(&mut self, vr: u32, axis: usize, value: f64) -> Result<(), AccessError> {
+        if !(value.is_finite() && value.abs() <= MAX_CENTER_OF_MASS) {
+            let name = self
+                .variable(vr)
+                .map_or_else(|_| String::new(), |v| v.name.clone());
+            return Err(AccessError::InvalidValue {
+                name,
+                vr,
+                value: value.to_string(),
+                reason: format!(
+                    "the centre of mass must be finite and within {MAX_CENTER_OF_MASS} m of the body origin; the previous value {} m stays in effect",
+                    self.center_of_mass[axis]
+                ),
+            });
+        }
+        self.center_of_mass[axis] = value;
+        if let Some(tmf) = &mut self.tmf {
+            let _ = tmf.set_center_of_mass(self.center_of_mass);
+        }
+        Ok(())
     }
 
     /// Checks that a step continues where the last one ended.
@@ -321,6 +361,7 @@ impl Model for TmfModel {
         self.settings = TmfSettings::default();
         self.command = Wrench::zeros();
         self.available.fill(true);
+        self.center_of_mass = self.geometry.center_of_mass();
         self.tmf = None;
         self.start_time = 0.0;
         self.last_time = 0.0;
@@ -351,6 +392,7 @@ impl Model for TmfModel {
                     tmf.set_command(&self.command);
                 }
             }
+            Binding::CenterOfMass(axis) => self.set_center_of_mass(vr, axis, value)?,
             // `settable` returns only settable bindings of the Real family.
             _ => {}
         }
@@ -398,6 +440,7 @@ impl Model for TmfModel {
                 .collect(),
             command: self.command.iter().map(|v| v.to_bits()).collect(),
             available: self.available.clone(),
+            center_of_mass: self.center_of_mass.iter().map(|v| v.to_bits()).collect(),
             start_time: self.start_time.to_bits(),
             last_time: self.last_time.to_bits(),
             tmf: self.tmf.as_ref().map(Tmf::save_state),
@@ -406,12 +449,25 @@ impl Model for TmfModel {
 
     fn restore_state(&mut self, state: &TmfModelState) -> Result<(), String> {
         let settings = self.settings_of(state)?;
-        if state.command.len() != 6 || state.available.len() != self.available.len() {
+        if state.command.len() != 6
+            || state.available.len() != self.available.len()
+            || state.center_of_mass.len() != 3
+        {
             return Err(format!(
-                "the state has {} wrench components and {} thrusters, this FMU has 6 and {}",
+                "the state has {} wrench components, {} centre-of-mass components and {} thrusters, this FMU has 6, 3 and {}",
                 state.command.len(),
+                state.center_of_mass.len(),
                 state.available.len(),
                 self.available.len()
+            ));
+        }
+        let center_of_mass = [0, 1, 2].map(|axis| f64::from_bits(state.center_of_mass[axis]));
+        if center_of_mass
+            .iter()
+            .any(|v| !(v.is_finite() && v.abs() <= MAX_CENTER_OF_MASS))
+        {
+            return Err(format!(
+                "the state's centre of mass {center_of_mass:?} is not finite or beyond {MAX_CENTER_OF_MASS} m"
             ));
         }
         match &state.tmf {
@@ -423,6 +479,7 @@ impl Model for TmfModel {
             *value = f64::from_bits(*bits);
         }
         self.available.copy_from_slice(&state.available);
+        self.center_of_mass = center_of_mass;
         self.start_time = f64::from_bits(state.start_time);
         self.last_time = f64::from_bits(state.last_time);
         Ok(())
@@ -508,6 +565,32 @@ mod tests {
             model.get_real(100_000),
             Err(AccessError::UnknownValueReference(100_000))
         ));
+    }
+
+    #[test]
+    fn the_centre_of_mass_is_an_input_refused_by_name_when_not_finite() {
+        let mut layout = Layout::builtin("ref24").unwrap();
+        layout.center_of_mass = Some([0.0, 0.1, 0.0]);
+        let mut model = TmfModel::new(&layout).unwrap();
+        let vr = |name: &str| model.table().by_name(name).unwrap().value_reference;
+        let (com_x, com_y) = (vr("com_x"), vr("com_y"));
+        assert_eq!(model.get_real(com_y).unwrap(), 0.1, "start: the layout's");
+        model.exit_initialization().unwrap();
+        model.set_real(com_x, 0.04, true).unwrap();
+        for bad in [f64::NAN, f64::INFINITY, 1e300] {
+            let message = model.set_real(com_x, bad, true).unwrap_err().to_string();
+            assert!(message.contains("com_x"), "{message}");
+        }
+        assert_eq!(model.get_real(com_x).unwrap(), 0.04, "the last good value stays");
+        model.do_step(0.0, 0.3).unwrap();
+        assert_eq!(model.tmf.as_ref().unwrap().center_of_mass(), [0.04, 0.1, 0.0]);
+        let state = model.save_state();
+        model.set_real(com_x, -0.02, true).unwrap();
+        model.restore_state(&state).unwrap();
+        assert_eq!(model.get_real(com_x).unwrap(), 0.04);
+        model.reset();
+        assert_eq!(model.get_real(com_x).unwrap(), 0.0);
+        assert_eq!(model.get_real(com_y).unwrap(), 0.1);
     }
 
     #[test]

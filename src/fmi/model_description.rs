@@ -42,7 +42,7 @@ pub fn for_layout(layout: &Layout) -> Result<ModelDescription, ConfigError> {
     let geometry = Geometry::from_layout(layout)?;
     Ok(generate(
         layout,
-        &VariableTable::new(&geometry.thruster_names),
+        &VariableTable::new(&geometry.thruster_names, geometry.center_of_mass()),
     ))
 }
 
@@ -271,7 +271,7 @@ mod tests {
 
     fn description_of(layout: &Layout) -> ModelDescription {
         let names: Vec<String> = layout.thrusters.iter().map(|t| t.name.clone()).collect();
-        generate(layout, &VariableTable::new(&names))
+        generate(layout, &VariableTable::new(&names, [0.0; 3]))
     }
 
     #[test]
@@ -294,7 +294,7 @@ mod tests {
         assert_ne!(description_of(&moved).guid, base.guid);
 
         let names: Vec<String> = ref24.thrusters.iter().map(|t| t.name.clone()).collect();
-        let mut table = VariableTable::new(&names);
+        let mut table = VariableTable::new(&names, [0.0; 3]);
         assert_eq!(generate(&ref24, &table).guid, base.guid);
         table.variables_mut()[0].unit = Some("N.m");
         assert_ne!(generate(&ref24, &table).guid, base.guid);

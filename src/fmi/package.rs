@@ -65,7 +65,7 @@ pub fn write_fmu(
         path: library.to_path_buf(),
         message: e.to_string(),
     })?;
-    let table = VariableTable::new(&geometry.thruster_names);
+    let table = VariableTable::new(&geometry.thruster_names, geometry.center_of_mass());
     let entries: [(String, Vec<u8>); 4] = [
         (
             "modelDescription.xml".into(),

@@ -6,7 +6,8 @@
 //! Layout of the table (value reference = position in the table):
 //! 1. parameters (`u_max`, `t_mib`, `f_ctrl`, `f_pwm`, `allocator`, `modulator` and the weights
 //!    and tuning values of [`TmfSettings`]), causality `parameter`, variability `fixed`;
-//! 2. the commanded wrench `Fx .. Tz` (inputs, body frame);
+//! 2. the commanded wrench `Fx .. Tz` (inputs, body frame) and the centre of mass
+//!    `com_x, com_y, com_z` (inputs, body frame, start = the layout's `center_of_mass`);
 //! 3. the scalar outputs (`applied_*`, `planned_*`, `fuel`, `n_on`, `valve_openings`, `status`,
 //!    `solve_time_us`);
 //! 4. one block per thruster `i = 1..n`: `thruster[i].available` (input) and `.on`, `.thrust`,
@@ -16,6 +17,7 @@ use crate::alloc::Method;
 use crate::config::WRENCH_AXES;
 use crate::modulate::ModulatorKind;
 use crate::settings::TmfSettings;
+use crate::tmf::CENTER_OF_MASS_NAMES;
 
 /// FMI base type of a variable. Enumerations are accessed through the Integer functions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -328,6 +330,8 @@ pub enum Binding {
     Setting(Setting),
     /// Commanded wrench component 0..6 (body frame).
     Command(usize),
+    /// Centre-of-mass component 0..3 (body frame).
+    CenterOfMass(usize),
     Available(usize),
     On(usize),
     Thrust(usize),
@@ -368,7 +372,8 @@ pub struct Variable {
 }
 
 /// Unit definitions `(name, kg, m, s exponents, factor)` for every unit the table uses.
-pub const UNITS: [(&str, i32, i32, i32, f64); 6] = [
+pub const UNITS: [(&str, i32, i32, i32, f64); 7] = [
+    ("m", 0, 1, 0, 1.0),
     ("N", 1, 1, -2, 1.0),
     ("N.m", 1, 2, -2, 1.0),
     ("N.s", 1, 1, -1, 1.0),
@@ -384,13 +389,15 @@ pub struct VariableTable {
 }
 
 impl VariableTable {
-    /// Builds the table for `thruster_names.len()` thrusters (names only go into descriptions).
-    pub fn new(thruster_names: &[String]) -> VariableTable {
+    /// Builds the table for `thruster_names.len()` thrusters (names only go into descriptions)
+    /// whose layout has its centre of mass at `center_of_mass` (the start of `com_x..com_z`).
+    pub fn new(thruster_names: &[String], center_of_mass: [f64; 3]) -> VariableTable {
         let mut table = VariableTable {
             variables: Vec::new(),
         };
         table.add_parameters();
         table.add_command_inputs();
+        table.add_center_of_mass_inputs(center_of_mass);
         table.add_scalar_outputs();
         for (i, name) in thruster_names.iter().enumerate() {
             table.add_thruster(i, name);
@@ -463,6 +470,26 @@ impl VariableTable {
                 ),
                 start: Some(Start::Real(0.0)),
                 binding: Binding::Command(axis),
+            });
+        }
+    }
+
+    fn add_center_of_mass_inputs(&mut self, center_of_mass: [f64; 3]) {
+        for (axis, name) in CENTER_OF_MASS_NAMES.iter().enumerate() {
+            let component = ["x", "y", "z"][axis];
+            self.push(Variable {
+                name: (*name).to_string(),
+                value_reference: 0,
+                var_type: VarType::Real,
+                causality: Causality::Input,
+                variability: Variability::Continuous,
+                initial: None,
+                unit: Some("m"),
+                description: format!(
+                    "Centre of mass {component}, body frame: torques, allocation, applied and planned wrench are about it (taken at the next control tick)"
+                ),
+                start: Some(Start::Real(center_of_mass[axis])),
+                binding: Binding::CenterOfMass(axis),
             });
         }
     }
@@ -623,7 +650,7 @@ mod tests {
 
     #[test]
     fn value_references_are_table_positions_and_names_are_unique() {
-        let table = VariableTable::new(&names(24));
+        let table = VariableTable::new(&names(24), [0.0; 3]);
         let mut seen = std::collections::HashSet::new();
         for (index, v) in table.variables().iter().enumerate() {
             assert_eq!(v.value_reference as usize, index);
@@ -635,10 +662,10 @@ mod tests {
 
     #[test]
     fn one_block_of_five_variables_per_thruster() {
-        let small = VariableTable::new(&names(2)).variables().len();
-        let large = VariableTable::new(&names(24)).variables().len();
+        let small = VariableTable::new(&names(2), [0.0; 3]).variables().len();
+        let large = VariableTable::new(&names(24), [0.0; 3]).variables().len();
         assert_eq!(large - small, 22 * 5);
-        let table = VariableTable::new(&names(24));
+        let table = VariableTable::new(&names(24), [0.0; 3]);
         for suffix in ["available", "on", "thrust", "assigned", "impulse"] {
             assert!(table.by_name(&format!("thruster[24].{suffix}")).is_some());
         }
@@ -646,7 +673,7 @@ mod tests {
 
     #[test]
     fn start_values_are_the_documented_defaults() {
-        let table = VariableTable::new(&names(2));
+        let table = VariableTable::new(&names(2), [0.0; 3]);
         let start = |name: &str| table.by_name(name).unwrap().start;
         assert_eq!(start("u_max"), Some(Start::Real(10.0)));
         assert_eq!(start("t_mib"), Some(Start::Real(0.015)));
@@ -657,6 +684,14 @@ mod tests {
         // pwm is item 3 of ideal, bang_bang, pwm, pwpf, sigma_delta
         assert_eq!(start("modulator"), Some(Start::Integer(3)));
         assert_eq!(start("thruster[1].available"), Some(Start::Boolean(true)));
+        let table = VariableTable::new(&names(2), [0.1, -0.2, 0.3]);
+        let start = |name: &str| table.by_name(name).unwrap().start;
+        assert_eq!(start("com_x"), Some(Start::Real(0.1)));
+        assert_eq!(start("com_y"), Some(Start::Real(-0.2)));
+        assert_eq!(start("com_z"), Some(Start::Real(0.3)));
+        let com_y = table.by_name("com_y").unwrap();
+        assert_eq!(com_y.causality, Causality::Input);
+        assert_eq!(com_y.unit, Some("m"));
     }
 
     #[test]
