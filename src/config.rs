@@ -62,6 +62,12 @@ pub enum ConfigError {
     DuplicateName(String),
     #[error("thruster #{index}: name is empty")]
     EmptyName { index: usize },
+    #[error("{what} '{shown}': {reason} (names go into the FMU's modelDescription.xml and messages: use printable characters)", shown = name.escape_debug().to_string())]
+    BadName {
+        what: &'static str,
+        name: String,
+        reason: String,
+    },
     #[error("frame.{field}: {message}")]
     BadFrame {
         field: &'static str,
@@ -185,6 +191,12 @@ impl Layout {
         if !path.exists() {
             return Err(ConfigError::UnknownLayout(name_or_path.to_string()));
         }
+        if path.is_dir() {
+            return Err(ConfigError::Io {
+                path: name_or_path.to_string(),
+                message: "is a directory, expected a layout JSON file".into(),
+            });
+        }
         let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
             path: name_or_path.to_string(),
             message: e.to_string(),
@@ -251,12 +263,15 @@ impl Layout {
         if self.thrusters.is_empty() {
             return Err(ConfigError::NoThrusters);
         }
+        check_text("layout name", &self.name, false)?;
+        check_text("layout description", &self.description, true)?;
         let mut seen = std::collections::HashSet::new();
         let mut columns = Vec::with_capacity(self.thrusters.len());
         for (index, spec) in self.thrusters.iter().enumerate() {
             if spec.name.trim().is_empty() {
                 return Err(ConfigError::EmptyName { index });
             }
+            check_text("thruster", &spec.name, false)?;
             if !seen.insert(spec.name.as_str()) {
                 return Err(ConfigError::DuplicateName(spec.name.clone()));
             }
@@ -371,6 +386,23 @@ impl ThrusterSpec {
     }
 }
 
+/// Rejects text XML 1.0 cannot carry and, in names, any control character (`free_text` allows
+/// tab, line feed and carriage return, which descriptions may contain).
+fn check_text(what: &'static str, text: &str, free_text: bool) -> Result<(), ConfigError> {
+    let bad = text.chars().find(|&c| {
+        let layout_whitespace = free_text && matches!(c, '\t' | '\n' | '\r');
+        (c.is_control() && !layout_whitespace) || matches!(c, '\u{fffe}' | '\u{ffff}')
+    });
+    match bad {
+        None => Ok(()),
+        Some(c) => Err(ConfigError::BadName {
+            what,
+            name: text.to_string(),
+            reason: format!("contains the control character U+{:04X}", u32::from(c)),
+        }),
+    }
+}
+
 fn check_finite(values: &[f64], thruster: &str, field: &'static str) -> Result<(), ConfigError> {
     if values.iter().all(|v| v.is_finite()) {
         Ok(())
@@ -459,6 +491,45 @@ mod tests {
             .column()
             .unwrap_err();
         assert!(e.to_string().contains("elevation_deg"), "{e}");
+    }
+
+    #[test]
+    fn names_with_control_characters_are_rejected_by_name() {
+        let layout = |name: &str, thruster: &str| {
+            let mut layout = Layout::builtin("line2").unwrap();
+            layout.name = name.into();
+            layout.thrusters[1].name = thruster.into();
+            layout
+        };
+        for bad in ["T\u{1}2", "T\n2", "T\t2", "T\u{7f}", "T\u{85}", "T\u{ffff}"] {
+            let e = layout("pair", bad).columns().unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    ConfigError::BadName {
+                        what: "thruster",
+                        ..
+                    }
+                ),
+                "{e}"
+            );
+            assert!(e.to_string().contains("U+"), "{e}");
+            assert!(
+                e.to_string().contains(&bad.escape_debug().to_string()),
+                "{e}"
+            );
+        }
+        let e = layout("pa\u{1}ir", "T2").columns().unwrap_err();
+        assert!(e.to_string().contains("layout name"), "{e}");
+        // XML-special but printable characters are fine (they are escaped).
+        layout("<pair & \"quotes\">", "T2 <&'\">")
+            .columns()
+            .unwrap();
+        let mut described = layout("pair", "T2");
+        described.description = "line one\nline two\ttabbed".into();
+        described.columns().unwrap();
+        described.description = "bell\u{7}".into();
+        assert!(described.columns().is_err());
     }
 
     #[test]

@@ -14,22 +14,38 @@ use thiserror::Error;
 /// Relative tolerance for `f_pwm / f_ctrl` to count as an integer.
 const INTEGER_RATIO_TOLERANCE: f64 = 1e-9;
 
+/// A number as messages show it: as Rust prints it for ordinary magnitudes, in scientific
+/// notation for very large or very small ones (`1e-300`, not 300 digits).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shown(pub f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&v.abs()) {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:e}")
+        }
+    }
+}
+
 /// An invalid setting, naming it and its value.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SettingsError {
-    #[error("{name} = {value} is invalid: {reason}")]
+    #[error("{name} = {} is invalid: {reason}", Shown(*value))]
     Invalid {
         name: &'static str,
         value: f64,
         reason: String,
     },
-    #[error("f_ctrl = {f_ctrl} Hz exceeds 1/t_mib = {max} Hz (eq. 2.48/2.51): a thruster could not stay open for t_mib within one control interval")]
+    #[error("f_ctrl = {} Hz exceeds 1/t_mib = {} Hz (eq. 2.48/2.51): a thruster could not stay open for t_mib within one control interval", Shown(*f_ctrl), Shown(*max))]
     ControlTooFast { f_ctrl: f64, max: f64 },
-    #[error("f_pwm = {f_pwm} Hz is below f_ctrl = {f_ctrl} Hz (eq. 2.52 needs f_pwm >= f_ctrl)")]
+    #[error("f_pwm = {} Hz is below f_ctrl = {} Hz (eq. 2.52 needs f_pwm >= f_ctrl)", Shown(*f_pwm), Shown(*f_ctrl))]
     PwmSlowerThanControl { f_pwm: f64, f_ctrl: f64 },
-    #[error("n_disc = f_pwm / f_ctrl = {ratio} is not an integer (eq. 2.52): choose f_pwm as a whole multiple of f_ctrl")]
+    #[error("n_disc = f_pwm / f_ctrl = {} is not an integer (eq. 2.52): choose f_pwm as a whole multiple of f_ctrl", Shown(*ratio))]
     NonIntegerSlots { ratio: f64 },
-    #[error("f_pwm = {f_pwm} Hz and f_ctrl = {f_ctrl} Hz give n_disc = {n_disc} PWM slots per control interval, {cells} slot-plan cells for {n} thruster(s): more than the limit of {max} (MAX_PLAN_CELLS); lower f_pwm or raise f_ctrl", max = MAX_PLAN_CELLS)]
+    #[error("f_pwm = {} Hz and f_ctrl = {} Hz give n_disc = {} PWM slots per control interval, {} slot-plan cells for {n} thruster(s): more than the limit of {max} (MAX_PLAN_CELLS); lower f_pwm or raise f_ctrl", Shown(*f_pwm), Shown(*f_ctrl), Shown(*n_disc), Shown(*cells), max = MAX_PLAN_CELLS)]
     PlanTooLarge {
         f_pwm: f64,
         f_ctrl: f64,
@@ -224,7 +240,7 @@ impl std::fmt::Display for Range {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let open = if self.min_open { '(' } else { '[' };
         let close = if self.max_open { ')' } else { ']' };
-        write!(f, "{open}{}, {}{close}", self.min, self.max)
+        write!(f, "{open}{}, {}{close}", Shown(self.min), Shown(self.max))
     }
 }
 

@@ -14,6 +14,7 @@
 //! for every sample, as in the thesis' per-interval comparison.
 
 use crate::alloc::{self, AllocContext, Allocation, Method};
+use crate::analysis::report::fixed;
 use crate::geometry::{Geometry, Wrench};
 use crate::metrics::{self, WrenchMetrics};
 use crate::modulate::{self, SlotPlan};
@@ -416,6 +417,22 @@ fn summarize(label: &str, s: &TmfSettings, rows: &[(WrenchMetrics, f64, usize)])
     }
 }
 
+/// Validates the settings of every cell (ranges, slot-plan size, the method on this layout)
+/// before anything is computed.
+fn check_cells(geometry: &Geometry, config: &SweepConfig) -> Result<(), SettingsError> {
+    for variant in &config.variants {
+        for &f_ctrl in &config.f_ctrl {
+            for &f_pwm in &config.f_pwm {
+                let settings = cell_settings(&config.base, variant, f_ctrl, f_pwm);
+                settings.validate()?;
+                settings.check_plan_size(geometry.n_thrusters())?;
+                Evaluator::new(geometry, &settings)?;
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Runs the sweep over all cells, in parallel over samples. `progress` is called with the
 /// number of evaluated samples as they complete (from worker threads).
 pub fn run(
@@ -423,6 +440,7 @@ pub fn run(
     config: &SweepConfig,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<SweepResult, SettingsError> {
+    check_cells(geometry, config)?;
     let (wrenches, drawn) = sample_wrenches(
         geometry,
         config.scenario,
@@ -435,8 +453,6 @@ pub fn run(
         for &f_ctrl in &config.f_ctrl {
             for &f_pwm in &config.f_pwm {
                 let settings = cell_settings(&config.base, variant, f_ctrl, f_pwm);
-                settings.validate()?;
-                Evaluator::new(geometry, &settings)?;
                 let rows: Vec<_> = wrenches
                     .par_iter()
                     .map_init(
@@ -604,7 +620,7 @@ pub fn markdown(result: &SweepResult) -> String {
                         .cells
                         .iter()
                         .find(|x| x.label == variant.label && x.f_ctrl == *fc && x.f_pwm == *fp)
-                        .map_or("-".to_string(), |x| format!("{:.*}", decimals, value(x)))
+                        .map_or("-".to_string(), |x| fixed(value(x), *decimals))
                 })
                 .collect();
             out.push_str(&format!("| {} | {} |\n", variant.label, cells.join(" | ")));

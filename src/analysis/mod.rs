@@ -38,6 +38,7 @@ pub use zonotope::{exact_envelope, ExactEnvelope};
 
 use crate::config::{ConfigError, WRENCH_AXES};
 use crate::geometry::Geometry;
+use crate::settings::{Range, FORCE_RANGE, POSITIVE_WEIGHT_RANGE};
 use indicatif::ProgressBar;
 use nalgebra::DMatrix;
 use serde::Serialize;
@@ -48,7 +49,7 @@ use thiserror::Error;
 pub enum AnalysisError {
     #[error(transparent)]
     Layout(#[from] ConfigError),
-    #[error("{name} = {value} is invalid: {reason}")]
+    #[error("{name} = {} is invalid: {reason}", crate::settings::Shown(*value))]
     InvalidOption {
         name: &'static str,
         value: f64,
@@ -98,14 +99,19 @@ impl Default for AnalysisOptions {
     }
 }
 
-fn positive(name: &'static str, value: f64) -> Result<(), AnalysisError> {
-    if value.is_finite() && value > 0.0 {
+/// Most sampled directions an analysis accepts.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// `Ok` when `value` lies in the documented range of the TMF settings of the same kind
+/// ([`crate::settings`]: thrusts and weights within `[1e-9, 1e9]`).
+fn in_range(name: &'static str, value: f64, range: Range) -> Result<(), AnalysisError> {
+    if range.contains(value) {
         Ok(())
     } else {
         Err(AnalysisError::InvalidOption {
             name,
             value,
-            reason: "must be a finite number > 0",
+            reason: "must be a finite number in [1e-9, 1e9]",
         })
     }
 }
@@ -113,17 +119,24 @@ fn positive(name: &'static str, value: f64) -> Result<(), AnalysisError> {
 impl AnalysisOptions {
     /// Checks every option; the error names the offending one.
     pub fn validate(&self) -> Result<(), AnalysisError> {
-        positive("u_max", self.u_max)?;
-        positive("force_weight", self.force_weight)?;
-        positive("torque_weight", self.torque_weight)?;
+        in_range("u_max", self.u_max, FORCE_RANGE)?;
+        in_range("force_weight", self.force_weight, POSITIVE_WEIGHT_RANGE)?;
+        in_range("torque_weight", self.torque_weight, POSITIVE_WEIGHT_RANGE)?;
         if let Some(radius) = self.fuel_radius {
-            positive("fuel_radius", radius)?;
+            in_range("fuel_radius", radius, FORCE_RANGE)?;
         }
         if self.samples < 2 {
             return Err(AnalysisError::InvalidOption {
                 name: "samples",
                 value: self.samples as f64,
                 reason: "needs at least 2 samples (eq. 3.13 divides by N-1)",
+            });
+        }
+        if self.samples > MAX_SAMPLES {
+            return Err(AnalysisError::InvalidOption {
+                name: "samples",
+                value: self.samples as f64,
+                reason: "at most 10,000,000 sampled directions (one LP and one stored result each)",
             });
         }
         Ok(())

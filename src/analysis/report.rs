@@ -149,9 +149,18 @@ pub fn to_json(reports: &[LayoutReport]) -> String {
 pub fn format_value(symbol: &str, value: Option<&Value>) -> String {
     match value.and_then(|v| v.as_f64()) {
         None => "n/a".to_string(),
-        Some(x) if symbol == "I_r" => format!("{x:.4}"),
+        Some(x) if symbol == "I_r" => fixed(x, 4),
         Some(x) if x.abs() >= 1e5 => format!("{x:.3e}"),
-        Some(x) => format!("{x:.2}"),
+        Some(x) => fixed(x, 2),
+    }
+}
+
+/// `x` with `decimals` decimals; a value that rounds to zero prints as `0.00`, never `-0.00`.
+pub fn fixed(x: f64, decimals: usize) -> String {
+    let text = format!("{x:.decimals$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => text,
     }
 }
 

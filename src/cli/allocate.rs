@@ -1,19 +1,27 @@
 //! `tmf allocate`: allocate and modulate every wrench of a CSV file.
 //!
 //! Each input row is one control interval (rows follow each other in time, so stateful
-//! modulators such as PWPF carry their state from row to row). The output has one row per
-//! wrench: `status`, `u1..un` (assignment after dead-zone handling), `ubar1..ubarn` (mean thrust
-//! delivered over the interval after modulation, eq. 2.46), `fuel` (sum of `ubar`), `solve_us`
-//! (allocation time) and `raw1..rawn` (the method's assignment before the final dead-zone cut).
+//! modulators such as PWPF carry their state from row to row). The header names the columns
+//! `Fx,Fy,Fz,Tx,Ty,Tz` (body frame, N and N m, any order, other columns ignored) and optionally
+//! `com_x,com_y,com_z`: the centre of mass (body frame, m) that row's torques are about, from
+//! that row on (default: the layout's `center_of_mass`). A UTF-8 byte-order mark before the
+//! header is accepted; every error names the file and the line.
+//!
+//! The output has one row per wrench: `status`, `u1..un` (assignment after dead-zone handling),
+//! `ubar1..ubarn` (mean thrust delivered over the interval after modulation, eq. 2.46), `fuel`
+//! (sum of `ubar`), `solve_us` (allocation time) and `raw1..rawn` (the method's assignment
+//! before the final dead-zone cut).
 
-use super::common::{LayoutArg, SettingsArgs};
+use super::common::{check_input_file, check_output_path, LayoutArg, SettingsArgs};
 use clap::Args;
 use nalgebra::DVector;
-use std::io::{BufRead, BufReader, BufWriter, Write};
-use std::path::PathBuf;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 use tmf::alloc::{self, AllocContext, Allocation};
+use tmf::config::WRENCH_AXES;
 use tmf::modulate::{self, SlotPlan};
+use tmf::tmf::{CENTER_OF_MASS_NAMES, MAX_CENTER_OF_MASS};
 use tmf::Wrench;
 
 /// Arguments of `tmf allocate`.
@@ -23,7 +31,8 @@ pub struct AllocateArgs {
     pub layout: LayoutArg,
     #[command(flatten)]
     pub settings: SettingsArgs,
-    /// Input CSV with the header `Fx,Fy,Fz,Tx,Ty,Tz` (body frame, N and N m).
+    /// Input CSV with the header `Fx,Fy,Fz,Tx,Ty,Tz` (body frame, N and N m) and optionally
+    /// `com_x,com_y,com_z` (centre of mass per row, body frame, m).
     #[arg(long)]
     pub input: PathBuf,
     /// Output CSV.
@@ -31,59 +40,145 @@ pub struct AllocateArgs {
     pub output: PathBuf,
 }
 
-/// Reads the wrench CSV; returns the wrenches or a message naming the bad line.
-pub fn read_wrenches(path: &PathBuf) -> Result<Vec<Wrench>, String> {
-    let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut lines = BufReader::new(file).lines();
-    let header = lines
-        .next()
-        .ok_or_else(|| format!("{}: empty file", path.display()))?
-        .map_err(|e| e.to_string())?;
-    let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
-    let columns: Vec<usize> = tmf::config::WRENCH_AXES
-        .iter()
-        .map(|axis| {
-            names.iter().position(|n| n == axis).ok_or_else(|| {
+/// One row of the wrench file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WrenchRow {
+    pub wrench: Wrench,
+    /// The centre of mass of this row, when the file has `com_*` columns.
+    pub center_of_mass: Option<[f64; 3]>,
+}
+
+/// Reads the wrench CSV; returns the rows or a message naming the file and the bad line.
+pub fn read_wrenches(path: &Path) -> Result<Vec<WrenchRow>, String> {
+    check_input_file(path)?;
+    let shown = path.display();
+    let bytes = std::fs::read(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
+    let mut lines = bytes.split(|&b| b == b'\n').enumerate().map(|(index, raw)| {
+        let number = index + 1;
+        std::str::from_utf8(raw)
+            .map(|text| (number, text.strip_suffix('\r').unwrap_or(text)))
+            .map_err(|e| {
                 format!(
-                    "{}: header must contain Fx,Fy,Fz,Tx,Ty,Tz (missing {axis})",
-                    path.display()
+                    "{shown}: line {number}: not valid UTF-8 (byte 0x{:02x} at column {}); save the file as UTF-8",
+                    raw[e.valid_up_to()],
+                    e.valid_up_to() + 1
                 )
             })
-        })
-        .collect::<Result<_, _>>()?;
-    let mut wrenches = Vec::new();
-    for (index, line) in lines.enumerate() {
-        let line = line.map_err(|e| e.to_string())?;
-        if line.trim().is_empty() {
+    });
+    let (_, header) = lines
+        .next()
+        .transpose()?
+        .filter(|(_, h)| !h.trim().is_empty())
+        .ok_or_else(|| {
+            format!("{shown}: line 1: empty file, expected the header Fx,Fy,Fz,Tx,Ty,Tz")
+        })?;
+    let columns = Columns::parse(header.strip_prefix('\u{feff}').unwrap_or(header))
+        .map_err(|e| format!("{shown}: line 1: {e}"))?;
+    let mut rows = Vec::new();
+    for line in lines {
+        let (number, text) = line?;
+        if text.trim().is_empty() {
             continue;
         }
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        let mut w = Wrench::zeros();
-        for (axis, &col) in columns.iter().enumerate() {
-            let text = fields.get(col).ok_or_else(|| {
+        rows.push(
+            columns
+                .row(text)
+                .map_err(|e| format!("{shown}: line {number}: {e}"))?,
+        );
+    }
+    Ok(rows)
+}
+
+/// Positions of the wrench and centre-of-mass columns in the header.
+struct Columns {
+    wrench: [usize; 6],
+    center_of_mass: Option<[usize; 3]>,
+}
+
+impl Columns {
+    fn parse(header: &str) -> Result<Columns, String> {
+        let names: Vec<&str> = header.split(',').map(str::trim).collect();
+        for (k, name) in names.iter().enumerate() {
+            if !name.is_empty() && names[..k].contains(name) {
+                return Err(format!("column '{name}' appears twice in the header"));
+            }
+        }
+        let find = |name: &str| names.iter().position(|n| *n == name);
+        let mut wrench = [0; 6];
+        for (slot, axis) in wrench.iter_mut().zip(WRENCH_AXES) {
+            *slot = find(axis).ok_or_else(|| {
                 format!(
-                    "{}: line {}: missing column {}",
-                    path.display(),
-                    index + 2,
-                    tmf::config::WRENCH_AXES[axis]
+                    "the header must contain Fx,Fy,Fz,Tx,Ty,Tz (missing {axis}; found '{header}')"
                 )
             })?;
-            // NaN and inf are accepted on purpose: the allocator reports them as invalid input.
-            w[axis] = text
-                .parse::<f64>()
-                .map_err(|e| format!("{}: line {}: '{text}': {e}", path.display(), index + 2))?;
         }
-        wrenches.push(w);
+        let com: Vec<Option<usize>> = CENTER_OF_MASS_NAMES.iter().map(|n| find(n)).collect();
+        let center_of_mass = match com.as_slice() {
+            [Some(x), Some(y), Some(z)] => Some([*x, *y, *z]),
+            [None, None, None] => None,
+            _ => {
+                let missing: Vec<&str> = CENTER_OF_MASS_NAMES
+                    .iter()
+                    .zip(&com)
+                    .filter(|(_, c)| c.is_none())
+                    .map(|(n, _)| *n)
+                    .collect();
+                return Err(format!(
+                    "the centre-of-mass columns go together: com_x,com_y,com_z (missing {})",
+                    missing.join(", ")
+                ));
+            }
+        };
+        Ok(Columns {
+            wrench,
+            center_of_mass,
+        })
     }
-    Ok(wrenches)
+
+    fn row(&self, line: &str) -> Result<WrenchRow, String> {
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let value = |column: usize, name: &str| -> Result<f64, String> {
+            let text = fields
+                .get(column)
+                .ok_or_else(|| format!("missing column {name}"))?;
+            text.parse::<f64>()
+                .map_err(|e| format!("{name} = '{text}': {e}"))
+        };
+        let mut wrench = Wrench::zeros();
+        for (axis, (&column, name)) in self.wrench.iter().zip(WRENCH_AXES).enumerate() {
+            // NaN and inf are accepted on purpose: the allocator reports them as invalid input.
+            wrench[axis] = value(column, name)?;
+        }
+        let center_of_mass = match self.center_of_mass {
+            None => None,
+            Some(columns) => {
+                let mut c = [0.0; 3];
+                for ((v, &column), name) in c.iter_mut().zip(&columns).zip(CENTER_OF_MASS_NAMES) {
+                    *v = value(column, name)?;
+                    if !(v.is_finite() && v.abs() <= MAX_CENTER_OF_MASS) {
+                        return Err(format!(
+                            "{name} = {v}: the centre of mass must be finite and within {MAX_CENTER_OF_MASS} m of the body origin"
+                        ));
+                    }
+                }
+                Some(c)
+            }
+        };
+        Ok(WrenchRow {
+            wrench,
+            center_of_mass,
+        })
+    }
 }
 
 /// Runs `tmf allocate`.
 pub fn run(args: AllocateArgs) -> Result<(), String> {
-    let geometry = args.layout.geometry()?;
+    let mut geometry = args.layout.geometry()?;
     let settings = args.settings.to_settings()?;
     let n = geometry.n_thrusters();
-    let wrenches = read_wrenches(&args.input)?;
+    settings.check_plan_size(n).map_err(|e| e.to_string())?;
+    check_output_path(&args.output)?;
+    let rows = read_wrenches(&args.input)?;
     let ctx = AllocContext::new(&geometry, &settings);
     let mut allocator = alloc::build(settings.method, &ctx).map_err(|e| e.to_string())?;
     let mut modulator =
@@ -104,8 +199,15 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
         .collect();
     let write_err = |e: std::io::Error| format!("{}: {e}", args.output.display());
     writeln!(out, "{}", header.join(",")).map_err(write_err)?;
-    for w in &wrenches {
-        geometry.command_to_allocation(w, &mut rhs);
+    for row in &rows {
+        if let Some(c) = row
+            .center_of_mass
+            .filter(|&c| c != geometry.center_of_mass())
+        {
+            geometry.set_center_of_mass(c);
+            allocator.update_geometry(&geometry);
+        }
+        geometry.command_to_allocation(&row.wrench, &mut rhs);
         let start = Instant::now();
         allocator.allocate(&rhs, &available, &mut allocation);
         let solve_us = start.elapsed().as_secs_f64() * 1e6;
@@ -124,7 +226,7 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
     out.flush().map_err(write_err)?;
     eprintln!(
         "tmf: {} wrenches allocated with {} + {} on layout {} ({} thrusters) -> {}",
-        wrenches.len(),
+        rows.len(),
         settings.method,
         settings.modulator,
         geometry.name,

@@ -1,6 +1,7 @@
 //! `tmf analyze`: the configuration quality measures of thesis chapter 3 (section 3.3) for one or
 //! more layouts, printed side by side as Tables 3.3-3.5, optionally as JSON and PNG plots.
 
+use super::common::{check_output_dir, check_output_path};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -38,19 +39,19 @@ pub struct AnalyzeArgs {
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
     /// Grid step of the fuel sphere plots [deg].
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 3.0)]
     pub plot_step: f64,
     /// Thrust bound u_max of every thruster [N].
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
     pub u_max: f64,
     /// Radius of the fuel spheres (default: u_max) [N or N m].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub fuel_radius: Option<f64>,
     /// Weight of the force components in the distance measure (section 3.3.3).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     pub force_weight: f64,
     /// Weight of the torque components in the distance measure (section 3.3.3).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     pub torque_weight: f64,
     /// LP solver: simplex (default) or clarabel (interior-point reference).
     #[arg(long, default_value = "simplex")]
@@ -93,13 +94,22 @@ fn progress_bar(layout: &str) -> ProgressBar {
     bar
 }
 
+/// Finest grid of the fuel sphere plots [deg] (3600 x 1800 LPs per sphere).
+const MIN_PLOT_STEP: f64 = 0.1;
+
 /// Runs `tmf analyze`.
 pub fn run(args: AnalyzeArgs) -> Result<(), String> {
-    if !(args.plot_step.is_finite() && args.plot_step > 0.0 && args.plot_step <= 90.0) {
+    if !(args.plot_step.is_finite() && (MIN_PLOT_STEP..=90.0).contains(&args.plot_step)) {
         return Err(format!(
-            "--plot-step = {} is invalid: must lie in (0, 90] degrees",
-            args.plot_step
+            "--plot-step = {} is invalid: must lie in [{MIN_PLOT_STEP}, 90] degrees",
+            tmf::settings::Shown(args.plot_step)
         ));
+    }
+    if let Some(path) = &args.json {
+        check_output_path(path)?;
+    }
+    if let Some(dir) = &args.plot {
+        check_output_dir(dir)?;
     }
     let options = args.options();
     options.validate().map_err(|e| e.to_string())?;

@@ -1,6 +1,8 @@
-//! Arguments shared by several subcommands: the layout and the TMF settings.
+//! Arguments shared by several subcommands (the layout and the TMF settings) and the checks of
+//! input and output paths every subcommand makes before it computes anything.
 
 use clap::Args;
+use std::path::Path;
 use tmf::{Geometry, Method, ModulatorKind, TmfSettings};
 
 /// `--layout NAME|FILE`.
@@ -23,34 +25,34 @@ impl LayoutArg {
 #[derive(Debug, Args)]
 pub struct PhysicalArgs {
     /// Nominal thrust u_max [N].
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
     pub u_max: f64,
     /// Minimal valve-open time t_mib [s].
-    #[arg(long, default_value_t = 0.015)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.015)]
     pub t_mib: f64,
     /// Modulator: ideal, bang_bang, pwm, pwpf, sigma_delta.
     #[arg(long, default_value = "pwm")]
     pub modulator: ModulatorKind,
     /// Fuel weight k1 per newton (eqs. 2.12, 2.16).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     pub k1: f64,
     /// MILP weight k2 per active thruster (eq. 2.16).
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.01)]
     pub k2: f64,
     /// QP fuel weight k (eq. 2.41): 0.01 is QP1, 0.001 is QP2.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.01)]
     pub qp_k: f64,
     /// MILP3 tolerated force deviation toward smaller magnitude [N] (eq. 2.19).
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.1)]
     pub milp_tol_force: f64,
     /// MILP3 tolerated torque deviation toward smaller magnitude [N m] (eq. 2.19).
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.1)]
     pub milp_tol_torque: f64,
     /// Bang-bang cut-off u_cut [N] (eq. 2.49).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub u_cut: f64,
     /// PWPF minimal input r_min as a fraction of u_max (eq. 2.64).
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.1)]
     pub r_min: f64,
 }
 
@@ -91,10 +93,10 @@ pub struct SettingsArgs {
     #[arg(long)]
     pub method: Method,
     /// Control frequency f_ctrl [Hz] (default 10/3).
-    #[arg(long, default_value_t = 10.0 / 3.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0 / 3.0)]
     pub f_ctrl: f64,
     /// PWM slot frequency f_pwm [Hz], a whole multiple of f_ctrl (default 1000/3).
-    #[arg(long, default_value_t = 1000.0 / 3.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0 / 3.0)]
     pub f_pwm: f64,
     #[command(flatten)]
     pub physical: PhysicalArgs,
@@ -106,4 +108,55 @@ impl SettingsArgs {
         self.physical
             .to_settings(self.method, self.f_ctrl, self.f_pwm)
     }
+}
+
+/// An input file that exists and is a regular file (not a directory), else a message naming it.
+pub fn check_input_file(path: &Path) -> Result<(), String> {
+    let shown = path.display();
+    let metadata = std::fs::metadata(path).map_err(|e| format!("{shown}: cannot open: {e}"))?;
+    if metadata.is_dir() {
+        return Err(format!("{shown}: is a directory, expected a file"));
+    }
+    Ok(())
+}
+
+/// Checks, before any work, that a file can be written at `path`: its directory exists, the
+/// path is not a directory, and the file can be opened for writing (a file created only for
+/// the check is removed again).
+pub fn check_output_path(path: &Path) -> Result<(), String> {
+    let shown = path.display();
+    if path.is_dir() {
+        return Err(format!("cannot write '{shown}': it is a directory"));
+    }
+    let parent = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !parent.is_dir() {
+        return Err(format!(
+            "cannot write '{shown}': directory '{}' does not exist",
+            parent.display()
+        ));
+    }
+    let existed = path.exists();
+    std::fs::OpenOptions::new()
+        .append(true)
+        .create(true)
+        .open(path)
+        .map_err(|e| format!("cannot write '{shown}': {e}"))?;
+    if !existed {
+        let _ = std::fs::remove_file(path);
+    }
+    Ok(())
+}
+
+/// Checks an output directory: it exists or can be created, and is not a file.
+pub fn check_output_dir(dir: &Path) -> Result<(), String> {
+    let shown = dir.display();
+    if dir.exists() && !dir.is_dir() {
+        return Err(format!(
+            "cannot write into '{shown}': it is not a directory"
+        ));
+    }
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create directory '{shown}': {e}"))
 }

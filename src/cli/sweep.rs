@@ -1,7 +1,7 @@
 //! `tmf sweep`: the static comparison of thesis section 2.5 on any layout, printed as the thesis'
 //! tables (markdown) and optionally written as JSON.
 
-use super::common::{LayoutArg, PhysicalArgs};
+use super::common::{check_output_path, LayoutArg, PhysicalArgs};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -17,7 +17,7 @@ pub struct SweepArgs {
     /// 4 = 10 N m torque sphere.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4))]
     pub scenario: u32,
-    /// Wrenches inside the controllability envelope to evaluate.
+    /// Wrenches inside the controllability envelope to evaluate (1 to 10,000,000).
     #[arg(long, default_value_t = 2000)]
     pub samples: usize,
     /// Random seed (runs are reproducible).
@@ -28,10 +28,10 @@ pub struct SweepArgs {
     #[arg(long, num_args = 1.., value_delimiter = ',')]
     pub methods: Vec<String>,
     /// Control frequencies [Hz]. Default: 1/(60, 20, 10, 5 t_mib) = 1.11, 3.33, 6.67, 13.33 Hz.
-    #[arg(long, num_args = 1.., value_delimiter = ',')]
+    #[arg(long, allow_negative_numbers = true, num_args = 1.., value_delimiter = ',')]
     pub f_ctrl: Vec<f64>,
     /// PWM frequencies [Hz]. Default: 5/t_mib and 500/t_mib = 333.3 Hz and 33.3 kHz.
-    #[arg(long, num_args = 1.., value_delimiter = ',')]
+    #[arg(long, allow_negative_numbers = true, num_args = 1.., value_delimiter = ',')]
     pub f_pwm: Vec<f64>,
     /// Also write the full result as JSON.
     #[arg(long)]
@@ -40,8 +40,20 @@ pub struct SweepArgs {
     pub physical: PhysicalArgs,
 }
 
+/// Most wrenches a sweep evaluates (each cell keeps one row of metrics per wrench).
+pub const MAX_SAMPLES: usize = 10_000_000;
+
 /// Runs `tmf sweep`.
 pub fn run(args: SweepArgs) -> Result<(), String> {
+    if !(1..=MAX_SAMPLES).contains(&args.samples) {
+        return Err(format!(
+            "--samples {} is invalid: evaluate between 1 and {MAX_SAMPLES} wrenches",
+            args.samples
+        ));
+    }
+    if let Some(path) = &args.json {
+        check_output_path(path)?;
+    }
     let geometry = args.layout.geometry()?;
     let base = args
         .physical
@@ -85,6 +97,13 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
     );
     let result = sweep::run(&geometry, &config, &|k| bar.inc(k)).map_err(|e| e.to_string())?;
     bar.finish_and_clear();
+    let kept = result.cells.first().map_or(0, |c| c.samples);
+    if kept == 0 {
+        return Err(format!(
+            "none of the {} wrenches drawn for scenario {} lies inside the envelope of layout '{}': nothing to tabulate",
+            result.drawn, args.scenario, geometry.name
+        ));
+    }
     if result
         .cells
         .first()

@@ -581,9 +581,16 @@ mod tests {
             let message = model.set_real(com_x, bad, true).unwrap_err().to_string();
             assert!(message.contains("com_x"), "{message}");
         }
-        assert_eq!(model.get_real(com_x).unwrap(), 0.04, "the last good value stays");
+        assert_eq!(
+            model.get_real(com_x).unwrap(),
+            0.04,
+            "the last good value stays"
+        );
         model.do_step(0.0, 0.3).unwrap();
-        assert_eq!(model.tmf.as_ref().unwrap().center_of_mass(), [0.04, 0.1, 0.0]);
+        assert_eq!(
+            model.tmf.as_ref().unwrap().center_of_mass(),
+            [0.04, 0.1, 0.0]
+        );
         let state = model.save_state();
         model.set_real(com_x, -0.02, true).unwrap();
         model.restore_state(&state).unwrap();

@@ -1,0 +1,267 @@
+//! The `tmf` command line as a user meets it (issue 9, items 4, 5, 9 and 11): bad input files,
+//! output paths, sample counts and extreme settings give exit code 1 and a message naming the
+//! file, line or setting, before anything is computed; nothing panics (exit code 101) or aborts.
+//! `tmf allocate` reads a UTF-8 BOM and optional per-row centre-of-mass columns.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn tmf(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tmf"))
+        .args(args)
+        .output()
+        .expect("runs the tmf binary")
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// Exit code 1 with a message containing every one of `needles`.
+fn assert_error(output: &Output, needles: &[&str]) {
+    let message = stderr(output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    for needle in needles {
+        assert!(message.contains(needle), "'{needle}' missing in: {message}");
+    }
+    assert!(!message.contains("panicked"), "{message}");
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tmf-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn write(name: &str, bytes: &[u8]) -> PathBuf {
+    let path = scratch(name);
+    std::fs::write(&path, bytes).unwrap();
+    path
+}
+
+fn s(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+fn allocate(input: &Path, output: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "allocate",
+        "--method",
+        "lp",
+        "--modulator",
+        "ideal",
+        "--input",
+        s(input),
+        "--output",
+        s(output),
+    ];
+    args.extend_from_slice(extra);
+    tmf(&args)
+}
+
+/// The data rows of an output file without the `solve_us` column (wall-clock time).
+fn read_rows(path: &Path) -> Vec<Vec<String>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let timing = header.iter().position(|h| *h == "solve_us").unwrap();
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .enumerate()
+                .filter(|(k, _)| *k != timing)
+                .map(|(_, v)| v.to_string())
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn csv_problems_name_the_file_and_the_line() {
+    let out = scratch("out.csv");
+    let bad_utf8 = write(
+        "latin1.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n1,0,0,0,0,0\n2,0,0,0,0,0 \xb0\n",
+    );
+    assert_error(
+        &allocate(&bad_utf8, &out, &[]),
+        &["latin1.csv", "line 3", "UTF-8"],
+    );
+    let dir = scratch("");
+    assert_error(&allocate(&dir, &out, &[]), &["is a directory"]);
+    let missing = scratch("does-not-exist.csv");
+    assert_error(&allocate(&missing, &out, &[]), &["does-not-exist.csv"]);
+    let short = write("short.csv", b"Fx,Fy,Fz,Tx,Ty,Tz\n1,2,3\n");
+    assert_error(&allocate(&short, &out, &[]), &["short.csv", "line 2", "Tx"]);
+    let text = write("text.csv", b"Fx,Fy,Fz,Tx,Ty,Tz\n1,2,x,0,0,0\n");
+    assert_error(&allocate(&text, &out, &[]), &["line 2", "Fz", "'x'"]);
+    let header = write("header.csv", b"Fx,Fy,Fz,Tx,Ty\n");
+    assert_error(&allocate(&header, &out, &[]), &["line 1", "missing Tz"]);
+    let partial = write("partial.csv", b"Fx,Fy,Fz,Tx,Ty,Tz,com_x\n1,0,0,0,0,0,0\n");
+    assert_error(&allocate(&partial, &out, &[]), &["com_y", "com_z"]);
+    let nan_com = write(
+        "nan_com.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz,com_x,com_y,com_z\n1,0,0,0,0,0,0,nan,0\n",
+    );
+    assert_error(&allocate(&nan_com, &out, &[]), &["line 2", "com_y"]);
+    let good = write("good.csv", b"Fx,Fy,Fz,Tx,Ty,Tz\n1,0,0,0,0,0\n");
+    assert_error(
+        &allocate(&good, &scratch("no/such/dir/out.csv"), &[]),
+        &["no/such/dir", "does not exist"],
+    );
+}
+
+#[test]
+fn a_byte_order_mark_and_crlf_line_ends_are_accepted() {
+    let plain = write("plain.csv", b"Fx,Fy,Fz,Tx,Ty,Tz\n6,-5,4,-2,1.5,-1\n");
+    let bom = write(
+        "bom.csv",
+        b"\xef\xbb\xbfFx,Fy,Fz,Tx,Ty,Tz\r\n6,-5,4,-2,1.5,-1\r\n",
+    );
+    let (a, b) = (scratch("plain_out.csv"), scratch("bom_out.csv"));
+    assert!(allocate(&plain, &a, &[]).status.success());
+    let output = allocate(&bom, &b, &[]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(read_rows(&a), read_rows(&b));
+}
+
+#[test]
+fn centre_of_mass_columns_move_the_torque_reference_per_row() {
+    // ref24 (no frame), LP1 + ideal modulation: ubar realises the command about each row's
+    // centre of mass; B(c) is built here from the layout's positions and directions.
+    let layout: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string("layouts/ref24.json").unwrap()).unwrap();
+    let thrusters = layout["thrusters"].as_array().unwrap();
+    let column = |i: usize, c: [f64; 3]| -> [f64; 6] {
+        let v = |key: &str, k: usize| thrusters[i][key][k].as_f64().unwrap();
+        let r = [
+            v("position", 0) - c[0],
+            v("position", 1) - c[1],
+            v("position", 2) - c[2],
+        ];
+        let d = [v("direction", 0), v("direction", 1), v("direction", 2)];
+        [
+            d[0],
+            d[1],
+            d[2],
+            r[1] * d[2] - r[2] * d[1],
+            r[2] * d[0] - r[0] * d[2],
+            r[0] * d[1] - r[1] * d[0],
+        ]
+    };
+    let command = [6.0, -5.0, 4.0, -2.0, 1.5, -1.0];
+    let centres = [[0.0, 0.0, 0.0], [0.03, -0.02, 0.05], [0.0, 0.0, 0.0]];
+    let mut csv = String::from("com_x,Fx,Fy,Fz,Tx,Ty,Tz,com_y,com_z\n");
+    for c in centres {
+        csv += &format!("{},6,-5,4,-2,1.5,-1,{},{}\n", c[0], c[1], c[2]);
+    }
+    let input = write("com.csv", csv.as_bytes());
+    let out = scratch("com_out.csv");
+    let output = allocate(&input, &out, &["--layout", "ref24"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let rows = read_rows(&out);
+    for (row, c) in rows.iter().zip(centres) {
+        assert_eq!(row[0], "ok");
+        let ubar: Vec<f64> = row[25..49].iter().map(|v| v.parse().unwrap()).collect();
+        for axis in 0..6 {
+            let delivered: f64 = (0..24).map(|i| column(i, c)[axis] * ubar[i]).sum();
+            assert!(
+                (delivered - command[axis]).abs() < 1e-6,
+                "axis {axis} about {c:?}: {delivered}"
+            );
+        }
+    }
+    assert_ne!(
+        rows[0][1..25],
+        rows[1][1..25],
+        "the assignment follows the CoM"
+    );
+    assert_eq!(rows[0], rows[2], "moving back restores the assignment");
+}
+
+#[test]
+fn extreme_settings_are_refused_by_name_without_a_panic() {
+    let good = write("extreme.csv", b"Fx,Fy,Fz,Tx,Ty,Tz\n1,0,0,0,0,0\n");
+    let out = scratch("extreme_out.csv");
+    let cases: [(&str, &str); 12] = [
+        ("--f-ctrl", "1e-300"),
+        ("--f-ctrl", "-1"),
+        ("--f-pwm", "1e308"),
+        ("--f-pwm", "nan"),
+        ("--u-max", "1e300"),
+        ("--u-max", "inf"),
+        ("--t-mib", "-0.5"),
+        ("--k1", "-1e308"),
+        ("--k2", "1e300"),
+        ("--qp-k", "nan"),
+        ("--r-min", "2"),
+        ("--u-cut", "1e12"),
+    ];
+    for (option, value) in cases {
+        let output = allocate(&good, &out, &[option, value]);
+        let name = option.trim_start_matches("--").replace('-', "_");
+        assert_error(&output, &[&name]);
+    }
+    // Item 4: a slot plan of 24 x 1e9 cells is refused up front, naming both frequencies.
+    let output = allocate(&good, &out, &["--f-ctrl", "1", "--f-pwm", "1e9"]);
+    assert_error(&output, &["f_pwm", "f_ctrl", "4194304"]);
+    let output = tmf(&["sweep", "--f-ctrl", "1", "--f-pwm", "1e9", "--samples", "3"]);
+    assert_error(&output, &["f_pwm", "f_ctrl"]);
+}
+
+#[test]
+fn sweep_and_analyze_check_arguments_and_output_paths_first() {
+    let output = tmf(&["sweep", "--samples", "0"]);
+    assert_error(&output, &["--samples", "0"]);
+    let output = tmf(&["sweep", "--samples", "18446744073709551615"]);
+    assert_error(&output, &["--samples"]);
+    let started = std::time::Instant::now();
+    let output = tmf(&[
+        "sweep",
+        "--json",
+        "/missing/dir/s.json",
+        "--samples",
+        "20000",
+    ]);
+    assert_error(&output, &["/missing/dir", "does not exist"]);
+    assert!(
+        started.elapsed().as_secs_f64() < 20.0,
+        "the path is checked before the sweep runs"
+    );
+    let output = tmf(&["analyze", "--layout", "cube8", "--json", "/missing/a.json"]);
+    assert_error(&output, &["/missing"]);
+    let output = tmf(&["analyze", "--layout", "cube8", "--u-max", "1e300"]);
+    assert_error(&output, &["u_max"]);
+    let output = tmf(&["analyze", "--layout", "cube8", "--plot-step", "1e-300"]);
+    assert_error(&output, &["--plot-step"]);
+    let output = tmf(&["analyze", "--layout", "/tmp"]);
+    assert_error(&output, &["/tmp", "is a directory"]);
+    // A small sweep prints no negative zeros.
+    let output = tmf(&[
+        "sweep",
+        "--samples",
+        "3",
+        "--methods",
+        "lp",
+        "--f-ctrl",
+        "3.3333333333333335",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let tables = String::from_utf8_lossy(&output.stdout);
+    let negative_zero = tables
+        .split('|')
+        .map(str::trim)
+        .any(|cell| cell.starts_with('-') && cell.parse::<f64>() == Ok(0.0));
+    assert!(!negative_zero, "{tables}");
+}
+
+#[test]
+fn control_characters_in_names_are_refused_naming_the_thruster() {
+    let layout = r#"{"name":"pair","axes":["Fx"],"thrusters":[
+        {"name":"T1","column":[1,0,0,0,0,0]},{"name":"T\u00012","column":[-1,0,0,0,0,0]}]}"#;
+    let path = write("control.json", layout.as_bytes());
+    let fmu = scratch("control.fmu");
+    let output = tmf(&["fmu", "--layout", s(&path), "--output", s(&fmu)]);
+    assert_error(&output, &["thruster", "T\\u{1}2", "U+0001"]);
+    assert!(!fmu.exists());
+}
