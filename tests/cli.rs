@@ -163,10 +163,14 @@ fn centre_of_mass_columns_move_the_torque_reference_per_row() {
     for (row, c) in rows.iter().zip(centres) {
         assert_eq!(row[0], "ok");
         let ubar: Vec<f64> = row[25..49].iter().map(|v| v.parse().unwrap()).collect();
-        for axis in 0..6 {
-            let delivered: f64 = (0..24).map(|i| column(i, c)[axis] * ubar[i]).sum();
+        for (axis, commanded) in command.iter().enumerate() {
+            let delivered: f64 = ubar
+                .iter()
+                .enumerate()
+                .map(|(i, u)| column(i, c)[axis] * u)
+                .sum();
             assert!(
-                (delivered - command[axis]).abs() < 1e-6,
+                (delivered - commanded).abs() < 1e-6,
                 "axis {axis} about {c:?}: {delivered}"
             );
         }
