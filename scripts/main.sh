@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# The main job on the built-in default configuration: builds the FMU for the reference layout
-# ref24, runs the section 5.3-style 6-DoF station keeping through fmpy (MILP2 + PWM, 3.33 Hz /
-# 333.3 Hz), prints a summary and writes PNG figures to out/demo/.
+# The main job on the built-in default configuration: builds the release FMU for the reference
+# layout ref24, runs the section 5.3-style 6-DoF station keeping through fmpy (MILP2 + PWM,
+# 3.33 Hz / 333.3 Hz), prints a summary and writes PNG figures to out/demo/. The release profile
+# matters: the summary reports allocation times, which a debug build inflates several times.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-cargo build --quiet
+cargo build --release --quiet
 mkdir -p out
-target/debug/tmf fmu --layout ref24 --output out/tmf_ref24.fmu
+target/release/tmf fmu --layout ref24 --library target/release/libtmf.so --output out/tmf_ref24.fmu
 PYTHONPATH=python .venv/bin/python -m tmf_sim.demo --fmu out/tmf_ref24.fmu --out out/demo "$@"
