@@ -77,6 +77,9 @@ def test_model_description_interface(fmu_path):
         assert variables[f"thruster[{i}].assigned"].unit == "N"
         assert variables[f"thruster[{i}].impulse"].unit == "N.s"
     assert "thruster[25].on" not in variables
+    for name in ["com_x", "com_y", "com_z"]:  # issue 11: the centre of mass at run time
+        assert variables[name].causality == "input" and variables[name].unit == "m"
+        assert variables[name].variability == "continuous" and float(variables[name].start) == 0
     assert variables["fuel"].unit == "N.s"
     for name in ["n_on", "valve_openings", "status"]:
         assert variables[name].type == "Integer"
@@ -153,3 +156,30 @@ def test_cli_names_a_missing_library_and_a_bad_layout(tmf_built, tmp_path):
     )
     assert bad.returncode != 0 and "no_such_layout" in bad.stderr
     assert LIBRARY.exists()
+
+
+def test_names_with_xml_characters_are_escaped_and_control_characters_refused(tmf_built, tmp_path):
+    """Issue 9 item 9: thruster and layout names go into modelDescription.xml. `<`, `&` and
+    quotes are escaped (fmpy validates and reads them back); a control character (U+0001) is
+    refused by `tmf fmu`, naming the thruster, instead of producing an FMU fmpy cannot parse."""
+    data = json.loads((ROOT / "layouts" / "line2.json").read_text())
+    data["name"] = 'pair <&> "q" \'a\''
+    data["thrusters"][0]["name"] = 'T1 <&"\'>'
+    good = tmp_path / "xml.json"
+    good.write_text(json.dumps(data))
+    path = build_fmu(str(good), tmp_path / "xml.fmu")
+    assert validate_fmu(str(path)) == []
+    md = fmpy.read_model_description(str(path), validate=True)
+    assert data["name"] in md.description
+    descriptions = {v.name: v.description for v in md.modelVariables}
+    assert descriptions["thruster[1].available"].startswith(data["thrusters"][0]["name"])
+    data["thrusters"][1]["name"] = "T\u00012"
+    bad = tmp_path / "control.json"
+    bad.write_text(json.dumps(data))
+    result = subprocess.run(
+        [str(TMF), "fmu", "--layout", str(bad), "--output", str(tmp_path / "control.fmu")],
+        capture_output=True, text=True,
+    )
+    assert result.returncode == 1, result.stderr
+    assert "thruster 'T\\u{1}2'" in result.stderr and "U+0001" in result.stderr, result.stderr
+    assert not (tmp_path / "control.fmu").exists()

@@ -79,7 +79,11 @@ def test_non_finite_input_switches_all_thrusters_off_for_that_interval(new_fmu, 
         ({"k1": -1.0}, "k1 = -1"),
         ({"r_min": 1.5}, "r_min = 1.5"),
         ({"u_cut": 20.0}, "u_cut = 20"),
-        ({"qp_w_Tz": 0.0}, "qp_weights = 0"),
+        ({"qp_w_Tz": 0.0}, "qp_w_Tz) = 0"),
+        ({"f_ctrl": 1e-300}, "f_ctrl = 1e-300"),  # issue 9 item 5: no "capacity overflow"
+        ({"f_pwm": 1e308}, "f_pwm = 1e308"),
+        ({"u_max": 1e300}, "u_max = 1e300"),
+        ({"f_ctrl": 1.0, "f_pwm": 1e9}, "slot-plan cells"),  # item 4: no 192 GB allocation
     ],
 )
 def test_invalid_parameters_fail_exit_initialization_naming_them(new_fmu, parameters, named):
@@ -100,6 +104,42 @@ def test_invalid_parameters_fail_exit_initialization_naming_them(new_fmu, parame
     fmu.slave.reset()
     fmu.initialize(allocator="pinv")
     assert fmu.step(H) == 0
+
+
+EXTREMES = [math.nan, math.inf, -math.inf, 0.0, -1.0, 5e-324, 1e-300, 1e-7, 1e7, 1e12, 1e308]
+
+
+def test_every_real_parameter_at_extreme_values_is_used_or_refused_by_name(fmu_dir, capfd):
+    """Issue 9 items 4-5: each Real parameter at each extreme value either initializes (and
+    steps) or fails fmi2ExitInitializationMode with a message naming it; nothing panics (a
+    panic caught at the ABI would print to the host's stderr)."""
+    probe = Fmu(fmu_dir)
+    parameters = [name for name, v in probe.variables.items()
+                  if v.causality == "parameter" and v.type == "Real"]
+    assert {"u_max", "t_mib", "f_ctrl", "f_pwm", "qp_w_Fx", "r_min"} <= set(parameters)
+    fmu = Fmu(fmu_dir).instantiate()
+    for name in parameters:
+        for value in EXTREMES:
+            fmu.slave.reset()
+            fmu.slave.setupExperiment(startTime=0.0)
+            fmu.slave.enterInitializationMode()
+            fmu.set("allocator", "lp")
+            fmu.set(name, value)
+            try:
+                fmu.slave.exitInitializationMode()
+            except FMICallException:
+                message = fmu.errors()[-1]
+                frequencies = name in ("f_ctrl", "f_pwm", "t_mib") and (
+                    "f_ctrl" in message or "f_pwm" in message)
+                assert f"{name} = " in message or f"{name}) = " in message or frequencies, (
+                    name, value, message)
+                continue
+            fmu.time = 0.0
+            fmu.set_wrench(WRENCH)
+            fmu.step(0.01)
+    fmu.free()
+    captured = capfd.readouterr()
+    assert "panicked" not in captured.err and "overflow" not in captured.err, captured.err
 
 
 def test_enumeration_values_outside_the_items_are_rejected_when_set(new_fmu):

@@ -288,3 +288,58 @@ def test_fmpy_simulate_fmu_as_a_user_runs_it(fmu_path):
     assert np.array_equal(result["n_on"], on.sum(axis=1))
     assert result["fuel"][-1] > 0 and np.all(np.diff(result["fuel"]) >= 0)
     assert set(result["status"]) <= {0, 1, 2}
+
+
+def run_from_start(fmu_dir, start, clock, intervals=20):
+    """`intervals` control intervals of 100 one-slot steps from `start`, the master computing its
+    points as `start + k h` or `t += h`; interval j's wrench is set at the step the master takes
+    to be tick j. Returns per interval the assignments and the impulses at its end."""
+    from fmu_support import Fmu
+
+    fmu = Fmu(fmu_dir).instantiate().initialize(start_time=start, allocator="pinv")
+    h = 1.0 / F_PWM
+    do_step = fmu.slave._functions["fmi2DoStep"]
+    commands = random_wrenches(intervals, seed=SEED + 3)
+    t = start
+    assigned, impulses = [], []
+    for k in range(intervals * N_DISC):
+        if k % N_DISC == 0:
+            fmu.set_wrench(commands[k // N_DISC])
+        current = start + k * h if clock == "start + k h" else t
+        assert do_step(fmu.slave.component, current, h, 1) == 0, (start, clock, k)
+        t = current + h
+        if k % N_DISC == 0:
+            assigned.append(fmu.thrusters("assigned"))
+        if (k + 1) % N_DISC == 0:
+            impulses.append(fmu.thrusters("impulse"))
+    fmu.free()
+    return assigned, impulses
+
+
+@pytest.mark.parametrize("clock", ["start + k h", "t += h"])
+@pytest.mark.parametrize("start", [1e7, 1e8])
+def test_every_tick_uses_its_own_command_at_large_start_times(fmu_dir, start, clock):
+    """Issue 9 item 6: at startTime = 1e8 an ulp of t is 5e-6 slots; every one of 20 ticks must
+    still sample the wrench set for it, so assignments and impulses equal those of the same
+    run started at t = 0 bit for bit."""
+    reference = run_from_start(fmu_dir, 0.0, "start + k h")
+    assert run_from_start(fmu_dir, start, clock) == reference
+
+
+def test_a_communication_point_that_skips_time_is_an_error(fmu_dir):
+    """Issue 9 item 7: after DoStep(1e9, 0.3), DoStep(1e9 + 1.2, 0.3) skips 0.9 s; it fails with
+    a message naming both times (it was accepted, simulating 1.2 s more)."""
+    from fmpy.fmi1 import FMICallException
+
+    from fmu_support import Fmu
+
+    fmu = Fmu(fmu_dir).instantiate().initialize(start_time=1e9, allocator="pinv")
+    fmu.set_wrench([5.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    fmu.do_step(1e9, 0.3)
+    fuel = fmu.get("fuel")
+    with pytest.raises(FMICallException):
+        fmu.do_step(1e9 + 1.2, 0.3)
+    message = fmu.errors()[-1]
+    assert "1000000001.2" in message and "1000000000.3" in message, message
+    assert fmu.get("fuel") == fuel, "nothing was simulated"
+    fmu.free()
