@@ -483,6 +483,13 @@ impl Tmf {
         let s_step = current + step.step * self.f_pwm;
         let tolerance = time_rounding(step.end.abs() + step.start.abs()) * self.f_pwm
             + time_rounding(s_abs.abs().max(s_step.abs()));
+        if tolerance > MAX_SLOT_SNAP {
+            // Doubles this large no longer resolve a hundredth of a PWM slot.
+            return Err(TmfError::TimeOutOfRange {
+                t: step.end,
+                max: MAX_SLOT_SNAP / (2.0 * time_rounding(1.0) * self.f_pwm),
+            });
+        }
         let from_absolute = nearest_boundary(s_abs, tolerance)
             .filter(|boundary| (boundary - s_step).abs() <= MAX_SLOT_SNAP);
         let s = nearest_boundary(s_step, tolerance)

@@ -130,3 +130,31 @@ fn a_point_that_skips_time_is_an_error_naming_both_times() {
     // ... while 0.1 + 0.1 + 0.1 (one ulp above 0.3) is 0.3 as the master rounds it.
     model.do_step(0.1 + 0.1 + 0.1, 0.3).unwrap();
 }
+
+#[test]
+fn start_times_beyond_the_resolution_of_a_slot_are_refused() {
+    // Near 1e12 s an ulp is 1.2e-4 s: 4 % of a 3 ms slot. Refused at initialization, by name.
+    let mut model = TmfModel::new(&Layout::builtin("line2").unwrap()).unwrap();
+    model.setup_experiment(1e12).unwrap();
+    let message = model.exit_initialization().unwrap_err();
+    assert!(
+        message.contains("startTime") && message.contains("f_pwm"),
+        "{message}"
+    );
+    // 1e9 s (31 years) is fine, and so are its points (tested above).
+    let mut model = TmfModel::new(&Layout::builtin("line2").unwrap()).unwrap();
+    model.setup_experiment(1e9).unwrap();
+    model.exit_initialization().unwrap();
+    // The library clock refuses a time it cannot resolve instead of rounding it to slots.
+    let mut tmf = tmf::Tmf::new(
+        tmf::Geometry::load("line2").unwrap(),
+        tmf::TmfSettings::default(),
+    )
+    .unwrap();
+    let error = tmf.advance_to(1e12).unwrap_err();
+    assert!(
+        matches!(error, tmf::tmf::TmfError::TimeOutOfRange { .. }),
+        "{error}"
+    );
+    assert_eq!(tmf.time(), 0.0, "a refused step changes nothing");
+}

@@ -16,7 +16,7 @@ use super::variables::{Binding, Setting, VarType, Variable, VariableTable};
 use crate::config::Layout;
 use crate::geometry::{Geometry, Wrench};
 use crate::settings::TmfSettings;
-use crate::tmf::{time_rounding, MasterStep, Tmf, TmfState, MAX_CENTER_OF_MASS};
+use crate::tmf::{time_rounding, MasterStep, Tmf, TmfState, MAX_CENTER_OF_MASS, MAX_SLOT_SNAP};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
@@ -319,6 +319,15 @@ impl Model for TmfModel {
                 s.u_max, s.t_mib, s.f_ctrl, s.f_pwm, s.method, s.modulator
             )
         })?;
+        let resolution = time_rounding(2.0 * self.start_time.abs());
+        if resolution * s.f_pwm > MAX_SLOT_SNAP {
+            return Err(format!(
+                "startTime = {} s is too far from 0 for f_pwm = {} Hz: doubles near it resolve only {resolution:e} s, more than {MAX_SLOT_SNAP} of a PWM slot of {:e} s",
+                self.start_time,
+                s.f_pwm,
+                1.0 / s.f_pwm
+            ));
+        }
         self.tmf = Some(tmf);
         self.apply_inputs();
         self.last_time = self.start_time;
