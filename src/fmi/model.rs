@@ -1,7 +1,9 @@
 //! The TMF as an FMI co-simulation [`Model`]: parameters and inputs are stored as the variable
 //! table describes them; fmi2ExitInitializationMode builds the [`Tmf`] pipeline; fmi2DoStep
-//! advances it to `currentCommunicationPoint + h - t_start` (never a summed time), so the control
-//! ticks at `t_start + k / f_ctrl` and the PWM slots come from its integer counters.
+//! advances it by the master's step ([`MasterStep`]: `t_start`, `currentCommunicationPoint + h`
+//! and `h`), so the control ticks at `t_start + k / f_ctrl` and the PWM slots come from its
+//! integer counters. A communication point must continue the last one within the rounding of
+//! these times ([`time_rounding`]: a few ulps), else the step is refused naming both times.
 //!
 //! Inputs are zero-order held: a value set before a step is the one in effect at every control
 //! tick the step starts from or crosses. The centre of mass `com_x..com_z` is an input too
