@@ -457,40 +457,28 @@ impl VariableTable {
     fn add_command_inputs(&mut self) {
         for (axis, name) in WRENCH_AXES.iter().enumerate() {
             let kind = if axis < 3 { "force" } else { "torque" };
-            self.push(Variable {
-                name: (*name).to_string(),
-                value_reference: 0,
-                var_type: VarType::Real,
-                causality: Causality::Input,
-                variability: Variability::Continuous,
-                initial: None,
-                unit: Some(axis_unit(axis)),
-                description: format!(
-                    "Commanded {kind} {name}, body frame (sampled at control ticks)"
-                ),
-                start: Some(Start::Real(0.0)),
-                binding: Binding::Command(axis),
-            });
+            self.push(real_input(
+                name,
+                axis_unit(axis),
+                format!("Commanded {kind} {name}, body frame (sampled at control ticks)"),
+                0.0,
+                Binding::Command(axis),
+            ));
         }
     }
 
     fn add_center_of_mass_inputs(&mut self, center_of_mass: [f64; 3]) {
         for (axis, name) in CENTER_OF_MASS_NAMES.iter().enumerate() {
             let component = ["x", "y", "z"][axis];
-            self.push(Variable {
-                name: (*name).to_string(),
-                value_reference: 0,
-                var_type: VarType::Real,
-                causality: Causality::Input,
-                variability: Variability::Continuous,
-                initial: None,
-                unit: Some("m"),
-                description: format!(
+            self.push(real_input(
+                name,
+                "m",
+                format!(
                     "Centre of mass {component}, body frame: torques, allocation, applied and planned wrench are about it (taken at the next control tick)"
                 ),
-                start: Some(Start::Real(center_of_mass[axis])),
-                binding: Binding::CenterOfMass(axis),
-            });
+                center_of_mass[axis],
+                Binding::CenterOfMass(axis),
+            ));
         }
     }
 
@@ -615,6 +603,28 @@ fn axis_unit(axis: usize) -> &'static str {
         "N"
     } else {
         "N.m"
+    }
+}
+
+/// A continuous Real input (inputs have no `initial`, FMI 2.0 section 2.2.7).
+fn real_input(
+    name: &str,
+    unit: &'static str,
+    description: String,
+    start: f64,
+    binding: Binding,
+) -> Variable {
+    Variable {
+        name: name.to_string(),
+        value_reference: 0,
+        var_type: VarType::Real,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: None,
+        unit: Some(unit),
+        description,
+        start: Some(Start::Real(start)),
+        binding,
     }
 }
 
