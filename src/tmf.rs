@@ -43,9 +43,10 @@
 //! `(r_i - c) x d_i`, [`Geometry::set_center_of_mass`]) and hands it to the allocator
 //! ([`Allocator::update_geometry`]) before allocating.
 //!
-//! After [`Tmf::new`] nothing in [`Tmf::advance_to`] and [`Tmf::advance`] allocates memory,
-//! a moving centre of mass included (except with `qp`, whose solver still allocates in
-//! `update_geometry`).
+//! After [`Tmf::new`] nothing in [`Tmf::advance_to`] and [`Tmf::advance`] allocates memory.
+//! A moving centre of mass is allocation-free for the pseudoinverse family; the clarabel QP
+//! (`qp`, and the outside-envelope fallback of `lp*` and `milp*`) still allocates in
+//! `update_geometry` until its dense replacement lands.
 
 use crate::alloc::{self, AllocContext, AllocStatus, Allocation, Allocator};
 use crate::config::ConfigError;
