@@ -14,21 +14,51 @@ use thiserror::Error;
 /// Relative tolerance for `f_pwm / f_ctrl` to count as an integer.
 const INTEGER_RATIO_TOLERANCE: f64 = 1e-9;
 
+/// A number as messages show it: as Rust prints it for ordinary magnitudes, in scientific
+/// notation for very large or very small ones (`1e-300`, not 300 digits).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shown(pub f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&v.abs()) {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:e}")
+        }
+    }
+}
+
 /// An invalid setting, naming it and its value.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SettingsError {
-    #[error("{name} = {value} is invalid: {reason}")]
+    #[error("{name} = {} is invalid: {reason}", Shown(*value))]
     Invalid {
         name: &'static str,
         value: f64,
         reason: String,
     },
-    #[error("f_ctrl = {f_ctrl} Hz exceeds 1/t_mib = {max} Hz (eq. 2.48/2.51): a thruster could not stay open for t_mib within one control interval")]
+    #[error("f_ctrl = {} Hz exceeds 1/t_mib = {} Hz (eq. 2.48/2.51): a thruster could not stay open for t_mib within one control interval", Shown(*f_ctrl), Shown(*max))]
     ControlTooFast { f_ctrl: f64, max: f64 },
-    #[error("f_pwm = {f_pwm} Hz is below f_ctrl = {f_ctrl} Hz (eq. 2.52 needs f_pwm >= f_ctrl)")]
+    #[error("f_pwm = {} Hz is below f_ctrl = {} Hz (eq. 2.52 needs f_pwm >= f_ctrl)", Shown(*f_pwm), Shown(*f_ctrl))]
     PwmSlowerThanControl { f_pwm: f64, f_ctrl: f64 },
-    #[error("n_disc = f_pwm / f_ctrl = {ratio} is not an integer (eq. 2.52): choose f_pwm as a whole multiple of f_ctrl")]
+    #[error("n_disc = f_pwm / f_ctrl = {} is not an integer (eq. 2.52): choose f_pwm as a whole multiple of f_ctrl", Shown(*ratio))]
     NonIntegerSlots { ratio: f64 },
+    #[error("f_pwm = {} Hz and f_ctrl = {} Hz give n_disc = {} PWM slots per control interval, {} slot-plan cells for {n} thruster(s): more than the limit of {max} (MAX_PLAN_CELLS); lower f_pwm or raise f_ctrl", Shown(*f_pwm), Shown(*f_ctrl), Shown(*n_disc), Shown(*cells), max = MAX_PLAN_CELLS)]
+    PlanTooLarge {
+        f_pwm: f64,
+        f_ctrl: f64,
+        n_disc: f64,
+        n: usize,
+        cells: f64,
+    },
+    #[error("control axis {row} = ({}, {}, {}) (control_axes[{row},1], control_axes[{row},2], control_axes[{row},3]) is invalid: {reason}", axis[0], axis[1], axis[2])]
+    ControlAxis {
+        row: usize,
+        axis: [f64; 3],
+        reason: String,
+    },
     #[error("{method} needs antagonistic thruster pairs and layout '{layout}' has none for thruster '{thruster}'")]
     NoAntagonist {
         method: &'static str,
@@ -147,29 +177,36 @@ impl ThrForceMappingSettings {
         Ok(())
     }
 
-    /// 1 to 3 leading unit rows, mutually orthogonal, the rest exactly zero.
+    /// 1 to 3 leading unit rows, mutually orthogonal, the rest exactly zero. The error names the
+    /// offending element, or the row with its three elements (FMU names, [`CONTROL_AXIS_NAMES`]).
     fn validate_control_axes(&self) -> Result<(), SettingsError> {
-        let invalid = |value: f64, reason: String| SettingsError::Invalid {
-            name: "control_axes",
-            value,
+        let rows = &self.control_axes;
+        let invalid = |j: usize, reason: String| SettingsError::ControlAxis {
+            row: j + 1,
+            axis: rows[j],
             reason,
         };
-        let rows = &self.control_axes;
-        if let Some(v) = rows.iter().flatten().find(|v| !v.is_finite()) {
-            return Err(invalid(*v, "has a component that is not finite".into()));
+        for (j, row) in rows.iter().enumerate() {
+            if let Some(k) = row.iter().position(|v| !v.is_finite()) {
+                return Err(SettingsError::Invalid {
+                    name: CONTROL_AXIS_NAMES[j][k],
+                    value: row[k],
+                    reason: "a control-axis component must be finite".into(),
+                });
+            }
         }
         let n = self.n_control_axes();
         if n == 0 {
             return Err(invalid(
-                0.0,
-                "needs at least one non-zero axis (row 1 is zero)".into(),
+                0,
+                "needs at least one non-zero control axis (row 1 is zero)".into(),
             ));
         }
         if let Some(j) = (n..3).find(|&j| rows[j].iter().any(|v| *v != 0.0)) {
             return Err(invalid(
-                norm3(&rows[j]),
+                n,
                 format!(
-                    "axis {} follows a zero axis: give the used axes first, unused rows zero",
+                    "is zero but axis {} after it is not: give the used axes first, unused rows zero",
                     j + 1
                 ),
             ));
@@ -178,18 +215,18 @@ impl ThrForceMappingSettings {
             let norm = norm3(row);
             if (norm - 1.0).abs() > AXIS_TOLERANCE {
                 return Err(invalid(
-                    norm,
+                    j,
                     format!("axis {} has norm {norm}, it must be a unit vector", j + 1),
                 ));
             }
-            for (k, other) in rows.iter().enumerate().take(j) {
+            for (i, other) in rows.iter().enumerate().take(j) {
                 let dot = dot3(row, other);
                 if dot.abs() > AXIS_TOLERANCE {
                     return Err(invalid(
-                        dot,
+                        j,
                         format!(
                             "axes {} and {} are not orthogonal (dot product {dot})",
-                            k + 1,
+                            i + 1,
                             j + 1
                         ),
                     ));
@@ -199,6 +236,25 @@ impl ThrForceMappingSettings {
         Ok(())
     }
 }
+
+/// FMU names of the `control_axes` elements (row j = control axis j, column k = body axis k).
+pub const CONTROL_AXIS_NAMES: [[&str; 3]; 3] = [
+    [
+        "control_axes[1,1]",
+        "control_axes[1,2]",
+        "control_axes[1,3]",
+    ],
+    [
+        "control_axes[2,1]",
+        "control_axes[2,2]",
+        "control_axes[2,3]",
+    ],
+    [
+        "control_axes[3,1]",
+        "control_axes[3,2]",
+        "control_axes[3,3]",
+    ],
+];
 
 fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
@@ -289,13 +345,146 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), Setting
     }
 }
 
+/// The documented range of a scalar setting: `[min, max]`, either end possibly open.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    pub min: f64,
+    pub max: f64,
+    /// `min` itself is excluded.
+    pub min_open: bool,
+    /// `max` itself is excluded.
+    pub max_open: bool,
+}
+
+impl Range {
+    /// `[min, max]`.
+    pub const fn closed(min: f64, max: f64) -> Range {
+        Range {
+            min,
+            max,
+            min_open: false,
+            max_open: false,
+        }
+    }
+
+    /// `(min, max)`.
+    pub const fn open(min: f64, max: f64) -> Range {
+        Range {
+            min,
+            max,
+            min_open: true,
+            max_open: true,
+        }
+    }
+
+    /// True when `value` is a finite number inside the range.
+    pub fn contains(&self, value: f64) -> bool {
+        let above_min = if self.min_open {
+            value > self.min
+        } else {
+            value >= self.min
+        };
+        let below_max = if self.max_open {
+            value < self.max
+        } else {
+            value <= self.max
+        };
+        value.is_finite() && above_min && below_max
+    }
+
+    /// `Ok` inside the range, else an error naming the setting, its value and the range.
+    pub fn check(&self, name: &'static str, value: f64) -> Result<(), SettingsError> {
+        if self.contains(value) {
+            return Ok(());
+        }
+        Err(SettingsError::Invalid {
+            name,
+            value,
+            reason: format!("must be a finite number in {self}"),
+        })
+    }
+}
+
+impl std::fmt::Display for Range {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let open = if self.min_open { '(' } else { '[' };
+        let close = if self.max_open { ')' } else { ']' };
+        write!(f, "{open}{}, {}{close}", Shown(self.min), Shown(self.max))
+    }
+}
+
+/// Thrusts, cut-offs and tolerances [N, N m]: from a nano-newton thruster to far beyond any
+/// spacecraft. Outside, the squares and products the solvers form leave the range of doubles.
+pub const FORCE_RANGE: Range = Range::closed(1e-9, 1e9);
+/// Durations [s].
+pub const DURATION_RANGE: Range = Range::closed(1e-9, 1e6);
+/// Frequencies [Hz]: one tick per 11.6 days up to 1 THz (`n_disc` is limited separately, by
+/// [`MAX_PLAN_CELLS`]).
+pub const FREQUENCY_RANGE: Range = Range::closed(1e-6, 1e12);
+/// Cost weights and tolerances that may be zero.
+pub const WEIGHT_RANGE: Range = Range::closed(0.0, 1e9);
+/// Weights that must be positive.
+pub const POSITIVE_WEIGHT_RANGE: Range = Range::closed(1e-9, 1e9);
+/// Fractions strictly between 0 and 1.
+pub const FRACTION_RANGE: Range = Range::open(0.0, 1.0);
+
+/// Largest slot plan `n x n_disc` (thrusters times PWM slots per control interval) a TMF
+/// builds: 2^22 = 4,194,304 cells (32 MiB). The plan of an interval holds one level per slot and
+/// thruster, and the modulators and the slot clock walk it slot by slot, so both memory and the
+/// work per tick grow with `n_disc`; the thesis' finest setting (24 thrusters, 33.3 kHz PWM at
+/// 1.11 Hz) needs 720,000 cells. Larger settings are refused up front
+/// ([`SettingsError::PlanTooLarge`]) rather than letting an FMU abort its host on an allocation
+/// of many gigabytes (issue 9: `f_pwm = 1e9` at `f_ctrl = 1` asked for 192 GB).
+pub const MAX_PLAN_CELLS: u64 = 1 << 22;
+
+/// Names of the entries of `qp_weights` in messages (with the FMU parameter names).
+const QP_WEIGHT_NAMES: [&str; 6] = [
+    "qp_weights[0] (qp_w_Fx)",
+    "qp_weights[1] (qp_w_Fy)",
+    "qp_weights[2] (qp_w_Fz)",
+    "qp_weights[3] (qp_w_Tx)",
+    "qp_weights[4] (qp_w_Ty)",
+    "qp_weights[5] (qp_w_Tz)",
+];
+
 impl TmfSettings {
-    /// Checks every setting and their combinations; the error names the offending setting.
+    /// Every scalar setting with its name and documented range, the first thing
+    /// [`TmfSettings::validate`] checks. A new setting is one more line here.
+    pub fn scalar_ranges(&self) -> Vec<(&'static str, f64, Range)> {
+        let a = &self.alloc;
+        let m = &self.modulation;
+        let mut ranges = vec![
+            ("u_max", self.u_max, FORCE_RANGE),
+            ("t_mib", self.t_mib, DURATION_RANGE),
+            ("f_ctrl", self.f_ctrl, FREQUENCY_RANGE),
+            ("f_pwm", self.f_pwm, FREQUENCY_RANGE),
+            ("k1", a.k1, WEIGHT_RANGE),
+            ("k2", a.k2, WEIGHT_RANGE),
+            ("qp_k", a.qp_k, WEIGHT_RANGE),
+            ("milp_tol_force", a.milp_tol_force, WEIGHT_RANGE),
+            ("milp_tol_torque", a.milp_tol_torque, WEIGHT_RANGE),
+            ("c_num_fraction", a.c_num_fraction, FRACTION_RANGE),
+            ("u_cut", m.u_cut, WEIGHT_RANGE),
+            ("r_min", m.r_min, FRACTION_RANGE),
+        ];
+        ranges.extend(
+            QP_WEIGHT_NAMES
+                .iter()
+                .zip(a.qp_weights)
+                .map(|(&name, w)| (name, w, POSITIVE_WEIGHT_RANGE)),
+        );
+        ranges
+    }
+
+    /// Checks every setting against its documented range ([`TmfSettings::scalar_ranges`]),
+    /// then their combinations (eqs. 2.48-2.52) and the derived counts; the error names the
+    /// offending setting. Settings that pass are safe for every part of the crate (no overflow,
+    /// no unbounded memory); [`TmfSettings::check_plan_size`] adds the limit that depends on the
+    /// number of thrusters.
     pub fn validate(&self) -> Result<(), SettingsError> {
-        positive("u_max", self.u_max)?;
-        positive("t_mib", self.t_mib)?;
-        positive("f_ctrl", self.f_ctrl)?;
-        positive("f_pwm", self.f_pwm)?;
+        for (name, value, range) in self.scalar_ranges() {
+            range.check(name, value)?;
+        }
         let max = 1.0 / self.t_mib;
         if self.f_ctrl > max * (1.0 + INTEGER_RATIO_TOLERANCE) {
             return Err(SettingsError::ControlTooFast {
@@ -313,25 +502,8 @@ impl TmfSettings {
         if (ratio - ratio.round()).abs() > INTEGER_RATIO_TOLERANCE * ratio {
             return Err(SettingsError::NonIntegerSlots { ratio });
         }
-        let a = &self.alloc;
-        non_negative("k1", a.k1)?;
-        non_negative("k2", a.k2)?;
-        non_negative("qp_k", a.qp_k)?;
-        for w in a.qp_weights {
-            positive("qp_weights", w)?;
-        }
-        non_negative("milp_tol_force", a.milp_tol_force)?;
-        non_negative("milp_tol_torque", a.milp_tol_torque)?;
-        positive("c_num_fraction", a.c_num_fraction)?;
-        if a.c_num_fraction >= 1.0 {
-            return Err(SettingsError::Invalid {
-                name: "c_num_fraction",
-                value: a.c_num_fraction,
-                reason: "must be < 1 (eq. 2.23: c_num < u_dead)".into(),
-            });
-        }
-        a.thr_force_mapping.validate()?;
-        non_negative("u_cut", self.modulation.u_cut)?;
+        self.alloc.thr_force_mapping.validate()?;
+        self.check_plan_size(1)?;
         if self.modulation.u_cut >= self.u_max {
             return Err(SettingsError::Invalid {
                 name: "u_cut",
@@ -339,15 +511,23 @@ impl TmfSettings {
                 reason: format!("must be below u_max = {}", self.u_max),
             });
         }
-        let r_min = self.modulation.r_min;
-        if !(r_min.is_finite() && r_min > 0.0 && r_min < 1.0) {
-            return Err(SettingsError::Invalid {
-                name: "r_min",
-                value: r_min,
-                reason: "must lie in (0, 1) (fraction of u_max, eq. 2.64)".into(),
-            });
-        }
         Ok(())
+    }
+
+    /// Refuses a slot plan of more than [`MAX_PLAN_CELLS`] cells for `n` thrusters.
+    pub fn check_plan_size(&self, n: usize) -> Result<(), SettingsError> {
+        let n_disc = (self.f_pwm / self.f_ctrl).round();
+        let cells = n_disc * n.max(1) as f64;
+        if n_disc.is_finite() && cells <= MAX_PLAN_CELLS as f64 {
+            return Ok(());
+        }
+        Err(SettingsError::PlanTooLarge {
+            f_pwm: self.f_pwm,
+            f_ctrl: self.f_ctrl,
+            n_disc,
+            n,
+            cells,
+        })
     }
 
     /// `n_disc = f_pwm / f_ctrl` (eq. 2.52), rounded to the integer it must be.
@@ -464,24 +644,30 @@ mod tests {
             control_axes: rows,
             ..Default::default()
         };
+        let axis_error = |t: ThrForceMappingSettings, row: usize| {
+            let mut s = TmfSettings::default();
+            s.alloc.thr_force_mapping = t;
+            let e = s.validate().unwrap_err();
+            assert!(
+                matches!(&e, SettingsError::ControlAxis { row: r, .. } if *r == row),
+                "{e}"
+            );
+            let e = e.to_string();
+            assert!(e.contains(&format!("control_axes[{row},1]")), "{e}");
+            e
+        };
         let zero = [0.0; 3];
-        let e = named(with_axes([zero; 3]), "control_axes");
+        let e = axis_error(with_axes([zero; 3]), 1);
         assert!(e.contains("at least one"), "{e}");
-        let e = named(with_axes([[2.0, 0.0, 0.0], zero, zero]), "control_axes");
+        let e = axis_error(with_axes([[2.0, 0.0, 0.0], zero, zero]), 1);
         assert!(e.contains("axis 1") && e.contains("unit"), "{e}");
-        let e = named(
-            with_axes([[1.0, 0.0, 0.0], [0.6, 0.8, 0.0], zero]),
-            "control_axes",
-        );
+        let e = axis_error(with_axes([[1.0, 0.0, 0.0], [0.6, 0.8, 0.0], zero]), 2);
         assert!(e.contains("not orthogonal"), "{e}");
-        let e = named(
-            with_axes([[1.0, 0.0, 0.0], zero, [0.0, 0.0, 1.0]]),
-            "control_axes",
-        );
-        assert!(e.contains("axis 3 follows a zero axis"), "{e}");
+        let e = axis_error(with_axes([[1.0, 0.0, 0.0], zero, [0.0, 0.0, 1.0]]), 2);
+        assert!(e.contains("axis 3 after it is not"), "{e}");
         named(
             with_axes([[f64::NAN, 0.0, 0.0], zero, zero]),
-            "control_axes",
+            "control_axes[1,1]",
         );
         for sign in [0, 2, -2] {
             let t = ThrForceMappingSettings {

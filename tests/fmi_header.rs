@@ -252,7 +252,7 @@ fn fmi3_exports_compile_against_the_official_header_and_run() {
     let md =
         model_description::for_export(&layout, FmiVersion::Fmi3, ExportOptions::default()).unwrap();
     let names: Vec<String> = layout.thrusters.iter().map(|t| t.name.clone()).collect();
-    let table = VariableTable::build(&names, FmiVersion::Fmi3, ExportOptions::default());
+    let table = VariableTable::build(&names, [0.0; 3], FmiVersion::Fmi3, ExportOptions::default());
     let vr = |name: &str| table.by_name(name).unwrap().value_reference.to_string();
     let program = compile_check(&work, "fmi3_abi_check");
     let args = [

@@ -1,7 +1,8 @@
 //! The per-step hot path of the FMU allocates no memory once initialized, counted with a
 //! counting global allocator on this test's thread: fmi2SetReal, fmi2DoStep,
-//! fmi2GetReal/Boolean/Integer through the generic FMI layer, and the exported fmi3SetFloat64,
-//! fmi3DoStep (with early return at valve edges) and fmi3GetFloat64/Boolean/Int32 on arrays.
+//! fmi2GetReal/Boolean/Integer through the generic FMI layer (a moving centre of mass
+//! included), and the exported fmi3SetFloat64, fmi3DoStep (with early return at valve edges)
+//! and fmi3GetFloat64/Boolean/Int32 on arrays.
 
 use std::alloc::{GlobalAlloc, Layout as AllocLayout, System};
 use std::cell::Cell;
@@ -56,6 +57,7 @@ fn stepping_and_reading_outputs_allocates_nothing() {
     let table = model.table().clone();
     let vr = |name: &str| table.by_name(name).unwrap().value_reference;
     let wrench_vrs: Vec<u32> = ["Fx", "Fy", "Fz", "Tx", "Ty", "Tz"].map(vr).to_vec();
+    let com_vrs: Vec<u32> = ["com_x", "com_y", "com_z"].map(vr).to_vec();
     let real_outputs: Vec<u32> = (1..=24)
         .flat_map(|i| {
             [
@@ -101,6 +103,20 @@ fn stepping_and_reading_outputs_allocates_nothing() {
             assert_eq!(
                 fmu.set_values("fmi2SetReal", &wrench_vrs, &wrench, |m, r, k, v, init| m
                     .set(r, k, Access::Float64, v, init)),
+                Status::Ok
+            );
+            // The centre of mass moves every 70 steps (taken at the next tick, pinv refreshes
+            // B+ in place).
+            let phase = (k / 70) as f64;
+            let com = [0.02 * phase.sin(), -0.01 * phase.cos(), 0.005 * phase];
+            assert_eq!(
+                fmu.set_values("fmi2SetReal", &com_vrs, &com, |m, r, k, v, init| m.set(
+                    r,
+                    k,
+                    Access::Float64,
+                    v,
+                    init
+                )),
                 Status::Ok
             );
             assert_eq!(fmu.do_step("fmi2DoStep", k as f64 * h, h).0, Status::Ok);

@@ -1,11 +1,17 @@
 //! The TMF as an FMI co-simulation [`Model`] of either version: parameters and inputs are stored
 //! as the variable table describes them; ExitInitializationMode builds the [`Tmf`] pipeline;
-//! DoStep advances it to `currentCommunicationPoint + h - t_start` (never a summed time), so the
-//! control ticks at `t_start + k / f_ctrl` and the PWM slots come from its integer counters.
+//! DoStep advances it by the master's step ([`MasterStep`]: `t_start`,
+//! `currentCommunicationPoint + h` and `h`), so the control ticks at `t_start + k / f_ctrl` and
+//! the PWM slots come from its integer counters. A communication point must continue the last
+//! one within the rounding of these times ([`time_rounding`]: a few ulps), else the step is
+//! refused naming both times.
 //!
 //! Inputs are zero-order held: a value set before a step is the one in effect at every control
-//! tick the step starts from or crosses. A NaN or infinite command at a tick switches all
-//! thrusters off for that interval (status 3) and turns the step's status into a Warning.
+//! tick the step starts from or crosses. The centre of mass `com_x..com_z` is an input too
+//! (start: the layout's `center_of_mass`); a non-finite value, or one beyond
+//! [`MAX_CENTER_OF_MASS`], is refused by the setter with an Error naming it, and the previous
+//! value stays in effect. A NaN or infinite command at a tick switches all thrusters off for
+//! that interval (status 3) and turns the step's status into a Warning.
 //!
 //! With early return allowed (FMI 3), a step stops at the first valve edge it would cross
 //! ([`Tmf::next_valve_edge`]; an edge on a control tick is found by processing the tick,
@@ -18,7 +24,9 @@ use super::{ExportOptions, FmiVersion};
 use crate::config::Layout;
 use crate::geometry::{Geometry, Wrench};
 use crate::settings::TmfSettings;
-use crate::tmf::{StepReport, Tmf, TmfState};
+use crate::tmf::{
+    time_rounding, MasterStep, StepReport, Tmf, TmfState, MAX_CENTER_OF_MASS, MAX_SLOT_SNAP,
+};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
@@ -29,13 +37,6 @@ pub const LAYOUT_RESOURCE: &str = "layout.json";
 /// Name of the export options file inside `resources/` ([`ExportOptions`] as JSON; an FMU
 /// without it has the default options).
 pub const OPTIONS_RESOURCE: &str = "interface.json";
-
-/// Relative tolerance on communication points: importers that compute them as `t += h` drift by
-/// up to an ulp per step (2e-5 slots after one hour of 3 ms steps, measured in
-/// `tests/python/test_fmu_timing.py`). Within it, a point continues the last one and a point
-/// next to a slot boundary is that boundary.
-const TIME_TOLERANCE: f64 = 1e-9;
-
 /// Why a model could not be created.
 #[derive(Debug, Error)]
 pub enum ModelError {
@@ -62,6 +63,8 @@ pub struct TmfModel {
     settings: TmfSettings,
     command: Wrench,
     available: Vec<bool>,
+    /// The centre of mass as last set (body frame, m).
+    center_of_mass: [f64; 3],
     tmf: Option<Tmf>,
     start_time: f64,
     /// The master's time at the end of the last successful step (`t + h` as it passed them).
@@ -75,6 +78,7 @@ pub struct TmfModelState {
     settings: Vec<u64>,
     command: Vec<u64>,
     available: Vec<bool>,
+    center_of_mass: Vec<u64>,
     start_time: u64,
     last_time: u64,
     tmf: Option<TmfState>,
@@ -93,9 +97,15 @@ impl TmfModel {
         options: ExportOptions,
     ) -> Result<TmfModel, crate::config::ConfigError> {
         let geometry = Geometry::from_layout(layout)?;
-        let table = VariableTable::build(&geometry.thruster_names, version, options);
+        let table = VariableTable::build(
+            &geometry.thruster_names,
+            geometry.center_of_mass(),
+            version,
+            options,
+        );
         let description = model_description::generate(layout, &table);
         let n = geometry.n_thrusters();
+        let center_of_mass = geometry.center_of_mass();
         Ok(TmfModel {
             description,
             table,
@@ -103,6 +113,7 @@ impl TmfModel {
             settings: TmfSettings::default(),
             command: Wrench::zeros(),
             available: vec![true; n],
+            center_of_mass,
             tmf: None,
             start_time: 0.0,
             last_time: 0.0,
@@ -200,6 +211,7 @@ impl TmfModel {
             )),
             Binding::Setting(_)
             | Binding::Command(_)
+            | Binding::CenterOfMass(_)
             | Binding::NThrusters
             | Binding::Thruster {
                 quantity: ThrusterQuantity::Available,
@@ -263,7 +275,11 @@ impl TmfModel {
             Binding::ValveOpenings => (o.valve_openings as f64).min(f64::from(i32::MAX)),
             Binding::Status => f64::from(o.status as i32),
             Binding::SolveTime => o.solve_time_us,
-            Binding::Setting(_) | Binding::Command(_) | Binding::NThrusters | Binding::Time => 0.0,
+            Binding::Setting(_)
+            | Binding::Command(_)
+            | Binding::CenterOfMass(_)
+            | Binding::NThrusters
+            | Binding::Time => 0.0,
         }
     }
 
@@ -277,6 +293,7 @@ impl TmfModel {
             } => f64::from(u8::from(self.available[i])),
             Binding::NThrusters => self.available.len() as f64,
             Binding::Time => self.last_time,
+            Binding::CenterOfMass(axis) => self.center_of_mass[axis],
             other => self.output_value(other),
         }
     }
@@ -287,7 +304,32 @@ impl TmfModel {
             for (i, &available) in self.available.iter().enumerate() {
                 tmf.set_available(i, available);
             }
+            // Every component was checked when it was set.
+            let _ = tmf.set_center_of_mass(self.center_of_mass);
         }
+    }
+
+    /// Stores one centre-of-mass component; a non-finite or far-off value is refused by name.
+    fn set_center_of_mass(&mut self, vr: u32, axis: usize, value: f64) -> Result<(), AccessError> {
+        if !(value.is_finite() && value.abs() <= MAX_CENTER_OF_MASS) {
+            let name = self
+                .variable(vr)
+                .map_or_else(|_| String::new(), |v| v.name.clone());
+            return Err(AccessError::InvalidValue {
+                name,
+                vr,
+                value: value.to_string(),
+                reason: format!(
+                    "the centre of mass must be finite and within {MAX_CENTER_OF_MASS} m of the body origin; the previous value {} m stays in effect",
+                    self.center_of_mass[axis]
+                ),
+            });
+        }
+        self.center_of_mass[axis] = value;
+        if let Some(tmf) = &mut self.tmf {
+            let _ = tmf.set_center_of_mass(self.center_of_mass);
+        }
+        Ok(())
     }
 
     /// Checks that a step continues where the last one ended.
@@ -302,10 +344,14 @@ impl TmfModel {
                 "communicationStepSize = {step_size} is invalid: it must be a finite number > 0"
             ));
         }
-        let tolerance = TIME_TOLERANCE * current_time.abs().max(1.0);
-        if (current_time - self.last_time).abs() > tolerance {
+        // The master computes its points as `start + k h` or `t += h`: both round by a few ulps
+        // of the times involved, and nothing else may separate two consecutive points.
+        let scale = current_time.abs().max(self.last_time.abs()) + self.start_time.abs();
+        let tolerance = time_rounding(scale);
+        let gap = current_time - self.last_time;
+        if gap.abs() > tolerance {
             return Err(format!(
-                "currentCommunicationPoint = {current_time} s does not continue the last communication point {} s",
+                "currentCommunicationPoint = {current_time} s does not continue the last communication point {} s: they differ by {gap:e} s, more than the rounding ({tolerance:e} s) of these times (a step was skipped or repeated)",
                 self.last_time
             ));
         }
@@ -337,6 +383,15 @@ impl Model for TmfModel {
                 s.u_max, s.t_mib, s.f_ctrl, s.f_pwm, s.method, s.modulator
             )
         })?;
+        let resolution = time_rounding(2.0 * self.start_time.abs());
+        if resolution * s.f_pwm > MAX_SLOT_SNAP {
+            return Err(format!(
+                "startTime = {} s is too far from 0 for f_pwm = {} Hz: doubles near it resolve only {resolution:e} s, more than {MAX_SLOT_SNAP} of a PWM slot of {:e} s",
+                self.start_time,
+                s.f_pwm,
+                1.0 / s.f_pwm
+            ));
+        }
         self.tmf = Some(tmf);
         self.apply_inputs();
         self.last_time = self.start_time;
@@ -354,12 +409,16 @@ impl Model for TmfModel {
             return Err("the TMF is not initialized".into());
         };
         let end = current_time + step_size;
-        // The pipeline snaps drifted communication points onto the slot grid itself.
-        let target = end - self.start_time;
+        let step = MasterStep {
+            start: self.start_time,
+            end,
+            step: step_size,
+        };
+        // The pipeline snaps communication points onto the slot grid within their rounding.
         let (report, early_edge) = if early_return_allowed {
-            advance_to_first_edge(tmf, target)?
+            advance_to_first_edge(tmf, step)?
         } else {
-            (tmf.advance_to(target).map_err(|e| e.to_string())?, None)
+            (tmf.advance(step).map_err(|e| e.to_string())?, None)
         };
         self.last_time = early_edge.map_or(end, |edge| self.start_time + edge);
         let warning = report.first_invalid_tick_time.map(|tick| {
@@ -384,6 +443,7 @@ impl Model for TmfModel {
         self.settings = TmfSettings::default();
         self.command = Wrench::zeros();
         self.available.fill(true);
+        self.center_of_mass = self.geometry.center_of_mass();
         self.tmf = None;
         self.start_time = 0.0;
         self.last_time = 0.0;
@@ -443,6 +503,7 @@ impl Model for TmfModel {
                     });
                 }
             }
+            Binding::CenterOfMass(axis) => self.set_center_of_mass(vr, axis, value)?,
             // `settable` returns only the bindings above.
             _ => {}
         }
@@ -457,6 +518,7 @@ impl Model for TmfModel {
                 .collect(),
             command: self.command.iter().map(|v| v.to_bits()).collect(),
             available: self.available.clone(),
+            center_of_mass: self.center_of_mass.iter().map(|v| v.to_bits()).collect(),
             start_time: self.start_time.to_bits(),
             last_time: self.last_time.to_bits(),
             tmf: self.tmf.as_ref().map(Tmf::save_state),
@@ -465,12 +527,25 @@ impl Model for TmfModel {
 
     fn restore_state(&mut self, state: &TmfModelState) -> Result<(), String> {
         let settings = self.settings_of(state)?;
-        if state.command.len() != 6 || state.available.len() != self.available.len() {
+        if state.command.len() != 6
+            || state.available.len() != self.available.len()
+            || state.center_of_mass.len() != 3
+        {
             return Err(format!(
-                "the state has {} wrench components and {} thrusters, this FMU has 6 and {}",
+                "the state has {} wrench components, {} centre-of-mass components and {} thrusters, this FMU has 6, 3 and {}",
                 state.command.len(),
+                state.center_of_mass.len(),
                 state.available.len(),
                 self.available.len()
+            ));
+        }
+        let center_of_mass = [0, 1, 2].map(|axis| f64::from_bits(state.center_of_mass[axis]));
+        if center_of_mass
+            .iter()
+            .any(|v| !(v.is_finite() && v.abs() <= MAX_CENTER_OF_MASS))
+        {
+            return Err(format!(
+                "the state's centre of mass {center_of_mass:?} is not finite or beyond {MAX_CENTER_OF_MASS} m"
             ));
         }
         match &state.tmf {
@@ -482,6 +557,7 @@ impl Model for TmfModel {
             *value = f64::from_bits(*bits);
         }
         self.available.copy_from_slice(&state.available);
+        self.center_of_mass = center_of_mass;
         self.start_time = f64::from_bits(state.start_time);
         self.last_time = f64::from_bits(state.last_time);
         Ok(())
@@ -525,29 +601,33 @@ impl TmfModel {
     }
 }
 
-/// Advances `tmf` towards `target` (seconds since the start) and stops at the first valve edge
-/// strictly inside the step; returns the merged report and the edge, if the step stopped there.
-/// Allocates nothing.
-fn advance_to_first_edge(tmf: &mut Tmf, target: f64) -> Result<(StepReport, Option<f64>), String> {
+/// Advances `tmf` by `step` and stops at the first valve edge strictly inside it; returns the
+/// merged report and the edge [s since the start], if the step stopped there. Allocates nothing.
+fn advance_to_first_edge(
+    tmf: &mut Tmf,
+    step: MasterStep,
+) -> Result<(StepReport, Option<f64>), String> {
     let mut report = StepReport::default();
-    // The tick at the step's start, if due, is processed as `advance_to` would; an edge there
-    // is not crossed by this step.
+    // The tick at the step's start, if due, is processed as `advance` would; an edge there is
+    // not crossed by this step.
     tmf.process_due_tick(&mut report);
+    let mut remaining = step;
     loop {
-        if let Some(edge) = tmf.next_valve_edge(target) {
+        if let Some(edge) = tmf.next_valve_edge(remaining) {
             merge(
                 &mut report,
                 tmf.advance_to(edge).map_err(|e| e.to_string())?,
             );
             return Ok((report, Some(edge)));
         }
-        let Some(tick) = tmf.next_tick_before(target) else {
+        let Some(tick) = tmf.next_tick_before(remaining) else {
             break;
         };
         merge(
             &mut report,
             tmf.advance_to(tick).map_err(|e| e.to_string())?,
         );
+        remaining.step = (step.end - step.start) - tick;
         match tmf.process_due_tick(&mut report) {
             Some(true) => return Ok((report, Some(tick))),
             Some(false) => {}
@@ -556,7 +636,7 @@ fn advance_to_first_edge(tmf: &mut Tmf, target: f64) -> Result<(StepReport, Opti
     }
     merge(
         &mut report,
-        tmf.advance_to(target).map_err(|e| e.to_string())?,
+        tmf.advance(remaining).map_err(|e| e.to_string())?,
     );
     Ok((report, None))
 }
@@ -665,6 +745,46 @@ mod tests {
         assert!(int32.contains("fmi3GetInt64/fmi3SetInt64"), "{int32}");
         model.set(allocator, 0, Access::Int64, 5.0, false).unwrap();
         assert_eq!(model.get(allocator, 0, Access::Int64).unwrap(), 5.0);
+    }
+
+    #[test]
+    fn the_centre_of_mass_is_an_input_refused_by_name_when_not_finite() {
+        let mut layout = Layout::builtin("ref24").unwrap();
+        layout.center_of_mass = Some([0.0, 0.1, 0.0]);
+        let mut model = TmfModel::new(&layout).unwrap();
+        let vr = |name: &str| model.table().by_name(name).unwrap().value_reference;
+        let (com_x, com_y) = (vr("com_x"), vr("com_y"));
+        assert_eq!(
+            model.get(com_y, 0, Access::Float64).unwrap(),
+            0.1,
+            "start: the layout's"
+        );
+        model.exit_initialization().unwrap();
+        model.set(com_x, 0, Access::Float64, 0.04, true).unwrap();
+        for bad in [f64::NAN, f64::INFINITY, 1e300] {
+            let message = model
+                .set(com_x, 0, Access::Float64, bad, true)
+                .unwrap_err()
+                .to_string();
+            assert!(message.contains("com_x"), "{message}");
+        }
+        assert_eq!(
+            model.get(com_x, 0, Access::Float64).unwrap(),
+            0.04,
+            "the last good value stays"
+        );
+        model.do_step(0.0, 0.3, false).unwrap();
+        assert_eq!(
+            model.tmf.as_ref().unwrap().center_of_mass(),
+            [0.04, 0.1, 0.0]
+        );
+        let state = model.save_state();
+        model.set(com_x, 0, Access::Float64, -0.02, true).unwrap();
+        model.restore_state(&state).unwrap();
+        assert_eq!(model.get(com_x, 0, Access::Float64).unwrap(), 0.04);
+        model.reset();
+        assert_eq!(model.get(com_x, 0, Access::Float64).unwrap(), 0.0);
+        assert_eq!(model.get(com_y, 0, Access::Float64).unwrap(), 0.1);
     }
 
     #[test]

@@ -54,7 +54,12 @@ pub fn for_export(
     options: ExportOptions,
 ) -> Result<ModelDescription, ConfigError> {
     let geometry = Geometry::from_layout(layout)?;
-    let table = VariableTable::build(&geometry.thruster_names, version, options);
+    let table = VariableTable::build(
+        &geometry.thruster_names,
+        geometry.center_of_mass(),
+        version,
+        options,
+    );
     Ok(generate(layout, &table))
 }
 
@@ -469,7 +474,7 @@ mod tests {
 
     fn description_of(layout: &Layout) -> ModelDescription {
         let names: Vec<String> = layout.thrusters.iter().map(|t| t.name.clone()).collect();
-        generate(layout, &VariableTable::new(&names))
+        generate(layout, &VariableTable::new(&names, [0.0; 3]))
     }
 
     #[test]
@@ -492,7 +497,7 @@ mod tests {
         assert_ne!(description_of(&moved).guid, base.guid);
 
         let names: Vec<String> = ref24.thrusters.iter().map(|t| t.name.clone()).collect();
-        let mut table = VariableTable::new(&names);
+        let mut table = VariableTable::new(&names, [0.0; 3]);
         assert_eq!(generate(&ref24, &table).guid, base.guid);
         table.variables_mut()[0].unit = Some("N.m");
         assert_ne!(generate(&ref24, &table).guid, base.guid);
@@ -541,6 +546,7 @@ mod tests {
         );
         let terminals = terminals_and_icons(&VariableTable::build(
             &["a".into(), "b".into()],
+            [0.0; 3],
             FmiVersion::Fmi3,
             ExportOptions::default(),
         ));

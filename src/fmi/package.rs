@@ -99,7 +99,12 @@ pub fn write_fmu_of(
         path: library.to_path_buf(),
         message: e.to_string(),
     })?;
-    let table = VariableTable::build(&geometry.thruster_names, version, options);
+    let table = VariableTable::build(
+        &geometry.thruster_names,
+        geometry.center_of_mass(),
+        version,
+        options,
+    );
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         (
             "modelDescription.xml".into(),

@@ -8,7 +8,8 @@
 //!    and tuning values of [`TmfSettings`], then the `thr_force_mapping` settings: the 3 x 3
 //!    `control_axes[j,k]`, `thr_force_sign`, `use_2nd_loop`, `ang_err_thresh`, `epsilon`),
 //!    causality `parameter`, variability `fixed`;
-//! 2. the commanded wrench `Fx .. Tz` (inputs, body frame);
+//! 2. the commanded wrench `Fx .. Tz` (inputs, body frame) and the centre of mass
+//!    `com_x, com_y, com_z` (inputs, body frame, start = the layout's `center_of_mass`);
 //! 3. the scalar outputs (`applied_*`, `planned_*`, `fuel`, `n_on`, `valve_openings`, `status`,
 //!    `solve_time_us`);
 //! 4. the per-thruster quantities ([`ThrusterQuantity`]: input `available`, outputs `on`,
@@ -26,6 +27,7 @@ use crate::alloc::Method;
 use crate::config::WRENCH_AXES;
 use crate::modulate::ModulatorKind;
 use crate::settings::TmfSettings;
+use crate::tmf::CENTER_OF_MASS_NAMES;
 
 /// FMI base type of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -596,6 +598,8 @@ pub enum Binding {
     Setting(Setting),
     /// Commanded wrench component 0..6 (body frame).
     Command(usize),
+    /// Centre-of-mass component 0..3 (body frame).
+    CenterOfMass(usize),
     /// A per-thruster quantity, starting at thruster `first` (element `k` of the variable is
     /// thruster `first + k`).
     Thruster {
@@ -671,7 +675,8 @@ impl Variable {
 }
 
 /// Unit definitions `(name, kg, m, s exponents, factor)` for every unit the table uses.
-pub const UNITS: [(&str, i32, i32, i32, f64); 7] = [
+pub const UNITS: [(&str, i32, i32, i32, f64); 8] = [
+    ("m", 0, 1, 0, 1.0),
     ("N", 1, 1, -2, 1.0),
     ("N.m", 1, 2, -2, 1.0),
     ("N.s", 1, 1, -1, 1.0),
@@ -691,14 +696,21 @@ pub struct VariableTable {
 
 impl VariableTable {
     /// The FMI 2 table with default options for `thruster_names.len()` thrusters (names only
-    /// go into descriptions).
-    pub fn new(thruster_names: &[String]) -> VariableTable {
-        VariableTable::build(thruster_names, FmiVersion::Fmi2, ExportOptions::default())
+    /// go into descriptions) whose layout has its centre of mass at `center_of_mass` (the start
+    /// of `com_x..com_z`).
+    pub fn new(thruster_names: &[String], center_of_mass: [f64; 3]) -> VariableTable {
+        VariableTable::build(
+            thruster_names,
+            center_of_mass,
+            FmiVersion::Fmi2,
+            ExportOptions::default(),
+        )
     }
 
     /// The table of the FMU of `version` with `options`.
     pub fn build(
         thruster_names: &[String],
+        center_of_mass: [f64; 3],
         version: FmiVersion,
         options: ExportOptions,
     ) -> VariableTable {
@@ -709,6 +721,7 @@ impl VariableTable {
         };
         table.add_parameters();
         table.add_command_inputs();
+        table.add_center_of_mass_inputs(center_of_mass);
         table.add_scalar_outputs();
         match version {
             FmiVersion::Fmi2 => {
@@ -802,14 +815,27 @@ impl VariableTable {
     fn add_command_inputs(&mut self) {
         for (axis, name) in WRENCH_AXES.iter().enumerate() {
             let kind = if axis < 3 { "force" } else { "torque" };
-            self.push(input(
-                (*name).to_string(),
-                VarType::Real,
-                Variability::Continuous,
-                Some(axis_unit(axis)),
+            self.push(real_input(
+                name,
+                axis_unit(axis),
                 format!("Commanded {kind} {name}, body frame (sampled at control ticks)"),
-                Start::Real(0.0),
+                0.0,
                 Binding::Command(axis),
+            ));
+        }
+    }
+
+    fn add_center_of_mass_inputs(&mut self, center_of_mass: [f64; 3]) {
+        for (axis, name) in CENTER_OF_MASS_NAMES.iter().enumerate() {
+            let component = ["x", "y", "z"][axis];
+            self.push(real_input(
+                name,
+                "m",
+                format!(
+                    "Centre of mass {component}, body frame: torques, allocation, applied and planned wrench are about it (taken at the next control tick)"
+                ),
+                center_of_mass[axis],
+                Binding::CenterOfMass(axis),
             ));
         }
     }
@@ -979,6 +1005,25 @@ fn input(
     }
 }
 
+/// A continuous Real input.
+fn real_input(
+    name: &str,
+    unit: &'static str,
+    description: String,
+    start: f64,
+    binding: Binding,
+) -> Variable {
+    input(
+        name.to_string(),
+        VarType::Real,
+        Variability::Continuous,
+        Some(unit),
+        description,
+        Start::Real(start),
+        binding,
+    )
+}
+
 fn axis_unit(axis: usize) -> &'static str {
     if axis < 3 {
         "N"
@@ -1021,7 +1066,7 @@ mod tests {
 
     #[test]
     fn value_references_are_table_positions_and_names_are_unique() {
-        let table = VariableTable::new(&names(24));
+        let table = VariableTable::new(&names(24), [0.0; 3]);
         let mut seen = std::collections::HashSet::new();
         for (index, v) in table.variables().iter().enumerate() {
             assert_eq!(v.value_reference as usize, index);
@@ -1033,10 +1078,10 @@ mod tests {
 
     #[test]
     fn one_block_of_five_variables_per_thruster() {
-        let small = VariableTable::new(&names(2)).variables().len();
-        let large = VariableTable::new(&names(24)).variables().len();
+        let small = VariableTable::new(&names(2), [0.0; 3]).variables().len();
+        let large = VariableTable::new(&names(24), [0.0; 3]).variables().len();
         assert_eq!(large - small, 22 * 5);
-        let table = VariableTable::new(&names(24));
+        let table = VariableTable::new(&names(24), [0.0; 3]);
         for suffix in ["available", "on", "thrust", "assigned", "impulse"] {
             assert!(table.by_name(&format!("thruster[24].{suffix}")).is_some());
         }
@@ -1044,8 +1089,13 @@ mod tests {
 
     #[test]
     fn fmi3_has_the_same_scalars_and_one_array_per_thruster_quantity() {
-        let fmi2 = VariableTable::new(&names(24));
-        let fmi3 = VariableTable::build(&names(24), FmiVersion::Fmi3, ExportOptions::default());
+        let fmi2 = VariableTable::new(&names(24), [0.0; 3]);
+        let fmi3 = VariableTable::build(
+            &names(24),
+            [0.0; 3],
+            FmiVersion::Fmi3,
+            ExportOptions::default(),
+        );
         let scalars: Vec<&Variable> = fmi2
             .variables()
             .iter()
@@ -1083,7 +1133,7 @@ mod tests {
             enumerations: EnumerationStyle::Integer,
         };
         for version in [FmiVersion::Fmi2, FmiVersion::Fmi3] {
-            let table = VariableTable::build(&names(2), version, options);
+            let table = VariableTable::build(&names(2), [0.0; 3], version, options);
             let allocator = table.by_name("allocator").unwrap();
             assert_eq!(allocator.var_type, VarType::Integer);
             assert_eq!(allocator.range, Some((1, Method::ALL.len() as i64)));
@@ -1099,7 +1149,7 @@ mod tests {
 
     #[test]
     fn start_values_are_the_documented_defaults() {
-        let table = VariableTable::new(&names(2));
+        let table = VariableTable::new(&names(2), [0.0; 3]);
         let start = |name: &str| table.by_name(name).unwrap().start;
         assert_eq!(start("u_max"), Some(Start::Real(10.0)));
         assert_eq!(start("t_mib"), Some(Start::Real(0.015)));
@@ -1110,6 +1160,14 @@ mod tests {
         // pwm is item 3 of ideal, bang_bang, pwm, pwpf, sigma_delta
         assert_eq!(start("modulator"), Some(Start::Integer(3)));
         assert_eq!(start("thruster[1].available"), Some(Start::Boolean(true)));
+        let table = VariableTable::new(&names(2), [0.1, -0.2, 0.3]);
+        let start = |name: &str| table.by_name(name).unwrap().start;
+        assert_eq!(start("com_x"), Some(Start::Real(0.1)));
+        assert_eq!(start("com_y"), Some(Start::Real(-0.2)));
+        assert_eq!(start("com_z"), Some(Start::Real(0.3)));
+        let com_y = table.by_name("com_y").unwrap();
+        assert_eq!(com_y.causality, Causality::Input);
+        assert_eq!(com_y.unit, Some("m"));
     }
 
     #[test]
