@@ -112,6 +112,7 @@ class FmuActuator:
         if not self.fmu_path.exists():
             raise FmuError(f"FMU '{self.fmu_path}' does not exist (build it with `tmf fmu`)")
         self.config = config
+        self.layout_data: dict | None = None  # the layout JSON shipped in resources/, if used
         self.unzip_dir, self.model_description = _extracted(self.fmu_path)
         self.variables = {v.name: v for v in self.model_description.modelVariables}
         self.layout = layout or self._layout_from_resources()
@@ -130,6 +131,7 @@ class FmuActuator:
         for path in candidates:
             data = json.loads(path.read_text())
             if isinstance(data, dict) and "thrusters" in data:
+                self.layout_data = data
                 return layout_from_dict(data)
         raise FmuError(f"FMU '{self.fmu_path}' ships no layout JSON in resources/; pass layout=")
 
@@ -171,18 +173,14 @@ class FmuActuator:
     # -- simulation ------------------------------------------------------------------------------
 
     def start(self, t_start: float = 0.0) -> None:
-        """Instantiates the FMU, applies the parameters and initialises at ``t_start``."""
-        from fmpy.fmi2 import FMU2Slave
-
-        md = self.model_description
-        self.close_instance()
-        self._fmu = FMU2Slave(
-            guid=md.guid,
-            unzipDirectory=self.unzip_dir,
-            modelIdentifier=md.coSimulation.modelIdentifier,
-            instanceName="tmf_sim",
-        )
-        self._fmu.instantiate()
+        """Applies the parameters and initialises at ``t_start``. The first call instantiates
+        the FMU; later calls terminate the run and ``fmi2Reset`` the same instance (fmpy's
+        pattern for parameter variations), so many runs share one instance."""
+        if self._fmu is None:
+            self._instantiate()
+        else:
+            self._fmu.terminate()
+            self._fmu.reset()
         self._fmu.setupExperiment(startTime=t_start)
         for name, value in self.config.parameters().items():
             self._set_parameter(name, value)
@@ -236,6 +234,18 @@ class FmuActuator:
             status=int(scalars.get("status", -1)),
             solve_time_us=float(scalars.get("solve_time_us", np.nan)),
         )
+
+    def _instantiate(self) -> None:
+        from fmpy.fmi2 import FMU2Slave
+
+        md = self.model_description
+        self._fmu = FMU2Slave(
+            guid=md.guid,
+            unzipDirectory=self.unzip_dir,
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName="tmf_sim",
+        )
+        self._fmu.instantiate()
 
     def close_instance(self) -> None:
         """Terminates and frees the current instance, if any."""

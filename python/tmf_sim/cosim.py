@@ -9,7 +9,8 @@ TMF plans each interval from the inputs in effect at ``t_k``. The master therefo
    configured master step (default ``1 / f_pwm``; a fixed step is laid on a global grid, a
    :class:`RandomStep` draws seeded step lengths), cut at the next tick;
 3. after each step maps the increment of the cumulative ``thruster[i].impulse`` outputs
-   through the body-frame ``B`` and lets the plant integrate that wrench impulse.
+   through the body-frame ``B`` and lets the plant integrate that wrench impulse (or hands the
+   increment to a ``thrusters`` model of the real thrusters, see :func:`run_closed_loop`).
 
 Because the plant integrates the delivered impulse, the closed loop does not depend on the
 master step beyond the plant's own integration error (see :mod:`tmf_sim.plants`).
@@ -213,11 +214,16 @@ def run_closed_loop(
     master_step=None,
     t_start: float = 0.0,
     meta: dict | None = None,
+    thrusters=None,
 ) -> Record:
     """Runs ``ceil(duration f_ctrl)`` control intervals and returns the :class:`Record`.
 
     ``master_step``: communication step [s] (default ``1 / f_pwm``) or a :class:`RandomStep`.
     The actuator is started at ``t_start``; the plant starts from its current state.
+    ``thrusters``: the thrusters that really act on the plant, an object with
+    ``wrench_impulse(increment, outputs, h)`` returning the body wrench impulse delivered in a
+    step from the TMF's per-thruster impulse increment and step outputs (see
+    :mod:`tmf_sim.uncertainty`); default: ideal thrusters of the actuator's own layout.
     """
     cfg = actuator.config
     schedule = _Schedule(master_step if master_step is not None else 1.0 / cfg.f_pwm, t_start)
@@ -237,7 +243,10 @@ def run_closed_loop(
             outputs = actuator.step(t, h)
             increment = outputs.impulse - previous_impulse
             previous_impulse = outputs.impulse
-            wrench_impulse = layout.b_body @ increment
+            if thrusters is None:
+                wrench_impulse = layout.b_body @ increment
+            else:
+                wrench_impulse = thrusters.wrench_impulse(increment, outputs, h)
             plant.apply_impulse(wrench_impulse, h)
             recorder.step(t_next, h, increment, wrench_impulse, outputs, plant, index == 0)
             t = t_next
