@@ -239,7 +239,7 @@ def connect(scheduler: str | None, workers: int, timeout: float):
 
     if scheduler is None:
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+                               dashboard_address=":0", silence_logs=logging.ERROR)
         return Client(cluster), cluster
     try:
         client = Client(scheduler, timeout=f"{timeout}s")
@@ -411,6 +411,10 @@ def main(argv=None) -> int:
     try:
         n_workers = len(client.scheduler_info()["workers"])
         results = execute(client, fmu, settings, progress=not args.no_progress)
+    except Exception as error:  # noqa: BLE001 - a lost worker or connection, reported plainly
+        print(f"error: the campaign failed on the cluster: {type(error).__name__}: {error}",
+              file=sys.stderr)
+        return 1
     finally:
         client.close()
         if cluster is not None:

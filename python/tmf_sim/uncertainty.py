@@ -34,6 +34,7 @@ import numpy as np
 
 from .cosim import Record, run_closed_loop
 from .layout import LayoutError, layout_from_dict
+from .layout import _direction as thruster_direction
 from .plants import RigidBody6DoF, RigidBodyState, _cross, quat_from_rotation_vector, quat_multiply
 from .plants import quat_to_matrix
 from .scenarios import HoldCase
@@ -207,14 +208,6 @@ def misaligned_direction(direction, d_azimuth: float, d_elevation: float) -> np.
     return math.cos(d_elevation) * turned + math.sin(d_elevation) * north
 
 
-def _direction_of(spec: dict) -> np.ndarray:
-    if "direction" in spec:
-        return np.asarray(spec["direction"], dtype=float)
-    chi, gamma = math.radians(spec["azimuth_deg"]), math.radians(spec["elevation_deg"])
-    return np.array([math.cos(chi) * math.cos(gamma), math.sin(chi) * math.cos(gamma),
-                     math.sin(gamma)])
-
-
 def true_layout_b(layout_data: dict, params: dict) -> np.ndarray:
     """Body-frame ``B`` (about the nominal centre of mass) of the misaligned thrusters."""
     data = copy.deepcopy(layout_data)
@@ -228,7 +221,7 @@ def true_layout_b(layout_data: dict, params: dict) -> np.ndarray:
         dr = np.array([params[f"p_{name}_d{a}"] for a in "xyz"])
         spec["position"] = list(np.asarray(spec["position"], dtype=float) + dr)
         spec["direction"] = list(misaligned_direction(
-            _direction_of(spec), params[f"p_{name}_daz"], params[f"p_{name}_del"]))
+            thruster_direction(spec), params[f"p_{name}_daz"], params[f"p_{name}_del"]))
         spec.pop("azimuth_deg", None)
         spec.pop("elevation_deg", None)
     if "p_frame_dx" in params:
