@@ -42,7 +42,15 @@ from pathlib import Path
 from .actuators import FmuActuator, FmuError, _enumeration_values
 from .layout import LayoutError
 from .scenarios import HoldCase
-from .uncertainty import NOT_APPLICABLE, SCENARIOS, SampleResult, Scenario, run_sample
+from .uncertainty import (
+    NOT_APPLICABLE,
+    SCENARIOS,
+    SampleResult,
+    Scenario,
+    TrueSystem,
+    run_sample,
+    sample_parameters,
+)
 
 DEFAULT_SCENARIOS = "0,1,2,5,6,7,8,11,12,13"
 
@@ -70,6 +78,7 @@ class Settings:
         return HoldCase(allocator=self.allocator, modulator=self.modulator, duration=self.t_end)
 
     def scenario(self, number: int) -> Scenario:
+        """The scenario of a number in ``scenarios``."""
         return SCENARIOS[number]
 
 
@@ -143,8 +152,8 @@ def check_fmu(path: str | Path, settings: Settings) -> bytes:
 
 
 def _check_layout_perturbable(actuator, settings: Settings) -> None:
-    from .uncertainty import sample_parameters, TrueSystem
-
+    """Builds sample 0's true system of every scenario (raw-column layouts cannot be
+    misaligned, for example)."""
     for number in settings.scenarios:
         scenario = settings.scenario(number)
         params = sample_parameters(scenario, actuator.layout.thruster_names, settings.seed, 0)

@@ -35,8 +35,14 @@ import numpy as np
 from .cosim import Record, run_closed_loop
 from .layout import LayoutError, layout_from_dict
 from .layout import _direction as thruster_direction
-from .plants import RigidBody6DoF, RigidBodyState, _cross, quat_from_rotation_vector, quat_multiply
-from .plants import quat_to_matrix
+from .plants import (
+    RigidBody6DoF,
+    RigidBodyState,
+    _cross,
+    quat_from_rotation_vector,
+    quat_multiply,
+    quat_to_matrix,
+)
 from .scenarios import HoldCase
 
 # ---------------------------------------------------------------------------------------------
@@ -244,6 +250,7 @@ class TrueSystem:
 
     @classmethod
     def build(cls, case: HoldCase, layout_data: dict, params: dict) -> "TrueSystem":
+        """The true body of ``params`` around the nominal ``case`` and layout."""
         mass_scale = 1.0 + params.get("p_mass_rel", 0.0)
         mass = case.mass * mass_scale
         axis_scale = np.sqrt(1.0 + np.array([params.get(f"p_inertia_rel_{a}", 0.0)
@@ -276,6 +283,7 @@ class Sensor:
         self.rng = rng
 
     def measure(self, state: RigidBodyState) -> RigidBodyState:
+        """The reference point's measured state from the true centre-of-mass state."""
         rotation = quat_to_matrix(state.quaternion)
         position = state.position - rotation @ self.com_offset
         velocity = state.velocity - rotation @ _cross(state.omega, self.com_offset)
@@ -338,6 +346,7 @@ class TrueThrusters:
         self.delivered = np.zeros(n)
 
     def wrench_impulse(self, increment: np.ndarray, outputs, h: float) -> np.ndarray:
+        """Body wrench impulse [N s, N m s] the true thrusters deliver in one step."""
         delivered = increment if self.errors is None else self._deliver(increment, outputs, h)
         self.delivered += delivered
         return self.b_body @ delivered
