@@ -370,8 +370,9 @@ def _arguments(argv):
     where.add_argument("--scheduler", default=None,
                        help="address of a running Dask scheduler, e.g. tcp://HOST:8786")
     parser.add_argument("--t-end", type=float, default=20.0, help="simulated time [s] (20)")
-    parser.add_argument("--t-conv", type=float, default=10.0,
-                        help="convergence time of eq. 5.7 [s]: metrics use t >= t_conv (10)")
+    parser.add_argument("--t-conv", type=float, default=None,
+                        help="convergence time of eq. 5.7 [s]: metrics use t >= t_conv "
+                             "(10, or t_end / 2 for t_end <= 10 s)")
     parser.add_argument("--allocator", default="milp_band", help="TMF allocator (milp_band)")
     parser.add_argument("--modulator", default="pwm", help="TMF modulator (pwm)")
     parser.add_argument("--chunk", type=int, default=10,
@@ -384,10 +385,16 @@ def _arguments(argv):
     return parser.parse_args(argv)
 
 
+def default_t_conv(t_end: float) -> float:
+    """10 s as in section 5.4.3 (of 20 s), or half the run when that is 10 s or shorter."""
+    return 10.0 if t_end > 10.0 else 0.5 * t_end
+
+
 def _settings(args) -> Settings:
     settings = Settings(
         scenarios=parse_scenarios(args.scenarios), samples=args.samples, seed=args.seed,
-        t_end=args.t_end, t_conv=args.t_conv, allocator=args.allocator,
+        t_end=args.t_end, t_conv=default_t_conv(args.t_end) if args.t_conv is None
+        else args.t_conv, allocator=args.allocator,
         modulator=args.modulator, chunk=args.chunk, trace_sample=args.trace_sample)
     check_settings(settings)
     if args.workers is not None and args.workers < 1:

@@ -350,6 +350,7 @@ def test_unknown_and_arm_only_scenarios(ref24_fmu, tmp_path, capsys):  # noqa: F
     _fails(capsys, base + ["--scenarios", "1,3"], "scenario 3", "robot arm")
     _fails(capsys, base + ["--scenarios", "x"], "'x' is not a scenario number")
     _fails(capsys, base + ["--allocator", "simplex"], "--allocator 'simplex'")
+    _fails(capsys, base + ["--modulator", "foo"], "--modulator 'foo'", "pwpf")
     _fails(capsys, base + ["--t-conv", "30"], "--t-conv")
     assert not (tmp_path / "o").exists()
 
