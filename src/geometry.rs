@@ -139,6 +139,35 @@ fn moment_shift(c: &Vector3<f64>) -> Matrix6<f64> {
     adjoint_transpose(&Matrix3::identity(), c)
 }
 
+/// Relative tolerance (of the column norm) for two columns to be antagonists.
+const ANTAGONIST_TOLERANCE: f64 = 1e-9;
+
+/// Antagonistic pairs, a property of the geometry used by PI2 (eq. 2.11), LP3 (eq. 2.34) and the
+/// MILP search: pairs every thruster with an antagonist (a column with `b_j = -b_i` within
+/// [`ANTAGONIST_TOLERANCE`] of the column norm), greedily in column order so that the pairing is
+/// one-to-one (eq. 2.34). `Err(i)` names the first thruster without an unpaired antagonist.
+pub fn antagonist_pairs(b: &DMatrix<f64>) -> Result<Vec<usize>, usize> {
+    let n = b.ncols();
+    let mut partner: Vec<Option<usize>> = vec![None; n];
+    for i in 0..n {
+        if partner[i].is_some() {
+            continue;
+        }
+        let column = b.column(i);
+        let tolerance = ANTAGONIST_TOLERANCE * column.norm();
+        let found = (0..n).find(|&j| {
+            j != i && partner[j].is_none() && (b.column(j) + column).amax() <= tolerance
+        });
+        let j = found.ok_or(i)?;
+        partner[i] = Some(j);
+        partner[j] = Some(i);
+    }
+    Ok(partner
+        .into_iter()
+        .map(|p| p.unwrap_or(usize::MAX))
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -232,5 +261,23 @@ mod tests {
             })
         ));
         assert_eq!(Geometry::load("line2").unwrap().b.shape(), (1, 2));
+    }
+
+    #[test]
+    fn ref24_pairs_every_thruster_with_its_opposite() {
+        let g = Geometry::load("ref24").unwrap();
+        let pairs = antagonist_pairs(&g.b).unwrap();
+        for (i, &j) in pairs.iter().enumerate() {
+            assert_eq!(pairs[j], i);
+            assert!((g.b.column(i) + g.b.column(j)).amax() < 1e-12);
+        }
+        // Thruster 1 (-x at (d, d, d)) is cancelled by thruster 4 (+x at (-d, d, d)).
+        assert_eq!(pairs[0], 3);
+    }
+
+    #[test]
+    fn a_lone_thruster_has_no_antagonist() {
+        let b = DMatrix::from_row_slice(1, 3, &[1.0, -1.0, 1.0]);
+        assert_eq!(antagonist_pairs(&b), Err(2));
     }
 }

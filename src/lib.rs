@@ -32,6 +32,7 @@ pub mod analysis;
 pub mod config;
 pub mod fmi;
 pub mod geometry;
+pub mod kinds;
 pub mod metrics;
 pub mod modulate;
 pub mod settings;

@@ -6,8 +6,7 @@
 //! - `n_disc = f_pwm / f_ctrl` (eq. 2.52): PWM slots per control interval, an integer.
 //! - `u_disc = u_max * f_ctrl / f_pwm` (eq. 2.53): thrust of one slot averaged over an interval.
 
-use crate::alloc::Method;
-use crate::modulate::ModulatorKind;
+use crate::kinds::{Method, ModulatorKind};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 

@@ -17,71 +17,10 @@ pub mod pwm;
 pub mod pwpf;
 pub mod sigma_delta;
 
+pub use crate::kinds::ModulatorKind;
+
 use crate::settings::{SettingsError, TmfSettings};
 use serde::{Deserialize, Serialize};
-use std::fmt;
-use std::str::FromStr;
-
-/// Modulators. The snake_case names and the order (FMU enumeration) are the interface.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ModulatorKind {
-    Ideal,
-    BangBang,
-    Pwm,
-    Pwpf,
-    SigmaDelta,
-}
-
-impl ModulatorKind {
-    /// All modulators in interface order.
-    pub const ALL: [ModulatorKind; 5] = [
-        ModulatorKind::Ideal,
-        ModulatorKind::BangBang,
-        ModulatorKind::Pwm,
-        ModulatorKind::Pwpf,
-        ModulatorKind::SigmaDelta,
-    ];
-
-    /// The interface name.
-    pub fn name(self) -> &'static str {
-        match self {
-            ModulatorKind::Ideal => "ideal",
-            ModulatorKind::BangBang => "bang_bang",
-            ModulatorKind::Pwm => "pwm",
-            ModulatorKind::Pwpf => "pwpf",
-            ModulatorKind::SigmaDelta => "sigma_delta",
-        }
-    }
-
-    /// Position in [`ModulatorKind::ALL`] (the FMU enumeration value minus one).
-    pub fn index(self) -> usize {
-        ModulatorKind::ALL
-            .iter()
-            .position(|m| *m == self)
-            .expect("ALL lists every modulator")
-    }
-}
-
-impl fmt::Display for ModulatorKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for ModulatorKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        ModulatorKind::ALL
-            .iter()
-            .copied()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<_> = ModulatorKind::ALL.iter().map(|m| m.name()).collect();
-                format!("unknown modulator '{s}' (one of: {})", names.join(", "))
-            })
-    }
-}
 
 /// The valve schedule of one control interval: `n_disc` slots of `1 / f_pwm` for `n` thrusters.
 /// `level(slot, i)` is the open fraction of thruster `i` during `slot`: 0 or 1 for real valves,
