@@ -7,12 +7,23 @@
 //! ```
 //!
 //! which covers LP1 (eq. 2.12), the MILP node relaxations (eqs. 2.14-2.33, with slack columns
-//! for the tolerances of eq. 2.19) and the analysis LPs of chapter 3. Two backends implement
-//! [`LpSolver`]: [`clarabel_lp::ClarabelLp`] (interior point, the reference) and the dense
-//! bounded simplex kernel in `simplex` (vertex solutions, no allocation per solve).
+//! for the tolerances of eq. 2.19) and the analysis LPs of chapter 3. Three backends implement
+//! [`LpSolver`]: [`clarabel_lp::ClarabelLp`] (interior point, the reference), the dense bounded
+//! primal simplex in `simplex` (vertex solutions, the previous kernel, kept as a test oracle and a
+//! fallback) and the warm-startable bounded dual simplex in `dual_simplex` (vertex solutions,
+//! exact duals, a [`Basis`] handle to start from; the kernel of the LP and MILP allocators).
+//!
+//! Warm starts: [`LpSolver::solve_warm`] starts from a caller-owned [`Basis`] (a previous optimal
+//! basis of a problem with the same `A`, different `b`, bounds or costs) and writes the final basis
+//! back, so a branch-and-bound child re-solves from its parent's basis and an allocator from the
+//! last control tick's. [`LpSolver::solve`] is always a cold start and depends on nothing but its
+//! input.
 
 pub mod clarabel_lp;
+pub mod dual_simplex;
 pub mod simplex;
+#[cfg(test)]
+pub(crate) mod test_lps;
 
 use nalgebra::DMatrix;
 
@@ -58,8 +69,110 @@ pub struct LpOutcome {
     pub iterations: usize,
 }
 
+/// A simplex basis of an m x n problem in equality form, owned by the caller: which variable is
+/// basic in each row and at which bound every nonbasic variable sits. Variables `0..n` are the
+/// problem's columns, `n..n + m` the row logicals a kernel may use (column `e_i`, fixed at 0).
+/// An empty basis means "no start information" (a cold start).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Basis {
+    /// Basic variable of each row.
+    pub(crate) head: Vec<usize>,
+    /// Per variable: [`Basis::AT_LOWER`], [`Basis::AT_UPPER`] or [`Basis::BASIC`].
+    pub(crate) state: Vec<u8>,
+}
+
+impl Basis {
+    pub(crate) const AT_LOWER: u8 = 0;
+    pub(crate) const AT_UPPER: u8 = 1;
+    pub(crate) const BASIC: u8 = 2;
+
+    /// An empty basis whose buffers fit m rows and n columns (copies then allocate nothing).
+    pub fn with_capacity(m: usize, n: usize) -> Basis {
+        Basis {
+            head: Vec::with_capacity(m),
+            state: Vec::with_capacity(n + m),
+        }
+    }
+
+    /// Forgets the basis (the next warm solve starts cold).
+    pub fn clear(&mut self) {
+        self.head.clear();
+        self.state.clear();
+    }
+
+    /// True when there is no start information.
+    pub fn is_empty(&self) -> bool {
+        self.head.is_empty()
+    }
+
+    /// Copies `other` without allocating when the capacity suffices.
+    pub fn copy_from(&mut self, other: &Basis) {
+        self.head.clear();
+        self.head.extend_from_slice(&other.head);
+        self.state.clear();
+        self.state.extend_from_slice(&other.state);
+    }
+
+    /// Appends the basis as numbers (for saved simulation states): row count, variable count,
+    /// the basic variable of each row, then each variable's state.
+    pub fn encode(&self, out: &mut Vec<f64>) {
+        out.push(self.head.len() as f64);
+        out.push(self.state.len() as f64);
+        out.extend(self.head.iter().map(|&j| j as f64));
+        out.extend(self.state.iter().map(|&s| f64::from(s)));
+    }
+
+    /// Reads a basis written by [`Basis::encode`] from the front of `data`; returns the number
+    /// of values used, or None (basis cleared) when `data` does not hold a consistent basis.
+    pub fn decode(&mut self, data: &[f64]) -> Option<usize> {
+        self.clear();
+        let as_index = |v: f64| (v >= 0.0 && v.fract() == 0.0 && v < 1e9).then_some(v as usize);
+        let rows = as_index(*data.first()?)?;
+        let variables = as_index(*data.get(1)?)?;
+        let used = 2 + rows + variables;
+        let body = data.get(2..used)?;
+        let head: Option<Vec<usize>> = body[..rows].iter().map(|&v| as_index(v)).collect();
+        let state: Option<Vec<u8>> = body[rows..]
+            .iter()
+            .map(|&v| as_index(v).filter(|&s| s <= 2).map(|s| s as u8))
+            .collect();
+        let (head, state) = (head?, state?);
+        let consistent = head.iter().all(|&j| state.get(j) == Some(&Basis::BASIC))
+            && state.iter().filter(|&&s| s == Basis::BASIC).count() == rows;
+        if !consistent {
+            return None;
+        }
+        self.head = head;
+        self.state = state;
+        Some(used)
+    }
+}
+
 /// A solver for [`LpProblem`]s of fixed maximal size, reused across solves.
 pub trait LpSolver: Send {
-    /// Solves `problem`, writing the solution into `x` (length n) when optimal.
+    /// Solves `problem` from scratch, writing the solution into `x` (length n) when optimal.
     fn solve(&mut self, problem: &LpProblem<'_>, x: &mut [f64]) -> LpOutcome;
+
+    /// Solves `problem` starting from `basis` (empty or unfit: a cold start) and, when optimal,
+    /// writes the final basis back into it. Backends without warm starts solve cold and clear it.
+    fn solve_warm(
+        &mut self,
+        problem: &LpProblem<'_>,
+        basis: &mut Basis,
+        x: &mut [f64],
+    ) -> LpOutcome {
+        basis.clear();
+        self.solve(problem, x)
+    }
+
+    /// The duals `y` (length m, `c_B^T B^-1`) of the last optimal solve, for which every reduced
+    /// cost `c_j - y^T a_j` is >= 0 at a lower and <= 0 at an upper bound; None when the backend
+    /// does not provide them.
+    fn duals(&self) -> Option<&[f64]> {
+        None
+    }
+
+    /// Tells the solver that the entries of the constraint matrix it saw last changed in place
+    /// (cached factorisations become invalid).
+    fn matrix_changed(&mut self) {}
 }

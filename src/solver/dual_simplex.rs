@@ -1,0 +1,1244 @@
+//! Dense bounded dual simplex with warm starts: the [`LpSolver`] of the LP and MILP allocators.
+//!
+//! Solves `min c^T x  s.t.  A x = b,  lo <= x <= hi` (finite bounds, m <= 6 rows in the TMF) and
+//! returns a vertex (basic) solution, the duals `y = c_B^T B^-1` of its basis and the basis itself.
+//! LP1 (eq. 2.12), the MILP node relaxations (eqs. 2.14-2.33, with the MILP3 slack columns of
+//! eq. 2.19) and the analysis LPs all have this form. A vertex matters: the LP1 polytope of a
+//! redundant layout is highly degenerate and only a basic solution is as sparse as the thesis'
+//! simplex results (Table 2.10).
+//!
+//! Why the dual simplex: with every variable boxed, *any* basis is made dual feasible by putting
+//! each nonbasic variable at the bound its reduced cost points to. So there is no phase I, and a
+//! solve can start from whatever basis the caller has: the previous control tick's (the wrench
+//! `b` changed a little) or the parent node's in branch-and-bound (a few bounds and costs
+//! changed). Only primal infeasibilities are left to remove, usually by a handful of pivots.
+//!
+//! Method (the textbook bounded dual simplex, see Koberstein, *The dual simplex method,
+//! techniques for a fast and stable implementation*, 2005):
+//! - variables `0..n` are the problem's columns, `n..n+m` one logical per row (column `e_i`, fixed
+//!   at 0). The all-logical basis `B = I` is the cold start; a logical that stays basic (at 0) is
+//!   how redundant rows are handled;
+//! - leaving row: the largest primal infeasibility relative to the exact dual steepest-edge weight
+//!   `|e_r^T B^-1|^2` (cheap for m <= 6);
+//! - entering column: the bound-flipping ratio test (Harris' two passes with tolerance): boxed
+//!   candidates whose breakpoints the dual step passes flip to their other bound as long as the
+//!   leaving row stays infeasible, then the candidate with the largest `|alpha|` among the near
+//!   ties enters;
+//! - primal infeasibility is proven by a Farkas row: when every nonbasic variable pushed to the
+//!   helpful bound still leaves `x_p` outside its bounds, no feasible point exists;
+//! - the m x m basis inverse is kept explicitly, updated by one eta row operation per pivot and
+//!   refactorised (Gauss-Jordan with partial pivoting) every [`REFACTOR_INTERVAL`] pivots and
+//!   before optimality is declared, which also recomputes `x_B`, `y` and the reduced costs;
+//! - after [`DEGENERATE_STREAK_FOR_BLAND`] dual-degenerate pivots in a row, Bland's rule (smallest
+//!   index leaves, smallest index among the ratio ties enters, no flips) until a step makes
+//!   progress, which rules out cycling.
+//!
+//! All workspace is sized in [`DualSimplex::new`]; a solve allocates only for problems larger than
+//! that. [`crate::solver::simplex::Simplex`] (the previous primal kernel) is its test oracle.
+
+use super::{Basis, LpOutcome, LpProblem, LpSolver, LpStatus};
+
+/// Entries of a pivot row below this are not used as pivots.
+const PIVOT_TOLERANCE: f64 = 1e-9;
+/// Primal feasibility tolerance, relative to `1 + max |b|`.
+const PRIMAL_TOLERANCE: f64 = 1e-9;
+/// Dual feasibility (reduced cost) tolerance, relative to `1 + max |c|`.
+const DUAL_TOLERANCE: f64 = 1e-9;
+/// Dual steps below this count as degenerate.
+const DEGENERATE_STEP: f64 = 1e-12;
+/// Consecutive degenerate pivots after which Bland's rule takes over.
+const DEGENERATE_STREAK_FOR_BLAND: usize = 30;
+/// Pivots between two refactorisations of the basis inverse.
+const REFACTOR_INTERVAL: usize = 24;
+/// Smallest pivot accepted when refactorising (otherwise the basis counts as singular).
+const SINGULAR_PIVOT: f64 = 1e-11;
+/// Relative disagreement between the pivot computed from the row and from the column beyond
+/// which the basis inverse is refactorised before the pivot is retried.
+const PIVOT_AGREEMENT: f64 = 1e-7;
+/// Rounds of "refactorise, repair dual infeasibilities" at an apparent optimum before giving up.
+const MAX_CLEANUPS: usize = 4;
+
+const AT_LOWER: u8 = Basis::AT_LOWER;
+const AT_UPPER: u8 = Basis::AT_UPPER;
+const BASIC: u8 = Basis::BASIC;
+
+/// A column the dual ratio test may bring into the basis.
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    j: usize,
+    /// Dual step at which its reduced cost reaches zero.
+    ratio: f64,
+    /// `|alpha_rj|`.
+    magnitude: f64,
+    /// `hi_j - lo_j`.
+    range: f64,
+}
+
+/// What the ratio test decided for the leaving row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Ratio {
+    /// Flip the collected candidates, then `q` enters with dual step `step`.
+    Enter { q: usize, step: f64 },
+    /// Flipping the collected candidates makes the row feasible; no basis change.
+    FlipsOnly,
+    /// A Farkas row: the problem has no feasible point.
+    Infeasible,
+    /// No usable pivot (numerical trouble).
+    Stalled,
+}
+
+/// Dense bounded dual simplex with preallocated workspace and a cached basis factorisation.
+#[derive(Debug, Clone)]
+pub struct DualSimplex {
+    m: usize,
+    n: usize,
+    max_iterations: Option<usize>,
+    /// Row-major basis inverse, m x m; row `i` belongs to `head[i]`.
+    binv: Vec<f64>,
+    /// Row-major `[B | I]` scratch for refactorisation, m x 2m.
+    factor: Vec<f64>,
+    head: Vec<usize>,
+    state: Vec<u8>,
+    x: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    cost: Vec<f64>,
+    /// Reduced costs `c_j - y^T a_j` (zero for basic variables).
+    d: Vec<f64>,
+    y: Vec<f64>,
+    /// Row `r` of `B^-1`.
+    rho: Vec<f64>,
+    /// `rho^T a_j` for every nonbasic `j`.
+    alpha_row: Vec<f64>,
+    /// `B^-1 a_q`.
+    alpha_col: Vec<f64>,
+    residual: Vec<f64>,
+    candidates: Vec<Candidate>,
+    flips: Vec<usize>,
+    /// `binv` is the inverse of the basis `head` of the matrix at `factor_matrix`.
+    factor_valid: bool,
+    factor_matrix: (usize, usize, usize),
+    pivots_since_refactor: usize,
+    iterations: usize,
+    tol_primal: f64,
+    tol_dual: f64,
+    has_duals: bool,
+    /// The last solve ended on a factorised basis worth handing back (optimal or infeasible).
+    basis_usable: bool,
+}
+
+impl DualSimplex {
+    /// A solver whose workspace fits problems up to `max_m` rows and `max_n` variables.
+    pub fn new(max_m: usize, max_n: usize) -> DualSimplex {
+        let mut solver = DualSimplex {
+            m: 0,
+            n: 0,
+            max_iterations: None,
+            binv: Vec::new(),
+            factor: Vec::new(),
+            head: Vec::new(),
+            state: Vec::new(),
+            x: Vec::new(),
+            lo: Vec::new(),
+            hi: Vec::new(),
+            cost: Vec::new(),
+            d: Vec::new(),
+            y: Vec::new(),
+            rho: Vec::new(),
+            alpha_row: Vec::new(),
+            alpha_col: Vec::new(),
+            residual: Vec::new(),
+            candidates: Vec::with_capacity(max_n + max_m),
+            flips: Vec::with_capacity(max_n + max_m),
+            factor_valid: false,
+            factor_matrix: (0, 0, 0),
+            pivots_since_refactor: 0,
+            iterations: 0,
+            tol_primal: PRIMAL_TOLERANCE,
+            tol_dual: DUAL_TOLERANCE,
+            has_duals: false,
+            basis_usable: false,
+        };
+        solver.resize(max_m, max_n);
+        solver
+    }
+
+    /// Overrides the iteration limit (default `max(500, 20 (n + m))` per solve).
+    pub fn with_max_iterations(mut self, limit: usize) -> DualSimplex {
+        self.max_iterations = Some(limit);
+        self
+    }
+
+    /// Pivots (simplex iterations) of the last solve.
+    pub fn iterations(&self) -> usize {
+        self.iterations
+    }
+
+    /// Sets the working dimensions; reallocates only when they exceed the capacity.
+    fn resize(&mut self, m: usize, n: usize) {
+        if (m, n) != (self.m, self.n) {
+            self.factor_valid = false;
+        }
+        self.m = m;
+        self.n = n;
+        self.binv.resize(m * m, 0.0);
+        self.factor.resize(2 * m * m, 0.0);
+        self.head.resize(m, 0);
+        self.state.resize(n + m, AT_LOWER);
+        for v in [
+            &mut self.x,
+            &mut self.lo,
+            &mut self.hi,
+            &mut self.cost,
+            &mut self.d,
+            &mut self.alpha_row,
+        ] {
+            v.resize(n + m, 0.0);
+        }
+        for v in [
+            &mut self.y,
+            &mut self.rho,
+            &mut self.alpha_col,
+            &mut self.residual,
+        ] {
+            v.resize(m, 0.0);
+        }
+    }
+
+    /// `v^T a_j` for a structural or logical column.
+    #[inline]
+    fn dot_column(&self, a: &[f64], j: usize, v: &[f64]) -> f64 {
+        let m = self.m;
+        if j < self.n {
+            a[j * m..(j + 1) * m]
+                .iter()
+                .zip(v)
+                .map(|(aij, vi)| aij * vi)
+                .sum()
+        } else {
+            v[j - self.n]
+        }
+    }
+
+    /// Entry `row` of column `j`.
+    #[inline]
+    fn entry(&self, a: &[f64], row: usize, j: usize) -> f64 {
+        if j < self.n {
+            a[j * self.m + row]
+        } else if j - self.n == row {
+            1.0
+        } else {
+            0.0
+        }
+    }
+
+    /// The all-logical basis `B = I` (always nonsingular).
+    fn set_logical_basis(&mut self, a: &[f64]) {
+        let (m, n) = (self.m, self.n);
+        self.state[..n].fill(AT_LOWER);
+        for i in 0..m {
+            self.head[i] = n + i;
+            self.state[n + i] = BASIC;
+        }
+        self.binv.fill(0.0);
+        for i in 0..m {
+            self.binv[i * m + i] = 1.0;
+        }
+        self.mark_factored(a);
+    }
+
+    fn mark_factored(&mut self, a: &[f64]) {
+        self.factor_valid = true;
+        self.factor_matrix = (a.as_ptr() as usize, self.m, self.n);
+        self.pivots_since_refactor = 0;
+    }
+
+    /// Takes over `basis` when it fits this problem; false otherwise.
+    fn load_basis(&mut self, basis: &Basis) -> bool {
+        let total = self.n + self.m;
+        if basis.head.len() != self.m || basis.state.len() != total {
+            return false;
+        }
+        let heads_ok = basis
+            .head
+            .iter()
+            .all(|&j| j < total && basis.state[j] == BASIC);
+        let count = basis.state.iter().filter(|&&s| s == BASIC).count();
+        if !heads_ok || count != self.m || basis.state.iter().any(|&s| s > BASIC) {
+            return false;
+        }
+        if basis.head != self.head {
+            self.factor_valid = false;
+            self.head.copy_from_slice(&basis.head);
+        }
+        self.state.copy_from_slice(&basis.state);
+        true
+    }
+
+    fn factor_is_current(&self, a: &[f64]) -> bool {
+        self.factor_valid && self.factor_matrix == (a.as_ptr() as usize, self.m, self.n)
+    }
+
+    /// Recomputes `B^-1` from the basic columns (Gauss-Jordan, partial pivoting). False when the
+    /// basis is numerically singular.
+    fn refactor(&mut self, a: &[f64]) -> bool {
+        let m = self.m;
+        let w = 2 * m;
+        for i in 0..m {
+            for k in 0..m {
+                self.factor[i * w + k] = self.entry(a, i, self.head[k]);
+                self.factor[i * w + m + k] = if i == k { 1.0 } else { 0.0 };
+            }
+        }
+        for col in 0..m {
+            let mut pivot_row = col;
+            for r in col + 1..m {
+                if self.factor[r * w + col].abs() > self.factor[pivot_row * w + col].abs() {
+                    pivot_row = r;
+                }
+            }
+            let pivot = self.factor[pivot_row * w + col];
+            if pivot.abs() < SINGULAR_PIVOT {
+                self.factor_valid = false;
+                return false;
+            }
+            if pivot_row != col {
+                for k in 0..w {
+                    self.factor.swap(col * w + k, pivot_row * w + k);
+                }
+            }
+            let inverse = 1.0 / pivot;
+            for k in 0..w {
+                self.factor[col * w + k] *= inverse;
+            }
+            for i in 0..m {
+                if i == col {
+                    continue;
+                }
+                let f = self.factor[i * w + col];
+                if f != 0.0 {
+                    for k in col..w {
+                        self.factor[i * w + k] -= f * self.factor[col * w + k];
+                    }
+                }
+            }
+        }
+        for i in 0..m {
+            for k in 0..m {
+                self.binv[i * m + k] = self.factor[i * w + m + k];
+            }
+        }
+        self.mark_factored(a);
+        true
+    }
+
+    /// `y = c_B^T B^-1` and the reduced costs of every variable.
+    fn compute_duals(&mut self, a: &[f64]) {
+        let m = self.m;
+        for k in 0..m {
+            let mut value = 0.0;
+            for i in 0..m {
+                value += self.cost[self.head[i]] * self.binv[i * m + k];
+            }
+            self.y[k] = value;
+        }
+        for j in 0..self.n + m {
+            self.d[j] = if self.state[j] == BASIC {
+                0.0
+            } else {
+                self.cost[j] - self.dot_column(a, j, &self.y)
+            };
+        }
+    }
+
+    /// Puts every nonbasic variable at the bound its reduced cost points to (dual feasibility);
+    /// within the tolerance the current bound is kept. Returns true when some variable moved.
+    fn place_nonbasics(&mut self) -> bool {
+        let mut moved = false;
+        for j in 0..self.n + self.m {
+            if self.state[j] == BASIC {
+                continue;
+            }
+            let state = if self.hi[j] <= self.lo[j] || self.d[j] > self.tol_dual {
+                AT_LOWER
+            } else if self.d[j] < -self.tol_dual {
+                AT_UPPER
+            } else {
+                self.state[j]
+            };
+            let value = if state == AT_UPPER {
+                self.hi[j]
+            } else {
+                self.lo[j]
+            };
+            moved |= state != self.state[j] || value != self.x[j];
+            self.state[j] = state;
+            self.x[j] = value;
+        }
+        moved
+    }
+
+    /// `x_B = B^-1 (b - A_N x_N)`.
+    fn compute_basic_values(&mut self, a: &[f64], b: &[f64]) {
+        let m = self.m;
+        self.residual.copy_from_slice(b);
+        for j in 0..self.n + m {
+            let value = self.x[j];
+            if self.state[j] == BASIC || value == 0.0 {
+                continue;
+            }
+            if j < self.n {
+                for (r, aij) in self.residual.iter_mut().zip(&a[j * m..(j + 1) * m]) {
+                    *r -= aij * value;
+                }
+            } else {
+                self.residual[j - self.n] -= value;
+            }
+        }
+        for i in 0..m {
+            let mut value = 0.0;
+            for k in 0..m {
+                value += self.binv[i * m + k] * self.residual[k];
+            }
+            self.x[self.head[i]] = value;
+        }
+    }
+
+    /// Fresh factorisation, duals, bound placement and basic values.
+    fn refresh(&mut self, a: &[f64], b: &[f64]) -> bool {
+        if !self.refactor(a) {
+            return false;
+        }
+        self.compute_duals(a);
+        self.place_nonbasics();
+        self.compute_basic_values(a, b);
+        true
+    }
+
+    /// The leaving row and its infeasibility `x_p - bound` (negative below the lower bound), or
+    /// None when the basis is primal feasible.
+    fn choose_leaving(&self, bland: bool) -> Option<(usize, f64)> {
+        let m = self.m;
+        let mut best: Option<(usize, f64, f64)> = None;
+        for i in 0..m {
+            let p = self.head[i];
+            let value = self.x[p];
+            let delta = if value < self.lo[p] - self.tol_primal {
+                value - self.lo[p]
+            } else if value > self.hi[p] + self.tol_primal {
+                value - self.hi[p]
+            } else {
+                continue;
+            };
+            if bland {
+                if best.map_or(true, |(r, _, _)| p < self.head[r]) {
+                    best = Some((i, delta, 0.0));
+                }
+                continue;
+            }
+            let weight: f64 = self.binv[i * m..(i + 1) * m].iter().map(|v| v * v).sum();
+            let score = delta * delta / weight.max(1e-300);
+            if best.map_or(true, |(_, _, s)| score > s) {
+                best = Some((i, delta, score));
+            }
+        }
+        best.map(|(r, delta, _)| (r, delta))
+    }
+
+    /// `alpha_row[j] = (e_r^T B^-1) a_j` for every nonbasic `j`.
+    fn compute_alpha_row(&mut self, a: &[f64], r: usize) {
+        let m = self.m;
+        self.rho.copy_from_slice(&self.binv[r * m..(r + 1) * m]);
+        for j in 0..self.n + m {
+            self.alpha_row[j] = if self.state[j] == BASIC {
+                0.0
+            } else {
+                self.dot_column(a, j, &self.rho)
+            };
+        }
+    }
+
+    /// Bound-flipping dual ratio test for leaving row `r` with infeasibility `delta`; the columns
+    /// to flip are left in `self.flips`.
+    fn ratio_test(&mut self, delta: f64, bland: bool) -> Ratio {
+        let s = if delta < 0.0 { 1.0 } else { -1.0 };
+        self.candidates.clear();
+        self.flips.clear();
+        let mut reach = 0.0;
+        for j in 0..self.n + self.m {
+            let state = self.state[j];
+            let range = self.hi[j] - self.lo[j];
+            if state == BASIC || range <= 0.0 {
+                continue;
+            }
+            let alpha = s * self.alpha_row[j];
+            let reduced = match state {
+                AT_LOWER if alpha < 0.0 => self.d[j],
+                AT_UPPER if alpha > 0.0 => -self.d[j],
+                _ => continue,
+            };
+            let magnitude = alpha.abs();
+            reach += magnitude * range;
+            if magnitude > PIVOT_TOLERANCE {
+                self.candidates.push(Candidate {
+                    j,
+                    ratio: reduced.max(0.0) / magnitude,
+                    magnitude,
+                    range,
+                });
+            }
+        }
+        if delta.abs() > reach + self.tol_primal {
+            return Ratio::Infeasible;
+        }
+        if bland {
+            return self.bland_entering();
+        }
+        let mut slope = delta.abs();
+        let mut remaining = self.candidates.len();
+        while remaining > 0 {
+            let bound = self.candidates[..remaining]
+                .iter()
+                .map(|c| c.ratio + self.tol_dual / c.magnitude)
+                .fold(f64::INFINITY, f64::min);
+            let mut passed_slope = 0.0;
+            let mut entering: Option<Candidate> = None;
+            for c in &self.candidates[..remaining] {
+                if c.ratio <= bound {
+                    passed_slope += c.magnitude * c.range;
+                    if entering.map_or(true, |e| c.magnitude > e.magnitude) {
+                        entering = Some(*c);
+                    }
+                }
+            }
+            let Some(entering) = entering else {
+                return Ratio::Stalled;
+            };
+            if slope - passed_slope <= self.tol_primal {
+                return Ratio::Enter {
+                    q: entering.j,
+                    step: entering.ratio,
+                };
+            }
+            // Every breakpoint up to `bound` is passed: those columns flip, the rest stay.
+            slope -= passed_slope;
+            let mut kept = 0;
+            for k in 0..remaining {
+                let c = self.candidates[k];
+                if c.ratio <= bound {
+                    self.flips.push(c.j);
+                } else {
+                    self.candidates[kept] = c;
+                    kept += 1;
+                }
+            }
+            remaining = kept;
+        }
+        if self.flips.is_empty() {
+            Ratio::Stalled
+        } else {
+            Ratio::FlipsOnly
+        }
+    }
+
+    /// Bland's rule: the smallest index among the minimum-ratio candidates enters, no flips.
+    fn bland_entering(&self) -> Ratio {
+        let min_ratio = self
+            .candidates
+            .iter()
+            .map(|c| c.ratio)
+            .fold(f64::INFINITY, f64::min);
+        self.candidates
+            .iter()
+            .filter(|c| c.ratio <= min_ratio + DEGENERATE_STEP)
+            .map(|c| c.j)
+            .min()
+            .map_or(Ratio::Stalled, |q| Ratio::Enter { q, step: min_ratio })
+    }
+
+    /// Moves the columns in `self.flips` to their other bound and updates `x_B`.
+    fn apply_flips(&mut self, a: &[f64]) {
+        if self.flips.is_empty() {
+            return;
+        }
+        let m = self.m;
+        self.residual.fill(0.0);
+        for k in 0..self.flips.len() {
+            let j = self.flips[k];
+            let (state, value) = if self.state[j] == AT_LOWER {
+                (AT_UPPER, self.hi[j])
+            } else {
+                (AT_LOWER, self.lo[j])
+            };
+            let change = value - self.x[j];
+            self.state[j] = state;
+            self.x[j] = value;
+            if j < self.n {
+                for (r, aij) in self.residual.iter_mut().zip(&a[j * m..(j + 1) * m]) {
+                    *r += aij * change;
+                }
+            } else {
+                self.residual[j - self.n] += change;
+            }
+        }
+        for i in 0..m {
+            let mut value = 0.0;
+            for k in 0..m {
+                value += self.binv[i * m + k] * self.residual[k];
+            }
+            self.x[self.head[i]] -= value;
+        }
+    }
+
+    /// One dual simplex pivot: `q` enters in row `r` with dual step `step` (flips already applied).
+    /// False when the pivot element disagrees between row and column (refactorise and retry).
+    fn pivot(&mut self, a: &[f64], r: usize, delta: f64, q: usize, step: f64) -> bool {
+        let m = self.m;
+        for i in 0..m {
+            let mut value = 0.0;
+            for k in 0..m {
+                value += self.binv[i * m + k] * self.entry(a, k, q);
+            }
+            self.alpha_col[i] = value;
+        }
+        let pivot = self.alpha_col[r];
+        if pivot.abs() < PIVOT_TOLERANCE
+            || (pivot - self.alpha_row[q]).abs() > PIVOT_AGREEMENT * (1.0 + pivot.abs())
+        {
+            return false;
+        }
+        let s = if delta < 0.0 { 1.0 } else { -1.0 };
+        // Dual update: d_j += step * s * alpha_rj; the leaving variable gets s * step.
+        let leaving = self.head[r];
+        for j in 0..self.n + m {
+            if self.state[j] != BASIC {
+                self.d[j] += step * s * self.alpha_row[j];
+            }
+        }
+        self.d[q] = 0.0;
+        self.d[leaving] = s * step;
+        // Primal update.
+        let (leaving_state, bound) = if s > 0.0 {
+            (AT_LOWER, self.lo[leaving])
+        } else {
+            (AT_UPPER, self.hi[leaving])
+        };
+        let theta = (self.x[leaving] - bound) / pivot;
+        for i in 0..m {
+            if i != r {
+                self.x[self.head[i]] -= theta * self.alpha_col[i];
+            }
+        }
+        self.x[q] += theta;
+        self.x[leaving] = bound;
+        self.state[leaving] = if self.hi[leaving] <= self.lo[leaving] {
+            AT_LOWER
+        } else {
+            leaving_state
+        };
+        self.state[q] = BASIC;
+        self.head[r] = q;
+        // Basis inverse: eta row operation.
+        let inverse = 1.0 / pivot;
+        for k in 0..m {
+            self.binv[r * m + k] *= inverse;
+        }
+        for i in 0..m {
+            let f = self.alpha_col[i];
+            if i != r && f != 0.0 {
+                for k in 0..m {
+                    self.binv[i * m + k] -= f * self.binv[r * m + k];
+                }
+            }
+        }
+        self.pivots_since_refactor += 1;
+        true
+    }
+
+    /// Dual simplex iterations from a dual feasible basis with current `x_B`.
+    fn run(&mut self, a: &[f64], b: &[f64], limit: usize) -> LpStatus {
+        let mut degenerate_streak = 0;
+        let mut cleanups = 0;
+        let mut retried = false;
+        loop {
+            if self.pivots_since_refactor >= REFACTOR_INTERVAL && !self.refresh(a, b) {
+                return LpStatus::Failed;
+            }
+            let bland = degenerate_streak >= DEGENERATE_STREAK_FOR_BLAND;
+            let Some((r, delta)) = self.choose_leaving(bland) else {
+                // Apparent optimum: confirm it on a fresh factorisation.
+                if self.pivots_since_refactor == 0 && !self.has_dual_infeasibility() {
+                    return LpStatus::Optimal;
+                }
+                cleanups += 1;
+                if cleanups > MAX_CLEANUPS || !self.refresh(a, b) {
+                    return LpStatus::Failed;
+                }
+                continue;
+            };
+            if self.iterations >= limit {
+                return LpStatus::Failed;
+            }
+            self.iterations += 1;
+            self.compute_alpha_row(a, r);
+            match self.ratio_test(delta, bland) {
+                Ratio::Infeasible => return LpStatus::Infeasible,
+                Ratio::Stalled => return LpStatus::Failed,
+                Ratio::FlipsOnly => {
+                    self.apply_flips(a);
+                    self.pivots_since_refactor += 1;
+                }
+                Ratio::Enter { q, step } => {
+                    self.apply_flips(a);
+                    if !self.pivot(a, r, delta, q, step) {
+                        if retried || !self.refresh(a, b) {
+                            return LpStatus::Failed;
+                        }
+                        retried = true;
+                        continue;
+                    }
+                    retried = false;
+                    degenerate_streak = if step <= DEGENERATE_STEP {
+                        degenerate_streak + 1
+                    } else {
+                        0
+                    };
+                }
+            }
+        }
+    }
+
+    fn has_dual_infeasibility(&self) -> bool {
+        (0..self.n + self.m).any(|j| {
+            self.hi[j] > self.lo[j]
+                && match self.state[j] {
+                    AT_LOWER => self.d[j] < -self.tol_dual,
+                    AT_UPPER => self.d[j] > self.tol_dual,
+                    _ => false,
+                }
+        })
+    }
+
+    /// Copies bounds and costs and sets the tolerances.
+    fn load_problem(&mut self, p: &LpProblem<'_>) {
+        let n = self.n;
+        self.lo[..n].copy_from_slice(p.lo);
+        self.hi[..n].copy_from_slice(p.hi);
+        self.cost[..n].copy_from_slice(p.c);
+        for k in n..n + self.m {
+            self.lo[k] = 0.0;
+            self.hi[k] = 0.0;
+            self.cost[k] = 0.0;
+        }
+        let b_scale = 1.0 + p.b.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+        let c_scale = 1.0 + p.c.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+        self.tol_primal = PRIMAL_TOLERANCE * b_scale;
+        self.tol_dual = DUAL_TOLERANCE * c_scale;
+    }
+
+    /// Shared solve: validated input, basis loaded (or cold), then the dual simplex.
+    fn solve_from(&mut self, p: &LpProblem<'_>, start: Option<&Basis>, x: &mut [f64]) -> LpOutcome {
+        let mut outcome = LpOutcome {
+            status: LpStatus::Failed,
+            objective: f64::NAN,
+            iterations: 0,
+        };
+        self.has_duals = false;
+        self.basis_usable = false;
+        self.iterations = 0;
+        if !is_well_formed(p, x.len()) {
+            return outcome;
+        }
+        if p.lo.iter().zip(p.hi).any(|(l, h)| l > h) {
+            outcome.status = LpStatus::Infeasible;
+            return outcome;
+        }
+        self.resize(p.m(), p.n());
+        self.load_problem(p);
+        let a = p.a.as_slice();
+        let warm = start.is_some_and(|basis| self.load_basis(basis));
+        let factored = warm && (self.factor_is_current(a) || self.refactor(a));
+        if !factored {
+            self.set_logical_basis(a);
+        }
+        for j in 0..self.n + self.m {
+            if self.state[j] != BASIC {
+                self.x[j] = if self.state[j] == AT_UPPER {
+                    self.hi[j]
+                } else {
+                    self.lo[j]
+                };
+            }
+        }
+        self.compute_duals(a);
+        self.place_nonbasics();
+        self.compute_basic_values(a, p.b);
+        let limit = self
+            .max_iterations
+            .unwrap_or_else(|| (20 * (self.n + self.m)).max(500));
+        outcome.status = self.run(a, p.b, limit);
+        outcome.iterations = self.iterations;
+        self.basis_usable = matches!(outcome.status, LpStatus::Optimal | LpStatus::Infeasible);
+        if outcome.status == LpStatus::Optimal && !self.write_solution(p, x) {
+            outcome.status = LpStatus::Failed;
+        }
+        if outcome.status == LpStatus::Optimal {
+            self.has_duals = true;
+            outcome.objective = p.c.iter().zip(x.iter()).map(|(c, v)| c * v).sum();
+        }
+        outcome
+    }
+
+    /// Writes the structural values (clamped onto their bounds) and checks `A x = b`.
+    fn write_solution(&self, p: &LpProblem<'_>, x: &mut [f64]) -> bool {
+        for (j, xj) in x.iter_mut().enumerate() {
+            *xj = self.x[j].clamp(self.lo[j], self.hi[j]);
+        }
+        let m = self.m;
+        let a = p.a.as_slice();
+        (0..m).all(|i| {
+            let ax: f64 = (0..self.n).map(|j| a[j * m + i] * x[j]).sum();
+            (ax - p.b[i]).abs() <= 10.0 * self.tol_primal
+        })
+    }
+
+    fn save_basis(&self, basis: &mut Basis) {
+        basis.head.clear();
+        basis.head.extend_from_slice(&self.head);
+        basis.state.clear();
+        basis.state.extend_from_slice(&self.state);
+    }
+}
+
+/// True when the dimensions agree and the data are finite (bounds included).
+fn is_well_formed(p: &LpProblem<'_>, x_len: usize) -> bool {
+    let (m, n) = (p.m(), p.n());
+    p.b.len() == m
+        && p.c.len() == n
+        && p.lo.len() == n
+        && p.hi.len() == n
+        && x_len == n
+        && p.a
+            .iter()
+            .chain(p.b)
+            .chain(p.c)
+            .chain(p.lo)
+            .chain(p.hi)
+            .all(|v| v.is_finite())
+}
+
+impl LpSolver for DualSimplex {
+    fn solve(&mut self, problem: &LpProblem<'_>, x: &mut [f64]) -> LpOutcome {
+        self.solve_from(problem, None, x)
+    }
+
+    fn solve_warm(
+        &mut self,
+        problem: &LpProblem<'_>,
+        basis: &mut Basis,
+        x: &mut [f64],
+    ) -> LpOutcome {
+        let outcome = self.solve_from(problem, Some(basis), x);
+        if self.basis_usable {
+            self.save_basis(basis);
+        } else {
+            basis.clear();
+        }
+        outcome
+    }
+
+    fn duals(&self) -> Option<&[f64]> {
+        self.has_duals.then_some(&self.y[..])
+    }
+
+    fn matrix_changed(&mut self) {
+        self.factor_valid = false;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::clarabel_lp::ClarabelLp;
+    use crate::solver::simplex::Simplex;
+    use crate::solver::test_lps::{max_residual, random_case, strictly_inside_count, Case};
+    use nalgebra::DMatrix;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn expected_status(case: &Case) -> LpStatus {
+        if case.feasible {
+            LpStatus::Optimal
+        } else {
+            LpStatus::Infeasible
+        }
+    }
+
+    /// Weak duality made tight: `L(y) = y^T b + sum_j min_{lo_j <= x_j <= hi_j} (c_j - y^T a_j) x_j`
+    /// is a lower bound for every `y`; for the simplex duals it must equal the optimum, and every
+    /// reduced cost must have the sign its variable's position allows.
+    fn check_duals(case: &Case, x: &[f64], y: &[f64], objective: f64, index: usize) {
+        let m = case.a.nrows();
+        let mut lagrangian: f64 = (0..m).map(|i| y[i] * case.b[i]).sum();
+        let tolerance = 1e-7 * (1.0 + case.c.iter().fold(0.0f64, |a, v| a.max(v.abs())));
+        for (j, &xj) in x.iter().enumerate() {
+            let reduced = case.c[j] - (0..m).map(|i| y[i] * case.a[(i, j)]).sum::<f64>();
+            lagrangian += (reduced * case.lo[j]).min(reduced * case.hi[j]);
+            let at_lower = xj <= case.lo[j] + 1e-9;
+            let at_upper = xj >= case.hi[j] - 1e-9;
+            match (at_lower, at_upper) {
+                (true, true) => {}
+                (true, false) => assert!(reduced >= -tolerance, "case {index}: d_{j} = {reduced}"),
+                (false, true) => assert!(reduced <= tolerance, "case {index}: d_{j} = {reduced}"),
+                (false, false) => assert!(reduced.abs() <= tolerance, "case {index}: d_{j}"),
+            }
+        }
+        let scale = 1.0f64.max(objective.abs());
+        assert!(
+            (lagrangian - objective).abs() <= 1e-7 * scale,
+            "case {index}: L(y) = {lagrangian}, objective {objective}"
+        );
+    }
+
+    #[test]
+    fn agrees_with_the_primal_kernel_and_clarabel_and_returns_vertices_with_exact_duals() {
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let mut dual = DualSimplex::new(6, 100);
+        let mut primal = Simplex::new(6, 100);
+        let mut reference = ClarabelLp::new();
+        for index in 0..600 {
+            let case = random_case(&mut rng, index % 4 != 0);
+            let problem = case.problem();
+            let n = problem.n();
+            let (mut x, mut x_primal, mut x_ref) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            let ours = dual.solve(&problem, &mut x);
+            let old = primal.solve(&problem, &mut x_primal);
+            assert_eq!(
+                ours.status,
+                expected_status(&case),
+                "case {index}: dual simplex"
+            );
+            assert_eq!(
+                old.status,
+                expected_status(&case),
+                "case {index}: primal simplex"
+            );
+            if !case.feasible {
+                assert!(dual.duals().is_none());
+                continue;
+            }
+            let theirs = reference.solve(&problem, &mut x_ref);
+            let scale = 1.0f64.max(old.objective.abs());
+            assert!(
+                (ours.objective - old.objective).abs() <= 1e-9 * scale,
+                "case {index}: objective {} vs primal kernel {}",
+                ours.objective,
+                old.objective
+            );
+            assert!(
+                (ours.objective - theirs.objective).abs() <= 1e-7 * scale,
+                "case {index}: objective {} vs clarabel {}",
+                ours.objective,
+                theirs.objective
+            );
+            assert!(max_residual(&case, &x) < 1e-8, "case {index}: A x != b");
+            assert!(x
+                .iter()
+                .zip(case.lo.iter().zip(&case.hi))
+                .all(|(v, (l, h))| v >= l && v <= h));
+            let inside = strictly_inside_count(&x, &case.lo, &case.hi);
+            assert!(
+                inside <= problem.m(),
+                "case {index}: {inside} inside, not a vertex"
+            );
+            check_duals(&case, &x, dual.duals().unwrap(), ours.objective, index);
+        }
+    }
+
+    /// A new right-hand side, new bounds on a few columns or new costs: what a control tick or a
+    /// branch-and-bound child changes.
+    fn perturb(case: &Case, rng: &mut ChaCha8Rng) -> Case {
+        let (m, n) = case.a.shape();
+        let mut next = Case {
+            a: case.a.clone(),
+            b: case.b.clone(),
+            c: case.c.clone(),
+            lo: case.lo.clone(),
+            hi: case.hi.clone(),
+            feasible: true,
+        };
+        match rng.gen_range(0..3) {
+            0 => {
+                let x0: Vec<f64> = (0..n)
+                    .map(|j| rng.gen_range(next.lo[j]..=next.hi[j]))
+                    .collect();
+                next.b = (0..m)
+                    .map(|i| (0..n).map(|j| next.a[(i, j)] * x0[j]).sum())
+                    .collect();
+            }
+            1 => {
+                for _ in 0..rng.gen_range(1..=3) {
+                    let j = rng.gen_range(0..n);
+                    next.c[j] = rng.gen_range(-1.0..2.0);
+                }
+            }
+            _ => {
+                for _ in 0..rng.gen_range(1..=3) {
+                    let j = rng.gen_range(0..n);
+                    let (l, h) = (next.lo[j], next.hi[j]);
+                    let cut = rng.gen_range(l..=h);
+                    if rng.gen_bool(0.5) {
+                        next.lo[j] = cut;
+                    } else {
+                        next.hi[j] = cut;
+                    }
+                }
+            }
+        }
+        next
+    }
+
+    #[test]
+    fn warm_starts_change_no_status_and_no_objective() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut warm = DualSimplex::new(6, 100);
+        let mut cold = DualSimplex::new(6, 100);
+        let mut basis = Basis::default();
+        let mut warm_iterations = 0;
+        let mut cold_iterations = 0;
+        for sequence in 0..60 {
+            let mut case = random_case(&mut rng, true);
+            basis.clear();
+            for step in 0..15 {
+                let problem = case.problem();
+                let n = problem.n();
+                let (mut xw, mut xc) = (vec![0.0; n], vec![0.0; n]);
+                let w = warm.solve_warm(&problem, &mut basis, &mut xw);
+                let c = cold.solve(&problem, &mut xc);
+                assert_eq!(w.status, c.status, "sequence {sequence} step {step}");
+                if c.status == LpStatus::Optimal {
+                    let scale = 1.0f64.max(c.objective.abs());
+                    assert!(
+                        (w.objective - c.objective).abs() <= 1e-9 * scale,
+                        "sequence {sequence} step {step}: warm {} cold {}",
+                        w.objective,
+                        c.objective
+                    );
+                    assert!(strictly_inside_count(&xw, &case.lo, &case.hi) <= problem.m());
+                    assert_eq!(basis.head.len(), problem.m());
+                    warm_iterations += w.iterations;
+                    cold_iterations += c.iterations;
+                }
+                case = perturb(&case, &mut rng);
+            }
+        }
+        assert!(
+            warm_iterations < cold_iterations,
+            "warm starts should save pivots: {warm_iterations} vs {cold_iterations}"
+        );
+    }
+
+    /// `cargo test --lib dual_simplex -- --ignored`: 30,000 random LPs against the primal kernel,
+    /// each also re-solved warm from the previous problem's basis.
+    #[test]
+    #[ignore]
+    fn stress_against_the_primal_kernel() {
+        let mut rng = ChaCha8Rng::seed_from_u64(77);
+        let mut dual = DualSimplex::new(6, 100);
+        let mut primal = Simplex::new(6, 100);
+        let mut basis = Basis::default();
+        for index in 0..30_000 {
+            let case = random_case(&mut rng, index % 5 != 0);
+            let problem = case.problem();
+            let n = problem.n();
+            let (mut x, mut xp) = (vec![0.0; n], vec![0.0; n]);
+            let old = primal.solve(&problem, &mut xp);
+            let cold = dual.solve(&problem, &mut x);
+            let warm = dual.solve_warm(&problem, &mut basis, &mut x);
+            for (what, ours) in [("cold", cold), ("warm", warm)] {
+                assert_eq!(ours.status, old.status, "case {index} {what}");
+                if old.status == LpStatus::Optimal {
+                    let scale = 1.0f64.max(old.objective.abs());
+                    assert!(
+                        (ours.objective - old.objective).abs() <= 1e-9 * scale,
+                        "case {index} {what}: {} vs {}",
+                        ours.objective,
+                        old.objective
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn an_unfit_basis_means_a_cold_start() {
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let case = random_case(&mut rng, true);
+        let problem = case.problem();
+        let n = problem.n();
+        let mut x = vec![0.0; n];
+        let reference = DualSimplex::new(6, 100).solve(&problem, &mut x).objective;
+        let mut garbage = Basis {
+            head: vec![0; problem.m()],
+            state: vec![Basis::BASIC; n + problem.m()],
+        };
+        let out = DualSimplex::new(6, 100).solve_warm(&problem, &mut garbage, &mut x);
+        assert_eq!(out.status, LpStatus::Optimal);
+        assert!((out.objective - reference).abs() <= 1e-9 * reference.abs().max(1.0));
+        assert_eq!(
+            garbage.head.len(),
+            problem.m(),
+            "the final basis is handed back"
+        );
+        let mut encoded = Vec::new();
+        garbage.encode(&mut encoded);
+        let mut decoded = Basis::default();
+        assert_eq!(decoded.decode(&encoded), Some(encoded.len()));
+        assert_eq!(decoded, garbage);
+        encoded[2] = 1e12;
+        assert_eq!(decoded.decode(&encoded), None);
+        assert!(decoded.is_empty());
+    }
+
+    #[test]
+    fn solves_beales_cycling_example() {
+        // Beale's cycling example (Bertsimas & Tsitsiklis, Example 3.6): optimum -5/4 at
+        // x1 = 3/4, x4 = 1, x6 = 1 (also scipy/HiGHS); the upper bounds 100 are never active.
+        let a = DMatrix::from_row_slice(
+            3,
+            7,
+            &[
+                1.0, 0.0, 0.0, 0.25, -8.0, -1.0, 9.0, //
+                0.0, 1.0, 0.0, 0.5, -12.0, -0.5, 3.0, //
+                0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0,
+            ],
+        );
+        let c = [0.0, 0.0, 0.0, -0.75, 20.0, -0.5, 6.0];
+        let problem = LpProblem {
+            a: &a,
+            b: &[0.0, 0.0, 1.0],
+            c: &c,
+            lo: &[0.0; 7],
+            hi: &[100.0; 7],
+        };
+        let mut x = [0.0; 7];
+        let out = DualSimplex::new(3, 7).solve(&problem, &mut x);
+        assert_eq!(out.status, LpStatus::Optimal);
+        assert!((out.objective + 1.25).abs() < 1e-12, "{}", out.objective);
+        assert!(
+            (x[0] - 0.75).abs() < 1e-12 && (x[3] - 1.0).abs() < 1e-12 && (x[5] - 1.0).abs() < 1e-12,
+            "{x:?}"
+        );
+    }
+
+    #[test]
+    fn redundant_rows_and_fixed_variables_are_handled() {
+        // Row 2 = row 0 + row 1; x2 fixed at 1. min x0 + x1 + x2 with x0 + x2 = 2, x1 = 1.
+        let a = DMatrix::from_row_slice(3, 3, &[1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 1.0, 1.0]);
+        let problem = LpProblem {
+            a: &a,
+            b: &[2.0, 1.0, 3.0],
+            c: &[1.0, 1.0, 1.0],
+            lo: &[0.0, 0.0, 1.0],
+            hi: &[5.0, 5.0, 1.0],
+        };
+        let mut x = [0.0; 3];
+        let out = DualSimplex::new(3, 3).solve(&problem, &mut x);
+        assert_eq!(out.status, LpStatus::Optimal);
+        assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] - 1.0).abs() < 1e-12 && x[2] == 1.0);
+        // Inconsistent redundant row: infeasible.
+        let out = DualSimplex::new(3, 3).solve(
+            &LpProblem {
+                b: &[2.0, 1.0, 3.5],
+                ..problem
+            },
+            &mut x,
+        );
+        assert_eq!(out.status, LpStatus::Infeasible);
+    }
+
+    #[test]
+    fn iteration_limit_gives_failed() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let case = random_case(&mut rng, true);
+        let mut x = vec![0.0; case.a.ncols()];
+        let out = DualSimplex::new(6, 100)
+            .with_max_iterations(0)
+            .solve(&case.problem(), &mut x);
+        assert_eq!(out.status, LpStatus::Failed);
+    }
+
+    #[test]
+    fn bad_input_gives_failed_or_infeasible_without_panicking() {
+        let a = DMatrix::from_row_slice(1, 2, &[1.0, 1.0]);
+        let mut x = [0.0; 2];
+        let mut solver = DualSimplex::new(1, 2);
+        let nan = LpProblem {
+            a: &a,
+            b: &[f64::NAN],
+            c: &[1.0, 1.0],
+            lo: &[0.0, 0.0],
+            hi: &[1.0, 1.0],
+        };
+        assert_eq!(solver.solve(&nan, &mut x).status, LpStatus::Failed);
+        let crossed = LpProblem {
+            b: &[1.0],
+            lo: &[2.0, 0.0],
+            ..nan
+        };
+        assert_eq!(solver.solve(&crossed, &mut x).status, LpStatus::Infeasible);
+        let mut short = [0.0; 1];
+        let ok = LpProblem { b: &[1.0], ..nan };
+        assert_eq!(solver.solve(&ok, &mut short).status, LpStatus::Failed);
+        let mut basis = Basis::default();
+        assert_eq!(
+            solver.solve_warm(&nan, &mut basis, &mut x).status,
+            LpStatus::Failed
+        );
+        assert!(basis.is_empty());
+    }
+
+    #[test]
+    fn grows_beyond_its_initial_capacity() {
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let case = random_case(&mut rng, true);
+        let mut x = vec![0.0; case.a.ncols()];
+        let out = DualSimplex::new(1, 1).solve(&case.problem(), &mut x);
+        assert_eq!(out.status, LpStatus::Optimal);
+        assert!(max_residual(&case, &x) < 1e-8);
+    }
+
+    #[test]
+    fn a_changed_matrix_is_refactorised() {
+        // Same storage, entries changed in place (an allocator after update_geometry).
+        let mut a = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 1.0, 0.0, 1.0, 1.0]);
+        let (c, lo, hi) = ([1.0, 1.0, 1.5], [0.0; 3], [10.0; 3]);
+        let b = [1.0, 1.0];
+        let mut solver = DualSimplex::new(2, 3);
+        let mut basis = Basis::default();
+        let mut x = [0.0; 3];
+        fn problem<'a>(
+            a: &'a DMatrix<f64>,
+            rest: &'a [[f64; 3]; 3],
+            b: &'a [f64],
+        ) -> LpProblem<'a> {
+            LpProblem {
+                a,
+                b,
+                c: &rest[0],
+                lo: &rest[1],
+                hi: &rest[2],
+            }
+        }
+        let rest = [c, lo, hi];
+        let out = solver.solve_warm(&problem(&a, &rest, &b), &mut basis, &mut x);
+        assert_eq!(out.status, LpStatus::Optimal);
+        assert!((x[2] - 1.0).abs() < 1e-12, "{x:?}");
+        a[(0, 2)] = 2.0;
+        solver.matrix_changed();
+        let out = solver.solve_warm(&problem(&a, &rest, &b), &mut basis, &mut x);
+        assert_eq!(out.status, LpStatus::Optimal);
+        // Now x2 = 0.5 would give (1, 0.5): x = (0, 0.5, 0.5) costs 1.25 < 1.5.
+        assert!((out.objective - 1.25).abs() < 1e-12, "{x:?}");
+    }
+}
