@@ -147,6 +147,16 @@ const ANTAGONIST_TOLERANCE: f64 = 1e-9;
 /// [`ANTAGONIST_TOLERANCE`] of the column norm), greedily in column order so that the pairing is
 /// one-to-one (eq. 2.34). `Err(i)` names the first thruster without an unpaired antagonist.
 pub fn antagonist_pairs(b: &DMatrix<f64>) -> Result<Vec<usize>, usize> {
+    let partners = antagonist_partners(b);
+    match partners.iter().position(Option::is_none) {
+        Some(i) => Err(i),
+        None => Ok(partners.into_iter().flatten().collect()),
+    }
+}
+
+/// The same greedy one-to-one pairing as [`antagonist_pairs`] for layouts where only some
+/// thrusters have an antagonist: `None` for the others.
+pub fn antagonist_partners(b: &DMatrix<f64>) -> Vec<Option<usize>> {
     let n = b.ncols();
     let mut partner: Vec<Option<usize>> = vec![None; n];
     for i in 0..n {
@@ -158,14 +168,12 @@ pub fn antagonist_pairs(b: &DMatrix<f64>) -> Result<Vec<usize>, usize> {
         let found = (0..n).find(|&j| {
             j != i && partner[j].is_none() && (b.column(j) + column).amax() <= tolerance
         });
-        let j = found.ok_or(i)?;
-        partner[i] = Some(j);
-        partner[j] = Some(i);
+        if let Some(j) = found {
+            partner[i] = Some(j);
+            partner[j] = Some(i);
+        }
     }
-    Ok(partner
-        .into_iter()
-        .map(|p| p.unwrap_or(usize::MAX))
-        .collect())
+    partner
 }
 
 #[cfg(test)]

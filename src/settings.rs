@@ -54,6 +54,10 @@ pub struct AllocSettings {
     pub milp_tol_torque: f64,
     /// Small constant c_num of the big-M flags (eq. 2.23), as a fraction of u_disc. Default 0.01.
     pub c_num_fraction: f64,
+    /// Work bound of the MILP search in branch-and-bound nodes (node LPs) per solve: 0 (the
+    /// default) is unlimited and exact; when a limit is reached, the best assignment found so far
+    /// is used with status `suboptimal` (or, if there is none yet, the sign-preserving QP).
+    pub milp_node_limit: u64,
 }
 
 impl Default for AllocSettings {
@@ -66,6 +70,7 @@ impl Default for AllocSettings {
             milp_tol_force: 0.1,
             milp_tol_torque: 0.1,
             c_num_fraction: 0.01,
+            milp_node_limit: 0,
         }
     }
 }

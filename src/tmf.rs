@@ -168,6 +168,9 @@ pub struct TmfState {
     solve_time_us: Vec<f64>,
     #[serde(with = "float_bits")]
     modulator: Vec<f64>,
+    /// What the allocator carries from tick to tick (warm-start basis, previous assignment).
+    #[serde(default, with = "float_bits")]
+    allocator: Vec<f64>,
 }
 
 /// Serializes `Vec<f64>` as the `u64` bit patterns of its elements.
@@ -346,6 +349,7 @@ impl Tmf {
         self.applied = Wrench::zeros();
         self.solve_time_us = 0.0;
         self.modulator.reset();
+        self.allocator.reset();
         self.refresh_outputs();
         self.update_planned();
     }
@@ -552,6 +556,8 @@ impl Tmf {
         }
         let mut modulator = Vec::new();
         self.modulator.save_state(&mut modulator);
+        let mut allocator = Vec::new();
+        self.allocator.save_state(&mut allocator);
         TmfState {
             settings_json: settings_fingerprint(&self.settings),
             geometry_name: self.geometry.name.clone(),
@@ -574,6 +580,7 @@ impl Tmf {
             applied: self.applied.as_slice().to_vec(),
             solve_time_us: vec![self.solve_time_us],
             modulator,
+            allocator,
         }
     }
 
@@ -586,6 +593,13 @@ impl Tmf {
         if !self.modulator.load_state(&state.modulator) {
             self.modulator.load_state(&previous_modulator);
             return Err(bad_state("the modulator state does not fit this modulator"));
+        }
+        let mut previous_allocator = Vec::new();
+        self.allocator.save_state(&mut previous_allocator);
+        if !self.allocator.load_state(&state.allocator) {
+            self.allocator.load_state(&previous_allocator);
+            self.modulator.load_state(&previous_modulator);
+            return Err(bad_state("the allocator state does not fit this allocator"));
         }
         self.position = SlotPosition {
             slots: state.slots_done,

@@ -1,4 +1,5 @@
-//! Linear-programming allocation (thesis sections 2.3.2 and 2.3.4), solved by the vertex simplex.
+//! Linear-programming allocation (thesis sections 2.3.2 and 2.3.4), solved by the warm-started
+//! dual simplex (vertex solutions).
 //!
 //! - `lp` (LP1, eq. 2.12): `min k1 1^T u  s.t.  B u = T,  0 <= u_i <= u_max`, then the plain
 //!   dead-zone cut;
@@ -8,10 +9,16 @@
 //!   assignment with `u_disc < u_i < u_dead` gets `u_dead` added to itself and to its antagonist,
 //!   which keeps the wrench and lifts both out of the dead zone.
 //!
+//! LP1 is solved by [`DualSimplex`] starting from the previous solve's optimal basis: closed-loop
+//! commands change slowly, so the basis usually stays optimal (only `x_B = B^-1 T` is recomputed)
+//! or needs a few dual pivots. The basis is the allocator's carried state
+//! ([`Allocator::save_state`]); [`Allocator::reset`] forgets it. Should the dual simplex fail
+//! numerically, the primal kernel [`Simplex`] solves the LP from scratch.
+//!
 //! Unavailable thrusters get the upper bound 0. Outside the controllability envelope (LP1
 //! infeasible) the sign-preserving QP of eqs. 2.41-2.42 takes over ([`AllocStatus::OutsideEnvelope`]);
-//! if the simplex fails numerically the QP is used too ([`AllocStatus::SolverFallback`]). The
-//! method's dead-zone handling is applied to whichever solution is used.
+//! if both simplex kernels fail numerically the QP is used too ([`AllocStatus::SolverFallback`]).
+//! The method's dead-zone handling is applied to whichever solution is used.
 //!
 //! `Allocation::corrected` follows Table 2.6: the thrust of assignments still inside the dead zone
 //! `0 < u_i < u_dead` after the method's own handling, which the final cut removes. LP2's rounding
@@ -22,15 +29,20 @@ use super::qp::SignPreservingQp;
 use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
 use crate::geometry::antagonist_pairs;
 use crate::settings::SettingsError;
+use crate::solver::dual_simplex::DualSimplex;
 use crate::solver::simplex::Simplex;
-use crate::solver::{LpProblem, LpSolver, LpStatus};
+use crate::solver::{Basis, LpProblem, LpSolver, LpStatus};
 use nalgebra::{DMatrix, DVector};
 
 /// LP1 / LP2 / LP3 allocator with preallocated LP data and the QP fallback.
 pub struct LpAllocator {
     method: Method,
     b: DMatrix<f64>,
-    simplex: Simplex,
+    simplex: DualSimplex,
+    /// Optimal basis of the last solve: the warm start of the next one.
+    basis: Basis,
+    /// Cold primal simplex for the rare case the dual simplex fails numerically.
+    backup: Simplex,
     /// `k1 1` (eq. 2.12a).
     cost: Vec<f64>,
     lower: Vec<f64>,
@@ -60,7 +72,9 @@ impl LpAllocator {
         Ok(LpAllocator {
             method,
             b: ctx.b.clone(),
-            simplex: Simplex::new(m, n),
+            simplex: DualSimplex::new(m, n),
+            basis: Basis::with_capacity(m, n),
+            backup: Simplex::new(m, n),
             cost: vec![ctx.settings.k1; n],
             lower: vec![0.0; n],
             upper: vec![ctx.u_max; n],
@@ -87,7 +101,12 @@ impl LpAllocator {
             lo: &self.lower,
             hi: &self.upper,
         };
-        self.simplex.solve(&problem, u).status
+        let status = self.simplex.solve_warm(&problem, &mut self.basis, u).status;
+        if status == LpStatus::Failed {
+            self.basis.clear();
+            return self.backup.solve(&problem, u).status;
+        }
+        status
     }
 
     /// The method's dead-zone handling on `out.u_raw` (the LP or QP solution), then the final clip
@@ -185,5 +204,28 @@ impl Allocator for LpAllocator {
             AllocStatus::Ok if changed => AllocStatus::DeadZoneCorrected,
             other => other,
         };
+    }
+
+    fn reset(&mut self) {
+        self.basis.clear();
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        self.basis.encode(out);
+    }
+
+    fn load_state(&mut self, state: &[f64]) -> bool {
+        if state.is_empty() {
+            self.basis.clear();
+            return true;
+        }
+        let (m, n) = self.b.shape();
+        let fits = self.basis.decode(state) == Some(state.len())
+            && self.basis.head.len() == m
+            && self.basis.state.len() == n + m;
+        if !fits {
+            self.basis.clear();
+        }
+        fits
     }
 }

@@ -40,6 +40,10 @@ pub enum AllocStatus {
     InvalidInput = 3,
     /// The solver failed numerically; a fallback produced the assignment.
     SolverFallback = 4,
+    /// The MILP search reached `milp_node_limit` before proving optimality: the best assignment
+    /// found so far (semi-continuous, realising the wrench), or the sign-preserving QP when none
+    /// was found yet.
+    Suboptimal = 5,
 }
 
 impl AllocStatus {
@@ -51,6 +55,7 @@ impl AllocStatus {
             AllocStatus::OutsideEnvelope => "outside_envelope",
             AllocStatus::InvalidInput => "invalid_input",
             AllocStatus::SolverFallback => "solver_fallback",
+            AllocStatus::Suboptimal => "suboptimal",
         }
     }
 }
@@ -161,6 +166,21 @@ pub trait Allocator: Send {
             return;
         }
         self.solve(t, available, out);
+    }
+
+    /// Forgets what the allocator carries from one solve to the next (the warm-start basis of
+    /// the LP methods, the previous tick's assignment of the MILP methods), so that the next
+    /// solve behaves like the first one after construction.
+    fn reset(&mut self) {}
+
+    /// Appends the carried state as numbers (for saved simulation states). Together with the
+    /// inputs it determines the next result, also in optimum ties.
+    fn save_state(&self, _out: &mut Vec<f64>) {}
+
+    /// Restores a state written by [`Allocator::save_state`]; false (and a reset) when `state`
+    /// does not fit this allocator. An empty state is a reset.
+    fn load_state(&mut self, state: &[f64]) -> bool {
+        state.is_empty()
     }
 }
 

@@ -1,0 +1,905 @@
+//! MILP allocation (thesis section 2.3.3): `milp` (MILP1, eqs. 2.14-2.32), `milp_band` (MILP2,
+//! eq. 2.33) and `milp_tol` (MILP3, eq. 2.19 with tolerances), solved to proven optimality by a
+//! branch-and-bound of our own over LP relaxations on the warm-started dual simplex.
+//!
+//! ## The formulation, per thruster ([`pieces`])
+//!
+//! The big-M rows of eqs. 2.25, 2.28 and 2.31 leave each thruster a few *pieces*, one per
+//! consistent flag pair:
+//!
+//! | piece          | z | y | w | thrust interval              | cost `f^T x` (eq. 2.16)  |
+//! |----------------|---|---|---|------------------------------|--------------------------|
+//! | off            | 1 | 0 | 0 | `[0, b5]`                    | `k1 u`                   |
+//! | dead (penalty) | 1 | 1 | 1 | `[c_num, u_dead - c_num]`    | `k1 u + k2 + P`          |
+//! | on             | 0 | 1 | 0 | `[u_dead, u_max]`            | `k1 u + k2`              |
+//!
+//! with `b5 = 0` (eq. 2.29) for MILP1/MILP3 and `b5 = u_disc` (eq. 2.33) for MILP2. The weight `P`
+//! of `w` is eq. 2.16's `n u_dead` plus `n (k1 u_max + k2)` ([`pieces::dead_zone_penalty`]): more
+//! than any assignment without dead-zone thrust can cost, so the dead-zone piece is strictly worse
+//! than every feasible alternative and every result is semi-continuous, `u_i in {0} u [u_dead,
+//! u_max]` (MILP2: or in its band), whenever such an assignment realises the wrench. (With the
+//! thesis' `n u_dead` alone it only ties with counter-thrust on `line2`.) The wrench rows are
+//! eq. 2.20: equality for MILP1/MILP2; for MILP3, eq. 2.19 with `p` = the tolerances toward
+//! *smaller* magnitude: row `j` lies in `[max(T_j - tol, 0), T_j]` for `T_j >= 0` and in
+//! `[T_j, min(T_j + tol, 0)]` for `T_j < 0` (one bounded zero-cost slack column per row).
+//!
+//! ## Search ([`search`], [`bounds`])
+//!
+//! Because of `P`, the optimum is found lexicographically: first among assignments without the
+//! dead-zone piece (stage 1, nearly always conclusive), and only if that set is proven empty among
+//! all assignments (stage 2). Each stage is a depth-first branch-and-bound:
+//!
+//! - a node gives each thruster a set of allowed pieces; its LP relaxation prices a thruster with
+//!   the lower convex envelope of its cost over them (one LP column per envelope segment), the
+//!   tightest separable underestimator, so every node bound is valid;
+//! - the node LP is solved by [`crate::solver::dual_simplex::DualSimplex`] from its parent's
+//!   optimal basis (stored with the node), so a child costs a few dual pivots; the root starts
+//!   from the previous solve's root basis;
+//! - incumbents before branching: the previous solve's piece assignment (closed-loop commands
+//!   change slowly, so it is often still optimal), then a rounding of the root LP vertex that lifts
+//!   every dead-zone thrust and its antagonist by `u_dead` (the counter-thrust of eq. 2.36, which
+//!   keeps the wrench), each polished by the LP with those pieces fixed;
+//! - the exact simplex duals `lambda` of each node give the Lagrangian bound
+//!   `L = lambda^T b + sum_i min_{p allowed} min_{u in p} (cost_p(u) - lambda^T B_i u)` (plus the
+//!   MILP3 slack terms), which removes every piece whose bound reaches the incumbent
+//!   (reduced-cost fixing, valid for any `lambda` by weak duality) and bounds each child;
+//! - the thruster with the largest envelope gap is branched on, one child per allowed piece, the
+//!   child closest to the LP thrust first.
+//!
+//! Nodes are pruned when their bound is within a relative 1e-9 of the incumbent. The stack never
+//! holds more than `n (P - 1) + 1` nodes (sized in [`MilpAllocator::new`]). A node LP on which the
+//! dual simplex fails is re-solved by the primal simplex, then by the interior-point backend
+//! (which allocates); only if all fail is the result [`AllocStatus::SolverFallback`].
+//!
+//! With `milp_node_limit` > 0 (library settings, CLI `--milp-node-limit`, FMU parameter) the
+//! search stops after that many node LPs and returns its best semi-continuous incumbent, never a
+//! dead-zone one, with [`AllocStatus::Suboptimal`]; without an incumbent the sign-preserving QP.
+//!
+//! Outside the controllability envelope (root relaxation infeasible), or when no thrust vector of
+//! the semi-continuous set realises the wrench, the sign-preserving QP of `qp` provides the
+//! assignment ([`AllocStatus::OutsideEnvelope`]), followed by the plain dead-zone cut.
+//!
+//! Dead-zone handling of the result: thrusts of the `dead` piece and positive thrusts of MILP2's
+//! band (`y = 0`) are set to zero ([`AllocStatus::DeadZoneCorrected`]); the rest is used as is.
+//! The previous solve's pieces and root basis are the allocator's carried state
+//! ([`Allocator::save_state`]); they change which of several equally cheap optima is returned,
+//! never the optimal cost. No heap allocation happens in `solve` (checked with a counting
+//! allocator).
+
+pub mod bounds;
+pub mod pieces;
+pub mod search;
+
+pub use pieces::{dead_zone_penalty, thrust_pieces, Piece};
+
+use super::qp::SignPreservingQp;
+use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
+use crate::settings::SettingsError;
+use crate::solver::clarabel_lp::ClarabelLp;
+use crate::solver::dual_simplex::DualSimplex;
+use crate::solver::simplex::Simplex;
+use crate::solver::{Basis, LpSolver};
+use bounds::Lagrangian;
+use nalgebra::{DMatrix, DVector};
+use pieces::{columns_per_thruster, envelopes_of, pieces_for, Envelope};
+use search::{NodeStack, SearchEnd};
+
+/// Relative tolerance of the incumbent cut-off (a node is pruned when its bound is within this
+/// fraction of the incumbent).
+const PRUNE_TOLERANCE: f64 = 1e-9;
+/// A thrust within this fraction of `u_max` of a piece counts as inside it (LP round-off).
+const SNAP_TOLERANCE: f64 = 1e-9;
+/// Node mask of an unavailable thruster: no piece, thrust exactly zero.
+const FORCED_OFF: u8 = 0;
+/// Incumbent piece of an unavailable thruster.
+const NO_PIECE: u8 = u8::MAX;
+
+/// Work counters of the last solve (for benchmarks and tests).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SearchStats {
+    /// Node LPs solved in the branch-and-bound (what `milp_node_limit` bounds).
+    pub nodes: usize,
+    /// All LP solves, heuristics included.
+    pub lp_solves: usize,
+    /// Dual simplex pivots over all LP solves.
+    pub pivots: usize,
+    /// Largest stack depth reached.
+    pub max_stack: usize,
+    /// Pieces removed by the Lagrangian (reduced-cost) test.
+    pub eliminated: usize,
+    /// Node LPs the dual simplex failed on and a backup kernel solved.
+    pub backup_solves: usize,
+    /// The search stopped at `milp_node_limit`.
+    pub node_limit_reached: bool,
+    /// The search needed stage 2 (no assignment without dead-zone thrust realises the wrench).
+    pub dead_zone_stage: bool,
+}
+
+/// The node LP in the bounded equality form of [`crate::solver`]: `K` columns per thruster (its
+/// envelope segments), then one slack column per wrench row for MILP3. `a` never changes.
+#[derive(Debug, Clone)]
+struct NodeLp {
+    a: DMatrix<f64>,
+    b: Vec<f64>,
+    c: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    x: Vec<f64>,
+    columns_per_thruster: usize,
+}
+
+/// A thrust vector with its piece per thruster and its cost (eq. 2.16).
+#[derive(Debug, Clone)]
+struct Incumbent {
+    u: Vec<f64>,
+    piece: Vec<u8>,
+    cost: f64,
+}
+
+/// What a solve leaves for the next one: its pieces (the first incumbent candidate) and the
+/// availability they were found for.
+#[derive(Debug, Clone)]
+struct Carried {
+    valid: bool,
+    piece: Vec<u8>,
+    available: Vec<bool>,
+    /// Optimal basis of the last root relaxation (the next root's warm start).
+    root_basis: Basis,
+}
+
+/// MILP1/MILP2/MILP3 allocator (section 2.3.3) with a preallocated branch-and-bound.
+pub struct MilpAllocator {
+    method: Method,
+    n: usize,
+    m: usize,
+    k1: f64,
+    u_max: f64,
+    u_dead: f64,
+    pieces: Vec<Piece>,
+    /// Envelope of every set of allowed pieces, indexed by the bit mask.
+    envelopes: Vec<Envelope>,
+    full_mask: u8,
+    /// Every piece but the dead-zone one (stage 1).
+    clean_mask: u8,
+    /// MILP3: tolerance of each wrench row (forces, then torques; eq. 2.19).
+    row_tolerance: Option<Vec<f64>>,
+    /// Antagonist of each thruster (`b_j = -b_i`), where it has one.
+    antagonist: Vec<Option<usize>>,
+    node_limit: u64,
+    lp: NodeLp,
+    solver: Box<dyn LpSolver>,
+    /// Used only when `solver` fails on a node: the primal simplex, then the interior point.
+    backup: Simplex,
+    backup_interior: ClarabelLp,
+    stack: NodeStack,
+    /// Basis of the node being solved (loaded from the stack, written back by the solver).
+    basis: Basis,
+    /// Scratch basis of the incumbent heuristics.
+    heuristic_basis: Basis,
+    node_masks: Vec<u8>,
+    saved_masks: Vec<u8>,
+    node_u: Vec<f64>,
+    node_piece: Vec<u8>,
+    heuristic_piece: Vec<u8>,
+    lagrangian: Lagrangian,
+    child_order: Vec<(f64, f64, u8)>,
+    incumbent: Incumbent,
+    carried: Carried,
+    available: Vec<bool>,
+    qp: SignPreservingQp,
+    stats: SearchStats,
+}
+
+impl MilpAllocator {
+    /// Allocator for `method` (`milp`, `milp_band` or `milp_tol`) on the dual simplex kernel.
+    pub fn new(method: Method, ctx: &AllocContext) -> Result<Self, SettingsError> {
+        let (rows, columns) = Self::lp_size(method, ctx);
+        Self::with_solver(method, ctx, Box::new(DualSimplex::new(rows, columns)))
+    }
+
+    /// Allocator with a given LP backend (tests compare backends).
+    pub fn with_solver(
+        method: Method,
+        ctx: &AllocContext,
+        solver: Box<dyn LpSolver>,
+    ) -> Result<Self, SettingsError> {
+        if !matches!(method, Method::Milp | Method::MilpBand | Method::MilpTol) {
+            return Err(SettingsError::Invalid {
+                name: "method",
+                value: method.index() as f64,
+                reason: format!("'{method}' is not a MILP method (milp, milp_band, milp_tol)"),
+            });
+        }
+        check_context(ctx)?;
+        let (n, m) = (ctx.n(), ctx.m());
+        let pieces = pieces_for(method, ctx);
+        let envelopes = envelopes_of(&pieces, ctx.settings.k1);
+        let columns_per_thruster = columns_per_thruster(&envelopes);
+        let row_tolerance = (method == Method::MilpTol).then(|| {
+            ctx.axes
+                .iter()
+                .map(|&axis| match axis < 3 {
+                    true => ctx.settings.milp_tol_force,
+                    false => ctx.settings.milp_tol_torque,
+                })
+                .collect()
+        });
+        let lp = node_lp(ctx, columns_per_thruster, row_tolerance.is_some());
+        let (rows, columns) = (m, lp.c.len());
+        let p = pieces.len();
+        let full_mask = ((1u16 << p) - 1) as u8;
+        let dead_bits = pieces
+            .iter()
+            .enumerate()
+            .filter(|(_, piece)| piece.dead)
+            .fold(0u8, |bits, (index, _)| bits | (1 << index));
+        let capacity = n * (p - 1) + 1;
+        Ok(MilpAllocator {
+            method,
+            n,
+            m,
+            k1: ctx.settings.k1,
+            u_max: ctx.u_max,
+            u_dead: ctx.u_dead,
+            full_mask,
+            clean_mask: full_mask & !dead_bits,
+            envelopes,
+            pieces,
+            row_tolerance,
+            antagonist: crate::geometry::antagonist_partners(&ctx.b),
+            node_limit: ctx.settings.milp_node_limit,
+            lp,
+            solver,
+            backup: Simplex::new(rows, columns),
+            backup_interior: ClarabelLp::new(),
+            stack: NodeStack::new(n, capacity, rows, columns),
+            basis: Basis::with_capacity(rows, columns),
+            heuristic_basis: Basis::with_capacity(rows, columns),
+            node_masks: vec![0; n],
+            saved_masks: vec![0; n],
+            node_u: vec![0.0; n],
+            node_piece: vec![0; n],
+            heuristic_piece: vec![0; n],
+            lagrangian: Lagrangian::new(n, m, p),
+            child_order: Vec::with_capacity(p),
+            incumbent: Incumbent {
+                u: vec![0.0; n],
+                piece: vec![NO_PIECE; n],
+                cost: f64::INFINITY,
+            },
+            carried: Carried {
+                valid: false,
+                piece: vec![NO_PIECE; n],
+                available: vec![false; n],
+                root_basis: Basis::with_capacity(rows, columns),
+            },
+            available: vec![false; n],
+            qp: SignPreservingQp::new(ctx, ctx.settings.qp_k),
+            stats: SearchStats::default(),
+        })
+    }
+
+    /// Rows and columns of the node LP.
+    fn lp_size(method: Method, ctx: &AllocContext) -> (usize, usize) {
+        let envelopes = envelopes_of(&pieces_for(method, ctx), ctx.settings.k1);
+        let slack = if method == Method::MilpTol {
+            ctx.m()
+        } else {
+            0
+        };
+        (ctx.m(), ctx.n() * columns_per_thruster(&envelopes) + slack)
+    }
+
+    /// The thrust pieces of this method (see the module table).
+    pub fn pieces(&self) -> &[Piece] {
+        &self.pieces
+    }
+
+    /// Work counters of the last solve.
+    pub fn stats(&self) -> SearchStats {
+        self.stats
+    }
+
+    /// Cost of eq. 2.16 (`f^T x` with the cheapest flags consistent with `u`), or None when some
+    /// thrust lies in no piece (violates the semi-continuous constraints).
+    pub fn objective_of(&self, u: &[f64]) -> Option<f64> {
+        u.iter()
+            .map(|&ui| {
+                self.cheapest_piece(ui, self.full_mask)
+                    .map(|(_, cost, _)| cost)
+            })
+            .sum()
+    }
+
+    /// Cheapest piece of `mask` containing `u` (within the snap tolerance): (index, cost,
+    /// snapped thrust).
+    fn cheapest_piece(&self, u: f64, mask: u8) -> Option<(u8, f64, f64)> {
+        let snap = SNAP_TOLERANCE * self.u_max;
+        let mut best: Option<(u8, f64, f64)> = None;
+        for (index, piece) in self.pieces.iter().enumerate() {
+            if mask & (1 << index) != 0 && piece.distance(u) <= snap {
+                let snapped = u.clamp(piece.lo, piece.hi);
+                let cost = piece.cost(self.k1, snapped);
+                if best.map_or(true, |(_, c, _)| cost < c) {
+                    best = Some((index as u8, cost, snapped));
+                }
+            }
+        }
+        best
+    }
+
+    /// Writes the incumbent to `out` with the dead-zone handling of the pieces.
+    fn write_incumbent(&self, out: &mut Allocation, status_if_clean: AllocStatus) {
+        let mut corrected = 0.0;
+        for i in 0..self.n {
+            let u = self.incumbent.u[i];
+            let delivered = match self.incumbent.piece[i] {
+                NO_PIECE => 0.0,
+                p => self.pieces[p as usize].delivered(u),
+            };
+            out.u_raw[i] = u;
+            out.u[i] = delivered;
+            corrected += u - delivered;
+        }
+        out.corrected = corrected;
+        out.status = if corrected > 0.0 && status_if_clean == AllocStatus::Ok {
+            AllocStatus::DeadZoneCorrected
+        } else {
+            status_if_clean
+        };
+    }
+
+    /// Sign-preserving QP, then the plain dead-zone cut.
+    fn qp_fallback(&mut self, t: &DVector<f64>, out: &mut Allocation, status: AllocStatus) {
+        if !self.qp.solve(t, &self.available, &mut out.u_raw) {
+            out.set_zero(AllocStatus::SolverFallback);
+            return;
+        }
+        for (raw, &available) in out.u_raw.iter_mut().zip(&self.available) {
+            if !available {
+                *raw = 0.0;
+            }
+        }
+        out.corrected = clip_and_cut(&out.u_raw, &mut out.u, self.u_max, self.u_dead);
+        out.status = status;
+    }
+
+    /// Remembers the used incumbent's pieces for the next solve (or forgets them).
+    fn carry(&mut self, used_incumbent: bool) {
+        self.carried.valid = used_incumbent;
+        if used_incumbent {
+            self.carried.piece.copy_from_slice(&self.incumbent.piece);
+            self.carried.available.copy_from_slice(&self.available);
+        }
+    }
+}
+
+impl Allocator for MilpAllocator {
+    fn method(&self) -> Method {
+        self.method
+    }
+
+    fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {
+        if out.u.len() != self.n || out.u_raw.len() != self.n {
+            *out = Allocation::new(self.n);
+        }
+        if t.len() != self.m || t.iter().any(|v| !v.is_finite()) {
+            out.set_zero(AllocStatus::InvalidInput);
+            return;
+        }
+        for (i, slot) in self.available.iter_mut().enumerate() {
+            *slot = available.get(i).copied().unwrap_or(false);
+        }
+        let end = self.search(t);
+        let has_incumbent = self.incumbent.cost.is_finite();
+        let clean_incumbent = has_incumbent && !self.incumbent_has_dead_piece();
+        match end {
+            SearchEnd::Optimal => self.write_incumbent(out, AllocStatus::Ok),
+            SearchEnd::NodeLimit if clean_incumbent => {
+                self.write_incumbent(out, AllocStatus::Suboptimal)
+            }
+            SearchEnd::NodeLimit => self.qp_fallback(t, out, AllocStatus::Suboptimal),
+            SearchEnd::LpFailed if has_incumbent => {
+                self.write_incumbent(out, AllocStatus::SolverFallback)
+            }
+            SearchEnd::LpFailed => self.qp_fallback(t, out, AllocStatus::SolverFallback),
+            SearchEnd::RootInfeasible | SearchEnd::NoSolution => {
+                self.qp_fallback(t, out, AllocStatus::OutsideEnvelope)
+            }
+        }
+        let used = match end {
+            SearchEnd::Optimal => true,
+            SearchEnd::NodeLimit => clean_incumbent,
+            SearchEnd::LpFailed => has_incumbent,
+            SearchEnd::RootInfeasible | SearchEnd::NoSolution => false,
+        };
+        self.carry(used);
+    }
+
+    fn reset(&mut self) {
+        self.carried.valid = false;
+        self.carried.root_basis.clear();
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        if !self.carried.valid && self.carried.root_basis.is_empty() {
+            return;
+        }
+        out.push(f64::from(u8::from(self.carried.valid)));
+        out.extend(self.carried.piece.iter().map(|&p| f64::from(p)));
+        out.extend(
+            self.carried
+                .available
+                .iter()
+                .map(|&a| f64::from(u8::from(a))),
+        );
+        self.carried.root_basis.encode(out);
+    }
+
+    fn load_state(&mut self, state: &[f64]) -> bool {
+        self.reset();
+        if state.is_empty() {
+            return true;
+        }
+        let n = self.n;
+        let p_count = self.pieces.len() as f64;
+        let flag = |v: f64| v == 0.0 || v == 1.0;
+        let fits = state.len() > 1 + 2 * n
+            && flag(state[0])
+            && state[1..=n].iter().all(|&p| {
+                (p >= 0.0 && p < p_count && p.fract() == 0.0) || p == f64::from(NO_PIECE)
+            })
+            && state[1 + n..1 + 2 * n].iter().all(|&a| flag(a))
+            && self.carried.root_basis.decode(&state[1 + 2 * n..]) == Some(state.len() - 1 - 2 * n);
+        let basis_fits = self.carried.root_basis.is_empty()
+            || (self.carried.root_basis.head.len() == self.m
+                && self.carried.root_basis.state.len() == self.lp.c.len() + self.m);
+        if !fits || !basis_fits {
+            self.reset();
+            return false;
+        }
+        self.carried.valid = state[0] == 1.0;
+        for i in 0..n {
+            self.carried.piece[i] = state[1 + i] as u8;
+            self.carried.available[i] = state[1 + n + i] == 1.0;
+        }
+        true
+    }
+}
+
+/// The constant constraint matrix `[B .. B | -I]`: `K` copies of each thruster column, then the
+/// MILP3 slacks.
+fn node_lp(ctx: &AllocContext, columns_per_thruster: usize, slack: bool) -> NodeLp {
+    let (n, m) = (ctx.n(), ctx.m());
+    let columns = n * columns_per_thruster + if slack { m } else { 0 };
+    let mut a = DMatrix::zeros(m, columns);
+    for i in 0..n {
+        for k in 0..columns_per_thruster {
+            a.column_mut(i * columns_per_thruster + k)
+                .copy_from(&ctx.b.column(i));
+        }
+    }
+    if slack {
+        for j in 0..m {
+            a[(j, n * columns_per_thruster + j)] = -1.0;
+        }
+    }
+    NodeLp {
+        a,
+        b: vec![0.0; m],
+        c: vec![0.0; columns],
+        lo: vec![0.0; columns],
+        hi: vec![0.0; columns],
+        x: vec![0.0; columns],
+        columns_per_thruster,
+    }
+}
+
+fn check_context(ctx: &AllocContext) -> Result<(), SettingsError> {
+    use crate::settings::{non_negative, positive};
+    let s = &ctx.settings;
+    non_negative("k1", s.k1)?;
+    non_negative("k2", s.k2)?;
+    non_negative("milp_tol_force", s.milp_tol_force)?;
+    non_negative("milp_tol_torque", s.milp_tol_torque)?;
+    non_negative("u_dead", ctx.u_dead)?;
+    positive("u_max", ctx.u_max)?;
+    if ctx.u_dead >= ctx.u_max {
+        return Err(SettingsError::Invalid {
+            name: "u_dead",
+            value: ctx.u_dead,
+            reason: format!("must be below u_max = {} (eq. 2.50)", ctx.u_max),
+        });
+    }
+    let c_num = ctx.c_num();
+    if !(c_num.is_finite() && c_num > 0.0) {
+        return Err(SettingsError::Invalid {
+            name: "c_num_fraction",
+            value: s.c_num_fraction,
+            reason: format!("gives c_num = {c_num}; eq. 2.23 needs 0 < c_num < u_dead"),
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Geometry;
+    use crate::settings::TmfSettings;
+    use crate::solver::{LpProblem, LpStatus};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Thesis defaults (section 2.5.3): u_max = 10 N, t_mib = 15 ms, f_pwm = 333.3 Hz.
+    fn context(layout: &str, f_ctrl: f64) -> AllocContext {
+        let geometry = Geometry::load(layout).unwrap();
+        let settings = TmfSettings {
+            f_ctrl,
+            ..Default::default()
+        };
+        AllocContext::new(&geometry, &settings)
+    }
+
+    fn allocate(method: Method, ctx: &AllocContext, t: &[f64], available: &[bool]) -> Allocation {
+        let mut allocator = MilpAllocator::new(method, ctx).unwrap();
+        let mut out = Allocation::new(ctx.n());
+        allocator.allocate(&DVector::from_column_slice(t), available, &mut out);
+        out
+    }
+
+    fn assert_close(actual: &[f64], expected: &[f64], what: &str) {
+        let ok = actual
+            .iter()
+            .zip(expected)
+            .all(|(a, e)| (a - e).abs() < 1e-7);
+        assert!(ok, "{what}: got {actual:?}, expected {expected:?}");
+    }
+
+    #[test]
+    fn pieces_follow_the_big_m_rows() {
+        // 3.33 Hz: u_dead = 0.5 N, u_disc = 0.1 N, c_num = 0.001 N; for ref24 the dead-zone
+        // weight is n u_dead = 12 plus n (k1 u_max + k2) = 240.24.
+        let ctx = context("ref24", 10.0 / 3.0);
+        let milp1 = MilpAllocator::new(Method::Milp, &ctx).unwrap();
+        let expected = [
+            (0.0, 0.0, 0.0, false, false),
+            (0.001, 0.499, 0.01 + 12.0 + 240.24, true, true),
+            (0.5, 10.0, 0.01, true, false),
+        ];
+        assert_eq!(milp1.pieces().len(), 3, "{:?}", milp1.pieces());
+        for (piece, (lo, hi, fixed, active, dead)) in milp1.pieces().iter().zip(expected) {
+            assert!((piece.lo - lo).abs() < 1e-12 && (piece.hi - hi).abs() < 1e-12);
+            assert!((piece.fixed_cost - fixed).abs() < 1e-12);
+            assert_eq!((piece.active, piece.dead), (active, dead));
+        }
+        // eq. 2.33: with y = 0 the thrust may reach u_disc unpenalised.
+        let milp2 = MilpAllocator::new(Method::MilpBand, &ctx).unwrap();
+        assert!((milp2.pieces()[0].hi - 0.1).abs() < 1e-12 && milp2.pieces()[0].fixed_cost == 0.0);
+    }
+
+    #[test]
+    fn envelopes_are_the_convex_underestimators() {
+        let ctx = context("ref24", 10.0 / 3.0);
+        let milp1 = MilpAllocator::new(Method::Milp, &ctx).unwrap();
+        let root = &milp1.envelopes[milp1.full_mask as usize];
+        assert_eq!(
+            (root.start_u, root.start_cost, root.segments.len()),
+            (0.0, 0.0, 1)
+        );
+        assert!((root.segments[0].slope - (1.0 + 0.01 / 10.0)).abs() < 1e-12);
+        let milp2 = MilpAllocator::new(Method::MilpBand, &ctx).unwrap();
+        let root = &milp2.envelopes[milp2.full_mask as usize];
+        assert_eq!(root.segments.len(), 2);
+        assert!((root.segments[0].slope - 1.0).abs() < 1e-12);
+        assert!((root.segments[0].width - 0.1).abs() < 1e-12);
+        assert!((root.segments[1].slope - (1.0 + 0.01 / 9.9)).abs() < 1e-12);
+        // A single piece is its own envelope: `on` = [u_dead, u_max] at k1 u + k2.
+        let on = &milp1.envelopes[1 << 2];
+        assert!((on.start_u - 0.5).abs() < 1e-12 && (on.start_cost - 0.51).abs() < 1e-12);
+        assert!((on.segments[0].slope - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn line2_milp1_never_takes_the_dead_zone_piece_when_counter_thrust_exists() {
+        // Issue 9.2: B = [1 -1], T = 0.2 N, u_dead = 0.5 N. With eq. 2.16's penalty n u_dead = 1
+        // alone, one dead-zone thrust (0.2 + k2 + 1 = 1.21) beat counter-thrust (0.7, 0.5)
+        // (1.2 + 2 k2 = 1.22) and was cut to zero. The dead-zone piece is strictly worse than
+        // every feasible alternative: the counter-thrust pair is the optimum (section 4.1).
+        let ctx = context("line2", 10.0 / 3.0);
+        for t in [0.2, 0.01, 0.3, -0.45] {
+            let out = allocate(Method::Milp, &ctx, &[t], &[true, true]);
+            let expected = if t > 0.0 {
+                [t + 0.5, 0.5]
+            } else {
+                [0.5, 0.5 - t]
+            };
+            assert_close(&out.u_raw, &expected, "raw");
+            assert_close(&out.u, &expected, "delivered");
+            assert_eq!(out.status, AllocStatus::Ok, "T = {t}");
+            assert_eq!(out.corrected, 0.0);
+        }
+        // Only when nothing else realises the wrench (thruster 2 unavailable) is the dead-zone
+        // piece used, and then cut.
+        let out = allocate(Method::Milp, &ctx, &[0.2], &[true, false]);
+        assert_close(&out.u_raw, &[0.2, 0.0], "raw, one thruster");
+        assert_close(&out.u, &[0.0, 0.0], "cut, one thruster");
+        assert_eq!(out.status, AllocStatus::DeadZoneCorrected);
+    }
+
+    #[test]
+    fn line2_milp1_uses_counter_thrust_inside_the_c_num_gap() {
+        // T = 0.4995 N lies in (u_dead - c_num, u_dead): no dead-zone piece can carry it alone.
+        // Cheapest: (0.9995, 0.5) at 1.4995 + 0.02; (0.5005, 0.001 dead) costs 1.5215.
+        let ctx = context("line2", 10.0 / 3.0);
+        let out = allocate(Method::Milp, &ctx, &[0.4995], &[true, true]);
+        assert_close(&out.u_raw, &[0.9995, 0.5], "raw");
+        assert_close(&out.u, &[0.9995, 0.5], "u");
+        assert_eq!(out.status, AllocStatus::Ok);
+        let out = allocate(Method::Milp, &ctx, &[-3.0], &[true, true]);
+        assert_close(&out.u, &[0.0, 3.0], "T = -3");
+        assert_eq!(out.status, AllocStatus::Ok);
+    }
+
+    #[test]
+    fn line2_milp2_band_thrust_is_free_and_zeroed() {
+        // T = 0.45 N: (0.5 on, 0.05 in the band [0, u_disc]) costs 0.55 + k2 = 0.56.
+        let ctx = context("line2", 10.0 / 3.0);
+        let out = allocate(Method::MilpBand, &ctx, &[0.45], &[true, true]);
+        assert_close(&out.u_raw, &[0.5, 0.05], "raw");
+        assert_close(&out.u, &[0.5, 0.0], "u");
+        assert_eq!(out.status, AllocStatus::DeadZoneCorrected);
+        assert!((out.corrected - 0.05).abs() < 1e-9);
+        let out = allocate(Method::MilpBand, &ctx, &[0.05], &[true, true]);
+        assert_close(&out.u_raw, &[0.05, 0.0], "raw, T = 0.05");
+        assert_close(&out.u, &[0.0, 0.0], "u, T = 0.05");
+    }
+
+    #[test]
+    fn line2_milp3_may_shrink_the_wrench_by_the_tolerance() {
+        // T = 0.55 N, force tolerance 0.1 N toward zero: B u in [0.45, 0.55], u1 = u_dead.
+        let ctx = context("line2", 10.0 / 3.0);
+        let out = allocate(Method::MilpTol, &ctx, &[0.55], &[true, true]);
+        assert_close(&out.u_raw, &[0.5, 0.0], "T = 0.55");
+        assert_eq!(out.status, AllocStatus::Ok);
+        // Negative row: B u in [-0.58, -0.48].
+        let out = allocate(Method::MilpTol, &ctx, &[-0.58], &[true, true]);
+        assert_close(&out.u_raw, &[0.0, 0.5], "T = -0.58");
+        // Inside the tolerance of zero: nothing fires.
+        let out = allocate(Method::MilpTol, &ctx, &[0.05], &[true, true]);
+        assert_close(&out.u_raw, &[0.0, 0.0], "T = 0.05");
+    }
+
+    #[test]
+    fn unavailable_thrusters_are_forced_off() {
+        let ctx = context("line2", 10.0 / 3.0);
+        let out = allocate(Method::Milp, &ctx, &[0.6], &[true, false]);
+        assert_close(&out.u, &[0.6, 0.0], "T2 unavailable");
+        // Without T1 no positive Fx exists: outside the envelope, and the sign-preserving QP
+        // cannot push with T2 either.
+        let out = allocate(Method::Milp, &ctx, &[0.2], &[false, true]);
+        assert_eq!(out.status, AllocStatus::OutsideEnvelope);
+        assert_close(&out.u, &[0.0, 0.0], "T1 unavailable");
+    }
+
+    #[test]
+    fn outside_the_envelope_the_qp_delivers_the_boundary_wrench() {
+        // 60 N along x exceeds the 40 N of ref24's four +x thrusters (each 10 N).
+        let ctx = context("ref24", 10.0 / 3.0);
+        for method in [Method::Milp, Method::MilpBand, Method::MilpTol] {
+            let out = allocate(method, &ctx, &[60.0, 0.0, 0.0, 0.0, 0.0, 0.0], &[true; 24]);
+            assert_eq!(out.status, AllocStatus::OutsideEnvelope, "{method}");
+            let produced = &ctx.b * DVector::from_column_slice(&out.u);
+            assert!((produced[0] - 40.0).abs() < 1e-3, "{method}: {produced}");
+            assert!(out
+                .u
+                .iter()
+                .all(|&u| u == 0.0 || (u >= ctx.u_dead && u <= ctx.u_max)));
+        }
+    }
+
+    #[test]
+    fn bang_bang_without_dead_zone_keeps_only_the_c_num_gap() {
+        // u_dead = 0 (bang-bang, section 2.4.1): the pieces are {0} and [c_num, u_max].
+        let geometry = Geometry::load("line2").unwrap();
+        let settings = TmfSettings {
+            modulator: crate::modulate::ModulatorKind::BangBang,
+            ..Default::default()
+        };
+        let ctx = AllocContext::new(&geometry, &settings);
+        let milp = MilpAllocator::new(Method::Milp, &ctx).unwrap();
+        let pieces: Vec<_> = milp.pieces().iter().map(|p| (p.lo, p.hi)).collect();
+        assert_eq!(pieces, vec![(0.0, 0.0), (0.001, 10.0)]);
+        let out = allocate(Method::Milp, &ctx, &[0.2], &[true, true]);
+        assert_close(&out.u, &[0.2, 0.0], "bang-bang");
+        assert_eq!(out.status, AllocStatus::Ok);
+    }
+
+    #[test]
+    fn invalid_wrenches_switch_everything_off() {
+        let ctx = context("ref24", 10.0 / 3.0);
+        let mut t = [1.0; 6];
+        t[2] = f64::NAN;
+        let out = allocate(Method::Milp, &ctx, &t, &[true; 24]);
+        assert_eq!(out.status, AllocStatus::InvalidInput);
+        assert!(out.u.iter().chain(&out.u_raw).all(|v| *v == 0.0));
+        let out = allocate(Method::Milp, &ctx, &[1.0, 2.0], &[true; 24]);
+        assert_eq!(out.status, AllocStatus::InvalidInput, "wrong wrench length");
+    }
+
+    #[test]
+    fn non_milp_methods_are_rejected() {
+        let ctx = context("ref24", 10.0 / 3.0);
+        let err = MilpAllocator::new(Method::Lp, &ctx).err().unwrap();
+        assert!(err.to_string().contains("method"), "{err}");
+    }
+
+    /// Every raw thrust in a piece of eqs. 2.25-2.31, every delivered thrust in {0} u [u_dead,
+    /// u_max], and the wrench rows of eq. 2.19/2.20 met.
+    fn check_semicontinuous(
+        method: Method,
+        ctx: &AllocContext,
+        t: &DVector<f64>,
+        out: &Allocation,
+    ) {
+        let allocator = MilpAllocator::new(method, ctx).unwrap();
+        assert!(
+            allocator.objective_of(&out.u_raw).is_some(),
+            "{method}: raw {:?} leaves the semi-continuous set",
+            out.u_raw
+        );
+        for &u in &out.u {
+            assert!(
+                u == 0.0 || (u >= ctx.u_dead - 1e-9 && u <= ctx.u_max + 1e-9),
+                "{method}: delivered {u} in the dead zone"
+            );
+        }
+        let produced = &ctx.b * DVector::from_column_slice(&out.u_raw);
+        for j in 0..ctx.m() {
+            let tol = match method {
+                Method::MilpTol if ctx.axes[j] < 3 => ctx.settings.milp_tol_force,
+                Method::MilpTol => ctx.settings.milp_tol_torque,
+                _ => 0.0,
+            };
+            let (lo, hi) = if t[j] >= 0.0 {
+                ((t[j] - tol).max(0.0), t[j])
+            } else {
+                (t[j], (t[j] + tol).min(0.0))
+            };
+            assert!(
+                produced[j] >= lo - 1e-6 && produced[j] <= hi + 1e-6,
+                "{method}: row {j} = {} outside [{lo}, {hi}]",
+                produced[j]
+            );
+        }
+    }
+
+    #[test]
+    fn random_ref24_wrenches_stay_semicontinuous_with_and_without_masks() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for f_ctrl in [10.0 / 3.0, 40.0 / 3.0] {
+            let ctx = context("ref24", f_ctrl);
+            for method in [Method::Milp, Method::MilpBand, Method::MilpTol] {
+                let mut allocator = MilpAllocator::new(method, &ctx).unwrap();
+                let mut out = Allocation::new(24);
+                let mut solved = 0;
+                while solved < 6 {
+                    // Moderate wrenches (inside the envelope) so that masks keep them feasible.
+                    let t = DVector::from_fn(6, |_, _| rng.gen_range(-8.0..8.0));
+                    let mut available = [true; 24];
+                    if solved % 2 == 1 {
+                        available[rng.gen_range(0..24)] = false;
+                    }
+                    allocator.allocate(&t, &available, &mut out);
+                    if matches!(out.status, AllocStatus::Ok | AllocStatus::DeadZoneCorrected) {
+                        check_semicontinuous(method, &ctx, &t, &out);
+                        for (i, a) in available.iter().enumerate() {
+                            assert!(a | (out.u_raw[i] == 0.0 && out.u[i] == 0.0));
+                        }
+                        solved += 1;
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn interior_point_backend_reaches_the_same_optimum() {
+        // The search must not depend on vertex solutions: Clarabel's interior points give the
+        // same optimal objective (tolerances 1e-10), only with more nodes.
+        let ctx = context("ref24", 10.0 / 3.0);
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut simplex = MilpAllocator::new(Method::Milp, &ctx).unwrap();
+        let clarabel = Box::new(crate::solver::clarabel_lp::ClarabelLp::new());
+        let mut interior = MilpAllocator::with_solver(Method::Milp, &ctx, clarabel).unwrap();
+        let (mut a, mut b) = (Allocation::new(24), Allocation::new(24));
+        for _ in 0..3 {
+            let t = DVector::from_fn(6, |_, _| rng.gen_range(-6.0..6.0));
+            simplex.allocate(&t, &[true; 24], &mut a);
+            interior.allocate(&t, &[true; 24], &mut b);
+            assert_eq!(a.status, AllocStatus::Ok);
+            assert_eq!(b.status, AllocStatus::Ok);
+            let (fa, fb) = (
+                simplex.objective_of(&a.u_raw).unwrap(),
+                simplex.objective_of(&b.u_raw).unwrap(),
+            );
+            assert!(
+                (fa - fb).abs() < 1e-6 * fa.max(1.0),
+                "simplex {fa}, clarabel {fb}"
+            );
+        }
+    }
+
+    /// Independent reference: enumerate every assignment of thrusters to pieces and solve the
+    /// resulting LP (exact per-piece cost), keeping the cheapest. Exponential, so tiny layouts.
+    fn brute_force_optimum(ctx: &AllocContext, pieces: &[Piece], t: &[f64]) -> f64 {
+        use crate::solver::clarabel_lp::ClarabelLp;
+        let n = ctx.n();
+        let mut best = f64::INFINITY;
+        let mut choice = vec![0usize; n];
+        let combos = pieces.len().pow(n as u32);
+        let mut x = vec![0.0; n];
+        for mut code in 0..combos {
+            for c in choice.iter_mut() {
+                *c = code % pieces.len();
+                code /= pieces.len();
+            }
+            let lo: Vec<f64> = choice.iter().map(|&p| pieces[p].lo).collect();
+            let hi: Vec<f64> = choice.iter().map(|&p| pieces[p].hi).collect();
+            let c = vec![ctx.settings.k1; n];
+            let fixed: f64 = choice.iter().map(|&p| pieces[p].fixed_cost).sum();
+            let problem = LpProblem {
+                a: &ctx.b,
+                b: t,
+                c: &c,
+                lo: &lo,
+                hi: &hi,
+            };
+            let outcome = ClarabelLp::new().solve(&problem, &mut x);
+            if outcome.status == LpStatus::Optimal {
+                best = best.min(outcome.objective + fixed);
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn matches_exhaustive_piece_enumeration_on_a_small_layout() {
+        // Five thrusters on two axes (Fx, Ty), mixed lever arms.
+        let layout = crate::config::Layout::from_json(
+            r#"{"name":"small5","axes":["Fx","Ty"],"thrusters":[
+                {"name":"A","column":[1,0,0,0,0.5,0]},
+                {"name":"B","column":[1,0,0,0,-0.5,0]},
+                {"name":"C","column":[-1,0,0,0,0.3,0]},
+                {"name":"D","column":[-1,0,0,0,-0.7,0]},
+                {"name":"E","column":[0.2,0,0,0,1,0]}]}"#,
+        )
+        .unwrap();
+        let geometry = Geometry::from_layout(&layout).unwrap();
+        let settings = TmfSettings {
+            f_ctrl: 40.0 / 3.0,
+            ..Default::default()
+        };
+        let ctx = AllocContext::new(&geometry, &settings);
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut compared = 0;
+        while compared < 12 {
+            let t = [rng.gen_range(-3.0..3.0), rng.gen_range(-1.5..1.5)];
+            for method in [Method::Milp, Method::MilpBand] {
+                let mut allocator = MilpAllocator::new(method, &ctx).unwrap();
+                let mut out = Allocation::new(5);
+                allocator.allocate(&DVector::from_column_slice(&t), &[true; 5], &mut out);
+                if !matches!(out.status, AllocStatus::Ok | AllocStatus::DeadZoneCorrected) {
+                    continue;
+                }
+                let reference = brute_force_optimum(&ctx, allocator.pieces(), &t);
+                let ours = allocator.objective_of(&out.u_raw).unwrap();
+                assert!(
+                    (ours - reference).abs() <= 1e-6 * reference.abs().max(1.0),
+                    "{method} T = {t:?}: B&B {ours}, enumeration {reference}"
+                );
+                compared += 1;
+            }
+        }
+    }
+}

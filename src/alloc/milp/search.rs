@@ -1,0 +1,472 @@
+//! The branch-and-bound of the MILP allocator: node stack, node LPs on warm bases, incumbent
+//! heuristics and branching (see the module documentation of [`super`]).
+
+use super::{MilpAllocator, FORCED_OFF, NO_PIECE, PRUNE_TOLERANCE};
+use crate::solver::{Basis, LpProblem, LpSolver, LpStatus};
+use nalgebra::DVector;
+
+/// How a solve's search ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum SearchEnd {
+    /// Proven optimum in the incumbent.
+    Optimal,
+    /// The root relaxation is infeasible: outside the controllability envelope.
+    RootInfeasible,
+    /// The relaxation is feasible but no point of the semi-continuous set is.
+    NoSolution,
+    /// Some node LP failed on every backend; the incumbent (if any) is not proven optimal.
+    LpFailed,
+    /// `milp_node_limit` node LPs were solved before optimality was proven.
+    NodeLimit,
+}
+
+/// How one stage (one branch-and-bound over a root mask) ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum StageEnd {
+    /// Every node was solved or pruned.
+    Complete,
+    RootInfeasible,
+    NodeLimit,
+}
+
+/// How the processing of one node ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum NodeEnd {
+    /// Pruned, infeasible or solved exactly.
+    Closed,
+    /// Children were pushed.
+    Branched,
+    RootInfeasible,
+}
+
+/// Depth-first node stack with preallocated storage: node `k` is `masks[k n .. (k + 1) n]`
+/// (allowed pieces per thruster, one bit each), a lower bound and the basis to start from.
+#[derive(Debug, Clone)]
+pub(super) struct NodeStack {
+    n: usize,
+    masks: Vec<u8>,
+    lower_bounds: Vec<f64>,
+    bases: Vec<Basis>,
+    pub(super) len: usize,
+}
+
+impl NodeStack {
+    pub(super) fn new(n: usize, capacity: usize, rows: usize, columns: usize) -> NodeStack {
+        NodeStack {
+            n,
+            masks: vec![0; n * capacity],
+            lower_bounds: vec![0.0; capacity],
+            bases: (0..capacity)
+                .map(|_| Basis::with_capacity(rows, columns))
+                .collect(),
+            len: 0,
+        }
+    }
+
+    /// Pushes `masks`, optionally with thruster `i` fixed to `piece`. Returns false when full,
+    /// which the documented capacity rules out.
+    fn push(&mut self, masks: &[u8], fix: Option<(usize, u8)>, bound: f64, basis: &Basis) -> bool {
+        if self.len == self.lower_bounds.len() {
+            return false;
+        }
+        let slot = &mut self.masks[self.len * self.n..(self.len + 1) * self.n];
+        slot.copy_from_slice(masks);
+        if let Some((i, piece)) = fix {
+            slot[i] = 1 << piece;
+        }
+        self.lower_bounds[self.len] = bound;
+        self.bases[self.len].copy_from(basis);
+        self.len += 1;
+        true
+    }
+
+    /// Pops the top node into `masks` and `basis`, returning its lower bound.
+    fn pop(&mut self, masks: &mut [u8], basis: &mut Basis) -> Option<f64> {
+        self.len = self.len.checked_sub(1)?;
+        masks.copy_from_slice(&self.masks[self.len * self.n..(self.len + 1) * self.n]);
+        basis.copy_from(&self.bases[self.len]);
+        Some(self.lower_bounds[self.len])
+    }
+}
+
+impl MilpAllocator {
+    /// Lexicographic branch-and-bound: stage 1 without the dead-zone piece, stage 2 with it only
+    /// when stage 1 proves that no assignment without it exists.
+    pub(super) fn search(&mut self, t: &DVector<f64>) -> SearchEnd {
+        self.stats = Default::default();
+        self.incumbent.cost = f64::INFINITY;
+        self.incumbent.piece.fill(NO_PIECE);
+        self.set_wrench_rows(t);
+        let mut lp_failed = false;
+        self.try_carried_assignment();
+        match self.branch_and_bound(self.clean_mask, &mut lp_failed) {
+            StageEnd::RootInfeasible => return SearchEnd::RootInfeasible,
+            StageEnd::NodeLimit => return SearchEnd::NodeLimit,
+            StageEnd::Complete => {}
+        }
+        if !self.incumbent.cost.is_finite() && !lp_failed && self.clean_mask != self.full_mask {
+            self.stats.dead_zone_stage = true;
+            match self.branch_and_bound(self.full_mask, &mut lp_failed) {
+                StageEnd::RootInfeasible => return SearchEnd::NoSolution,
+                StageEnd::NodeLimit => return SearchEnd::NodeLimit,
+                StageEnd::Complete => {}
+            }
+        }
+        match (lp_failed, self.incumbent.cost.is_finite()) {
+            (true, _) => SearchEnd::LpFailed,
+            (false, true) => SearchEnd::Optimal,
+            (false, false) => SearchEnd::NoSolution,
+        }
+    }
+
+    /// One depth-first branch-and-bound from the root where every available thruster may take
+    /// the pieces of `root_mask`.
+    fn branch_and_bound(&mut self, root_mask: u8, lp_failed: &mut bool) -> StageEnd {
+        for (mask, &available) in self.node_masks.iter_mut().zip(&self.available) {
+            *mask = if available { root_mask } else { FORCED_OFF };
+        }
+        self.stack.len = 0;
+        self.stack.push(
+            &self.node_masks,
+            None,
+            f64::NEG_INFINITY,
+            &self.carried.root_basis,
+        );
+        let mut is_root = true;
+        while let Some(lower_bound) = self.stack.pop(&mut self.node_masks, &mut self.basis) {
+            if lower_bound >= self.cutoff() {
+                continue;
+            }
+            if self.node_limit > 0 && self.stats.nodes as u64 >= self.node_limit {
+                self.stats.node_limit_reached = true;
+                return StageEnd::NodeLimit;
+            }
+            match self.process_node(std::mem::replace(&mut is_root, false), lp_failed) {
+                NodeEnd::RootInfeasible => return StageEnd::RootInfeasible,
+                NodeEnd::Closed | NodeEnd::Branched => {}
+            }
+        }
+        StageEnd::Complete
+    }
+
+    /// Solves one node (again after each reduced-cost fixing) and branches or closes it.
+    fn process_node(&mut self, is_root: bool, lp_failed: &mut bool) -> NodeEnd {
+        let mut rounded = !is_root;
+        loop {
+            if self.node_limit > 0 && self.stats.nodes as u64 >= self.node_limit {
+                // Re-solves count as nodes: out of budget, the node stays unexplored.
+                self.stats.node_limit_reached = true;
+                return NodeEnd::Closed;
+            }
+            self.stats.nodes += 1;
+            let constant = self.set_node_columns();
+            let (status, objective) = self.solve_node_lp();
+            match status {
+                LpStatus::Optimal => {}
+                LpStatus::Infeasible if is_root => return NodeEnd::RootInfeasible,
+                LpStatus::Infeasible => return NodeEnd::Closed,
+                LpStatus::Failed => {
+                    *lp_failed = true;
+                    return NodeEnd::Closed;
+                }
+            }
+            if is_root {
+                self.carried.root_basis.copy_from(&self.basis);
+            }
+            let bound = objective + constant;
+            if bound >= self.cutoff() {
+                return NodeEnd::Closed;
+            }
+            let branch_on = self.examine_node(bound);
+            if !rounded && branch_on.is_some() {
+                // The heuristic's LP overwrites the point and the duals: solve the root again
+                // (from its restored optimal basis, no pivots) with the new incumbent.
+                rounded = true;
+                self.round_root_vertex();
+                continue;
+            }
+            let Some(i) = branch_on else {
+                return NodeEnd::Closed;
+            };
+            if bound >= self.cutoff() {
+                return NodeEnd::Closed;
+            }
+            self.lagrangian_bounds();
+            match self.eliminate_pieces() {
+                (_, true) => return NodeEnd::Closed,
+                (true, false) => continue,
+                (false, false) => {
+                    self.push_children(i, bound);
+                    return NodeEnd::Branched;
+                }
+            }
+        }
+    }
+
+    /// Cut-off for node bounds: the incumbent minus the relative tolerance.
+    pub(super) fn cutoff(&self) -> f64 {
+        let cost = self.incumbent.cost;
+        if cost.is_finite() {
+            cost - PRUNE_TOLERANCE * cost.abs().max(1.0)
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// True when some thruster of the incumbent is in the dead-zone piece.
+    pub(super) fn incumbent_has_dead_piece(&self) -> bool {
+        self.incumbent
+            .piece
+            .iter()
+            .any(|&p| p != NO_PIECE && self.pieces[p as usize].dead)
+    }
+
+    /// Right-hand side of the wrench rows: `T` (eq. 2.20 with p = 0), or for MILP3 the lower end
+    /// of each row's tolerated interval, the slack's upper bound being the interval's width.
+    fn set_wrench_rows(&mut self, t: &DVector<f64>) {
+        let slack_start = self.n * self.lp.columns_per_thruster;
+        for j in 0..self.m {
+            let target = t[j];
+            let Some(tolerance) = &self.row_tolerance else {
+                self.lp.b[j] = target;
+                continue;
+            };
+            let tol = tolerance[j];
+            let (lower, upper) = if target >= 0.0 {
+                ((target - tol).max(0.0), target)
+            } else {
+                (target, (target + tol).min(0.0))
+            };
+            self.lp.b[j] = lower;
+            let column = slack_start + j;
+            self.lp.lo[column] = 0.0;
+            self.lp.hi[column] = upper - lower;
+            self.lp.c[column] = 0.0;
+        }
+    }
+
+    /// Writes bounds and costs of the node in `node_masks`; returns the constant cost term.
+    fn set_node_columns(&mut self) -> f64 {
+        let k = self.lp.columns_per_thruster;
+        let mut constant = 0.0;
+        for i in 0..self.n {
+            let columns = i * k..(i + 1) * k;
+            self.lp.lo[columns.clone()].fill(0.0);
+            self.lp.hi[columns.clone()].fill(0.0);
+            self.lp.c[columns].fill(0.0);
+            let mask = self.node_masks[i];
+            if mask == FORCED_OFF {
+                continue;
+            }
+            let envelope = &self.envelopes[mask as usize];
+            // The first column carries the envelope's start point as its lower bound.
+            self.lp.lo[i * k] = envelope.start_u;
+            self.lp.hi[i * k] = envelope.start_u;
+            constant += envelope.start_cost;
+            for (s, segment) in envelope.segments.iter().enumerate() {
+                self.lp.hi[i * k + s] += segment.width;
+                self.lp.c[i * k + s] = segment.slope;
+            }
+            if let Some(first) = envelope.segments.first() {
+                constant -= first.slope * envelope.start_u;
+            }
+        }
+        constant
+    }
+
+    /// Thrust of thruster `i` at the current LP point.
+    pub(super) fn lp_thrust(&self, i: usize) -> f64 {
+        let k = self.lp.columns_per_thruster;
+        self.lp.x[i * k..(i + 1) * k].iter().sum()
+    }
+
+    /// Solves the node LP from `self.basis` on the dual simplex, falling back to the primal
+    /// simplex and then to the interior-point backend.
+    fn solve_node_lp(&mut self) -> (LpStatus, f64) {
+        let problem = LpProblem {
+            a: &self.lp.a,
+            b: &self.lp.b,
+            c: &self.lp.c,
+            lo: &self.lp.lo,
+            hi: &self.lp.hi,
+        };
+        let mut outcome = self
+            .solver
+            .solve_warm(&problem, &mut self.basis, &mut self.lp.x);
+        self.stats.lp_solves += 1;
+        self.stats.pivots += outcome.iterations;
+        self.lagrangian.has_duals = false;
+        if outcome.status == LpStatus::Optimal {
+            if let Some(duals) = self.solver.duals() {
+                self.lagrangian.lambda.copy_from_slice(duals);
+                self.lagrangian.has_duals = true;
+            }
+        } else if outcome.status == LpStatus::Failed {
+            self.stats.backup_solves += 1;
+            outcome = self.backup.solve(&problem, &mut self.lp.x);
+            if outcome.status == LpStatus::Failed {
+                outcome = self.backup_interior.solve(&problem, &mut self.lp.x);
+            }
+        }
+        (outcome.status, outcome.objective)
+    }
+
+    /// Offers the LP point as incumbent and returns the thruster to branch on (None when the
+    /// envelope prices every thrust exactly, i.e. the node is solved).
+    fn examine_node(&mut self, bound: f64) -> Option<usize> {
+        let exact_tolerance = PRUNE_TOLERANCE * bound.abs().max(1.0);
+        let mut all_in_pieces = true;
+        let mut true_cost = 0.0;
+        let mut worst: Option<(usize, f64)> = None;
+        for i in 0..self.n {
+            let u = self.lp_thrust(i);
+            let mask = self.node_masks[i];
+            let (piece, cost, snapped) = if mask == FORCED_OFF {
+                (NO_PIECE, 0.0, 0.0)
+            } else if let Some(found) = self.cheapest_piece(u, mask) {
+                found
+            } else if mask.count_ones() == 1 {
+                // A fixed thruster is inside its piece up to LP round-off beyond the snap.
+                let p = mask.trailing_zeros() as usize;
+                let snapped = u.clamp(self.pieces[p].lo, self.pieces[p].hi);
+                (p as u8, self.pieces[p].cost(self.k1, snapped), snapped)
+            } else {
+                all_in_pieces = false;
+                (NO_PIECE, 0.0, u)
+            };
+            if mask.count_ones() > 1 {
+                let gap = match piece {
+                    NO_PIECE => f64::INFINITY,
+                    _ => cost - self.envelopes[mask as usize].at(u),
+                };
+                if gap > exact_tolerance && worst.map_or(true, |(_, g)| gap > g) {
+                    worst = Some((i, gap));
+                }
+            }
+            self.node_u[i] = snapped;
+            self.node_piece[i] = piece;
+            true_cost += cost;
+        }
+        if all_in_pieces && true_cost < self.incumbent.cost {
+            self.incumbent.u.copy_from_slice(&self.node_u);
+            self.incumbent.piece.copy_from_slice(&self.node_piece);
+            self.incumbent.cost = true_cost;
+        }
+        worst.map(|(i, _)| i)
+    }
+
+    /// Solves the LP with every available thruster fixed to the piece in `heuristic_piece` and
+    /// offers the result as incumbent (the node masks are restored afterwards).
+    fn try_fixed_pieces(&mut self) {
+        self.saved_masks.copy_from_slice(&self.node_masks);
+        for i in 0..self.n {
+            let p = self.heuristic_piece[i];
+            self.node_masks[i] = if self.available[i] && p != NO_PIECE {
+                1 << p
+            } else {
+                FORCED_OFF
+            };
+        }
+        std::mem::swap(&mut self.basis, &mut self.heuristic_basis);
+        self.set_node_columns();
+        if self.solve_node_lp().0 == LpStatus::Optimal {
+            self.examine_node(0.0);
+        }
+        std::mem::swap(&mut self.basis, &mut self.heuristic_basis);
+        self.node_masks.copy_from_slice(&self.saved_masks);
+    }
+
+    /// First incumbent candidate: the previous solve's pieces, for the same availability.
+    fn try_carried_assignment(&mut self) {
+        let carried = &self.carried;
+        let fits = carried.valid
+            && carried.available == self.available
+            && carried
+                .piece
+                .iter()
+                .all(|&p| p == NO_PIECE || !self.pieces[p as usize].dead);
+        if !fits {
+            return;
+        }
+        self.heuristic_piece.copy_from_slice(&self.carried.piece);
+        self.heuristic_basis.copy_from(&self.carried.root_basis);
+        self.try_fixed_pieces();
+    }
+
+    /// Rounds the root LP vertex: thrusts in a piece keep it; a thrust below `u_dead` outside
+    /// every piece is lifted by `u_dead` together with its antagonist (counter-thrust, eq. 2.36:
+    /// the wrench is unchanged), or switched off without one; the LP with those pieces fixed
+    /// polishes the result.
+    fn round_root_vertex(&mut self) {
+        let on = self.on_piece();
+        self.heuristic_piece.fill(NO_PIECE);
+        for i in 0..self.n {
+            if !self.available[i] {
+                continue;
+            }
+            let u = self.lp_thrust(i);
+            let inside = self.cheapest_piece(u, self.node_masks[i]);
+            self.heuristic_piece[i] = match inside {
+                Some((p, _, _)) => p,
+                None => self.off_piece(),
+            };
+        }
+        for i in 0..self.n {
+            let u = self.lp_thrust(i);
+            let in_dead_zone =
+                self.available[i] && self.cheapest_piece(u, self.node_masks[i]).is_none();
+            if !in_dead_zone {
+                continue;
+            }
+            if let Some(j) = self.antagonist[i].filter(|&j| self.available[j]) {
+                self.heuristic_piece[i] = on;
+                self.heuristic_piece[j] = on;
+            }
+        }
+        self.heuristic_basis.copy_from(&self.basis);
+        self.try_fixed_pieces();
+    }
+
+    /// Index of the `on` piece (`[u_dead, u_max]`, active and not dead).
+    fn on_piece(&self) -> u8 {
+        self.pieces
+            .iter()
+            .position(|p| p.active && !p.dead && p.hi >= self.u_max)
+            .unwrap_or(self.pieces.len() - 1) as u8
+    }
+
+    /// Index of the piece containing zero thrust (`off`, or MILP2's band).
+    fn off_piece(&self) -> u8 {
+        self.pieces.iter().position(|p| p.lo <= 0.0).unwrap_or(0) as u8
+    }
+
+    /// One child per allowed piece of thruster `i`; the one with the lowest estimate (Lagrangian
+    /// bound plus `k1` times the distance of the LP thrust) is popped first. Children start from
+    /// this node's optimal basis.
+    fn push_children(&mut self, i: usize, bound: f64) {
+        let u = self.lp_thrust(i);
+        let mask = self.node_masks[i];
+        let cutoff = self.cutoff();
+        self.child_order.clear();
+        for (p, piece) in self.pieces.iter().enumerate() {
+            if mask & (1 << p) != 0 {
+                let lower_bound = bound.max(self.piece_lower_bound(i, p));
+                let estimate = lower_bound + self.k1 * piece.distance(u);
+                self.child_order.push((estimate, lower_bound, p as u8));
+            }
+        }
+        // Pushed in reverse: the child with the lowest estimate is popped first.
+        self.child_order
+            .sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(b.1.total_cmp(&a.1)));
+        for index in 0..self.child_order.len() {
+            let (_, lower_bound, p) = self.child_order[index];
+            if lower_bound < cutoff {
+                let pushed =
+                    self.stack
+                        .push(&self.node_masks, Some((i, p)), lower_bound, &self.basis);
+                debug_assert!(pushed, "stack capacity n (P - 1) + 1 is never exceeded");
+            }
+        }
+        self.stats.max_stack = self.stats.max_stack.max(self.stack.len);
+    }
+}
