@@ -72,6 +72,8 @@ struct Candidate {
     magnitude: f64,
     /// `hi_j - lo_j`.
     range: f64,
+    /// Harris' relaxed ratio `(|d_j| + tol) / |alpha_rj|`.
+    relaxed: f64,
 }
 
 /// What the ratio test decided for the leaving row.
@@ -332,8 +334,8 @@ impl DualSimplex {
         true
     }
 
-    /// `y = c_B^T B^-1` and the reduced costs of every variable.
-    fn compute_duals(&mut self, a: &[f64]) {
+    /// `y = c_B^T B^-1`.
+    fn compute_dual_vector(&mut self) {
         let m = self.m;
         for k in 0..m {
             let mut value = 0.0;
@@ -342,12 +344,33 @@ impl DualSimplex {
             }
             self.y[k] = value;
         }
-        for j in 0..self.n + m {
-            self.d[j] = if self.state[j] == BASIC {
+    }
+
+    /// `y = c_B^T B^-1` and the reduced costs of every variable.
+    fn compute_duals(&mut self, a: &[f64]) {
+        self.compute_dual_vector();
+        let (m, n) = (self.m, self.n);
+        let (structural, logical) = self.d.split_at_mut(n);
+        let (states, costs, y) = (&self.state, &self.cost, &self.y);
+        for (((d, column), &state), &cost) in structural
+            .iter_mut()
+            .zip(a.chunks_exact(m))
+            .zip(states)
+            .zip(costs)
+        {
+            *d = if state == BASIC {
                 0.0
             } else {
-                self.cost[j] - self.dot_column(a, j, &self.y)
+                cost - column.iter().zip(y).map(|(x, v)| x * v).sum::<f64>()
             };
+        }
+        for (((d, &yi), &state), &cost) in logical
+            .iter_mut()
+            .zip(y)
+            .zip(&states[n..])
+            .zip(&costs[n..])
+        {
+            *d = if state == BASIC { 0.0 } else { cost - yi };
         }
     }
 
@@ -447,14 +470,20 @@ impl DualSimplex {
 
     /// `alpha_row[j] = (e_r^T B^-1) a_j` for every nonbasic `j`.
     fn compute_alpha_row(&mut self, a: &[f64], r: usize) {
-        let m = self.m;
+        let (m, n) = (self.m, self.n);
         self.rho.copy_from_slice(&self.binv[r * m..(r + 1) * m]);
-        for j in 0..self.n + m {
-            self.alpha_row[j] = if self.state[j] == BASIC {
+        let (structural, logical) = self.alpha_row.split_at_mut(n);
+        let states = &self.state;
+        let rho = &self.rho;
+        for ((alpha, column), &state) in structural.iter_mut().zip(a.chunks_exact(m)).zip(states) {
+            *alpha = if state == BASIC {
                 0.0
             } else {
-                self.dot_column(a, j, &self.rho)
+                column.iter().zip(rho).map(|(x, y)| x * y).sum()
             };
+        }
+        for ((alpha, &value), &state) in logical.iter_mut().zip(rho).zip(&states[n..]) {
+            *alpha = if state == BASIC { 0.0 } else { value };
         }
     }
 
@@ -480,11 +509,14 @@ impl DualSimplex {
             let magnitude = alpha.abs();
             reach += magnitude * range;
             if magnitude > PIVOT_TOLERANCE {
+                let inverse = 1.0 / magnitude;
+                let reduced = reduced.max(0.0);
                 self.candidates.push(Candidate {
                     j,
-                    ratio: reduced.max(0.0) / magnitude,
+                    ratio: reduced * inverse,
                     magnitude,
                     range,
+                    relaxed: (reduced + self.tol_dual) * inverse,
                 });
             }
         }
@@ -499,7 +531,7 @@ impl DualSimplex {
         while remaining > 0 {
             let bound = self.candidates[..remaining]
                 .iter()
-                .map(|c| c.ratio + self.tol_dual / c.magnitude)
+                .map(|c| c.relaxed)
                 .fold(f64::INFINITY, f64::min);
             let mut passed_slope = 0.0;
             let mut entering: Option<Candidate> = None;
@@ -666,8 +698,9 @@ impl DualSimplex {
             }
             let bland = degenerate_streak >= DEGENERATE_STREAK_FOR_BLAND;
             let Some((r, delta)) = self.choose_leaving(bland) else {
-                // Apparent optimum: confirm it on a fresh factorisation.
-                if self.pivots_since_refactor == 0 && !self.has_dual_infeasibility() {
+                // Apparent optimum. The updated reduced costs may have drifted across a bound
+                // (Harris' tolerance): then refactorise, repair and go on.
+                if !self.has_dual_infeasibility() {
                     return LpStatus::Optimal;
                 }
                 cleanups += 1;
@@ -777,12 +810,21 @@ impl DualSimplex {
             .max_iterations
             .unwrap_or_else(|| (20 * (self.n + self.m)).max(500));
         outcome.status = self.run(a, p.b, limit);
+        if outcome.status == LpStatus::Optimal && !self.write_solution(p, x) {
+            // Round-off of the updated inverse: once more from a fresh factorisation.
+            outcome.status = if self.refresh(a, p.b) {
+                self.run(a, p.b, limit)
+            } else {
+                LpStatus::Failed
+            };
+        }
         outcome.iterations = self.iterations;
         self.basis_usable = matches!(outcome.status, LpStatus::Optimal | LpStatus::Infeasible);
         if outcome.status == LpStatus::Optimal && !self.write_solution(p, x) {
             outcome.status = LpStatus::Failed;
         }
         if outcome.status == LpStatus::Optimal {
+            self.compute_dual_vector();
             self.has_duals = true;
             outcome.objective = p.c.iter().zip(x.iter()).map(|(c, v)| c * v).sum();
         }
