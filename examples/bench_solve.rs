@@ -12,6 +12,10 @@
 //! sequence: per component a sum of two sinusoids with periods of 40-400 control ticks and
 //! amplitudes up to 3 N / N m plus 1 % noise, what a settling controller sends).
 //!
+//! `uniform:S` draws every component uniform in +-S and keeps what LP1 can produce with the
+//! available thrusters (`--mask 3,11` makes thrusters 3 and 11 unavailable); `--matrix FILE` also
+//! writes the allocation matrix (one row per controlled axis).
+//!
 //! `solve` allocates every wrench once (`--mode cold`: the allocator is reset before each solve,
 //! no warm start; `--mode warm`: the wrenches are one sequence of control ticks) and writes one
 //! row per wrench: `index, status, ns, nodes, lp_solves, objective` (nodes and the eq. 2.16
@@ -90,15 +94,64 @@ fn closed_loop(count: usize, seed: u64) -> Vec<Wrench> {
         .collect()
 }
 
+/// `--mask 3,11`: 1-based thrusters that are unavailable.
+fn availability(args: &[String], n: usize) -> Vec<bool> {
+    let mut available = vec![true; n];
+    if let Some(list) = arg(args, "--mask") {
+        for item in list.split(',').filter(|s| !s.is_empty()) {
+            let i: usize = item.trim().parse().expect("--mask: thruster numbers");
+            available[i - 1] = false;
+        }
+    }
+    available
+}
+
+/// `count` body wrenches with every component uniform in +-`scale`, kept when LP1 with the
+/// available thrusters can produce them (inside the envelope).
+fn uniform_inside(
+    geometry: &Geometry,
+    available: &[bool],
+    scale: f64,
+    count: usize,
+    seed: u64,
+) -> Vec<Wrench> {
+    let settings = TmfSettings {
+        method: Method::Lp,
+        ..TmfSettings::default()
+    };
+    let ctx = AllocContext::new(geometry, &settings);
+    let mut lp = alloc::build(Method::Lp, &ctx).unwrap();
+    let mut out = Allocation::new(geometry.n_thrusters());
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut kept = Vec::new();
+    while kept.len() < count {
+        let w = Wrench::from_fn(|_, _| rng.gen_range(-scale..=scale));
+        let mut g = DVector::zeros(geometry.n_axes());
+        geometry.command_to_geometry(&w, &mut g);
+        lp.allocate(&g, available, &mut out);
+        if out.status != tmf::AllocStatus::OutsideEnvelope {
+            kept.push(w);
+        }
+    }
+    kept
+}
+
 fn generate(args: &[String]) {
     let geometry = Geometry::load(arg(args, "--layout").unwrap_or("ref24")).unwrap();
     let count: usize = parse(args, "--count", 2000);
     let seed: u64 = parse(args, "--seed", 1);
-    let body = match arg(args, "--set").unwrap_or("scenario1") {
+    let available = availability(args, geometry.n_thrusters());
+    let set = arg(args, "--set").unwrap_or("scenario1");
+    let body = match set {
         "scenario1" => sample_wrenches(&geometry, Scenario::Uniform40, count, seed, 10.0).0,
         "uniform1" => sample_wrenches(&geometry, Scenario::Uniform1, count, seed, 10.0).0,
         "closed_loop" => closed_loop(count, seed),
-        other => panic!("unknown wrench set '{other}'"),
+        other => match other.strip_prefix("uniform:") {
+            Some(scale) => {
+                uniform_inside(&geometry, &available, scale.parse().unwrap(), count, seed)
+            }
+            None => panic!("unknown wrench set '{other}'"),
+        },
     };
     let mut out = std::fs::File::create(arg(args, "--output").expect("--output")).unwrap();
     let m = geometry.n_axes();
@@ -107,6 +160,15 @@ fn generate(args: &[String]) {
     for t in to_geometry_frame(&geometry, &body) {
         let row: Vec<String> = t.iter().map(|v| format!("{v:.17e}")).collect();
         writeln!(out, "{}", row.join(",")).unwrap();
+    }
+    if let Some(path) = arg(args, "--matrix") {
+        // The allocation matrix the allocators use (rows: controlled axes), one row per line.
+        let ctx = AllocContext::new(&geometry, &settings(args, Method::Lp));
+        let mut file = std::fs::File::create(path).unwrap();
+        for r in 0..ctx.b.nrows() {
+            let row: Vec<String> = ctx.b.row(r).iter().map(|v| format!("{v:.17e}")).collect();
+            writeln!(file, "{}", row.join(",")).unwrap();
+        }
     }
 }
 
@@ -132,7 +194,7 @@ fn solve(args: &[String]) {
         other => panic!("unknown mode '{other}'"),
     };
     let n = geometry.n_thrusters();
-    let available = vec![true; n];
+    let available = availability(args, n);
     let mut out_rows = Vec::with_capacity(wrenches.len());
     let mut allocation = Allocation::new(n);
     let is_milp = matches!(method, Method::Milp | Method::MilpBand | Method::MilpTol);

@@ -18,7 +18,7 @@ use crate::geometry::{Geometry, Wrench};
 use crate::metrics::{self, WrenchMetrics};
 use crate::modulate::{self, SlotPlan};
 use crate::settings::{SettingsError, TmfSettings};
-use crate::solver::simplex::Simplex;
+use crate::solver::dual_simplex::DualSimplex;
 use crate::solver::{LpProblem, LpSolver, LpStatus};
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
@@ -227,7 +227,7 @@ pub struct CellResult {
     pub solve_ms_median: f64,
     pub solve_ms_p99: f64,
     /// Samples per status (ok, dead-zone corrected, outside envelope, invalid, fallback).
-    pub status_counts: [usize; 5],
+    pub status_counts: [usize; 6],
 }
 
 /// Full sweep result.
@@ -242,7 +242,7 @@ pub struct SweepResult {
 
 /// LP1 feasibility (eq. 2.12b-c) of a geometry-frame wrench: is it inside the envelope?
 pub struct EnvelopeTest {
-    solver: Simplex,
+    solver: DualSimplex,
     b: nalgebra::DMatrix<f64>,
     cost: Vec<f64>,
     lo: Vec<f64>,
@@ -256,7 +256,7 @@ impl EnvelopeTest {
     pub fn new(geometry: &Geometry, u_max: f64) -> EnvelopeTest {
         let n = geometry.n_thrusters();
         EnvelopeTest {
-            solver: Simplex::new(geometry.n_axes(), n),
+            solver: DualSimplex::new(geometry.n_axes(), n),
             b: geometry.b.clone(),
             cost: vec![1.0; n],
             lo: vec![0.0; n],
@@ -334,6 +334,9 @@ impl Evaluator {
     /// Allocates and modulates one wrench from a fresh modulator; returns metrics and time [ms].
     fn evaluate(&mut self, geometry: &Geometry, w: &Wrench) -> (WrenchMetrics, f64, usize) {
         geometry.command_to_geometry(w, &mut self.rhs);
+        // Every wrench is an independent case: no warm start from whichever wrench this worker
+        // thread happened to see before, so results do not depend on the thread schedule.
+        self.allocator.reset();
         let start = Instant::now();
         self.allocator
             .allocate(&self.rhs, &self.available, &mut self.allocation);
@@ -383,9 +386,9 @@ fn summarize(label: &str, s: &TmfSettings, rows: &[(WrenchMetrics, f64, usize)])
     let rel_torque_n: u64 = rows.iter().map(|r| r.0.relative_torque_count as u64).sum();
     let mut times: Vec<f64> = rows.iter().map(|r| r.1).collect();
     times.sort_by(f64::total_cmp);
-    let mut status_counts = [0usize; 5];
+    let mut status_counts = [0usize; 6];
     for r in rows {
-        status_counts[r.2.min(4)] += 1;
+        status_counts[r.2.min(5)] += 1;
     }
     let actuated: Vec<f64> = rows
         .iter()

@@ -52,6 +52,10 @@ pub struct PhysicalArgs {
     /// PWPF minimal input r_min as a fraction of u_max (eq. 2.64).
     #[arg(long, default_value_t = 0.1)]
     pub r_min: f64,
+    /// MILP work bound in node LPs per solve; 0 = unlimited (exact). When reached, the best
+    /// assignment found so far is used (status suboptimal).
+    #[arg(long, default_value_t = 0)]
+    pub milp_node_limit: u64,
 }
 
 impl PhysicalArgs {
@@ -78,6 +82,7 @@ impl PhysicalArgs {
         s.alloc.milp_tol_torque = self.milp_tol_torque;
         s.modulation.u_cut = self.u_cut;
         s.modulation.r_min = self.r_min;
+        s.alloc.milp_node_limit = self.milp_node_limit;
         s.validate().map_err(|e| e.to_string())?;
         Ok(s)
     }

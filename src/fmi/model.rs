@@ -181,10 +181,15 @@ impl TmfModel {
                     enumeration.item_count()
                 ),
             ),
-            other => (
-                other.map_or_else(String::new, |v| v.name.clone()),
-                "?".into(),
-            ),
+            Some(Variable { name, .. }) => {
+                return AccessError::InvalidValue {
+                    name: name.clone(),
+                    vr,
+                    value: value.to_string(),
+                    reason: "must be >= 0 (0 = unlimited)".into(),
+                }
+            }
+            None => (String::new(), "?".into()),
         };
         AccessError::InvalidValue {
             name,

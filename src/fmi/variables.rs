@@ -172,6 +172,8 @@ pub enum Setting {
     CNumFraction,
     UCut,
     RMin,
+    /// `milp_node_limit` (Integer, 0 = unlimited).
+    MilpNodeLimit,
 }
 
 impl Setting {
@@ -195,6 +197,7 @@ impl Setting {
             Setting::CNumFraction,
             Setting::UCut,
             Setting::RMin,
+            Setting::MilpNodeLimit,
         ]);
         all
     }
@@ -217,6 +220,7 @@ impl Setting {
             Setting::CNumFraction => "c_num_fraction".into(),
             Setting::UCut => "u_cut".into(),
             Setting::RMin => "r_min".into(),
+            Setting::MilpNodeLimit => "milp_node_limit".into(),
         }
     }
 
@@ -224,6 +228,7 @@ impl Setting {
         match self {
             Setting::Allocator => VarType::Enumeration(EnumType::Allocator),
             Setting::Modulator => VarType::Enumeration(EnumType::Modulator),
+            Setting::MilpNodeLimit => VarType::Integer,
             _ => VarType::Real,
         }
     }
@@ -260,6 +265,7 @@ impl Setting {
             }
             Setting::UCut => "Bang-bang cut-off u_cut (eq. 2.49)".into(),
             Setting::RMin => "PWPF minimal input r_min as a fraction of u_max (eq. 2.64)".into(),
+            Setting::MilpNodeLimit => "MILP work bound in node LPs per solve, 0 = unlimited (exact); when reached, the best assignment found so far is used (status 5 suboptimal)".into(),
         }
     }
 
@@ -282,6 +288,7 @@ impl Setting {
             Setting::CNumFraction => s.alloc.c_num_fraction,
             Setting::UCut => s.modulation.u_cut,
             Setting::RMin => s.modulation.r_min,
+            Setting::MilpNodeLimit => s.alloc.milp_node_limit as f64,
         }
     }
 
@@ -303,11 +310,17 @@ impl Setting {
             Setting::CNumFraction => s.alloc.c_num_fraction = value,
             Setting::UCut => s.modulation.u_cut = value,
             Setting::RMin => s.modulation.r_min = value,
+            Setting::MilpNodeLimit => {}
         }
     }
 
-    /// Stores an enumeration setting from its 1-based item value; `false` when out of range.
+    /// Stores an enumeration setting from its 1-based item value, or the Integer setting
+    /// `milp_node_limit` (>= 0); `false` when out of range.
     pub fn set_enumeration(self, s: &mut TmfSettings, value: i32) -> bool {
+        if self == Setting::MilpNodeLimit {
+            s.alloc.milp_node_limit = u64::try_from(value).unwrap_or(0);
+            return value >= 0;
+        }
         let Ok(index) = usize::try_from(value - 1) else {
             return false;
         };
@@ -517,7 +530,7 @@ impl VariableTable {
             VarType::Integer,
             Variability::Discrete,
             None,
-            "Allocation status: 0 ok, 1 dead-zone corrected, 2 outside envelope, 3 invalid input, 4 solver fallback".into(),
+            "Allocation status: 0 ok, 1 dead-zone corrected, 2 outside envelope, 3 invalid input, 4 solver fallback, 5 suboptimal (milp_node_limit reached)".into(),
             Binding::Status,
         ));
         self.push(output(

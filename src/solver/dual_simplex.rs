@@ -127,6 +127,8 @@ pub struct DualSimplex {
     has_duals: bool,
     /// The last solve ended on a factorised basis worth handing back (optimal or infeasible).
     basis_usable: bool,
+    /// The matrix at this address and shape was checked finite (cleared by `matrix_changed`).
+    checked_matrix: (usize, usize, usize),
 }
 
 impl DualSimplex {
@@ -160,6 +162,7 @@ impl DualSimplex {
             tol_dual: DUAL_TOLERANCE,
             has_duals: false,
             basis_usable: false,
+            checked_matrix: (0, 0, 0),
         };
         solver.resize(max_m, max_n);
         solver
@@ -204,21 +207,6 @@ impl DualSimplex {
             &mut self.residual,
         ] {
             v.resize(m, 0.0);
-        }
-    }
-
-    /// `v^T a_j` for a structural or logical column.
-    #[inline]
-    fn dot_column(&self, a: &[f64], j: usize, v: &[f64]) -> f64 {
-        let m = self.m;
-        if j < self.n {
-            a[j * m..(j + 1) * m]
-                .iter()
-                .zip(v)
-                .map(|(aij, vi)| aij * vi)
-                .sum()
-        } else {
-            v[j - self.n]
         }
     }
 
@@ -364,11 +352,8 @@ impl DualSimplex {
                 cost - column.iter().zip(y).map(|(x, v)| x * v).sum::<f64>()
             };
         }
-        for (((d, &yi), &state), &cost) in logical
-            .iter_mut()
-            .zip(y)
-            .zip(&states[n..])
-            .zip(&costs[n..])
+        for (((d, &yi), &state), &cost) in
+            logical.iter_mut().zip(y).zip(&states[n..]).zip(&costs[n..])
         {
             *d = if state == BASIC { 0.0 } else { cost - yi };
         }
@@ -779,9 +764,11 @@ impl DualSimplex {
         self.has_duals = false;
         self.basis_usable = false;
         self.iterations = 0;
-        if !is_well_formed(p, x.len()) {
+        let matrix = (p.a.as_slice().as_ptr() as usize, p.m(), p.n());
+        if !is_well_formed(p, x.len(), matrix != self.checked_matrix) {
             return outcome;
         }
+        self.checked_matrix = matrix;
         if p.lo.iter().zip(p.hi).any(|(l, h)| l > h) {
             outcome.status = LpStatus::Infeasible;
             return outcome;
@@ -832,16 +819,24 @@ impl DualSimplex {
     }
 
     /// Writes the structural values (clamped onto their bounds) and checks `A x = b`.
-    fn write_solution(&self, p: &LpProblem<'_>, x: &mut [f64]) -> bool {
-        for (j, xj) in x.iter_mut().enumerate() {
-            *xj = self.x[j].clamp(self.lo[j], self.hi[j]);
-        }
+    fn write_solution(&mut self, p: &LpProblem<'_>, x: &mut [f64]) -> bool {
         let m = self.m;
-        let a = p.a.as_slice();
-        (0..m).all(|i| {
-            let ax: f64 = (0..self.n).map(|j| a[j * m + i] * x[j]).sum();
-            (ax - p.b[i]).abs() <= 10.0 * self.tol_primal
-        })
+        self.residual.copy_from_slice(p.b);
+        for ((xj, column), ((&value, &lo), &hi)) in x
+            .iter_mut()
+            .zip(p.a.as_slice().chunks_exact(m.max(1)))
+            .zip(self.x.iter().zip(&self.lo).zip(&self.hi))
+        {
+            *xj = value.clamp(lo, hi);
+            if *xj != 0.0 {
+                for (r, aij) in self.residual.iter_mut().zip(column) {
+                    *r -= aij * *xj;
+                }
+            }
+        }
+        self.residual
+            .iter()
+            .all(|r| r.abs() <= 10.0 * self.tol_primal)
     }
 
     fn save_basis(&self, basis: &mut Basis) {
@@ -852,21 +847,21 @@ impl DualSimplex {
     }
 }
 
-/// True when the dimensions agree and the data are finite (bounds included).
-fn is_well_formed(p: &LpProblem<'_>, x_len: usize) -> bool {
+/// True when the dimensions agree and the data are finite (bounds included; the matrix only
+/// when `check_matrix`, i.e. the first time the solver sees it).
+fn is_well_formed(p: &LpProblem<'_>, x_len: usize, check_matrix: bool) -> bool {
     let (m, n) = (p.m(), p.n());
+    let finite = |values: &[f64]| values.iter().all(|v| v.is_finite());
     p.b.len() == m
         && p.c.len() == n
         && p.lo.len() == n
         && p.hi.len() == n
         && x_len == n
-        && p.a
-            .iter()
-            .chain(p.b)
-            .chain(p.c)
-            .chain(p.lo)
-            .chain(p.hi)
-            .all(|v| v.is_finite())
+        && finite(p.b)
+        && finite(p.c)
+        && finite(p.lo)
+        && finite(p.hi)
+        && (!check_matrix || finite(p.a.as_slice()))
 }
 
 impl LpSolver for DualSimplex {
@@ -895,6 +890,7 @@ impl LpSolver for DualSimplex {
 
     fn matrix_changed(&mut self) {
         self.factor_valid = false;
+        self.checked_matrix = (0, 0, 0);
     }
 }
 

@@ -61,6 +61,13 @@ class MilpSettings:
         """eq. 2.23: a fraction of u_disc, below u_dead."""
         return min(self.c_num_fraction * self.u_disc, 0.5 * self.u_dead)
 
+    def dead_zone_weight(self, n: int) -> float:
+        """Weight of w in f (eq. 2.16). The thesis' n u_dead is meant to make a flagged dead-zone
+        thrust "never the optimal option", which it is not on small layouts (on line2 it ties with
+        counter-thrust); adding the largest cost an assignment without flags can have,
+        n (k1 u_max + k2), makes every flagged assignment strictly worse than every other one."""
+        return n * self.u_dead + n * (self.k1 * self.u_max + self.k2)
+
 
 def wrench_tolerances(method: str, t: np.ndarray, s: MilpSettings):
     """p_upper, p_lower of eq. 2.19. MILP3 tolerates rows smaller in magnitude by tol."""
@@ -73,8 +80,9 @@ def wrench_tolerances(method: str, t: np.ndarray, s: MilpSettings):
     return p_upper, p_lower
 
 
-def thesis_formulation(method: str, b: np.ndarray, t: np.ndarray, s: MilpSettings):
-    """(f, A, b_rhs, lb, ub, integrality) of eqs. 2.15-2.33 for A x <= b_rhs."""
+def thesis_formulation(method: str, b: np.ndarray, t: np.ndarray, s: MilpSettings, available=None):
+    """(f, A, b_rhs, lb, ub, integrality) of eqs. 2.15-2.33 for A x <= b_rhs; thrusters with
+    ``available[i] == False`` get the upper bound 0."""
     m, n = b.shape
     big_m = s.u_max + s.c_num  # eq. 2.24 with equality
     eye, zero = np.eye(n), np.zeros((n, n))
@@ -97,16 +105,20 @@ def thesis_formulation(method: str, b: np.ndarray, t: np.ndarray, s: MilpSetting
     ]
     a = np.vstack([blk for blk, _ in blocks])
     rhs = np.concatenate([r for _, r in blocks])
-    f = np.concatenate([s.k1 * ones, 0.0 * ones, s.k2 * ones, n * s.u_dead * ones])  # eq. 2.16
+    weight = s.dead_zone_weight(n)
+    f = np.concatenate([s.k1 * ones, 0.0 * ones, s.k2 * ones, weight * ones])  # eq. 2.16
     lb = np.zeros(4 * n)  # eq. 2.17
-    ub = np.concatenate([s.u_max * ones, ones, ones, ones])
+    u_upper = s.u_max * ones if available is None else np.where(available, s.u_max, 0.0)
+    ub = np.concatenate([u_upper, ones, ones, ones])
     integrality = np.concatenate([np.zeros(n), np.ones(3 * n)])
     return f, a, rhs, lb, ub, integrality
 
 
-def highs_optimum(method: str, b: np.ndarray, t: np.ndarray, s: MilpSettings) -> float | None:
+def highs_optimum(
+    method: str, b: np.ndarray, t: np.ndarray, s: MilpSettings, available=None
+) -> float | None:
     """Optimal f^T x of the thesis formulation (HiGHS, MIP gap 1e-10); None if infeasible."""
-    f, a, rhs, lb, ub, integrality = thesis_formulation(method, b, t, s)
+    f, a, rhs, lb, ub, integrality = thesis_formulation(method, b, t, s, available)
     result = milp(
         f,
         constraints=LinearConstraint(a, -np.inf, rhs),
@@ -144,7 +156,7 @@ def objective_of(method: str, u: np.ndarray, s: MilpSettings) -> float | None:
         return None
     _, y, w = flags
     n = len(u)
-    return float(s.k1 * u.sum() + s.k2 * y.sum() + n * s.u_dead * w.sum())
+    return float(s.k1 * u.sum() + s.k2 * y.sum() + s.dead_zone_weight(n) * w.sum())
 
 
 def inside_envelope(b: np.ndarray, t: np.ndarray, u_max: float) -> bool:

@@ -46,15 +46,15 @@ impl MilpAllocator {
             lg.lambda.fill(0.0);
         }
         let mut total: f64 = lg.lambda.iter().zip(&self.lp.b).map(|(l, b)| l * b).sum();
-        if self.row_tolerance.is_some() {
-            let slack_start = self.n * self.lp.columns_per_thruster;
-            for j in 0..self.m {
-                // Slack column -e_j in [0, hi]: min over it of (0 - lambda^T (-e_j)) s.
-                total += (lg.lambda[j] * self.lp.hi[slack_start + j]).min(0.0);
-            }
-        }
-        let m = self.m;
+        let m = self.lp.a.nrows();
         let a = self.lp.a.as_slice();
+        // Slack columns (MILP3 tolerances, row cuts): min over [lo, hi] of their reduced cost.
+        for j in self.n * self.lp.columns_per_thruster..self.lp.c.len() {
+            let column = &a[j * m..(j + 1) * m];
+            let priced: f64 = column.iter().zip(&lg.lambda).map(|(x, l)| x * l).sum();
+            let reduced = self.lp.c[j] - priced;
+            total += (reduced * self.lp.lo[j]).min(reduced * self.lp.hi[j]);
+        }
         for i in 0..self.n {
             let start = i * self.lp.columns_per_thruster * m;
             let priced: f64 = (0..m).map(|r| lg.lambda[r] * a[start + r]).sum();
@@ -76,6 +76,11 @@ impl MilpAllocator {
             total += best;
         }
         lg.total = total;
+    }
+
+    /// The Lagrangian bound `L` of the node.
+    pub(super) fn lagrangian_total(&self) -> f64 {
+        self.lagrangian.total
     }
 
     /// Lagrangian bound of the node with thruster `i` restricted to piece `p`.
@@ -110,5 +115,93 @@ impl MilpAllocator {
             }
         }
         (changed, false)
+    }
+}
+
+/// Lower bound on `sum_i |a_i| u_i` for `sum_i a_i u_i = tau` with `tau in [lo, hi]`, `0 < lo`,
+/// and every `u_i` in `{0} u [u_dead, u_max]`, where `dp = u_dead min_{a_i > 0} a_i` and
+/// `dn = u_dead min_{a_i < 0} |a_i|` are the smallest contributions one firing thruster makes to
+/// each side. A `tau` below `dp` cannot come from the positive side alone (its smallest
+/// contribution overshoots), so the negative side fires too, by at least `max(dn, dp - tau)`, and
+/// `sum |a_i| u_i = tau + 2 (negative side)`. Infinite when no assignment fits.
+fn row_cut_positive(lo: f64, hi: f64, dp: f64, dn: f64) -> f64 {
+    if !dp.is_finite() {
+        return f64::INFINITY;
+    }
+    let mut best = f64::INFINITY;
+    if hi >= dp {
+        best = lo.max(dp);
+    }
+    if lo < dp && dn.is_finite() {
+        // tau + 2 max(dn, dp - tau) falls until dp - dn, then rises.
+        let t = (dp - dn).clamp(lo, hi.min(dp));
+        best = best.min(t + 2.0 * dn.max(dp - t));
+    }
+    best
+}
+
+impl MilpAllocator {
+    /// Row cuts of stage 1 (`enabled`): for each wrench row `r` with target interval `[lo, hi]`
+    /// (eq. 2.20, or eq. 2.19 for MILP3) that excludes zero, `sum_i |B_ri| u_i >= psi_r` with
+    /// `psi_r` from [`row_cut_positive`] over the available thrusters; valid for every assignment
+    /// without dead-zone thrust, so it never removes a stage-1 optimum, while the LP relaxation
+    /// alone only knows `sum_i |B_ri| u_i >= |tau_r|`. Returns false when some row has no
+    /// semi-continuous solution at all. Disabled (stage 2), every `psi_r` is 0.
+    pub(super) fn set_row_cuts(&mut self, enabled: bool) -> bool {
+        let (m, k) = (self.lp.wrench_rows, self.lp.columns_per_thruster);
+        let scale = 1.0
+            + self.lp.b[..m]
+                .iter()
+                .fold(0.0f64, |acc, v| acc.max(v.abs()));
+        let zero = 1e-9 * scale;
+        let mut feasible = true;
+        for r in 0..self.lp.cut_rows {
+            let (lo, hi) = self.row_interval(r);
+            let mut reach = 0.0;
+            let (mut dp, mut dn) = (f64::INFINITY, f64::INFINITY);
+            for i in 0..self.n {
+                let a = self.lp.a[(r, i * k)];
+                reach += a.abs() * self.u_max;
+                if !self.available[i] || a.abs() <= 1e-12 {
+                    continue;
+                }
+                if a > 0.0 {
+                    dp = dp.min(a * self.u_dead);
+                } else {
+                    dn = dn.min(-a * self.u_dead);
+                }
+            }
+            let psi = if !enabled || (lo <= zero && hi >= -zero) {
+                0.0
+            } else if lo > 0.0 {
+                row_cut_positive(lo, hi, dp, dn)
+            } else {
+                row_cut_positive(-hi, -lo, dn, dp)
+            };
+            let psi = if psi.is_finite() {
+                psi
+            } else {
+                feasible = false;
+                0.0
+            };
+            self.lp.b[m + r] = psi;
+            let slack = self.lp.cut_slack_start + r;
+            self.lp.lo[slack] = 0.0;
+            self.lp.hi[slack] = (reach - psi).max(0.0);
+            self.lp.c[slack] = 0.0;
+        }
+        feasible
+    }
+
+    /// The interval wrench row `r` must hit: `[T_r, T_r]`, or MILP3's tolerated interval.
+    fn row_interval(&self, r: usize) -> (f64, f64) {
+        let lower = self.lp.b[r];
+        match &self.row_tolerance {
+            None => (lower, lower),
+            Some(_) => {
+                let slack = self.n * self.lp.columns_per_thruster + r;
+                (lower, lower + self.lp.hi[slack])
+            }
+        }
     }
 }

@@ -47,7 +47,7 @@
 //!   child closest to the LP thrust first.
 //!
 //! Nodes are pruned when their bound is within a relative 1e-9 of the incumbent. The stack never
-//! holds more than `n (P - 1) + 1` nodes (sized in [`MilpAllocator::new`]). A node LP on which the
+//! holds more than `n (P^2 - 1) + 1` nodes (sized in [`MilpAllocator::new`]). A node LP on which the
 //! dual simplex fails is re-solved by the primal simplex, then by the interior-point backend
 //! (which allocates); only if all fail is the result [`AllocStatus::SolverFallback`].
 //!
@@ -126,6 +126,12 @@ struct NodeLp {
     hi: Vec<f64>,
     x: Vec<f64>,
     columns_per_thruster: usize,
+    /// Wrench rows `m`; rows `m..2m` (when present) are the row cuts of [`bounds`].
+    wrench_rows: usize,
+    /// Number of cut rows (0 or m).
+    cut_rows: usize,
+    /// First column of the cut slacks.
+    cut_slack_start: usize,
 }
 
 /// A thrust vector with its piece per thruster and its cost (eq. 2.16).
@@ -182,7 +188,7 @@ pub struct MilpAllocator {
     node_piece: Vec<u8>,
     heuristic_piece: Vec<u8>,
     lagrangian: Lagrangian,
-    child_order: Vec<(f64, f64, u8)>,
+    child_order: Vec<(f64, f64, u8, u8)>,
     incumbent: Incumbent,
     carried: Carried,
     available: Vec<bool>,
@@ -224,8 +230,9 @@ impl MilpAllocator {
                 })
                 .collect()
         });
-        let lp = node_lp(ctx, columns_per_thruster, row_tolerance.is_some());
-        let (rows, columns) = (m, lp.c.len());
+        let cuts = method != Method::MilpBand;
+        let lp = node_lp(ctx, columns_per_thruster, row_tolerance.is_some(), cuts);
+        let (rows, columns) = (lp.a.nrows(), lp.c.len());
         let p = pieces.len();
         let full_mask = ((1u16 << p) - 1) as u8;
         let dead_bits = pieces
@@ -233,7 +240,8 @@ impl MilpAllocator {
             .enumerate()
             .filter(|(_, piece)| piece.dead)
             .fold(0u8, |bits, (index, _)| bits | (1 << index));
-        let capacity = n * (p - 1) + 1;
+        // Each level fixes at least one thruster and pushes at most P^2 children.
+        let capacity = n * (p * p - 1) + 1;
         Ok(MilpAllocator {
             method,
             n,
@@ -260,8 +268,8 @@ impl MilpAllocator {
             node_u: vec![0.0; n],
             node_piece: vec![0; n],
             heuristic_piece: vec![0; n],
-            lagrangian: Lagrangian::new(n, m, p),
-            child_order: Vec::with_capacity(p),
+            lagrangian: Lagrangian::new(n, rows, p),
+            child_order: Vec::with_capacity(p * p),
             incumbent: Incumbent {
                 u: vec![0.0; n],
                 piece: vec![NO_PIECE; n],
@@ -282,12 +290,13 @@ impl MilpAllocator {
     /// Rows and columns of the node LP.
     fn lp_size(method: Method, ctx: &AllocContext) -> (usize, usize) {
         let envelopes = envelopes_of(&pieces_for(method, ctx), ctx.settings.k1);
-        let slack = if method == Method::MilpTol {
-            ctx.m()
-        } else {
-            0
-        };
-        (ctx.m(), ctx.n() * columns_per_thruster(&envelopes) + slack)
+        let lp = node_lp(
+            ctx,
+            columns_per_thruster(&envelopes),
+            method == Method::MilpTol,
+            method != Method::MilpBand,
+        );
+        (lp.a.nrows(), lp.c.len())
     }
 
     /// The thrust pieces of this method (see the module table).
@@ -452,8 +461,8 @@ impl Allocator for MilpAllocator {
             && state[1 + n..1 + 2 * n].iter().all(|&a| flag(a))
             && self.carried.root_basis.decode(&state[1 + 2 * n..]) == Some(state.len() - 1 - 2 * n);
         let basis_fits = self.carried.root_basis.is_empty()
-            || (self.carried.root_basis.head.len() == self.m
-                && self.carried.root_basis.state.len() == self.lp.c.len() + self.m);
+            || (self.carried.root_basis.head.len() == self.lp.a.nrows()
+                && self.carried.root_basis.state.len() == self.lp.c.len() + self.lp.a.nrows());
         if !fits || !basis_fits {
             self.reset();
             return false;
@@ -467,31 +476,46 @@ impl Allocator for MilpAllocator {
     }
 }
 
-/// The constant constraint matrix `[B .. B | -I]`: `K` copies of each thruster column, then the
-/// MILP3 slacks.
-fn node_lp(ctx: &AllocContext, columns_per_thruster: usize, slack: bool) -> NodeLp {
+/// The constant constraint matrix: the wrench rows `[B .. B | -I]` (`K` copies of each thruster
+/// column, then the MILP3 slacks) and, with `cuts`, one row cut per wrench row,
+/// `sum_i |B_ri| u_i - s_r = psi_r` with its slack `s_r` ([`bounds`]).
+fn node_lp(ctx: &AllocContext, columns_per_thruster: usize, slack: bool, cuts: bool) -> NodeLp {
     let (n, m) = (ctx.n(), ctx.m());
-    let columns = n * columns_per_thruster + if slack { m } else { 0 };
-    let mut a = DMatrix::zeros(m, columns);
+    let k = columns_per_thruster;
+    let cut_rows = if cuts { m } else { 0 };
+    let cut_slack_start = n * k + if slack { m } else { 0 };
+    let columns = cut_slack_start + cut_rows;
+    let mut a = DMatrix::zeros(m + cut_rows, columns);
     for i in 0..n {
-        for k in 0..columns_per_thruster {
-            a.column_mut(i * columns_per_thruster + k)
-                .copy_from(&ctx.b.column(i));
+        for copy in 0..k {
+            let column = i * k + copy;
+            for r in 0..m {
+                a[(r, column)] = ctx.b[(r, i)];
+            }
+            for r in 0..cut_rows {
+                a[(m + r, column)] = ctx.b[(r, i)].abs();
+            }
         }
     }
     if slack {
         for j in 0..m {
-            a[(j, n * columns_per_thruster + j)] = -1.0;
+            a[(j, n * k + j)] = -1.0;
         }
+    }
+    for r in 0..cut_rows {
+        a[(m + r, cut_slack_start + r)] = -1.0;
     }
     NodeLp {
         a,
-        b: vec![0.0; m],
+        b: vec![0.0; m + cut_rows],
         c: vec![0.0; columns],
         lo: vec![0.0; columns],
         hi: vec![0.0; columns],
         x: vec![0.0; columns],
         columns_per_thruster,
+        wrench_rows: m,
+        cut_rows,
+        cut_slack_start,
     }
 }
 

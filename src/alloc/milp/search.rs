@@ -63,15 +63,15 @@ impl NodeStack {
         }
     }
 
-    /// Pushes `masks`, optionally with thruster `i` fixed to `piece`. Returns false when full,
-    /// which the documented capacity rules out.
-    fn push(&mut self, masks: &[u8], fix: Option<(usize, u8)>, bound: f64, basis: &Basis) -> bool {
+    /// Pushes `masks` with the thrusters in `fix` fixed to their pieces. Returns false when
+    /// full, which the documented capacity rules out.
+    fn push(&mut self, masks: &[u8], fix: &[(usize, u8)], bound: f64, basis: &Basis) -> bool {
         if self.len == self.lower_bounds.len() {
             return false;
         }
         let slot = &mut self.masks[self.len * self.n..(self.len + 1) * self.n];
         slot.copy_from_slice(masks);
-        if let Some((i, piece)) = fix {
+        for &(i, piece) in fix {
             slot[i] = 1 << piece;
         }
         self.lower_bounds[self.len] = bound;
@@ -98,16 +98,20 @@ impl MilpAllocator {
         self.incumbent.piece.fill(NO_PIECE);
         self.set_wrench_rows(t);
         let mut lp_failed = false;
-        self.try_carried_assignment();
-        match self.branch_and_bound(self.clean_mask, &mut lp_failed) {
-            StageEnd::RootInfeasible => return SearchEnd::RootInfeasible,
-            StageEnd::NodeLimit => return SearchEnd::NodeLimit,
-            StageEnd::Complete => {}
+        // Stage 1: no dead-zone piece, row cuts on. A root infeasible only because of the cuts
+        // (or outside the envelope, which stage 2 then shows) goes on to stage 2.
+        if self.set_row_cuts(true) {
+            self.try_carried_assignment();
+            match self.branch_and_bound(self.clean_mask, &mut lp_failed) {
+                StageEnd::NodeLimit => return SearchEnd::NodeLimit,
+                StageEnd::RootInfeasible | StageEnd::Complete => {}
+            }
         }
-        if !self.incumbent.cost.is_finite() && !lp_failed && self.clean_mask != self.full_mask {
+        if !self.incumbent.cost.is_finite() && !lp_failed {
             self.stats.dead_zone_stage = true;
+            self.set_row_cuts(false);
             match self.branch_and_bound(self.full_mask, &mut lp_failed) {
-                StageEnd::RootInfeasible => return SearchEnd::NoSolution,
+                StageEnd::RootInfeasible => return SearchEnd::RootInfeasible,
                 StageEnd::NodeLimit => return SearchEnd::NodeLimit,
                 StageEnd::Complete => {}
             }
@@ -128,7 +132,7 @@ impl MilpAllocator {
         self.stack.len = 0;
         self.stack.push(
             &self.node_masks,
-            None,
+            &[],
             f64::NEG_INFINITY,
             &self.carried.root_basis,
         );
@@ -174,6 +178,9 @@ impl MilpAllocator {
                 self.carried.root_basis.copy_from(&self.basis);
             }
             let bound = objective + constant;
+            if is_root && std::env::var("MILP_TRACE").is_ok() {
+                eprintln!("root bound {bound:.6}");
+            }
             if bound >= self.cutoff() {
                 return NodeEnd::Closed;
             }
@@ -225,7 +232,7 @@ impl MilpAllocator {
     /// of each row's tolerated interval, the slack's upper bound being the interval's width.
     fn set_wrench_rows(&mut self, t: &DVector<f64>) {
         let slack_start = self.n * self.lp.columns_per_thruster;
-        for j in 0..self.m {
+        for j in 0..self.lp.wrench_rows {
             let target = t[j];
             let Some(tolerance) = &self.row_tolerance else {
                 self.lp.b[j] = target;
@@ -351,6 +358,12 @@ impl MilpAllocator {
             self.incumbent.u.copy_from_slice(&self.node_u);
             self.incumbent.piece.copy_from_slice(&self.node_piece);
             self.incumbent.cost = true_cost;
+            if std::env::var("MILP_TRACE").is_ok() {
+                eprintln!(
+                    "incumbent {true_cost:.6} at node {} lp {}",
+                    self.stats.nodes, self.stats.lp_solves
+                );
+            }
         }
         worst.map(|(i, _)| i)
     }
@@ -440,32 +453,59 @@ impl MilpAllocator {
         self.pieces.iter().position(|p| p.lo <= 0.0).unwrap_or(0) as u8
     }
 
-    /// One child per allowed piece of thruster `i`; the one with the lowest estimate (Lagrangian
-    /// bound plus `k1` times the distance of the LP thrust) is popped first. Children start from
-    /// this node's optimal basis.
+    /// One child per allowed piece of thruster `i` or, when `i` has an antagonist `j` that is not
+    /// fixed yet, per allowed piece pair of both (antagonist-pair branching: the LP relaxation
+    /// never fires a pair against itself, so fixing one of them alone mostly moves the dead-zone
+    /// thrust onto the other). The child with the lowest estimate (Lagrangian bound plus `k1`
+    /// times the distance of the LP thrusts) is popped first. Children start from this node's
+    /// optimal basis.
     fn push_children(&mut self, i: usize, bound: f64) {
-        let u = self.lp_thrust(i);
-        let mask = self.node_masks[i];
+        let partner = self.antagonist[i].filter(|&j| self.node_masks[j].count_ones() > 1);
+        let (ui, mask_i) = (self.lp_thrust(i), self.node_masks[i]);
+        let (j, uj, mask_j) = match partner {
+            Some(j) => (j, self.lp_thrust(j), self.node_masks[j]),
+            None => (i, 0.0, 1u8),
+        };
         let cutoff = self.cutoff();
         self.child_order.clear();
-        for (p, piece) in self.pieces.iter().enumerate() {
-            if mask & (1 << p) != 0 {
-                let lower_bound = bound.max(self.piece_lower_bound(i, p));
-                let estimate = lower_bound + self.k1 * piece.distance(u);
-                self.child_order.push((estimate, lower_bound, p as u8));
+        for (p, piece_i) in self.pieces.iter().enumerate() {
+            if mask_i & (1 << p) == 0 {
+                continue;
+            }
+            for q in 0..self.pieces.len() {
+                if mask_j & (1 << q) == 0 {
+                    continue;
+                }
+                let (mut lower_bound, mut distance) =
+                    (self.piece_lower_bound(i, p), piece_i.distance(ui));
+                if partner.is_some() {
+                    lower_bound += self.piece_lower_bound(j, q) - self.lagrangian_total();
+                    distance += self.pieces[q].distance(uj);
+                }
+                let lower_bound = bound.max(lower_bound);
+                let estimate = lower_bound + self.k1 * distance;
+                self.child_order
+                    .push((estimate, lower_bound, p as u8, q as u8));
             }
         }
         // Pushed in reverse: the child with the lowest estimate is popped first.
         self.child_order
             .sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(b.1.total_cmp(&a.1)));
         for index in 0..self.child_order.len() {
-            let (_, lower_bound, p) = self.child_order[index];
-            if lower_bound < cutoff {
-                let pushed =
-                    self.stack
-                        .push(&self.node_masks, Some((i, p)), lower_bound, &self.basis);
-                debug_assert!(pushed, "stack capacity n (P - 1) + 1 is never exceeded");
+            let (_, lower_bound, p, q) = self.child_order[index];
+            if lower_bound >= cutoff {
+                continue;
             }
+            let fixes = [(i, p), (j, q)];
+            let fix = if partner.is_some() {
+                &fixes[..]
+            } else {
+                &fixes[..1]
+            };
+            let pushed = self
+                .stack
+                .push(&self.node_masks, fix, lower_bound, &self.basis);
+            debug_assert!(pushed, "stack capacity n (P^2 - 1) + 1 is never exceeded");
         }
         self.stats.max_stack = self.stats.max_stack.max(self.stack.len);
     }
