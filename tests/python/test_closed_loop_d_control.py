@@ -97,13 +97,22 @@ def test_counter_thrust_ends_markedly_slower_than_the_simple_assignment(line2_fa
     assert np.mean(counter) * 2.0 <= np.mean(simple)
 
 
-def test_milp_on_the_pair_is_the_simple_assignment_with_the_thesis_weights(line2_factory):
-    """For n = 2 the dead-zone penalty n u_dead of eq. 2.16 equals the extra fuel 2 u_dead of
-    counter-thrust, and k2 tips the tie to the single (dead-zone) thruster: MILP1 with k1 = 1,
-    k2 = 0.01 behaves like eq. 4.11 and ends within eq. 4.13."""
-    case, record = _run(line2_factory, F_CTRL_GRID[2], 10.0, "milp")
-    assert 0.0 <= record.states[-1, 1] <= bounds.v_final_simple(10.0, DV_MIB)
-    _assert_matches_discrete_model(case, record, counter_thrust=False)
+@pytest.mark.parametrize("f_ctrl,c_samp", [(F_CTRL_GRID[2], 10.0), (F_CTRL_GRID[1], 5.0)])
+def test_milp_on_the_pair_is_counter_thrust_and_stops_within_eq_4_18(line2_factory, f_ctrl, c_samp):
+    """Section 4.1: for this configuration the counter-thrust assignment equals the MILP solution.
+    MILP1 with the thesis weights (k1 = 1, k2 = 0.01) never takes the dead-zone piece while
+    counter-thrust realises the command (issue 9.2: with the bare n u_dead of eq. 2.16 the two
+    tied on line2 and the dead-zone thrust was cut), so the final velocity obeys eq. 4.18 and
+    equals the thesis' interval model with counter-thrust. Below u_disc MILP1 still counter-fires
+    (eq. 2.37's gate is LP3's, not the MILP's), which the PWM floors to no net impulse: the
+    velocity is the model's, the fuel is higher."""
+    case, record = _run(line2_factory, f_ctrl, c_samp, "milp")
+    v_final = record.states[-1, 1]
+    assert abs(v_final) <= bounds.v_final_counter(c_samp, DV_PWM) * (1 + 1e-9), v_final  # eq. 4.18
+    v_model, fuel_model, _ = bounds.discrete_d_control(
+        case.v0, case.mass, case.f_ctrl, case.f_pwm, case.c_samp, case.duration, True)
+    assert v_final == pytest.approx(v_model, abs=1e-9)
+    assert record.total_fuel() >= fuel_model - 1e-6
 
 
 @pytest.mark.parametrize("allocator", ["milp", "milp_band"])
