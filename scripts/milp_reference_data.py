@@ -82,9 +82,16 @@ def main() -> None:
         # interrupted run leaves a consistent prefix (the Rust test checks what is there).
         for method in METHODS:
             entry["objectives"][method] = []
+        done = 0
+        if output.exists():  # resume an interrupted run on the same wrenches
+            previous = json.loads(output.read_text())
+            if previous.get("wrenches") == entry["wrenches"]:
+                done = min(len(previous["objectives"][method]) for method in METHODS)
+                for method in METHODS:
+                    entry["objectives"][method] = previous["objectives"][method][:done]
         block = 100
         with ProcessPoolExecutor(max_workers=args.workers) as pool:
-            for start in range(0, len(wrenches), block):
+            for start in range(done, len(wrenches), block):
                 for method in METHODS:
                     jobs = [(method, b, t, settings, available) for t in wrenches[start : start + block]]
                     optima = list(pool.map(_solve, jobs, chunksize=5))

@@ -106,7 +106,11 @@ fn check_set(path: &PathBuf) -> usize {
                 );
             }
             for (i, &on) in available.iter().enumerate() {
-                assert!(on || out.u_raw[i] == 0.0, "{what}: failed thruster {}", i + 1);
+                assert!(
+                    on || out.u_raw[i] == 0.0,
+                    "{what}: failed thruster {}",
+                    i + 1
+                );
             }
             compared += 1;
         }

@@ -37,6 +37,8 @@ enum NodeEnd {
     /// Children were pushed.
     Branched,
     RootInfeasible,
+    /// The node budget ran out before this node was finished.
+    OutOfBudget,
 }
 
 /// Depth-first node stack with preallocated storage: node `k` is `masks[k n .. (k + 1) n]`
@@ -147,6 +149,7 @@ impl MilpAllocator {
             }
             match self.process_node(std::mem::replace(&mut is_root, false), lp_failed) {
                 NodeEnd::RootInfeasible => return StageEnd::RootInfeasible,
+                NodeEnd::OutOfBudget => return StageEnd::NodeLimit,
                 NodeEnd::Closed | NodeEnd::Branched => {}
             }
         }
@@ -160,7 +163,7 @@ impl MilpAllocator {
             if self.node_limit > 0 && self.stats.nodes as u64 >= self.node_limit {
                 // Re-solves count as nodes: out of budget, the node stays unexplored.
                 self.stats.node_limit_reached = true;
-                return NodeEnd::Closed;
+                return NodeEnd::OutOfBudget;
             }
             self.stats.nodes += 1;
             let constant = self.set_node_columns();
