@@ -75,7 +75,7 @@ fn smooth_sequence(m: usize, count: usize, seed: u64) -> Vec<DVector<f64>> {
             (
                 rng.gen_range(0.3..3.0),
                 rng.gen_range(40.0..400.0),
-                rng.gen_range(0.0..6.28),
+                rng.gen_range(0.0..std::f64::consts::TAU),
             )
         })
         .collect();
