@@ -9,6 +9,7 @@ use std::hint::black_box;
 use tmf::alloc::{self, AllocContext, Allocation, Method};
 use tmf::modulate::{self, ModulatorKind, SlotPlan};
 use tmf::solver::clarabel_lp::ClarabelLp;
+use tmf::solver::dual_simplex::DualSimplex;
 use tmf::solver::simplex::Simplex;
 use tmf::solver::{LpProblem, LpSolver};
 use tmf::sweep::{sample_wrenches, Scenario};
@@ -54,6 +55,7 @@ fn lp_kernel_vs_clarabel(c: &mut Criterion) {
     let mut x = vec![0.0; n];
     let mut group = c.benchmark_group("lp1_ref24");
     let mut solvers: Vec<(&str, Box<dyn LpSolver>)> = vec![
+        ("dual_simplex", Box::new(DualSimplex::new(geometry.n_axes(), n))),
         ("simplex", Box::new(Simplex::new(geometry.n_axes(), n))),
         ("clarabel", Box::new(ClarabelLp::new())),
     ];

@@ -24,6 +24,7 @@ from milp_reference import (
     MilpSettings,
     flags_of,
     highs_optimum,
+    inside_envelope,
     objective_of,
     ref24_matrix,
     scenario1_wrenches,
@@ -160,3 +161,47 @@ def test_reference_formulation_reproduces_a_hand_case():
     assert highs_optimum("milp_band", b, t, settings) == pytest.approx(0.56, abs=1e-6)
     assert objective_of("milp_band", np.array([0.5, 0.05]), settings) == pytest.approx(0.56)
     assert objective_of("milp", np.array([0.4995, 0.0]), settings) is None  # in the c_num gap
+
+
+def uniform1_wrenches(b, count, seed, u_max=10.0):
+    """Scenario 2 (section 2.5.3): components uniform in [-1, 1] inside the envelope."""
+    rng = np.random.default_rng(seed)
+    kept = []
+    while len(kept) < count:
+        t = rng.uniform(-1.0, 1.0, size=6)
+        if inside_envelope(b, t, u_max):
+            kept.append(t)
+    return np.array(kept)
+
+
+def _check_small_wrenches(tmf_binary, tmp_path, ref24, method, count, seed):
+    f_ctrl, f_pwm = FREQUENCIES["3.33Hz"]
+    settings = MilpSettings(f_ctrl=float(f_ctrl), f_pwm=float(f_pwm))
+    wrenches = uniform1_wrenches(ref24, count, seed)
+    process, out_csv = start_cli(tmf_binary, tmp_path, method, f_ctrl, f_pwm, wrenches)
+    optima = highs_optima(method, ref24, wrenches, settings)
+    results = cli_results(process, out_csv)
+    for t, (status, u, raw), optimum in zip(wrenches, results, optima):
+        assert optimum is not None, f"{method} T = {t}: HiGHS found no optimum"
+        assert status in ("ok", "dead_zone_corrected"), f"{method} T = {t}: {status}"
+        ours = objective_of(method, raw, settings)
+        assert ours is not None, f"{method} T = {t}: raw {raw} is not semi-continuous"
+        assert abs(ours - optimum) <= RELATIVE_TOLERANCE * max(1.0, abs(optimum)), (
+            f"{method} T = {t}: f^T x = {ours:.9f}, HiGHS optimum {optimum:.9f}"
+        )
+        check_wrench_rows(method, ref24, t, raw, settings)
+        check_dead_zone_handling(method, status, u, raw, settings)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_small_wrench_milp_objective_equals_highs(tmf_binary, tmp_path, ref24, method):
+    """Uniform +-1 wrenches (the hard small-wrench MILPs; HiGHS needs about a second each, so a
+    few here, the full set behind the slow marker and 2,000 per method in the stored reference
+    data of tests/milp_reference.rs)."""
+    _check_small_wrenches(tmf_binary, tmp_path, ref24, method, 6, 77)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", METHODS)
+def test_small_wrench_milp_objective_equals_highs_full(tmf_binary, tmp_path, ref24, method):
+    _check_small_wrenches(tmf_binary, tmp_path, ref24, method, 200, 78)
