@@ -23,11 +23,12 @@ pub enum Method {
     MilpBand,
     MilpTol,
     Qp,
+    ThrForceMapping,
 }
 
 impl Method {
     /// All methods in interface order.
-    pub const ALL: [Method; 11] = [
+    pub const ALL: [Method; 12] = [
         Method::Pinv,
         Method::PinvShift,
         Method::PinvDouble,
@@ -39,6 +40,7 @@ impl Method {
         Method::MilpBand,
         Method::MilpTol,
         Method::Qp,
+        Method::ThrForceMapping,
     ];
 
     /// The interface name (`pinv_shift`, `milp`, ...).
@@ -55,10 +57,11 @@ impl Method {
             Method::MilpBand => "milp_band",
             Method::MilpTol => "milp_tol",
             Method::Qp => "qp",
+            Method::ThrForceMapping => "thr_force_mapping",
         }
     }
 
-    /// The thesis' label (Table 2.1 rows).
+    /// The thesis' label (Table 2.1 rows); Basilisk's module name for `thr_force_mapping`.
     pub fn thesis_label(self) -> &'static str {
         match self {
             Method::Pinv => "PI",
@@ -72,6 +75,7 @@ impl Method {
             Method::MilpBand => "MILP2",
             Method::MilpTol => "MILP3",
             Method::Qp => "QP",
+            Method::ThrForceMapping => "thrForceMapping",
         }
     }
 

@@ -58,6 +58,8 @@ pub struct AllocSettings {
     /// default) is unlimited and exact; when a limit is reached, the best assignment found so far
     /// is used with status `suboptimal` (or, if there is none yet, the sign-preserving QP).
     pub milp_node_limit: u64,
+    /// Settings of `thr_force_mapping` (Basilisk's thrForceMapping, memo 000).
+    pub thr_force_mapping: ThrForceMappingSettings,
 }
 
 impl Default for AllocSettings {
@@ -71,8 +73,143 @@ impl Default for AllocSettings {
             milp_tol_torque: 0.1,
             c_num_fraction: 0.01,
             milp_node_limit: 0,
+            thr_force_mapping: ThrForceMappingSettings::default(),
         }
     }
+}
+
+/// Settings of `thr_force_mapping`, named as in Basilisk's thrForceMapping module (memo 000,
+/// section 4 "User Guide"). Every default is the memo's.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ThrForceMappingSettings {
+    /// The control-axis matrix `[C]` (memo eqs. 1, 26), body frame: row j is the unit axis c_j
+    /// about which torque is controlled. 1 to 3 mutually orthogonal unit rows come first; unused
+    /// rows are exactly zero (eq. 11). Default the identity: all three body axes.
+    pub control_axes: [[f64; 3]; 3],
+    /// thrForceSign s_F: +1 on-pulsing (ACS thrusters, nominally off), -1 off-pulsing (DV
+    /// thrusters, nominally on at u_max; memo section 1.4). Default +1.
+    pub thr_force_sign: i32,
+    /// use2ndLoop: map again onto the thrusters the first solution uses (memo section 1.3).
+    /// Off-pulsing always runs the second loop. Default false.
+    pub use_2nd_loop: bool,
+    /// angErrThresh (rad, memo section 1.5): when the saturated torque is more than this angle
+    /// off the request, all forces are scaled down so that none exceeds u_max. Default 0: scale
+    /// whenever saturation turns the torque at all; a value above pi never scales.
+    pub ang_err_thresh: f64,
+    /// epsilon (memo eqs. 22-25), in [0, 1): the smallest determinant of `[CD][CD]^T` that is
+    /// inverted (else all forces are zero), also the smallest control-axis and torque norm used.
+    /// Default 0.000515, the memo's value for a mean thruster distance of 1.3 m and alpha = 1 deg.
+    pub epsilon: f64,
+}
+
+impl Default for ThrForceMappingSettings {
+    fn default() -> Self {
+        ThrForceMappingSettings {
+            control_axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            thr_force_sign: 1,
+            use_2nd_loop: false,
+            ang_err_thresh: 0.0,
+            epsilon: 0.000515,
+        }
+    }
+}
+
+/// Tolerance on the unit norm and the orthogonality of the control axes.
+const AXIS_TOLERANCE: f64 = 1e-6;
+
+impl ThrForceMappingSettings {
+    /// Number N_c of control axes: the non-zero leading rows of `control_axes`.
+    pub fn n_control_axes(&self) -> usize {
+        self.control_axes
+            .iter()
+            .take_while(|row| row.iter().any(|v| *v != 0.0))
+            .count()
+    }
+
+    /// Checks the settings; the error names the offending one.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        self.validate_control_axes()?;
+        if self.thr_force_sign != 1 && self.thr_force_sign != -1 {
+            return Err(SettingsError::Invalid {
+                name: "thr_force_sign",
+                value: f64::from(self.thr_force_sign),
+                reason: "must be +1 (on-pulsing) or -1 (off-pulsing)".into(),
+            });
+        }
+        non_negative("ang_err_thresh", self.ang_err_thresh)?;
+        non_negative("epsilon", self.epsilon)?;
+        if self.epsilon >= 1.0 {
+            return Err(SettingsError::Invalid {
+                name: "epsilon",
+                value: self.epsilon,
+                reason: "must be < 1: the module counts only control axes whose norm (1) exceeds \
+                         epsilon, and refuses to run without one"
+                    .into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// 1 to 3 leading unit rows, mutually orthogonal, the rest exactly zero.
+    fn validate_control_axes(&self) -> Result<(), SettingsError> {
+        let invalid = |value: f64, reason: String| SettingsError::Invalid {
+            name: "control_axes",
+            value,
+            reason,
+        };
+        let rows = &self.control_axes;
+        if let Some(v) = rows.iter().flatten().find(|v| !v.is_finite()) {
+            return Err(invalid(*v, "has a component that is not finite".into()));
+        }
+        let n = self.n_control_axes();
+        if n == 0 {
+            return Err(invalid(
+                0.0,
+                "needs at least one non-zero axis (row 1 is zero)".into(),
+            ));
+        }
+        if let Some(j) = (n..3).find(|&j| rows[j].iter().any(|v| *v != 0.0)) {
+            return Err(invalid(
+                norm3(&rows[j]),
+                format!(
+                    "axis {} follows a zero axis: give the used axes first, unused rows zero",
+                    j + 1
+                ),
+            ));
+        }
+        for (j, row) in rows.iter().enumerate().take(n) {
+            let norm = norm3(row);
+            if (norm - 1.0).abs() > AXIS_TOLERANCE {
+                return Err(invalid(
+                    norm,
+                    format!("axis {} has norm {norm}, it must be a unit vector", j + 1),
+                ));
+            }
+            for (k, other) in rows.iter().enumerate().take(j) {
+                let dot = dot3(row, other);
+                if dot.abs() > AXIS_TOLERANCE {
+                    return Err(invalid(
+                        dot,
+                        format!(
+                            "axes {} and {} are not orthogonal (dot product {dot})",
+                            k + 1,
+                            j + 1
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn norm3(a: &[f64; 3]) -> f64 {
+    dot3(a, a).sqrt()
 }
 
 /// Tuning of the modulators.
@@ -197,6 +334,7 @@ impl TmfSettings {
                 reason: "must be < 1 (eq. 2.23: c_num < u_dead)".into(),
             });
         }
+        a.thr_force_mapping.validate()?;
         non_negative("u_cut", self.modulation.u_cut)?;
         if self.modulation.u_cut >= self.u_max {
             return Err(SettingsError::Invalid {
@@ -300,5 +438,83 @@ mod tests {
         ));
         s.f_pwm = f64::NAN;
         assert!(s.validate().unwrap_err().to_string().contains("f_pwm"));
+    }
+
+    #[test]
+    fn thr_force_mapping_defaults_are_the_memo_values_and_validate() {
+        let t = ThrForceMappingSettings::default();
+        t.validate().unwrap();
+        assert_eq!(t.n_control_axes(), 3);
+        assert_eq!(
+            (t.thr_force_sign, t.use_2nd_loop, t.ang_err_thresh),
+            (1, false, 0.0)
+        );
+        assert_eq!(t.epsilon, 0.000515);
+    }
+
+    #[test]
+    fn bad_thr_force_mapping_settings_name_the_setting() {
+        let named = |t: ThrForceMappingSettings, name: &str| {
+            let mut s = TmfSettings::default();
+            s.alloc.thr_force_mapping = t;
+            let e = s.validate().unwrap_err();
+            assert!(
+                matches!(&e, SettingsError::Invalid { name: n, .. } if *n == name),
+                "{e}"
+            );
+            e.to_string()
+        };
+        let with_axes = |rows: [[f64; 3]; 3]| ThrForceMappingSettings {
+            control_axes: rows,
+            ..Default::default()
+        };
+        let zero = [0.0; 3];
+        let e = named(with_axes([zero; 3]), "control_axes");
+        assert!(e.contains("at least one"), "{e}");
+        let e = named(with_axes([[2.0, 0.0, 0.0], zero, zero]), "control_axes");
+        assert!(e.contains("axis 1") && e.contains("unit"), "{e}");
+        let e = named(
+            with_axes([[1.0, 0.0, 0.0], [0.6, 0.8, 0.0], zero]),
+            "control_axes",
+        );
+        assert!(e.contains("not orthogonal"), "{e}");
+        let e = named(
+            with_axes([[1.0, 0.0, 0.0], zero, [0.0, 0.0, 1.0]]),
+            "control_axes",
+        );
+        assert!(e.contains("axis 3 follows a zero axis"), "{e}");
+        named(
+            with_axes([[f64::NAN, 0.0, 0.0], zero, zero]),
+            "control_axes",
+        );
+        for sign in [0, 2, -2] {
+            let t = ThrForceMappingSettings {
+                thr_force_sign: sign,
+                ..Default::default()
+            };
+            assert!(named(t, "thr_force_sign").contains(&sign.to_string()));
+        }
+        for epsilon in [-1e-6, f64::NAN, 1.0, 5.0] {
+            let t = ThrForceMappingSettings {
+                epsilon,
+                ..Default::default()
+            };
+            named(t, "epsilon");
+        }
+        for angle in [-0.1, f64::INFINITY] {
+            let t = ThrForceMappingSettings {
+                ang_err_thresh: angle,
+                ..Default::default()
+            };
+            named(t, "ang_err_thresh");
+        }
+        // One or two axes, rotated, and nearly unit within the tolerance are fine.
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        with_axes([[s, s, 0.0], [0.0, 0.0, -1.0], zero])
+            .validate()
+            .unwrap();
+        with_axes([[0.0, 1.0 + 1e-9, 0.0], zero, zero])
+            .validate()
+            .unwrap();
     }
 }

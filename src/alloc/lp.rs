@@ -28,6 +28,7 @@
 use super::qp::SignPreservingQp;
 use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
 use crate::geometry::antagonist_pairs;
+use crate::geometry::Geometry;
 use crate::settings::SettingsError;
 use crate::solver::dual_simplex::DualSimplex;
 use crate::solver::simplex::Simplex;
@@ -182,6 +183,16 @@ pub(crate) fn no_antagonist(method: &'static str, ctx: &AllocContext, i: usize) 
 impl Allocator for LpAllocator {
     fn method(&self) -> Method {
         self.method
+    }
+
+    fn update_geometry(&mut self, geometry: &Geometry) {
+        if geometry.b.shape() == self.b.shape() {
+            self.b.copy_from(&geometry.b);
+            self.qp.set_matrix(&geometry.b);
+            // The warm-start basis is one of the old matrix: refactorise from it next time (it is
+            // still a basis of the new one unless singular, in which case the solve starts cold).
+            self.simplex.matrix_changed();
+        }
     }
 
     fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {

@@ -1,5 +1,7 @@
-//! Thruster allocation: turning a geometry-frame wrench into continuous thrusts `0 <= u_i <= u_max`
-//! (thesis section 2.3), followed by the dead-zone handling each method defines.
+//! Thruster allocation: turning the commanded wrench components into continuous thrusts
+//! `0 <= u_i <= u_max` (thesis section 2.3), followed by the dead-zone handling each method
+//! defines. Allocators solve `b u = T` with the allocation matrix of [`Geometry::b`]: the
+//! controlled body-frame axes, torques about the centre of mass (see [`crate::geometry`]).
 //!
 //! One trait, [`Allocator`], and one file per method family:
 //! - `pinv`: `pinv` (eq. 2.5, clipped), `pinv_shift` (PI1, eq. 2.10), `pinv_double` (PI2,
@@ -8,7 +10,8 @@
 //! - `milp`: `milp` (MILP1, eqs. 2.14-2.32), `milp_band` (MILP2, eq. 2.33), `milp_tol` (MILP3,
 //!   eq. 2.19 with tolerances);
 //! - `qp`: `qp` (eqs. 2.41-2.42), also the sign-preserving fallback of LP and MILP methods
-//!   outside the controllability envelope.
+//!   outside the controllability envelope;
+//! - `thr_force_mapping`: Basilisk's thrForceMapping module (memo 000, eqs. 1-25), torques only.
 //!
 //! Every method reports an [`AllocStatus`] instead of failing, and takes a mask of available
 //! thrusters (unavailable ones get zero thrust).
@@ -17,6 +20,7 @@ pub mod lp;
 pub mod milp;
 pub mod pinv;
 pub mod qp;
+pub mod thr_force_mapping;
 
 pub use crate::kinds::Method;
 
@@ -63,8 +67,12 @@ impl AllocStatus {
 /// Everything an allocator needs to know, fixed at construction.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AllocContext {
-    /// `B` over the controlled axes, geometry frame (m x n).
+    /// The allocation matrix over the controlled axes (m x n): body-frame components as the
+    /// controller commands them, torques about the centre of mass ([`Geometry::b`]).
     pub b: DMatrix<f64>,
+    /// All six rows in the same frame ([`Geometry::b_body`]), for methods that need the full
+    /// thruster geometry.
+    pub b_body: DMatrix<f64>,
     /// Controlled axes (indices into Fx..Tz) of the rows of `b`.
     pub axes: Vec<usize>,
     /// Layout name (for error messages).
@@ -83,6 +91,7 @@ impl AllocContext {
     pub fn new(geometry: &Geometry, settings: &TmfSettings) -> AllocContext {
         AllocContext {
             b: geometry.b.clone(),
+            b_body: geometry.b_body.clone(),
             axes: geometry.axes.clone(),
             layout: geometry.name.clone(),
             u_max: settings.u_max,
@@ -122,6 +131,11 @@ pub struct Allocation {
     /// solution clipped to `[0, u_max]`, including the method's own dead-zone logic where it has
     /// one (LP2 rounding, eq. 2.13; LP3 counter-thrust, eq. 2.36). Table 2.10 counts its non-zeros.
     pub u_raw: Vec<f64>,
+    /// The signed output of `thr_force_mapping`: Basilisk's thrForce (memo eqs. 10, 20), negative
+    /// values reduce an off-pulsing thruster below u_max; `u_raw` is then what tmf commands.
+    /// Zero for every other method, whose own output is `u_raw`.
+    #[serde(default)]
+    pub signed_raw: Vec<f64>,
     pub status: AllocStatus,
     /// Thrust removed or added by dead-zone handling, sum over thrusters (Table 2.6) [N].
     pub corrected: f64,
@@ -133,6 +147,7 @@ impl Allocation {
         Allocation {
             u: vec![0.0; n],
             u_raw: vec![0.0; n],
+            signed_raw: vec![0.0; n],
             status: AllocStatus::Ok,
             corrected: 0.0,
         }
@@ -142,6 +157,7 @@ impl Allocation {
     pub fn set_zero(&mut self, status: AllocStatus) {
         self.u.fill(0.0);
         self.u_raw.fill(0.0);
+        self.signed_raw.fill(0.0);
         self.status = status;
         self.corrected = 0.0;
     }
@@ -153,10 +169,14 @@ pub trait Allocator: Send {
     /// Which method this is.
     fn method(&self) -> Method;
 
-    /// Allocates the finite geometry-frame wrench `t` (length m, controlled axes) among the
+    /// Allocates the finite commanded wrench `t` (length m, the controlled axes) among the
     /// thrusters with `available[i] == true`, writing `out` (buffers of length n). Must not
     /// panic; unavailable thrusters get exactly zero.
     fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation);
+
+    /// The centre of mass moved: takes the new allocation matrix `geometry.b` (same layout, same
+    /// shape; see [`Geometry::set_center_of_mass`]) for every later solve. Allocates no memory.
+    fn update_geometry(&mut self, geometry: &Geometry);
 
     /// Validates the input, then calls [`Allocator::solve`]. A NaN or infinite wrench gives all
     /// thrusters off and [`AllocStatus::InvalidInput`].
@@ -198,6 +218,7 @@ pub fn build(method: Method, ctx: &AllocContext) -> Result<Box<dyn Allocator>, S
             Box::new(milp::MilpAllocator::new(method, ctx)?)
         }
         Method::Qp => Box::new(qp::QpAllocator::new(ctx)?),
+        Method::ThrForceMapping => Box::new(thr_force_mapping::ThrForceMappingAllocator::new(ctx)?),
     })
 }
 

@@ -74,6 +74,7 @@ pub use pieces::{dead_zone_penalty, thrust_pieces, Piece};
 
 use super::qp::SignPreservingQp;
 use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
+use crate::geometry::Geometry;
 use crate::settings::SettingsError;
 use crate::solver::clarabel_lp::ClarabelLp;
 use crate::solver::dual_simplex::DualSimplex;
@@ -386,6 +387,29 @@ impl MilpAllocator {
 impl Allocator for MilpAllocator {
     fn method(&self) -> Method {
         self.method
+    }
+
+    /// Copies the new allocation matrix into every thruster column of the node LP (wrench rows
+    /// and row cuts); the carried bases then belong to the old matrix and are refactorised (or
+    /// dropped when singular) at the next solve. Allocation-free.
+    fn update_geometry(&mut self, geometry: &Geometry) {
+        if geometry.b.shape() != (self.m, self.n) {
+            return;
+        }
+        let (k, m) = (self.lp.columns_per_thruster, self.m);
+        for i in 0..self.n {
+            for column in i * k..(i + 1) * k {
+                for r in 0..m {
+                    let value = geometry.b[(r, i)];
+                    self.lp.a[(r, column)] = value;
+                    if r < self.lp.cut_rows {
+                        self.lp.a[(m + r, column)] = value.abs();
+                    }
+                }
+            }
+        }
+        self.solver.matrix_changed();
+        self.qp.set_matrix(&geometry.b);
     }
 
     fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {
