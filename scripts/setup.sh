@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VENV=.venv
-STAMP=$VENV/.tmf-setup-v2
+STAMP=$VENV/.tmf-setup-v3
 if [ ! -f "$STAMP" ]; then
   python3 -m venv "$VENV"
   "$VENV/bin/pip" install --quiet --upgrade pip
