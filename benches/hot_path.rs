@@ -55,7 +55,10 @@ fn lp_kernel_vs_clarabel(c: &mut Criterion) {
     let mut x = vec![0.0; n];
     let mut group = c.benchmark_group("lp1_ref24");
     let mut solvers: Vec<(&str, Box<dyn LpSolver>)> = vec![
-        ("dual_simplex", Box::new(DualSimplex::new(geometry.n_axes(), n))),
+        (
+            "dual_simplex",
+            Box::new(DualSimplex::new(geometry.n_axes(), n)),
+        ),
         ("simplex", Box::new(Simplex::new(geometry.n_axes(), n))),
         ("clarabel", Box::new(ClarabelLp::new())),
     ];

@@ -61,7 +61,7 @@ fn to_geometry_frame(geometry: &Geometry, body: &[Wrench]) -> Vec<DVector<f64>> 
     body.iter()
         .map(|w| {
             let mut g = DVector::zeros(geometry.n_axes());
-            geometry.command_to_geometry(w, &mut g);
+            geometry.command_to_allocation(w, &mut g);
             g
         })
         .collect()
@@ -127,7 +127,7 @@ fn uniform_inside(
     while kept.len() < count {
         let w = Wrench::from_fn(|_, _| rng.gen_range(-scale..=scale));
         let mut g = DVector::zeros(geometry.n_axes());
-        geometry.command_to_geometry(&w, &mut g);
+        geometry.command_to_allocation(&w, &mut g);
         lp.allocate(&g, available, &mut out);
         if out.status != tmf::AllocStatus::OutsideEnvelope {
             kept.push(w);

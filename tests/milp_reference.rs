@@ -3,7 +3,7 @@
 //! files (generator and regeneration: `scripts/milp_reference_data.py`). Every stored case is
 //! compared: the objective f^T x of eq. 2.16 of tmf's assignment must equal HiGHS' optimum within
 //! 1e-6 relative, the assignment must be semi-continuous and realise the wrench rows, and where
-//! HiGHS proves the semi-continuous set empty, tmf must report the outside-envelope fallback.
+//! HiGHS proves the semi-continuous set empty, tmf must use the QP fallback.
 //!
 //! The allocation context is built from the stored matrix (the allocator's frame), so the test
 //! checks the MILP search alone, independent of frame conventions.
@@ -36,6 +36,7 @@ fn context(matrix: &DMatrix<f64>) -> AllocContext {
     let settings = TmfSettings::default();
     AllocContext {
         b: matrix.clone(),
+        b_body: matrix.clone(),
         axes: (0..matrix.nrows()).collect(),
         layout: "reference".into(),
         u_max: settings.u_max,
@@ -59,7 +60,11 @@ fn row_interval(method: Method, ctx: &AllocContext, j: usize, t: f64) -> (f64, f
     }
 }
 
-fn check_set(path: &PathBuf) -> usize {
+/// Cases per method of the small-wrench set in the default run (HiGHS' hard cases are tmf's
+/// hard cases too: all of them take minutes in the test profile); all with `--ignored`.
+const SMALL_WRENCH_CASES: usize = 150;
+
+fn check_set(path: &PathBuf, limit: Option<usize>) -> usize {
     let data: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let name = data["name"].as_str().unwrap().to_string();
     let rows: Vec<Vec<f64>> = serde_json::from_value(data["matrix"].clone()).unwrap();
@@ -77,12 +82,22 @@ fn check_set(path: &PathBuf) -> usize {
             serde_json::from_value(data["objectives"][method.name()].clone()).unwrap();
         let mut allocator = MilpAllocator::new(method, &ctx).unwrap();
         let mut out = Allocation::new(n);
-        for (index, (t, optimum)) in wrenches.iter().zip(&optima).enumerate() {
+        let cases = limit.unwrap_or(usize::MAX);
+        for (index, (t, optimum)) in wrenches.iter().zip(&optima).enumerate().take(cases) {
             let t = DVector::from_column_slice(t);
             allocator.allocate(&t, &available, &mut out);
             let what = format!("{name} {method} wrench {index}");
             let Some(optimum) = optimum else {
-                assert_eq!(out.status, AllocStatus::OutsideEnvelope, "{what}");
+                // HiGHS proves the set empty; at the envelope boundary (within the kernels'
+                // tolerances) tmf may also report the LP undecided: either way the QP fallback.
+                assert!(
+                    matches!(
+                        out.status,
+                        AllocStatus::OutsideEnvelope | AllocStatus::SolverFallback
+                    ),
+                    "{what}: {:?}",
+                    out.status
+                );
                 continue;
             };
             assert!(
@@ -118,13 +133,27 @@ fn check_set(path: &PathBuf) -> usize {
     compared
 }
 
+fn is_small_wrench_set(path: &std::path::Path) -> bool {
+    path.to_string_lossy().contains("uniform1")
+}
+
 #[test]
 fn milp_objectives_equal_the_stored_highs_optima() {
     let files = data_files();
-    assert!(!files.is_empty(), "no tests/data/milp_reference_*.json");
+    assert!(files.len() >= 3, "tests/data/milp_reference_*.json missing");
     let mut total = 0;
     for path in &files {
-        total += check_set(path);
+        let limit = is_small_wrench_set(path).then_some(SMALL_WRENCH_CASES);
+        total += check_set(path, limit);
     }
-    assert!(total >= 2000, "only {total} cases compared");
+    assert!(total >= 3 * 4000, "only {total} cases compared");
+}
+
+/// `cargo test --release --test milp_reference -- --ignored`: every stored small-wrench case.
+#[test]
+#[ignore]
+fn every_stored_small_wrench_case_equals_highs() {
+    for path in data_files().iter().filter(|p| is_small_wrench_set(p)) {
+        check_set(path, None);
+    }
 }

@@ -486,7 +486,9 @@ impl Setting {
             Setting::Allocator
             | Setting::Modulator
             | Setting::ThrForceSign
-            | Setting::MilpNodeLimit => integral.is_some_and(|integer| self.set_integer(s, integer)),
+            | Setting::MilpNodeLimit => {
+                integral.is_some_and(|integer| self.set_integer(s, integer))
+            }
             Setting::Use2ndLoop => self.set_boolean(s, value != 0.0),
             _ => {
                 self.set_real(s, value);
