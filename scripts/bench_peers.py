@@ -144,6 +144,10 @@ def fmt(value: float) -> str:
     return f"{value:.2f} us"
 
 
+def ratio(value: float) -> str:
+    return f"{value:.0f}x" if value >= 10 else f"{value:.2f}x"
+
+
 def main() -> None:
     folder = Path(sys.argv[1])
     peer_counts = {"scenario1": 200, "uniform1": 15, "closed_loop": 100}
@@ -186,8 +190,8 @@ def main() -> None:
                 lines.append(
                     f"| `{method}` | {wrench_set} ({len(rows['us'])}) | {mode} | "
                     f"{fmt(median)} / {fmt(p99)} / {fmt(worst)} | {nodes} | {peer_name} | "
-                    f"{fmt(peer_median)} ({len(peer_times)}) | {peer_median / median:.0f}x | "
-                    f"{peer_median / p99:.1f}x |"
+                    f"{fmt(peer_median)} ({len(peer_times)}) | {ratio(peer_median / median)} | "
+                    f"{ratio(peer_median / p99)} |"
                 )
     print("\n".join(lines))
 
