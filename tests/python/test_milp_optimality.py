@@ -151,13 +151,17 @@ def test_milp_objective_equals_highs(tmf_binary, tmp_path, ref24, wrenches, meth
 
 
 def test_reference_formulation_reproduces_a_hand_case():
-    """The reference itself: line2 (B = [1 -1]), T = 0.45 N at 3.33 Hz. MILP1: u1 = 0.45 is a
-    dead-zone thrust (0.45 + k2 + n u_dead = 1.46) and (0.95, 0.5) costs 1.45 + 2 k2 = 1.47;
-    MILP2 may put 0.05 N in the band: (0.5, 0.05) costs 0.55 + k2 = 0.56."""
+    """The reference itself: line2 (B = [1 -1]), T = 0.45 N at 3.33 Hz. MILP1: u1 = 0.45 would be
+    a dead-zone thrust, weighted n u_dead + n (k1 u_max + k2) = 21.02 (0.45 + k2 + 21.02 = 21.48),
+    so counter-thrust (0.95, 0.5) at 1.45 + 2 k2 = 1.47 is the optimum (with the thesis' bare
+    n u_dead = 1 the two tied at 1.46 against 1.47, issue 9.2); MILP2 may put 0.05 N in the band:
+    (0.5, 0.05) costs 0.55 + k2 = 0.56."""
     b = np.array([[1.0, -1.0]])
     settings = MilpSettings(f_ctrl=10.0 / 3.0, f_pwm=1000.0 / 3.0)
     t = np.array([0.45])
-    assert highs_optimum("milp", b, t, settings) == pytest.approx(1.46, abs=1e-6)
+    assert settings.dead_zone_weight(2) == pytest.approx(21.02)
+    assert highs_optimum("milp", b, t, settings) == pytest.approx(1.47, abs=1e-6)
+    assert objective_of("milp", np.array([0.45, 0.0]), settings) == pytest.approx(21.48)
     assert highs_optimum("milp_band", b, t, settings) == pytest.approx(0.56, abs=1e-6)
     assert objective_of("milp_band", np.array([0.5, 0.05]), settings) == pytest.approx(0.56)
     assert objective_of("milp", np.array([0.4995, 0.0]), settings) is None  # in the c_num gap

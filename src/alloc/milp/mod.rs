@@ -34,11 +34,14 @@
 //!   tightest separable underestimator, so every node bound is valid;
 //! - the node LP is solved by [`crate::solver::dual_simplex::DualSimplex`] from its parent's
 //!   optimal basis (stored with the node), so a child costs a few dual pivots; the root starts
-//!   from the previous solve's root basis;
-//! - incumbents before branching: the previous solve's piece assignment (closed-loop commands
-//!   change slowly, so it is often still optimal), then a rounding of the root LP vertex that lifts
-//!   every dead-zone thrust and its antagonist by `u_dead` (the counter-thrust of eq. 2.36, which
-//!   keeps the wrench), each polished by the LP with those pieces fixed;
+//!   cold, so that the result is a function of the wrench and the availability alone (in optimum
+//!   ties the LP vertex, and with it the search path, depends on the start basis);
+//! - before branching, the previous solve's piece assignment (closed-loop commands change
+//!   slowly, so it is often still optimal) is re-solved for the new wrench; its cost is a ceiling
+//!   that cuts every node which cannot hold an assignment as cheap (ties survive it, so it never
+//!   decides which optimum is returned), and a rounding of the root LP vertex that lifts every
+//!   dead-zone thrust and its antagonist by `u_dead` (the counter-thrust of eq. 2.36, which keeps
+//!   the wrench), polished by the LP with those pieces fixed, is the first incumbent;
 //! - the exact simplex duals `lambda` of each node give the Lagrangian bound
 //!   `L = lambda^T b + sum_i min_{p allowed} min_{u in p} (cost_p(u) - lambda^T B_i u)` (plus the
 //!   MILP3 slack terms), which removes every piece whose bound reaches the incumbent
@@ -61,10 +64,10 @@
 //!
 //! Dead-zone handling of the result: thrusts of the `dead` piece and positive thrusts of MILP2's
 //! band (`y = 0`) are set to zero ([`AllocStatus::DeadZoneCorrected`]); the rest is used as is.
-//! The previous solve's pieces and root basis are the allocator's carried state
-//! ([`Allocator::save_state`]); they change which of several equally cheap optima is returned,
-//! never the optimal cost. No heap allocation happens in `solve` (checked with a counting
-//! allocator).
+//! The previous solve's pieces are the allocator's carried state ([`Allocator::save_state`]);
+//! they speed up the search and change no result (unless `milp_node_limit` stops it before it
+//! finds an assignment as cheap, which then is the carried one). No heap allocation happens in
+//! `solve` (checked with a counting allocator).
 
 pub mod bounds;
 pub mod pieces;
@@ -191,6 +194,12 @@ pub struct MilpAllocator {
     lagrangian: Lagrangian,
     child_order: Vec<(f64, f64, u8, u8)>,
     incumbent: Incumbent,
+    /// The previous solve's assignment re-solved for this wrench (a ceiling and a fallback).
+    carried_incumbent: Incumbent,
+    /// Its cost: nodes whose bound exceeds it are cut before the search has an incumbent.
+    ceiling: f64,
+    /// An empty basis: the root starts cold.
+    cold_basis: Basis,
     carried: Carried,
     available: Vec<bool>,
     qp: SignPreservingQp,
@@ -276,6 +285,13 @@ impl MilpAllocator {
                 piece: vec![NO_PIECE; n],
                 cost: f64::INFINITY,
             },
+            carried_incumbent: Incumbent {
+                u: vec![0.0; n],
+                piece: vec![NO_PIECE; n],
+                cost: f64::INFINITY,
+            },
+            ceiling: f64::INFINITY,
+            cold_basis: Basis::default(),
             carried: Carried {
                 valid: false,
                 piece: vec![NO_PIECE; n],

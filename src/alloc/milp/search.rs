@@ -102,10 +102,15 @@ impl MilpAllocator {
         let mut lp_failed = false;
         // Stage 1: no dead-zone piece, row cuts on. A root infeasible only because of the cuts
         // (or outside the envelope, which stage 2 then shows) goes on to stage 2.
+        self.ceiling = f64::INFINITY;
+        self.carried_incumbent.cost = f64::INFINITY;
         if self.set_row_cuts(true) {
             self.try_carried_assignment();
             match self.branch_and_bound(self.clean_mask, &mut lp_failed) {
-                StageEnd::NodeLimit => return SearchEnd::NodeLimit,
+                StageEnd::NodeLimit => {
+                    self.fall_back_to_carried();
+                    return SearchEnd::NodeLimit;
+                }
                 StageEnd::RootInfeasible | StageEnd::Complete => {}
             }
         }
@@ -118,6 +123,7 @@ impl MilpAllocator {
                 StageEnd::Complete => {}
             }
         }
+        self.fall_back_to_carried();
         match (lp_failed, self.incumbent.cost.is_finite()) {
             (true, _) => SearchEnd::LpFailed,
             (false, true) => SearchEnd::Optimal,
@@ -132,12 +138,10 @@ impl MilpAllocator {
             *mask = if available { root_mask } else { FORCED_OFF };
         }
         self.stack.len = 0;
-        self.stack.push(
-            &self.node_masks,
-            &[],
-            f64::NEG_INFINITY,
-            &self.carried.root_basis,
-        );
+        // The root starts cold: the result must not depend on earlier solves (in optimum ties
+        // the LP vertex, and with it the search path, depends on the start basis).
+        self.stack
+            .push(&self.node_masks, &[], f64::NEG_INFINITY, &self.cold_basis);
         let mut is_root = true;
         while let Some(lower_bound) = self.stack.pop(&mut self.node_masks, &mut self.basis) {
             if lower_bound >= self.cutoff() {
@@ -177,9 +181,6 @@ impl MilpAllocator {
                     return NodeEnd::Closed;
                 }
             }
-            if is_root {
-                self.carried.root_basis.copy_from(&self.basis);
-            }
             let bound = objective + constant;
             if is_root && std::env::var("MILP_TRACE").is_ok() {
                 eprintln!("root bound {bound:.6}");
@@ -213,13 +214,25 @@ impl MilpAllocator {
         }
     }
 
-    /// Cut-off for node bounds: the incumbent minus the relative tolerance.
+    /// Cut-off for node bounds: the incumbent minus the relative tolerance; before the search
+    /// has one, the previous solve's assignment plus the tolerance (a ceiling that only removes
+    /// nodes which cannot hold an assignment as cheap as it, so ties are still found).
     pub(super) fn cutoff(&self) -> f64 {
         let cost = self.incumbent.cost;
         if cost.is_finite() {
             cost - PRUNE_TOLERANCE * cost.abs().max(1.0)
+        } else if self.ceiling.is_finite() {
+            self.ceiling + PRUNE_TOLERANCE * self.ceiling.abs().max(1.0)
         } else {
             f64::INFINITY
+        }
+    }
+
+    /// Without an own incumbent, the search falls back to the previous solve's assignment (only
+    /// possible when the node limit stopped it: otherwise it finds one at most as expensive).
+    fn fall_back_to_carried(&mut self) {
+        if !self.incumbent.cost.is_finite() && self.carried_incumbent.cost.is_finite() {
+            std::mem::swap(&mut self.incumbent, &mut self.carried_incumbent);
         }
     }
 
@@ -405,8 +418,15 @@ impl MilpAllocator {
             return;
         }
         self.heuristic_piece.copy_from_slice(&self.carried.piece);
-        self.heuristic_basis.copy_from(&self.carried.root_basis);
+        self.heuristic_basis.clear();
         self.try_fixed_pieces();
+        // Kept aside as a ceiling, not as the incumbent: which of several equally cheap optima
+        // is returned must not depend on the previous solve.
+        if self.incumbent.cost.is_finite() {
+            self.ceiling = self.incumbent.cost;
+            std::mem::swap(&mut self.incumbent, &mut self.carried_incumbent);
+            self.incumbent.cost = f64::INFINITY;
+        }
     }
 
     /// Rounds the root LP vertex: thrusts in a piece keep it; a thrust below `u_dead` outside
