@@ -6,8 +6,7 @@
 //! - `n_disc = f_pwm / f_ctrl` (eq. 2.52): PWM slots per control interval, an integer.
 //! - `u_disc = u_max * f_ctrl / f_pwm` (eq. 2.53): thrust of one slot averaged over an interval.
 
-use crate::alloc::Method;
-use crate::modulate::ModulatorKind;
+use crate::kinds::{Method, ModulatorKind};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -85,6 +84,10 @@ pub struct AllocSettings {
     pub milp_tol_torque: f64,
     /// Small constant c_num of the big-M flags (eq. 2.23), as a fraction of u_disc. Default 0.01.
     pub c_num_fraction: f64,
+    /// Work bound of the MILP search in branch-and-bound nodes (node LPs) per solve: 0 (the
+    /// default) is unlimited and exact; when a limit is reached, the best assignment found so far
+    /// is used with status `suboptimal` (or, if there is none yet, the sign-preserving QP).
+    pub milp_node_limit: u64,
     /// Settings of `thr_force_mapping` (Basilisk's thrForceMapping, memo 000).
     pub thr_force_mapping: ThrForceMappingSettings,
 }
@@ -99,6 +102,7 @@ impl Default for AllocSettings {
             milp_tol_force: 0.1,
             milp_tol_torque: 0.1,
             c_num_fraction: 0.01,
+            milp_node_limit: 0,
             thr_force_mapping: ThrForceMappingSettings::default(),
         }
     }

@@ -7,7 +7,8 @@ use proptest::prelude::*;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use tmf::fmi::instance::Model;
 use tmf::fmi::model::TmfModel;
-use tmf::fmi::variables::{Access, Setting};
+use tmf::fmi::variables::{Access, Setting, VarType};
+use tmf::fmi::EnumerationStyle;
 use tmf::settings::MAX_PLAN_CELLS;
 use tmf::{Geometry, Layout, Method, ModulatorKind, Tmf, TmfSettings, Wrench};
 
@@ -35,15 +36,7 @@ const EXTREMES: [f64; 17] = [
 fn real_settings() -> Vec<Setting> {
     Setting::all()
         .into_iter()
-        .filter(|s| {
-            !matches!(
-                s,
-                Setting::Allocator
-                    | Setting::Modulator
-                    | Setting::ThrForceSign
-                    | Setting::Use2ndLoop
-            )
-        })
+        .filter(|s| s.var_type(EnumerationStyle::Enumeration) == VarType::Real)
         .collect()
 }
 

@@ -231,7 +231,10 @@ impl TmfModel {
             name: self.variable(vr)?.name.clone(),
             vr,
             value: value.to_string(),
-            reason: "is not a value of this parameter's type".into(),
+            reason: match setting {
+                Setting::MilpNodeLimit => "must be an integer >= 0 (0 = unlimited)".into(),
+                _ => "is not a value of this parameter's type".into(),
+            },
         })
     }
 

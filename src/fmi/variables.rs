@@ -243,6 +243,8 @@ pub enum Setting {
     CNumFraction,
     UCut,
     RMin,
+    /// `milp_node_limit` (Integer, 0 = unlimited).
+    MilpNodeLimit,
     /// Entry `(axis j, body component k)` of the `thr_force_mapping` control axes [C] (memo
     /// eq. 1), both 0..3.
     ControlAxis(usize, usize),
@@ -276,6 +278,7 @@ impl Setting {
             Setting::CNumFraction,
             Setting::UCut,
             Setting::RMin,
+            Setting::MilpNodeLimit,
         ]);
         all.extend((0..9).map(|e| Setting::ControlAxis(e / 3, e % 3)));
         all.extend([
@@ -305,6 +308,7 @@ impl Setting {
             Setting::CNumFraction => "c_num_fraction".into(),
             Setting::UCut => "u_cut".into(),
             Setting::RMin => "r_min".into(),
+            Setting::MilpNodeLimit => "milp_node_limit".into(),
             Setting::ControlAxis(j, k) => format!("control_axes[{},{}]", j + 1, k + 1),
             Setting::ThrForceSign => "thr_force_sign".into(),
             Setting::Use2ndLoop => "use_2nd_loop".into(),
@@ -322,12 +326,13 @@ impl Setting {
         }
     }
 
-    fn var_type(self, style: EnumerationStyle) -> VarType {
+    /// The FMI type of the setting's variable with enumerations declared in `style`.
+    pub fn var_type(self, style: EnumerationStyle) -> VarType {
         match (self.enumeration(), style) {
             (Some(enumeration), EnumerationStyle::Enumeration) => VarType::Enumeration(enumeration),
             (Some(_), EnumerationStyle::Integer) => VarType::Integer,
             (None, _) => match self {
-                Setting::ThrForceSign => VarType::Integer,
+                Setting::ThrForceSign | Setting::MilpNodeLimit => VarType::Integer,
                 Setting::Use2ndLoop => VarType::Boolean,
                 _ => VarType::Real,
             },
@@ -367,6 +372,7 @@ impl Setting {
             }
             Setting::UCut => "Bang-bang cut-off u_cut (eq. 2.49)".into(),
             Setting::RMin => "PWPF minimal input r_min as a fraction of u_max (eq. 2.64)".into(),
+            Setting::MilpNodeLimit => "MILP work bound in node LPs per solve, 0 = unlimited (exact); when reached, the best assignment found so far is used (status 5 suboptimal)".into(),
             Setting::ControlAxis(j, k) => format!(
                 "thr_force_mapping control axis {} ([C] row {}, memo eq. 1), body {} component; \
                  unit orthogonal rows first, unused rows zero",
@@ -413,6 +419,7 @@ impl Setting {
             Setting::CNumFraction => s.alloc.c_num_fraction,
             Setting::UCut => s.modulation.u_cut,
             Setting::RMin => s.modulation.r_min,
+            Setting::MilpNodeLimit => s.alloc.milp_node_limit as f64,
             Setting::ControlAxis(j, k) => s.alloc.thr_force_mapping.control_axes[j][k],
             Setting::ThrForceSign => f64::from(s.alloc.thr_force_mapping.thr_force_sign),
             Setting::Use2ndLoop => f64::from(u8::from(s.alloc.thr_force_mapping.use_2nd_loop)),
@@ -442,21 +449,29 @@ impl Setting {
             Setting::CNumFraction => s.alloc.c_num_fraction = value,
             Setting::UCut => s.modulation.u_cut = value,
             Setting::RMin => s.modulation.r_min = value,
+            Setting::MilpNodeLimit => {}
             Setting::ControlAxis(j, k) => s.alloc.thr_force_mapping.control_axes[j][k] = value,
             Setting::AngErrThresh => s.alloc.thr_force_mapping.ang_err_thresh = value,
             Setting::Epsilon => s.alloc.thr_force_mapping.epsilon = value,
         }
     }
 
-    /// Stores an Integer setting (an enumeration item value or `thr_force_sign`; the sign is
-    /// range-checked by [`TmfSettings::validate`]); `false` when it is not an Integer setting or
-    /// not an enumeration item.
+    /// Stores an Integer setting (an enumeration item value, `thr_force_sign`, range-checked by
+    /// [`TmfSettings::validate`], or `milp_node_limit` >= 0); `false` when it is not an Integer
+    /// setting, not an enumeration item or a negative node limit.
     pub fn set_integer(self, s: &mut TmfSettings, value: i32) -> bool {
         match self {
             Setting::ThrForceSign => {
                 s.alloc.thr_force_mapping.thr_force_sign = value;
                 true
             }
+            Setting::MilpNodeLimit => match u64::try_from(value) {
+                Ok(limit) => {
+                    s.alloc.milp_node_limit = limit;
+                    true
+                }
+                Err(_) => false,
+            },
             _ => self.set_enumeration(s, value),
         }
     }
@@ -478,7 +493,10 @@ impl Setting {
         let integral =
             (value.fract() == 0.0 && value.abs() <= f64::from(i32::MAX)).then_some(value as i32);
         match self {
-            Setting::Allocator | Setting::Modulator | Setting::ThrForceSign => {
+            Setting::Allocator
+            | Setting::Modulator
+            | Setting::ThrForceSign
+            | Setting::MilpNodeLimit => {
                 integral.is_some_and(|integer| self.set_integer(s, integer))
             }
             Setting::Use2ndLoop => self.set_boolean(s, value != 0.0),
@@ -890,7 +908,7 @@ impl VariableTable {
             VarType::Integer,
             Variability::Discrete,
             None,
-            "Allocation status: 0 ok, 1 dead-zone corrected, 2 outside envelope, 3 invalid input, 4 solver fallback".into(),
+            "Allocation status: 0 ok, 1 dead-zone corrected, 2 outside envelope, 3 invalid input, 4 solver fallback, 5 suboptimal (milp_node_limit reached)".into(),
             Binding::Status,
         ));
         self.push(output(

@@ -1,0 +1,207 @@
+//! Lagrangian bounds of a node from the exact simplex duals, and the reduced-cost fixing they
+//! allow (see the module documentation of [`super`]).
+//!
+//! For any multiplier `lambda` (weak duality),
+//! `L = lambda^T b + sum_i min_{p allowed} min_{u in p} (cost_p(u) - lambda^T B_i u)`
+//! (plus `min(0, lambda_j hi_j)` per MILP3 slack column) bounds every point of the node from
+//! below, and restricting thruster `i` to piece `p` replaces its term by that piece's. At the
+//! node LP's optimal duals, `L` equals the LP bound, so a piece whose restricted bound reaches the
+//! incumbent can be removed without losing the optimum.
+
+use super::{MilpAllocator, FORCED_OFF};
+
+/// Duals and Lagrangian bounds of the current node.
+#[derive(Debug, Clone)]
+pub(super) struct Lagrangian {
+    pub(super) lambda: Vec<f64>,
+    /// `lambda` holds the duals of the last node LP.
+    pub(super) has_duals: bool,
+    /// `min_{u in p} (cost_p(u) - lambda^T B_i u)` at `i * P + p`.
+    piece_bound: Vec<f64>,
+    /// Minimum of `piece_bound` over the allowed pieces of each thruster.
+    thruster_bound: Vec<f64>,
+    /// The Lagrangian bound `L`.
+    total: f64,
+}
+
+impl Lagrangian {
+    pub(super) fn new(n: usize, m: usize, pieces: usize) -> Lagrangian {
+        Lagrangian {
+            lambda: vec![0.0; m],
+            has_duals: false,
+            piece_bound: vec![0.0; n * pieces],
+            thruster_bound: vec![0.0; n],
+            total: f64::NEG_INFINITY,
+        }
+    }
+}
+
+impl MilpAllocator {
+    /// Lagrangian bounds of every allowed piece for the duals of the last node LP (without
+    /// duals, `lambda = 0`, which is valid but weak).
+    pub(super) fn lagrangian_bounds(&mut self) {
+        let p_count = self.pieces.len();
+        let lg = &mut self.lagrangian;
+        if !lg.has_duals {
+            lg.lambda.fill(0.0);
+        }
+        let mut total: f64 = lg.lambda.iter().zip(&self.lp.b).map(|(l, b)| l * b).sum();
+        let m = self.lp.a.nrows();
+        let a = self.lp.a.as_slice();
+        // Slack columns (MILP3 tolerances, row cuts): min over [lo, hi] of their reduced cost.
+        for j in self.n * self.lp.columns_per_thruster..self.lp.c.len() {
+            let column = &a[j * m..(j + 1) * m];
+            let priced: f64 = column.iter().zip(&lg.lambda).map(|(x, l)| x * l).sum();
+            let reduced = self.lp.c[j] - priced;
+            total += (reduced * self.lp.lo[j]).min(reduced * self.lp.hi[j]);
+        }
+        for i in 0..self.n {
+            let start = i * self.lp.columns_per_thruster * m;
+            let priced: f64 = (0..m).map(|r| lg.lambda[r] * a[start + r]).sum();
+            let reduced = self.k1 - priced;
+            let mask = self.node_masks[i];
+            let mut best = if mask == FORCED_OFF {
+                0.0
+            } else {
+                f64::INFINITY
+            };
+            for (p, piece) in self.pieces.iter().enumerate() {
+                let value = piece.fixed_cost + (reduced * piece.lo).min(reduced * piece.hi);
+                lg.piece_bound[i * p_count + p] = value;
+                if mask & (1 << p) != 0 {
+                    best = best.min(value);
+                }
+            }
+            lg.thruster_bound[i] = best;
+            total += best;
+        }
+        lg.total = total;
+    }
+
+    /// The Lagrangian bound `L` of the node.
+    pub(super) fn lagrangian_total(&self) -> f64 {
+        self.lagrangian.total
+    }
+
+    /// Lagrangian bound of the node with thruster `i` restricted to piece `p`.
+    pub(super) fn piece_lower_bound(&self, i: usize, p: usize) -> f64 {
+        let lg = &self.lagrangian;
+        lg.total - lg.thruster_bound[i] + lg.piece_bound[i * self.pieces.len() + p]
+    }
+
+    /// Removes the pieces whose Lagrangian bound reaches the cut-off. Returns (changed, empty):
+    /// whether a mask shrank and whether some thruster has no piece left (node pruned).
+    pub(super) fn eliminate_pieces(&mut self) -> (bool, bool) {
+        let cutoff = self.cutoff();
+        let mut changed = false;
+        for i in 0..self.n {
+            let mask = self.node_masks[i];
+            if mask == FORCED_OFF {
+                continue;
+            }
+            let mut kept = mask;
+            for p in 0..self.pieces.len() {
+                if mask & (1 << p) != 0 && self.piece_lower_bound(i, p) >= cutoff {
+                    kept &= !(1 << p);
+                }
+            }
+            if kept == 0 {
+                return (true, true);
+            }
+            if kept != mask {
+                self.stats.eliminated += (mask ^ kept).count_ones() as usize;
+                self.node_masks[i] = kept;
+                changed = true;
+            }
+        }
+        (changed, false)
+    }
+}
+
+/// Lower bound on `sum_i |a_i| u_i` for `sum_i a_i u_i = tau` with `tau in [lo, hi]`, `0 < lo`,
+/// and every `u_i` in `{0} u [u_dead, u_max]`, where `dp = u_dead min_{a_i > 0} a_i` and
+/// `dn = u_dead min_{a_i < 0} |a_i|` are the smallest contributions one firing thruster makes to
+/// each side. A `tau` below `dp` cannot come from the positive side alone (its smallest
+/// contribution overshoots), so the negative side fires too, by at least `max(dn, dp - tau)`, and
+/// `sum |a_i| u_i = tau + 2 (negative side)`. Infinite when no assignment fits.
+fn row_cut_positive(lo: f64, hi: f64, dp: f64, dn: f64) -> f64 {
+    if !dp.is_finite() {
+        return f64::INFINITY;
+    }
+    let mut best = f64::INFINITY;
+    if hi >= dp {
+        best = lo.max(dp);
+    }
+    if lo < dp && dn.is_finite() {
+        // tau + 2 max(dn, dp - tau) falls until dp - dn, then rises.
+        let t = (dp - dn).clamp(lo, hi.min(dp));
+        best = best.min(t + 2.0 * dn.max(dp - t));
+    }
+    best
+}
+
+impl MilpAllocator {
+    /// Row cuts of stage 1 (`enabled`): for each wrench row `r` with target interval `[lo, hi]`
+    /// (eq. 2.20, or eq. 2.19 for MILP3) that excludes zero, `sum_i |B_ri| u_i >= psi_r` with
+    /// `psi_r` from [`row_cut_positive`] over the available thrusters; valid for every assignment
+    /// without dead-zone thrust, so it never removes a stage-1 optimum, while the LP relaxation
+    /// alone only knows `sum_i |B_ri| u_i >= |tau_r|`. Returns false when some row has no
+    /// semi-continuous solution at all. Disabled (stage 2), every `psi_r` is 0.
+    pub(super) fn set_row_cuts(&mut self, enabled: bool) -> bool {
+        let (m, k) = (self.lp.wrench_rows, self.lp.columns_per_thruster);
+        let scale = 1.0
+            + self.lp.b[..m]
+                .iter()
+                .fold(0.0f64, |acc, v| acc.max(v.abs()));
+        let zero = 1e-9 * scale;
+        let mut feasible = true;
+        for r in 0..self.lp.cut_rows {
+            let (lo, hi) = self.row_interval(r);
+            let mut reach = 0.0;
+            let (mut dp, mut dn) = (f64::INFINITY, f64::INFINITY);
+            for i in 0..self.n {
+                let a = self.lp.a[(r, i * k)];
+                reach += a.abs() * self.u_max;
+                if !self.available[i] || a.abs() <= 1e-12 {
+                    continue;
+                }
+                if a > 0.0 {
+                    dp = dp.min(a * self.u_dead);
+                } else {
+                    dn = dn.min(-a * self.u_dead);
+                }
+            }
+            let psi = if !enabled || (lo <= zero && hi >= -zero) {
+                0.0
+            } else if lo > 0.0 {
+                row_cut_positive(lo, hi, dp, dn)
+            } else {
+                row_cut_positive(-hi, -lo, dn, dp)
+            };
+            let psi = if psi.is_finite() {
+                psi
+            } else {
+                feasible = false;
+                0.0
+            };
+            self.lp.b[m + r] = psi;
+            let slack = self.lp.cut_slack_start + r;
+            self.lp.lo[slack] = 0.0;
+            self.lp.hi[slack] = (reach - psi).max(0.0);
+            self.lp.c[slack] = 0.0;
+        }
+        feasible
+    }
+
+    /// The interval wrench row `r` must hit: `[T_r, T_r]`, or MILP3's tolerated interval.
+    fn row_interval(&self, r: usize) -> (f64, f64) {
+        let lower = self.lp.b[r];
+        match &self.row_tolerance {
+            None => (lower, lower),
+            Some(_) => {
+                let slack = self.n * self.lp.columns_per_thruster + r;
+                (lower, lower + self.lp.hi[slack])
+            }
+        }
+    }
+}
