@@ -3,13 +3,14 @@
 //! Turns 6-D wrench commands (force + torque, body frame) into on/off pulses of n thrusters,
 //! following F. Schmucker's thesis (TUM 2020, chapter 2) and the Basilisk `thrForceMapping` memo:
 //!
-//! 1. [`geometry`]: map the command from body to thruster-geometry frame (adjoint, eq. 2.4);
+//! 1. [`geometry`]: the allocation matrix in the command frame: geometry-frame thruster columns
+//!    mapped to the body frame (adjoint, eq. 2.4), torques about the centre of mass;
 //! 2. [`alloc`]: allocate continuous thrusts `0 <= u_i <= u_max` (pseudoinverse variants, LP,
 //!    MILP and QP formulations of section 2.3) with dead-zone handling (`u_dead`, eq. 2.50);
 //! 3. [`modulate`]: modulate into valve pulses (bang-bang, PWM, PWPF, sigma-delta, section 2.4);
 //! 4. [`tmf`]: the pipeline with integer tick counting, fuel and applied-wrench bookkeeping.
 //!
-//! The [`fmi`] module wraps the pipeline as an FMI 2.0 co-simulation FMU; [`analysis`] computes the
+//! The [`fmi`] module wraps the pipeline as an FMI 2.0 and FMI 3.0 co-simulation FMU; [`analysis`] computes the
 //! configuration quality measures of chapter 3 with the same solvers.
 //!
 //! ```

@@ -74,6 +74,9 @@ def _print_summary(case: HoldCase, summary: dict, limits: dict, verdicts: dict, 
     print("checks:")
     for name, ok in verdicts.items():
         print(f"  [{'ok' if ok else 'FAIL'}] {name}")
+    if case.duration < 30.0:
+        print(f"  (the two checks of the hold after 30 s need a run of at least 30 s, "
+              f"this one is {case.duration:g} s)")
 
 
 def allocator_table(fmu: Path, duration: float, master_step=None) -> list[dict]:

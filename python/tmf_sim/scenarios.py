@@ -271,7 +271,8 @@ def hold_summary(record: Record, case: HoldCase) -> dict:
 
 
 def hold_verdicts(record: Record, case: HoldCase, settle_time: float = 30.0) -> dict:
-    """The section 5.3 acceptance checks of ``test_closed_loop_6dof.py``, as booleans."""
+    """The section 5.3 acceptance checks of ``test_closed_loop_6dof.py``, as booleans. The two
+    checks of the hold after ``settle_time`` are left out of a run that ends before it."""
     limits = hold_bounds(case)
     states = record.states
     inertia = case.inertia()
@@ -280,12 +281,16 @@ def hold_verdicts(record: Record, case: HoldCase, settle_time: float = 30.0) -> 
                         for s in states])
     early, late = record.t <= settle_time, record.t >= settle_time
     pulses = record.pulses()
-    return {
+    verdicts = {
         "linear momentum -95 % within 30 s": bool(linear[early].min() <= 0.05 * linear[0]),
         "angular momentum -95 % within 30 s": bool(angular[early].min() <= 0.05 * angular[0]),
-        "|v| <= dv_min after 30 s": bool(np.abs(states[late, 3:6]).max() <= limits["dv_min"]),
-        "|omega| <= domega_min after 30 s": bool(
-            np.abs(states[late, 10:13]).max() <= limits["domega_min"]),
+    }
+    if late.any():
+        verdicts["|v| <= dv_min after 30 s"] = bool(
+            np.abs(states[late, 3:6]).max() <= limits["dv_min"])
+        verdicts["|omega| <= domega_min after 30 s"] = bool(
+            np.abs(states[late, 10:13]).max() <= limits["domega_min"])
+    return verdicts | {
         "position within derived bound": bool(
             np.all(np.abs(states[:, 0:3]).max(axis=0) <= limits["position_bound"])),
         "no pulse shorter than t_mib": bool(

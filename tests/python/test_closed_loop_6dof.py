@@ -101,3 +101,21 @@ def test_every_allocator_respects_t_mib_in_the_hold(ref24_factory, allocator):
     if summary["valve_openings"]:
         assert summary["shortest_pulse"] >= record.t_mib * (1 - 1e-9)
     np.testing.assert_allclose(record.fuel_reported, record.fuel()[1:], atol=1e-9)
+
+
+def test_demo_runs_shorter_than_the_settle_time(ref24_fmu, tmp_path):
+    """A quick demo run (below the 30 s of the hold checks) prints the checks it can evaluate
+    instead of failing on an empty hold window."""
+    import subprocess
+    import sys
+
+    from closed_loop_fixtures import REPO_ROOT
+
+    result = subprocess.run(
+        [sys.executable, "-m", "tmf_sim.demo", "--fmu", str(ref24_fmu), "--out", str(tmp_path),
+         "--duration", "3"],
+        cwd=REPO_ROOT, env={"PYTHONPATH": str(REPO_ROOT / "python"), "PATH": "/usr/bin:/bin"},
+        capture_output=True, text=True, timeout=300)
+    assert result.returncode in (0, 1), result.stderr
+    assert "need a run of at least 30 s" in result.stdout, result.stdout
+    assert "Traceback" not in result.stderr, result.stderr
