@@ -115,11 +115,25 @@ def wrench_schedule(seed: int, n_blocks: int, block: float, scale: float = 1.0):
     return lambda t: wrenches[min(int(t / block + 1e-9), n_blocks - 1)]
 
 
-def run_fmi2(fmu_dir, points, wrench_at, **parameters):
+def com_schedule(seed: int, n_blocks: int, block: float):
+    """Centre-of-mass positions (a few cm), each held for `block` seconds."""
+    rng = np.random.default_rng(seed)
+    positions = rng.uniform(-0.05, 0.05, size=(n_blocks, 3))
+    return lambda t: positions[min(int(t / block + 1e-9), n_blocks - 1)]
+
+
+def set_com(fmu, com_at):
+    if com_at is not None:
+        for axis, value in zip("xyz", com_at(fmu.time)):
+            fmu.set(f"com_{axis}", float(value))
+
+
+def run_fmi2(fmu_dir, points, wrench_at, com_at=None, **parameters):
     fmu = Fmu(fmu_dir).instantiate().initialize(**parameters)
     rows = []
     for t in points[1:]:
         fmu.set_wrench(wrench_at(fmu.time))
+        set_com(fmu, com_at)
         fmu.step_to(t)
         rows.append(
             (fmu.thrusters("impulse"), fmu.get("fuel"), [fmu.get(f"applied_{a}") for a in AXES],
@@ -128,11 +142,12 @@ def run_fmi2(fmu_dir, points, wrench_at, **parameters):
     return rows
 
 
-def run_fmi3(fmu3_dir, points, wrench_at, **parameters):
+def run_fmi3(fmu3_dir, points, wrench_at, com_at=None, **parameters):
     fmu = Fmu3(fmu3_dir).instantiate().initialize(**parameters)
     rows = []
     for t in points[1:]:
         fmu.set_wrench(wrench_at(fmu.time))
+        set_com(fmu, com_at)
         assert fmu.step_to(t) == (0, False)
         rows.append(
             (fmu.get("impulse"), fmu.get("fuel"), [fmu.get(f"applied_{a}") for a in AXES],
@@ -141,19 +156,24 @@ def run_fmi3(fmu3_dir, points, wrench_at, **parameters):
     return rows
 
 
-@pytest.mark.parametrize("steps, allocator, modulator", [
-    ("fixed", "milp", "pwm"), ("random", "qp", "pwpf"), ("random", "lp", "sigma_delta"),
+@pytest.mark.parametrize("steps, allocator, modulator, moving_com", [
+    ("fixed", "milp", "pwm", False), ("random", "qp", "pwpf", False),
+    ("random", "lp", "sigma_delta", False), ("random", "ipi", "pwm", True),
 ])
-def test_fmi2_and_fmi3_give_bit_identical_outputs(fmu_dir, fmu3_dir, steps, allocator, modulator):
+def test_fmi2_and_fmi3_give_bit_identical_outputs(fmu_dir, fmu3_dir, steps, allocator, modulator,
+                                                  moving_com):
     rng = np.random.default_rng(7)
     if steps == "fixed":
         points = [k * H for k in range(0, 600)]
     else:
         points = list(np.cumsum(np.concatenate([[0.0], rng.uniform(0.2, 12.0, 400) * H])))
     wrench_at = wrench_schedule(3, 20, 0.1)
+    com_at = com_schedule(5, 12, 0.17) if moving_com else None
     parameters = {"allocator": allocator, "modulator": modulator}
-    fmi2 = run_fmi2(fmu_dir, points, wrench_at, **parameters)
-    fmi3 = run_fmi3(fmu3_dir, points, wrench_at, **parameters)
+    fmi2 = run_fmi2(fmu_dir, points, wrench_at, com_at, **parameters)
+    fmi3 = run_fmi3(fmu3_dir, points, wrench_at, com_at, **parameters)
+    if moving_com:  # the centre of mass input reaches the allocation in both versions
+        assert run_fmi2(fmu_dir, points, wrench_at, **parameters) != fmi2
     assert fmi2 == fmi3  # floats compare exactly
     assert fmi2[-1][1] > 0, "the run fired thrusters"
 
