@@ -253,18 +253,10 @@ fn the_centre_of_mass_travels_with_the_state_and_reset_restores_the_layouts() {
     assert_eq!(offset.center_of_mass(), [0.1, 0.0, 0.0]);
 }
 
-/// Methods whose `update_geometry` still allocates: the sign-preserving QP (eq. 2.41, also the
-/// outside-envelope fallback of the LP and MILP families) rebuilds clarabel's sparse matrices.
-/// Its dense replacement is on branch `qp`; once merged, this list must become empty.
-const QP_UPDATE_ALLOCATES: [Method; 7] = [
-    Method::Lp,
-    Method::LpRound,
-    Method::LpCounter,
-    Method::Milp,
-    Method::MilpBand,
-    Method::MilpTol,
-    Method::Qp,
-];
+/// Methods whose `update_geometry` still allocates: none since the sign-preserving QP (eq. 2.41,
+/// also the outside-envelope fallback of the LP and MILP families) runs on the dense active-set
+/// kernel.
+const QP_UPDATE_ALLOCATES: [Method; 0] = [];
 
 #[test]
 fn moving_the_centre_of_mass_at_every_tick_allocates_nothing() {
@@ -289,8 +281,45 @@ fn moving_the_centre_of_mass_at_every_tick_allocates_nothing() {
         assert!(tmf.outputs().fuel > 0.0);
         checked += 1;
     }
-    assert_eq!(
-        checked, 5,
-        "pinv, pinv_shift, pinv_double, ipi and thr_force_mapping"
-    );
+    assert_eq!(checked, Method::ALL.len(), "every method");
+}
+
+#[test]
+fn the_sign_preserving_fallback_allocates_nothing_while_the_centre_of_mass_moves() {
+    // Far outside ref24's envelope (at most 40 N along x): every LP and MILP method falls back to
+    // the sign-preserving QP with its dead-zone re-solves, and `qp` solves the same QP.
+    let outside = [60.0, -50.0, 40.0, -20.0, 15.0, -10.0];
+    for method in [
+        Method::Lp,
+        Method::LpRound,
+        Method::LpCounter,
+        Method::Milp,
+        Method::MilpBand,
+        Method::MilpTol,
+        Method::Qp,
+    ] {
+        let mut tmf = ref24(method, ModulatorKind::Pwm);
+        tmf.set_command(&Wrench::from_row_slice(&outside));
+        tmf.advance_to(0.3).unwrap();
+        let t_ctrl = 0.3;
+        let counted = allocations_during(|| {
+            for k in 1..8u32 {
+                let phase = f64::from(k);
+                let c = [0.02 * phase.sin(), -0.03 * phase.cos(), 0.01 * phase];
+                tmf.set_center_of_mass(c).unwrap();
+                let scaled = Wrench::from_row_slice(&outside) * (1.0 + 0.1 * phase);
+                tmf.set_command(&scaled);
+                tmf.advance_to(f64::from(k + 1) * t_ctrl).unwrap();
+            }
+        });
+        assert_eq!(counted, 0, "{method}: {counted} allocations");
+        if method != Method::Qp {
+            assert_eq!(
+                tmf.outputs().status,
+                AllocStatus::OutsideEnvelope,
+                "{method}"
+            );
+        }
+        assert!(tmf.outputs().fuel > 0.0);
+    }
 }

@@ -18,7 +18,8 @@
 //! Unavailable thrusters get the upper bound 0. Outside the controllability envelope (LP1
 //! infeasible) the sign-preserving QP of eqs. 2.41-2.42 takes over ([`AllocStatus::OutsideEnvelope`]);
 //! if both simplex kernels fail numerically the QP is used too ([`AllocStatus::SolverFallback`]).
-//! The method's dead-zone handling is applied to whichever solution is used.
+//! The QP brings its own dead-zone handling, which keeps eq. 2.42
+//! ([`SignPreservingQp::solve_clear_of_dead_zone`]); the method's handling applies to LP1.
 //!
 //! `Allocation::corrected` follows Table 2.6: the thrust of assignments still inside the dead zone
 //! `0 < u_i < u_dead` after the method's own handling, which the final cut removes. LP2's rounding
@@ -206,8 +207,20 @@ impl Allocator for LpAllocator {
             LpStatus::Infeasible => AllocStatus::OutsideEnvelope,
             LpStatus::Failed => AllocStatus::SolverFallback,
         };
-        if status != AllocStatus::Ok && !self.qp.solve(t, available, &mut out.u_raw) {
-            out.set_zero(AllocStatus::SolverFallback);
+        if status != AllocStatus::Ok {
+            // The sign-preserving QP with its own dead-zone handling (eq. 2.42 kept): nothing is
+            // left in the dead zone for rounding or counter-thrust to act on.
+            let u_dead = self.u_dead;
+            match self
+                .qp
+                .solve_clear_of_dead_zone(t, available, u_dead, &mut out.u_raw, &mut out.u)
+            {
+                Some(corrected) => {
+                    out.corrected = corrected;
+                    out.status = status;
+                }
+                None => out.set_zero(AllocStatus::SolverFallback),
+            }
             return;
         }
         let changed = self.handle_dead_zone(available, out);

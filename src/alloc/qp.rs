@@ -3,46 +3,55 @@
 //! [`SignPreservingQp`] solves eq. 2.41 in the inequality form of eq. 2.42:
 //!
 //! ```text
-//! min  1/2 u^T (B^T W B) u + (k 1 - B^T W T)^T u
-//! s.t. 0 <= u_i <= u_max,
-//!      0 <= B_i u <= T_i  (T_i >= 0),   T_i <= B_i u <= 0  (T_i < 0)        (eq. 2.42)
+//! min  1/2 (B u - T)^T W (B u - T) + k 1^T u
+//! s.t. 0 <= u_i <= u_max  (0 for unavailable thrusters),
+//!      0 <= (B u)_i <= T_i  (T_i >= 0),   T_i <= (B u)_i <= 0  (T_i < 0)        (eq. 2.42)
 //! ```
 //!
-//! so the delivered wrench never overshoots or flips the sign of a commanded component. It is the
-//! `qp` method ([`QpAllocator`], QP1 with `k = 0.01`, QP2 with `k = 0.001`) and the fallback of the
-//! LP and MILP methods outside the controllability envelope.
+//! so the delivered wrench never overshoots or flips the sign of a commanded component. `B` is
+//! the allocation matrix of [`Geometry::b`]: the rows are the controlled body-frame components as
+//! the controller commands them (torques about the centre of mass), so the guarantee holds in the
+//! command frame, whatever the rotation and offset of the layout's geometry frame.
 //!
-//! The Clarabel solver is built once, with the full constraint pattern; each solve only rewrites
-//! `q` (the wrench term) and `b` (the wrench bounds of eq. 2.42 and the availability bounds).
+//! It is the `qp` method ([`QpAllocator`], QP1 with `k = 0.01`, QP2 with `k = 0.001`) and the
+//! fallback of the LP and MILP methods outside the controllability envelope. The kernel is the
+//! dense active-set solver [`ActiveSetQp`] (exact optimum, rows of eq. 2.42 held to rounding,
+//! warm-started, allocation-free); Clarabel is used only when the kernel reports a failure.
+//!
+//! Dead zone: cutting assignments below `u_dead` after the QP would change the wrench and could
+//! flip or overshoot a component. [`SignPreservingQp::solve_clear_of_dead_zone`] instead fixes
+//! every thruster with `0 < u_i < u_dead` off and re-solves, until no assignment is in the dead
+//! zone (u = 0 is always feasible, so this ends after at most n solves): the final assignment
+//! still satisfies eq. 2.42 and is the QP optimum over the thrusters left on.
 
-use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
+use super::{AllocContext, AllocStatus, Allocation, Allocator, Method};
 use crate::alloc::pinv::PinvAllocator;
 use crate::geometry::Geometry;
 use crate::settings::SettingsError;
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use crate::solver::clarabel_qp::ClarabelQp;
+use crate::solver::qp::{ActiveSetQp, QpData, QpStatus};
 use nalgebra::{DMatrix, DVector};
-
-/// Interior-point iterates reach the bounds 0 and u_max only asymptotically: entries this close
-/// [N] are snapped onto them (the thesis rounds every assignment to 1e-6 N, section 2.5.1).
-const BOUND_SNAP: f64 = 1e-6;
 
 /// Sign-preserving QP of eqs. 2.41-2.42 for a fixed layout, fuel weight and wrench weights.
 pub struct SignPreservingQp {
-    /// `B` over the controlled axes (m x n).
+    /// `B` over the controlled axes (m x n), for the Clarabel fallback.
     b: DMatrix<f64>,
     /// Diagonal of W over the controlled axes.
     weights: Vec<f64>,
+    /// `k 1`.
+    cost: Vec<f64>,
     k: f64,
     u_max: f64,
-    /// None when Clarabel rejected the problem data at construction (every solve then fails).
-    solver: Option<DefaultSolver<f64>>,
-    /// Linear cost `q = k 1 - B^T W t`, length n.
-    q: Vec<f64>,
-    /// Right-hand side `[upper; -lower; hi; 0]`, length 2m + 2n.
-    rhs: Vec<f64>,
+    kernel: ActiveSetQp,
+    fallback: ClarabelQp,
+    /// Bounds of eq. 2.42 (length m) and of u (length n) of the current solve.
+    row_lo: Vec<f64>,
+    row_hi: Vec<f64>,
+    upper: Vec<f64>,
+    /// Thrusters allowed on in the current solve (availability minus dead-zone cuts).
+    on: Vec<bool>,
+    /// Solves the kernel could not do (Clarabel was used).
+    fallback_solves: usize,
 }
 
 impl SignPreservingQp {
@@ -54,81 +63,110 @@ impl SignPreservingQp {
             .iter()
             .map(|&axis| ctx.settings.qp_weights[axis])
             .collect();
-        let p = hessian_upper(&ctx.b, &weights);
-        let a = constraint_matrix(&ctx.b);
-        let q = vec![k; n];
-        let mut rhs = vec![0.0; 2 * m + 2 * n];
-        rhs[2 * m..2 * m + n].fill(ctx.u_max);
-        let cones = [SupportedConeT::NonnegativeConeT(2 * m + 2 * n)];
-        let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .presolve_enable(false)
-            .input_sparse_dropzeros(false)
-            .tol_gap_abs(1e-10)
-            .tol_gap_rel(1e-10)
-            .tol_feas(1e-10)
-            .max_iter(100)
-            .build()
-            .expect("static clarabel settings are valid");
-        let solver = DefaultSolver::new(&p, &q, &a, &rhs, &cones, settings).ok();
+        let cost = vec![k; n];
         SignPreservingQp {
+            kernel: ActiveSetQp::new(&ctx.b, &weights, &cost),
             b: ctx.b.clone(),
             weights,
+            cost,
             k,
             u_max: ctx.u_max,
-            solver,
-            q,
-            rhs,
+            fallback: ClarabelQp::new(),
+            row_lo: vec![0.0; m],
+            row_hi: vec![0.0; m],
+            upper: vec![0.0; n],
+            on: vec![false; n],
+            fallback_solves: 0,
         }
     }
 
-    /// Solves for wrench t (geometry frame, controlled axes); unavailable thrusters fixed at 0.
-    /// Writes u (length n, within [0, u_max]); returns false if the solver failed.
+    /// Solves for wrench t (controlled axes, command frame); unavailable thrusters fixed at 0.
+    /// Writes u (length n, within [0, u_max]); returns false if the solver failed. Warm-started
+    /// from the previous solve's active set.
     pub fn solve(&mut self, t: &DVector<f64>, available: &[bool], u: &mut [f64]) -> bool {
-        let (m, n) = self.b.shape();
-        if t.len() != m || available.len() != n || u.len() != n {
+        if available.len() != self.on.len() {
             return false;
         }
-        self.write_linear_cost(t);
-        self.write_bounds(t, available);
-        let Some(solver) = self.solver.as_mut() else {
-            return false;
-        };
-        if solver.update_q(&self.q).is_err() || solver.update_b(&self.rhs).is_err() {
-            return false;
-        }
-        solver.solve();
-        let solved = matches!(
-            solver.solution.status,
-            SolverStatus::Solved | SolverStatus::AlmostSolved
-        );
-        if !solved || solver.solution.x.iter().any(|v| !v.is_finite()) {
-            return false;
-        }
-        for (i, (ui, &x)) in u.iter_mut().zip(&solver.solution.x).enumerate() {
-            *ui = if available[i] {
-                snap_to_bounds(x, self.u_max)
-            } else {
-                0.0
-            };
-        }
-        true
+        self.on.copy_from_slice(available);
+        self.solve_on(t, u)
     }
 
-    /// Takes a new allocation matrix of the same shape (the centre of mass moved). Clarabel's
-    /// data updates rebuild the sparse values, so this allocates; only a CoM change calls it.
+    /// The QP, then dead-zone handling that keeps eq. 2.42: while some `0 < u_i < u_dead`, those
+    /// thrusters are fixed off and the QP re-solved. `first` gets the first QP solution, `u` the
+    /// final assignment; returns the thrust cut from the dead zone (summed over the rounds), or
+    /// None if the solver failed. The first solve starts cold, so the result depends on the
+    /// inputs only.
+    pub fn solve_clear_of_dead_zone(
+        &mut self,
+        t: &DVector<f64>,
+        available: &[bool],
+        u_dead: f64,
+        first: &mut [f64],
+        u: &mut [f64],
+    ) -> Option<f64> {
+        self.kernel.reset();
+        if !self.solve(t, available, first) || u.len() != first.len() {
+            return None;
+        }
+        u.copy_from_slice(first);
+        let mut corrected = 0.0;
+        loop {
+            let mut cut = false;
+            for (ui, on) in u.iter().zip(self.on.iter_mut()) {
+                if *ui > 0.0 && *ui < u_dead {
+                    *on = false;
+                    corrected += *ui;
+                    cut = true;
+                }
+            }
+            if !cut {
+                return Some(corrected);
+            }
+            if !self.solve_on(t, u) {
+                return None;
+            }
+        }
+    }
+
+    /// Solves with the thrusters of `self.on`.
+    fn solve_on(&mut self, t: &DVector<f64>, u: &mut [f64]) -> bool {
+        if t.len() != self.row_lo.len() || u.len() != self.upper.len() {
+            return false;
+        }
+        for (i, &ti) in t.iter().enumerate() {
+            (self.row_lo[i], self.row_hi[i]) = if ti >= 0.0 { (0.0, ti) } else { (ti, 0.0) };
+        }
+        for (upper, &on) in self.upper.iter_mut().zip(&self.on) {
+            *upper = if on { self.u_max } else { 0.0 };
+        }
+        let data = QpData {
+            target: t.as_slice(),
+            row_lo: &self.row_lo,
+            row_hi: &self.row_hi,
+            upper: &self.upper,
+        };
+        if self.kernel.solve(&data, u).status == QpStatus::Optimal {
+            return true;
+        }
+        self.fallback_solves += 1;
+        self.fallback
+            .solve(&self.b, &self.weights, &self.cost, &data, u)
+            .is_some()
+    }
+
+    /// Takes a new allocation matrix of the same shape (the centre of mass moved).
+    /// Allocation-free.
     pub fn set_matrix(&mut self, b: &DMatrix<f64>) {
         if b.shape() != self.b.shape() {
             return;
         }
         self.b.copy_from(b);
-        let p = hessian_upper(&self.b, &self.weights);
-        let a = constraint_matrix(&self.b);
-        if let Some(solver) = self.solver.as_mut() {
-            if solver.update_P(&p).is_err() || solver.update_A(&a).is_err() {
-                self.solver = None;
-            }
-        }
+        self.kernel.set_matrix(b);
+    }
+
+    /// Forgets the warm-start active set.
+    pub fn reset(&mut self) {
+        self.kernel.reset();
     }
 
     /// The fuel weight k of eq. 2.41.
@@ -136,92 +174,33 @@ impl SignPreservingQp {
         self.k
     }
 
-    /// `q = k 1 - B^T W t` (eq. 2.41).
-    fn write_linear_cost(&mut self, t: &DVector<f64>) {
-        for (j, qj) in self.q.iter_mut().enumerate() {
-            let wrench_term: f64 = (0..t.len())
-                .map(|i| self.b[(i, j)] * self.weights[i] * t[i])
-                .sum();
-            *qj = self.k - wrench_term;
-        }
+    /// Number of solves so far that the active-set kernel failed and Clarabel did.
+    pub fn fallback_solves(&self) -> usize {
+        self.fallback_solves
     }
 
-    /// Bounds of eq. 2.42 on `B u` and `0 <= u_i <= u_max` (0 for unavailable thrusters).
-    fn write_bounds(&mut self, t: &DVector<f64>, available: &[bool]) {
-        let m = t.len();
-        for (i, &ti) in t.iter().enumerate() {
-            let (lower, upper) = if ti >= 0.0 { (0.0, ti) } else { (ti, 0.0) };
-            self.rhs[i] = upper;
-            self.rhs[m + i] = -lower;
-        }
-        for (j, &on) in available.iter().enumerate() {
-            self.rhs[2 * m + j] = if on { self.u_max } else { 0.0 };
-        }
+    /// Objective of eq. 2.41 for wrench `t` and assignment `u`.
+    pub fn objective_of(&self, t: &DVector<f64>, u: &[f64]) -> f64 {
+        self.kernel.objective_of(t.as_slice(), u)
+    }
+
+    /// The active-set kernel (warm-start state for saved simulation states).
+    pub fn kernel(&self) -> &ActiveSetQp {
+        &self.kernel
+    }
+
+    /// Mutable access to the kernel (restoring saved states).
+    pub fn kernel_mut(&mut self) -> &mut ActiveSetQp {
+        &mut self.kernel
     }
 }
 
-/// Clamps to `[0, u_max]` and snaps values within [`BOUND_SNAP`] of a bound onto it.
-fn snap_to_bounds(x: f64, u_max: f64) -> f64 {
-    if x < BOUND_SNAP {
-        0.0
-    } else if x > u_max - BOUND_SNAP {
-        u_max
-    } else {
-        x
-    }
-}
-
-/// Upper triangle of `P = B^T W B`, every entry stored (a fixed pattern for data updates).
-fn hessian_upper(b: &DMatrix<f64>, weights: &[f64]) -> CscMatrix<f64> {
-    let n = b.ncols();
-    let mut colptr = Vec::with_capacity(n + 1);
-    let mut rowval = Vec::with_capacity(n * (n + 1) / 2);
-    let mut nzval = Vec::with_capacity(n * (n + 1) / 2);
-    colptr.push(0);
-    for col in 0..n {
-        for row in 0..=col {
-            let value = (0..b.nrows())
-                .map(|k| b[(k, row)] * weights[k] * b[(k, col)])
-                .sum();
-            rowval.push(row);
-            nzval.push(value);
-        }
-        colptr.push(rowval.len());
-    }
-    CscMatrix::new(n, n, colptr, rowval, nzval)
-}
-
-/// Constraint matrix `[B; -B; I; -I]` (rows of eq. 2.42 and the thrust bounds), CSC.
-fn constraint_matrix(b: &DMatrix<f64>) -> CscMatrix<f64> {
-    let (m, n) = b.shape();
-    let mut colptr = Vec::with_capacity(n + 1);
-    let mut rowval = Vec::with_capacity(2 * m * n + 2 * n);
-    let mut nzval = Vec::with_capacity(2 * m * n + 2 * n);
-    colptr.push(0);
-    for col in 0..n {
-        for row in 0..m {
-            rowval.push(row);
-            nzval.push(b[(row, col)]);
-        }
-        for row in 0..m {
-            rowval.push(m + row);
-            nzval.push(-b[(row, col)]);
-        }
-        rowval.push(2 * m + col);
-        nzval.push(1.0);
-        rowval.push(2 * m + n + col);
-        nzval.push(-1.0);
-        colptr.push(rowval.len());
-    }
-    CscMatrix::new(2 * m + 2 * n, n, colptr, rowval, nzval)
-}
-
-/// The `qp` method: eq. 2.41 with `k = qp_k` (QP1 0.01, QP2 0.001), then clip and dead-zone cut.
+/// The `qp` method: eq. 2.41 with `k = qp_k` (QP1 0.01, QP2 0.001), with the dead-zone handling
+/// of [`SignPreservingQp::solve_clear_of_dead_zone`].
 pub struct QpAllocator {
     qp: SignPreservingQp,
-    /// Fallback when Clarabel fails (plain clipped pseudoinverse, eq. 2.5).
+    /// Fallback when both QP solvers fail (plain clipped pseudoinverse, eq. 2.5).
     fallback: PinvAllocator,
-    u_max: f64,
     u_dead: f64,
 }
 
@@ -231,7 +210,6 @@ impl QpAllocator {
         Ok(QpAllocator {
             qp: SignPreservingQp::new(ctx, ctx.settings.qp_k),
             fallback: PinvAllocator::new(Method::Pinv, ctx)?,
-            u_max: ctx.u_max,
             u_dead: ctx.u_dead,
         })
     }
@@ -248,13 +226,16 @@ impl Allocator for QpAllocator {
     }
 
     fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {
-        if !self.qp.solve(t, available, &mut out.u_raw) {
+        let result =
+            self.qp
+                .solve_clear_of_dead_zone(t, available, self.u_dead, &mut out.u_raw, &mut out.u);
+        let Some(corrected) = result else {
             self.fallback.solve(t, available, out);
             out.status = AllocStatus::SolverFallback;
             return;
-        }
-        out.corrected = clip_and_cut(&out.u_raw, &mut out.u, self.u_max, self.u_dead);
-        out.status = if out.corrected > 0.0 {
+        };
+        out.corrected = corrected;
+        out.status = if corrected > 0.0 {
             AllocStatus::DeadZoneCorrected
         } else {
             AllocStatus::Ok

@@ -20,7 +20,9 @@
 //! input.
 
 pub mod clarabel_lp;
+pub mod clarabel_qp;
 pub mod dual_simplex;
+pub mod qp;
 pub mod simplex;
 #[cfg(test)]
 pub(crate) mod test_lps;

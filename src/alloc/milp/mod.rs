@@ -76,7 +76,7 @@ pub mod search;
 pub use pieces::{dead_zone_penalty, thrust_pieces, Piece};
 
 use super::qp::SignPreservingQp;
-use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
+use super::{AllocContext, AllocStatus, Allocation, Allocator, Method};
 use crate::geometry::Geometry;
 use crate::settings::SettingsError;
 use crate::solver::clarabel_lp::ClarabelLp;
@@ -375,19 +375,22 @@ impl MilpAllocator {
         };
     }
 
-    /// Sign-preserving QP, then the plain dead-zone cut.
+    /// Sign-preserving QP with its dead-zone handling that keeps eq. 2.42.
     fn qp_fallback(&mut self, t: &DVector<f64>, out: &mut Allocation, status: AllocStatus) {
-        if !self.qp.solve(t, &self.available, &mut out.u_raw) {
-            out.set_zero(AllocStatus::SolverFallback);
-            return;
-        }
-        for (raw, &available) in out.u_raw.iter_mut().zip(&self.available) {
-            if !available {
-                *raw = 0.0;
+        let result = self.qp.solve_clear_of_dead_zone(
+            t,
+            &self.available,
+            self.u_dead,
+            &mut out.u_raw,
+            &mut out.u,
+        );
+        match result {
+            Some(corrected) => {
+                out.corrected = corrected;
+                out.status = status;
             }
+            None => out.set_zero(AllocStatus::SolverFallback),
         }
-        out.corrected = clip_and_cut(&out.u_raw, &mut out.u, self.u_max, self.u_dead);
-        out.status = status;
     }
 
     /// Remembers the used incumbent's pieces for the next solve (or forgets them).
