@@ -28,10 +28,20 @@
 //!   helpful bound still leaves `x_p` outside its bounds, no feasible point exists;
 //! - the m x m basis inverse is kept explicitly, updated by one eta row operation per pivot and
 //!   refactorised (Gauss-Jordan with partial pivoting) every [`REFACTOR_INTERVAL`] pivots and
-//!   before optimality is declared, which also recomputes `x_B`, `y` and the reduced costs;
+//!   whenever the updated reduced costs or the final residual look doubtful, which also
+//!   recomputes `x_B`, `y` and the reduced costs;
 //! - after [`DEGENERATE_STREAK_FOR_BLAND`] dual-degenerate pivots in a row, Bland's rule (smallest
 //!   index leaves, smallest index among the ratio ties enters, no flips) until a step makes
 //!   progress, which rules out cycling.
+//!
+//! Speed (a cold LP1 of a 6 x 24 layout takes about ten pivots, a warm one usually none): the
+//! kernel is compiled once for exactly six rows (loops over rows unrolled, no bounds checks in the
+//! m x m algebra) and once for any row count; the matrix is kept as a copy in both column and row
+//! order, so that the pivot row `rho^T A` is a sum of the rows `rho_i A_i` with `rho_i != 0`
+//! (vectorised over the columns, and only one row at the start of a cold solve). Every sum is
+//! taken in the same order as in a straightforward implementation, so the pivot sequence, and
+//! with it the vertex chosen among the many optima of a degenerate LP1, does not depend on these
+//! measures. A changed matrix is recognised by comparing the copy with the problem's matrix.
 //!
 //! All workspace is sized in [`DualSimplex::new`]; a solve allocates only for problems larger than
 //! that. [`crate::solver::simplex::Simplex`] (the previous primal kernel) is its test oracle.
@@ -57,6 +67,8 @@ const SINGULAR_PIVOT: f64 = 1e-11;
 const PIVOT_AGREEMENT: f64 = 1e-7;
 /// Rounds of "refactorise, repair dual infeasibilities" at an apparent optimum before giving up.
 const MAX_CLEANUPS: usize = 4;
+/// The row count with a kernel of its own (the six axes of a full 6-DoF layout).
+const SPECIALISED_ROWS: usize = 6;
 
 const AT_LOWER: u8 = Basis::AT_LOWER;
 const AT_UPPER: u8 = Basis::AT_UPPER;
@@ -90,6 +102,9 @@ enum Ratio {
 }
 
 /// Dense bounded dual simplex with preallocated workspace and a cached basis factorisation.
+///
+/// The methods generic over `const M: usize` run with `M` rows, or with the run-time row count
+/// when `M == 0`.
 #[derive(Debug, Clone)]
 pub struct DualSimplex {
     m: usize,
@@ -99,6 +114,12 @@ pub struct DualSimplex {
     binv: Vec<f64>,
     /// Row-major `[B | I]` scratch for refactorisation, m x 2m.
     factor: Vec<f64>,
+    /// Column-major copy of the matrix of the last solve (m x n, checked finite).
+    matrix: Vec<f64>,
+    /// The same matrix row by row: row `i` is `matrix_rows[i * n..(i + 1) * n]`.
+    matrix_rows: Vec<f64>,
+    /// `matrix` and `matrix_rows` hold the matrix of an m x n problem.
+    matrix_shape: Option<(usize, usize)>,
     head: Vec<usize>,
     state: Vec<u8>,
     x: Vec<f64>,
@@ -110,16 +131,15 @@ pub struct DualSimplex {
     y: Vec<f64>,
     /// Row `r` of `B^-1`.
     rho: Vec<f64>,
-    /// `rho^T a_j` for every nonbasic `j`.
+    /// `rho^T a_j` for every nonbasic `j` (zero for basic ones).
     alpha_row: Vec<f64>,
     /// `B^-1 a_q`.
     alpha_col: Vec<f64>,
     residual: Vec<f64>,
     candidates: Vec<Candidate>,
     flips: Vec<usize>,
-    /// `binv` is the inverse of the basis `head` of the matrix at `factor_matrix`.
+    /// `binv` is the inverse of the basis `head` of the matrix in `matrix`.
     factor_valid: bool,
-    factor_matrix: (usize, usize, usize),
     pivots_since_refactor: usize,
     iterations: usize,
     tol_primal: f64,
@@ -127,8 +147,45 @@ pub struct DualSimplex {
     has_duals: bool,
     /// The last solve ended on a factorised basis worth handing back (optimal or infeasible).
     basis_usable: bool,
-    /// The matrix at this address and shape was checked finite (cleared by `matrix_changed`).
-    checked_matrix: (usize, usize, usize),
+}
+
+/// Entry `row` of column `j` of `[A | I]` (`a` column-major with m rows and n columns).
+#[inline(always)]
+fn entry(a: &[f64], m: usize, n: usize, row: usize, j: usize) -> f64 {
+    if j < n {
+        a[j * m + row]
+    } else if j - n == row {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+/// True when `a` and `b` hold the same numbers bit for bit (no early exit: vectorisable).
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .fold(0u64, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
+            == 0
+}
+
+/// True when every value is finite (no early exit: vectorisable).
+fn all_finite(values: &[f64]) -> bool {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    values
+        .iter()
+        .fold(true, |ok, v| ok & (v.to_bits() & EXPONENT != EXPONENT))
+}
+
+/// `sum_k row[k] * v[k]`, summed from the first term on (starting at 0).
+#[inline(always)]
+fn dot(row: &[f64], v: &[f64]) -> f64 {
+    let mut value = 0.0;
+    for (a, b) in row.iter().zip(v) {
+        value += a * b;
+    }
+    value
 }
 
 impl DualSimplex {
@@ -140,6 +197,9 @@ impl DualSimplex {
             max_iterations: None,
             binv: Vec::new(),
             factor: Vec::new(),
+            matrix: Vec::with_capacity(max_m * max_n),
+            matrix_rows: Vec::with_capacity(max_m * max_n),
+            matrix_shape: None,
             head: Vec::new(),
             state: Vec::new(),
             x: Vec::new(),
@@ -155,14 +215,12 @@ impl DualSimplex {
             candidates: Vec::with_capacity(max_n + max_m),
             flips: Vec::with_capacity(max_n + max_m),
             factor_valid: false,
-            factor_matrix: (0, 0, 0),
             pivots_since_refactor: 0,
             iterations: 0,
             tol_primal: PRIMAL_TOLERANCE,
             tol_dual: DUAL_TOLERANCE,
             has_duals: false,
             basis_usable: false,
-            checked_matrix: (0, 0, 0),
         };
         solver.resize(max_m, max_n);
         solver
@@ -177,6 +235,16 @@ impl DualSimplex {
     /// Pivots (simplex iterations) of the last solve.
     pub fn iterations(&self) -> usize {
         self.iterations
+    }
+
+    /// The row count: `M`, or the run-time one for `M == 0`.
+    #[inline(always)]
+    fn rows<const M: usize>(&self) -> usize {
+        if M == 0 {
+            self.m
+        } else {
+            M
+        }
     }
 
     /// Sets the working dimensions; reallocates only when they exceed the capacity.
@@ -210,36 +278,49 @@ impl DualSimplex {
         }
     }
 
-    /// Entry `row` of column `j`.
-    #[inline]
-    fn entry(&self, a: &[f64], row: usize, j: usize) -> f64 {
-        if j < self.n {
-            a[j * self.m + row]
-        } else if j - self.n == row {
-            1.0
-        } else {
-            0.0
+    /// Makes `matrix` / `matrix_rows` the problem's matrix. False when a new matrix has a
+    /// non-finite entry. A new matrix (other entries or shape) invalidates the factorisation.
+    fn sync_matrix(&mut self, p: &LpProblem<'_>) -> bool {
+        let (m, n) = (p.m(), p.n());
+        let a = p.a.as_slice();
+        if self.matrix_shape == Some((m, n)) && same_bits(&self.matrix, a) {
+            return true;
         }
+        self.matrix_shape = None;
+        self.factor_valid = false;
+        if !all_finite(a) {
+            return false;
+        }
+        self.matrix.clear();
+        self.matrix.extend_from_slice(a);
+        self.matrix_rows.resize(m * n, 0.0);
+        for (j, column) in a.chunks_exact(m.max(1)).enumerate() {
+            for (i, &value) in column.iter().enumerate() {
+                self.matrix_rows[i * n + j] = value;
+            }
+        }
+        self.matrix_shape = Some((m, n));
+        true
     }
 
     /// The all-logical basis `B = I` (always nonsingular).
-    fn set_logical_basis(&mut self, a: &[f64]) {
-        let (m, n) = (self.m, self.n);
+    fn set_logical_basis<const M: usize>(&mut self) {
+        let (m, n) = (self.rows::<M>(), self.n);
         self.state[..n].fill(AT_LOWER);
         for i in 0..m {
             self.head[i] = n + i;
             self.state[n + i] = BASIC;
         }
-        self.binv.fill(0.0);
+        let binv = &mut self.binv[..m * m];
+        binv.fill(0.0);
         for i in 0..m {
-            self.binv[i * m + i] = 1.0;
+            binv[i * m + i] = 1.0;
         }
-        self.mark_factored(a);
+        self.mark_factored();
     }
 
-    fn mark_factored(&mut self, a: &[f64]) {
+    fn mark_factored(&mut self) {
         self.factor_valid = true;
-        self.factor_matrix = (a.as_ptr() as usize, self.m, self.n);
         self.pivots_since_refactor = 0;
     }
 
@@ -265,171 +346,164 @@ impl DualSimplex {
         true
     }
 
-    fn factor_is_current(&self, a: &[f64]) -> bool {
-        self.factor_valid && self.factor_matrix == (a.as_ptr() as usize, self.m, self.n)
-    }
-
     /// Recomputes `B^-1` from the basic columns (Gauss-Jordan, partial pivoting). False when the
     /// basis is numerically singular.
-    fn refactor(&mut self, a: &[f64]) -> bool {
-        let m = self.m;
+    fn refactor<const M: usize>(&mut self, a: &[f64]) -> bool {
+        let (m, n) = (self.rows::<M>(), self.n);
         let w = 2 * m;
+        let factor = &mut self.factor[..m * w];
+        let head = &self.head[..m];
         for i in 0..m {
             for k in 0..m {
-                self.factor[i * w + k] = self.entry(a, i, self.head[k]);
-                self.factor[i * w + m + k] = if i == k { 1.0 } else { 0.0 };
+                factor[i * w + k] = entry(a, m, n, i, head[k]);
+                factor[i * w + m + k] = if i == k { 1.0 } else { 0.0 };
             }
         }
         for col in 0..m {
             let mut pivot_row = col;
             for r in col + 1..m {
-                if self.factor[r * w + col].abs() > self.factor[pivot_row * w + col].abs() {
+                if factor[r * w + col].abs() > factor[pivot_row * w + col].abs() {
                     pivot_row = r;
                 }
             }
-            let pivot = self.factor[pivot_row * w + col];
+            let pivot = factor[pivot_row * w + col];
             if pivot.abs() < SINGULAR_PIVOT {
                 self.factor_valid = false;
                 return false;
             }
             if pivot_row != col {
                 for k in 0..w {
-                    self.factor.swap(col * w + k, pivot_row * w + k);
+                    factor.swap(col * w + k, pivot_row * w + k);
                 }
             }
             let inverse = 1.0 / pivot;
             for k in 0..w {
-                self.factor[col * w + k] *= inverse;
+                factor[col * w + k] *= inverse;
             }
             for i in 0..m {
                 if i == col {
                     continue;
                 }
-                let f = self.factor[i * w + col];
+                let f = factor[i * w + col];
                 if f != 0.0 {
                     for k in col..w {
-                        self.factor[i * w + k] -= f * self.factor[col * w + k];
+                        factor[i * w + k] -= f * factor[col * w + k];
                     }
                 }
             }
         }
+        let binv = &mut self.binv[..m * m];
         for i in 0..m {
-            for k in 0..m {
-                self.binv[i * m + k] = self.factor[i * w + m + k];
-            }
+            binv[i * m..(i + 1) * m].copy_from_slice(&factor[i * w + m..(i + 1) * w]);
         }
-        self.mark_factored(a);
+        self.mark_factored();
         true
     }
 
-    /// `y = c_B^T B^-1`.
-    fn compute_dual_vector(&mut self) {
-        let m = self.m;
-        for k in 0..m {
-            let mut value = 0.0;
-            for i in 0..m {
-                value += self.cost[self.head[i]] * self.binv[i * m + k];
+    /// `y = c_B^T B^-1` (rows of zero-cost basic variables contribute nothing).
+    fn compute_dual_vector<const M: usize>(&mut self) {
+        let m = self.rows::<M>();
+        let binv = &self.binv[..m * m];
+        let y = &mut self.y[..m];
+        y.fill(0.0);
+        for (i, &p) in self.head[..m].iter().enumerate() {
+            let cost = self.cost[p];
+            if cost != 0.0 {
+                for (yk, &b) in y.iter_mut().zip(&binv[i * m..(i + 1) * m]) {
+                    *yk += cost * b;
+                }
             }
-            self.y[k] = value;
         }
     }
 
     /// `y = c_B^T B^-1` and the reduced costs of every variable.
-    fn compute_duals(&mut self, a: &[f64]) {
-        self.compute_dual_vector();
-        let (m, n) = (self.m, self.n);
-        let (structural, logical) = self.d.split_at_mut(n);
-        let (states, costs, y) = (&self.state, &self.cost, &self.y);
-        for (((d, column), &state), &cost) in structural
-            .iter_mut()
-            .zip(a.chunks_exact(m))
-            .zip(states)
-            .zip(costs)
-        {
-            *d = if state == BASIC {
-                0.0
-            } else {
-                cost - column.iter().zip(y).map(|(x, v)| x * v).sum::<f64>()
-            };
+    fn compute_duals<const M: usize>(&mut self) {
+        self.compute_dual_vector::<M>();
+        let (m, n) = (self.rows::<M>(), self.n);
+        let (structural, logical) = self.d[..n + m].split_at_mut(n);
+        // `y^T a_j` for all columns at once, row by row (each sum still runs over i = 0..m).
+        structural.fill(-0.0);
+        for (i, &yi) in self.y[..m].iter().enumerate() {
+            if yi != 0.0 {
+                let row = &self.matrix_rows[i * n..(i + 1) * n];
+                for (dj, &aij) in structural.iter_mut().zip(row) {
+                    *dj += aij * yi;
+                }
+            }
         }
-        for (((d, &yi), &state), &cost) in
-            logical.iter_mut().zip(y).zip(&states[n..]).zip(&costs[n..])
+        let states = &self.state[..n + m];
+        let costs = &self.cost[..n + m];
+        for ((d, &state), &cost) in structural.iter_mut().zip(states).zip(costs) {
+            *d = if state == BASIC { 0.0 } else { cost - *d };
+        }
+        for (((d, &yi), &state), &cost) in logical
+            .iter_mut()
+            .zip(&self.y[..m])
+            .zip(&states[n..])
+            .zip(&costs[n..])
         {
             *d = if state == BASIC { 0.0 } else { cost - yi };
         }
     }
 
-    /// Puts every nonbasic variable at the bound its reduced cost points to (dual feasibility);
-    /// within the tolerance the current bound is kept. Returns true when some variable moved.
-    fn place_nonbasics(&mut self) -> bool {
-        let mut moved = false;
-        for j in 0..self.n + self.m {
-            if self.state[j] == BASIC {
+    /// Puts every nonbasic variable at the bound its reduced cost points to (dual feasibility;
+    /// within the tolerance the current bound is kept), then `x_B = B^-1 (b - A_N x_N)`.
+    fn place_nonbasics_and_solve_basics<const M: usize>(&mut self, a: &[f64], b: &[f64]) {
+        let (m, n) = (self.rows::<M>(), self.n);
+        let tol = self.tol_dual;
+        let residual = &mut self.residual[..m];
+        residual.copy_from_slice(&b[..m]);
+        let (lo, hi, d) = (&self.lo[..n], &self.hi[..n], &self.d[..n]);
+        let (states, x) = (&mut self.state[..n + m], &mut self.x[..n + m]);
+        for (j, column) in a.chunks_exact(m.max(1)).take(n).enumerate() {
+            let state = &mut states[j];
+            if *state == BASIC {
                 continue;
             }
-            let state = if self.hi[j] <= self.lo[j] || self.d[j] > self.tol_dual {
-                AT_LOWER
-            } else if self.d[j] < -self.tol_dual {
-                AT_UPPER
-            } else {
-                self.state[j]
-            };
-            let value = if state == AT_UPPER {
-                self.hi[j]
-            } else {
-                self.lo[j]
-            };
-            moved |= state != self.state[j] || value != self.x[j];
-            self.state[j] = state;
-            self.x[j] = value;
-        }
-        moved
-    }
-
-    /// `x_B = B^-1 (b - A_N x_N)`.
-    fn compute_basic_values(&mut self, a: &[f64], b: &[f64]) {
-        let m = self.m;
-        self.residual.copy_from_slice(b);
-        for j in 0..self.n + m {
-            let value = self.x[j];
-            if self.state[j] == BASIC || value == 0.0 {
-                continue;
+            if hi[j] <= lo[j] || d[j] > tol {
+                *state = AT_LOWER;
+            } else if d[j] < -tol {
+                *state = AT_UPPER;
             }
-            if j < self.n {
-                for (r, aij) in self.residual.iter_mut().zip(&a[j * m..(j + 1) * m]) {
+            let value = if *state == AT_UPPER { hi[j] } else { lo[j] };
+            x[j] = value;
+            if value != 0.0 {
+                for (r, aij) in residual.iter_mut().zip(column) {
                     *r -= aij * value;
                 }
-            } else {
-                self.residual[j - self.n] -= value;
             }
         }
-        for i in 0..m {
-            let mut value = 0.0;
-            for k in 0..m {
-                value += self.binv[i * m + k] * self.residual[k];
+        // Logicals are fixed at 0: nonbasic ones sit at their lower bound and add nothing.
+        for (state, value) in states[n..].iter_mut().zip(&mut x[n..]) {
+            if *state != BASIC {
+                *state = AT_LOWER;
+                *value = 0.0;
             }
-            self.x[self.head[i]] = value;
+        }
+        let binv = &self.binv[..m * m];
+        for (i, &p) in self.head[..m].iter().enumerate() {
+            x[p] = dot(&binv[i * m..(i + 1) * m], residual);
         }
     }
 
     /// Fresh factorisation, duals, bound placement and basic values.
-    fn refresh(&mut self, a: &[f64], b: &[f64]) -> bool {
-        if !self.refactor(a) {
+    fn refresh<const M: usize>(&mut self, a: &[f64], b: &[f64]) -> bool {
+        if !self.refactor::<M>(a) {
             return false;
         }
-        self.compute_duals(a);
-        self.place_nonbasics();
-        self.compute_basic_values(a, b);
+        self.compute_duals::<M>();
+        self.place_nonbasics_and_solve_basics::<M>(a, b);
         true
     }
 
     /// The leaving row and its infeasibility `x_p - bound` (negative below the lower bound), or
     /// None when the basis is primal feasible.
-    fn choose_leaving(&self, bland: bool) -> Option<(usize, f64)> {
-        let m = self.m;
+    fn choose_leaving<const M: usize>(&self, bland: bool) -> Option<(usize, f64)> {
+        let m = self.rows::<M>();
+        let binv = &self.binv[..m * m];
+        let head = &self.head[..m];
         let mut best: Option<(usize, f64, f64)> = None;
-        for i in 0..m {
-            let p = self.head[i];
+        for (i, &p) in head.iter().enumerate() {
             let value = self.x[p];
             let delta = if value < self.lo[p] - self.tol_primal {
                 value - self.lo[p]
@@ -439,12 +513,12 @@ impl DualSimplex {
                 continue;
             };
             if bland {
-                if best.map_or(true, |(r, _, _)| p < self.head[r]) {
+                if best.map_or(true, |(r, _, _)| p < head[r]) {
                     best = Some((i, delta, 0.0));
                 }
                 continue;
             }
-            let weight: f64 = self.binv[i * m..(i + 1) * m].iter().map(|v| v * v).sum();
+            let weight: f64 = binv[i * m..(i + 1) * m].iter().map(|v| v * v).sum();
             let score = delta * delta / weight.max(1e-300);
             if best.map_or(true, |(_, _, s)| score > s) {
                 best = Some((i, delta, score));
@@ -453,22 +527,25 @@ impl DualSimplex {
         best.map(|(r, delta, _)| (r, delta))
     }
 
-    /// `alpha_row[j] = (e_r^T B^-1) a_j` for every nonbasic `j`.
-    fn compute_alpha_row(&mut self, a: &[f64], r: usize) {
-        let (m, n) = (self.m, self.n);
-        self.rho.copy_from_slice(&self.binv[r * m..(r + 1) * m]);
-        let (structural, logical) = self.alpha_row.split_at_mut(n);
-        let states = &self.state;
-        let rho = &self.rho;
-        for ((alpha, column), &state) in structural.iter_mut().zip(a.chunks_exact(m)).zip(states) {
-            *alpha = if state == BASIC {
-                0.0
-            } else {
-                column.iter().zip(rho).map(|(x, y)| x * y).sum()
-            };
+    /// `alpha_row[j] = (e_r^T B^-1) a_j` for every nonbasic `j` (zero for basic ones).
+    fn compute_alpha_row<const M: usize>(&mut self, r: usize) {
+        let (m, n) = (self.rows::<M>(), self.n);
+        let rho = &mut self.rho[..m];
+        rho.copy_from_slice(&self.binv[r * m..(r + 1) * m]);
+        let (structural, logical) = self.alpha_row[..n + m].split_at_mut(n);
+        // Row by row: each column's sum still runs over i = 0..m; zero terms are skipped.
+        structural.fill(-0.0);
+        for (i, &rho_i) in rho.iter().enumerate() {
+            if rho_i != 0.0 {
+                let row = &self.matrix_rows[i * n..(i + 1) * n];
+                for (alpha, &aij) in structural.iter_mut().zip(row) {
+                    *alpha += aij * rho_i;
+                }
+            }
         }
-        for ((alpha, &value), &state) in logical.iter_mut().zip(rho).zip(&states[n..]) {
-            *alpha = if state == BASIC { 0.0 } else { value };
+        logical.copy_from_slice(rho);
+        for &p in &self.head[..m] {
+            self.alpha_row[p] = 0.0;
         }
     }
 
@@ -478,17 +555,21 @@ impl DualSimplex {
         let s = if delta < 0.0 { 1.0 } else { -1.0 };
         self.candidates.clear();
         self.flips.clear();
+        // Only structural columns: the logicals are fixed at 0 and never enter.
+        let n = self.n;
+        let (states, lo, hi) = (&self.state[..n], &self.lo[..n], &self.hi[..n]);
+        let (d, alpha_row) = (&self.d[..n], &self.alpha_row[..n]);
         let mut reach = 0.0;
-        for j in 0..self.n + self.m {
-            let state = self.state[j];
-            let range = self.hi[j] - self.lo[j];
+        for j in 0..n {
+            let state = states[j];
+            let range = hi[j] - lo[j];
             if state == BASIC || range <= 0.0 {
                 continue;
             }
-            let alpha = s * self.alpha_row[j];
+            let alpha = s * alpha_row[j];
             let reduced = match state {
-                AT_LOWER if alpha < 0.0 => self.d[j],
-                AT_UPPER if alpha > 0.0 => -self.d[j],
+                AT_LOWER if alpha < 0.0 => d[j],
+                AT_UPPER if alpha > 0.0 => -d[j],
                 _ => continue,
             };
             let magnitude = alpha.abs();
@@ -511,16 +592,19 @@ impl DualSimplex {
         if bland {
             return self.bland_entering();
         }
-        let mut slope = delta.abs();
+        self.harris_with_flips(delta.abs())
+    }
+
+    /// Harris' two passes over the candidates, flipping every breakpoint the dual step passes
+    /// while the leaving row's infeasibility `slope` stays positive.
+    fn harris_with_flips(&mut self, mut slope: f64) -> Ratio {
         let mut remaining = self.candidates.len();
         while remaining > 0 {
-            let bound = self.candidates[..remaining]
-                .iter()
-                .map(|c| c.relaxed)
-                .fold(f64::INFINITY, f64::min);
+            let live = &self.candidates[..remaining];
+            let bound = live.iter().map(|c| c.relaxed).fold(f64::INFINITY, f64::min);
             let mut passed_slope = 0.0;
             let mut entering: Option<Candidate> = None;
-            for c in &self.candidates[..remaining] {
+            for c in live {
                 if c.ratio <= bound {
                     passed_slope += c.magnitude * c.range;
                     if entering.map_or(true, |e| c.magnitude > e.magnitude) {
@@ -574,14 +658,14 @@ impl DualSimplex {
     }
 
     /// Moves the columns in `self.flips` to their other bound and updates `x_B`.
-    fn apply_flips(&mut self, a: &[f64]) {
+    fn apply_flips<const M: usize>(&mut self, a: &[f64]) {
         if self.flips.is_empty() {
             return;
         }
-        let m = self.m;
-        self.residual.fill(0.0);
-        for k in 0..self.flips.len() {
-            let j = self.flips[k];
+        let (m, n) = (self.rows::<M>(), self.n);
+        let residual = &mut self.residual[..m];
+        residual.fill(0.0);
+        for &j in &self.flips {
             let (state, value) = if self.state[j] == AT_LOWER {
                 (AT_UPPER, self.hi[j])
             } else {
@@ -590,34 +674,49 @@ impl DualSimplex {
             let change = value - self.x[j];
             self.state[j] = state;
             self.x[j] = value;
-            if j < self.n {
-                for (r, aij) in self.residual.iter_mut().zip(&a[j * m..(j + 1) * m]) {
+            if j < n {
+                for (r, aij) in residual.iter_mut().zip(&a[j * m..(j + 1) * m]) {
                     *r += aij * change;
                 }
             } else {
-                self.residual[j - self.n] += change;
+                residual[j - n] += change;
             }
         }
-        for i in 0..m {
-            let mut value = 0.0;
-            for k in 0..m {
-                value += self.binv[i * m + k] * self.residual[k];
+        let binv = &self.binv[..m * m];
+        for (i, &p) in self.head[..m].iter().enumerate() {
+            self.x[p] -= dot(&binv[i * m..(i + 1) * m], residual);
+        }
+    }
+
+    /// `alpha_col = B^-1 a_q`.
+    fn compute_alpha_col<const M: usize>(&mut self, a: &[f64], q: usize) {
+        let (m, n) = (self.rows::<M>(), self.n);
+        let binv = &self.binv[..m * m];
+        let alpha_col = &mut self.alpha_col[..m];
+        if q < n {
+            let column = &a[q * m..(q + 1) * m];
+            for (i, value) in alpha_col.iter_mut().enumerate() {
+                *value = dot(&binv[i * m..(i + 1) * m], column);
             }
-            self.x[self.head[i]] -= value;
+        } else {
+            for (i, value) in alpha_col.iter_mut().enumerate() {
+                *value = binv[i * m + (q - n)];
+            }
         }
     }
 
     /// One dual simplex pivot: `q` enters in row `r` with dual step `step` (flips already applied).
     /// False when the pivot element disagrees between row and column (refactorise and retry).
-    fn pivot(&mut self, a: &[f64], r: usize, delta: f64, q: usize, step: f64) -> bool {
-        let m = self.m;
-        for i in 0..m {
-            let mut value = 0.0;
-            for k in 0..m {
-                value += self.binv[i * m + k] * self.entry(a, k, q);
-            }
-            self.alpha_col[i] = value;
-        }
+    fn pivot<const M: usize>(
+        &mut self,
+        a: &[f64],
+        r: usize,
+        delta: f64,
+        q: usize,
+        step: f64,
+    ) -> bool {
+        let (m, n) = (self.rows::<M>(), self.n);
+        self.compute_alpha_col::<M>(a, q);
         let pivot = self.alpha_col[r];
         if pivot.abs() < PIVOT_TOLERANCE
             || (pivot - self.alpha_row[q]).abs() > PIVOT_AGREEMENT * (1.0 + pivot.abs())
@@ -625,12 +724,12 @@ impl DualSimplex {
             return false;
         }
         let s = if delta < 0.0 { 1.0 } else { -1.0 };
-        // Dual update: d_j += step * s * alpha_rj; the leaving variable gets s * step.
+        // Dual update: d_j += step * s * alpha_rj (alpha_rj = 0 for basic j, whose d_j = 0 stay);
+        // the leaving variable gets s * step.
         let leaving = self.head[r];
-        for j in 0..self.n + m {
-            if self.state[j] != BASIC {
-                self.d[j] += step * s * self.alpha_row[j];
-            }
+        let dual_step = step * s;
+        for (dj, &alpha) in self.d[..n + m].iter_mut().zip(&self.alpha_row[..n + m]) {
+            *dj += dual_step * alpha;
         }
         self.d[q] = 0.0;
         self.d[leaving] = s * step;
@@ -641,9 +740,10 @@ impl DualSimplex {
             (AT_UPPER, self.hi[leaving])
         };
         let theta = (self.x[leaving] - bound) / pivot;
-        for i in 0..m {
+        let alpha_col = &self.alpha_col[..m];
+        for (i, &p) in self.head[..m].iter().enumerate() {
             if i != r {
-                self.x[self.head[i]] -= theta * self.alpha_col[i];
+                self.x[p] -= theta * alpha_col[i];
             }
         }
         self.x[q] += theta;
@@ -655,16 +755,21 @@ impl DualSimplex {
         };
         self.state[q] = BASIC;
         self.head[r] = q;
-        // Basis inverse: eta row operation.
+        // Basis inverse: eta row operation (the scaled pivot row is kept in `residual`).
         let inverse = 1.0 / pivot;
-        for k in 0..m {
-            self.binv[r * m + k] *= inverse;
+        let pivot_row = &mut self.residual[..m];
+        for (scaled, &value) in pivot_row.iter_mut().zip(&self.binv[r * m..(r + 1) * m]) {
+            *scaled = value * inverse;
         }
-        for i in 0..m {
-            let f = self.alpha_col[i];
-            if i != r && f != 0.0 {
-                for k in 0..m {
-                    self.binv[i * m + k] -= f * self.binv[r * m + k];
+        for (i, row) in self.binv[..m * m].chunks_exact_mut(m).enumerate() {
+            if i == r {
+                row.copy_from_slice(pivot_row);
+                continue;
+            }
+            let f = alpha_col[i];
+            if f != 0.0 {
+                for (value, &p) in row.iter_mut().zip(pivot_row.iter()) {
+                    *value -= f * p;
                 }
             }
         }
@@ -673,23 +778,23 @@ impl DualSimplex {
     }
 
     /// Dual simplex iterations from a dual feasible basis with current `x_B`.
-    fn run(&mut self, a: &[f64], b: &[f64], limit: usize) -> LpStatus {
+    fn run<const M: usize>(&mut self, a: &[f64], b: &[f64], limit: usize) -> LpStatus {
         let mut degenerate_streak = 0;
         let mut cleanups = 0;
         let mut retried = false;
         loop {
-            if self.pivots_since_refactor >= REFACTOR_INTERVAL && !self.refresh(a, b) {
+            if self.pivots_since_refactor >= REFACTOR_INTERVAL && !self.refresh::<M>(a, b) {
                 return LpStatus::Failed;
             }
             let bland = degenerate_streak >= DEGENERATE_STREAK_FOR_BLAND;
-            let Some((r, delta)) = self.choose_leaving(bland) else {
+            let Some((r, delta)) = self.choose_leaving::<M>(bland) else {
                 // Apparent optimum. The updated reduced costs may have drifted across a bound
                 // (Harris' tolerance): then refactorise, repair and go on.
                 if !self.has_dual_infeasibility() {
                     return LpStatus::Optimal;
                 }
                 cleanups += 1;
-                if cleanups > MAX_CLEANUPS || !self.refresh(a, b) {
+                if cleanups > MAX_CLEANUPS || !self.refresh::<M>(a, b) {
                     return LpStatus::Failed;
                 }
                 continue;
@@ -698,18 +803,18 @@ impl DualSimplex {
                 return LpStatus::Failed;
             }
             self.iterations += 1;
-            self.compute_alpha_row(a, r);
+            self.compute_alpha_row::<M>(r);
             match self.ratio_test(delta, bland) {
                 Ratio::Infeasible => return LpStatus::Infeasible,
                 Ratio::Stalled => return LpStatus::Failed,
                 Ratio::FlipsOnly => {
-                    self.apply_flips(a);
+                    self.apply_flips::<M>(a);
                     self.pivots_since_refactor += 1;
                 }
                 Ratio::Enter { q, step } => {
-                    self.apply_flips(a);
-                    if !self.pivot(a, r, delta, q, step) {
-                        if retried || !self.refresh(a, b) {
+                    self.apply_flips::<M>(a);
+                    if !self.pivot::<M>(a, r, delta, q, step) {
+                        if retried || !self.refresh::<M>(a, b) {
                             return LpStatus::Failed;
                         }
                         retried = true;
@@ -727,11 +832,14 @@ impl DualSimplex {
     }
 
     fn has_dual_infeasibility(&self) -> bool {
-        (0..self.n + self.m).any(|j| {
-            self.hi[j] > self.lo[j]
-                && match self.state[j] {
-                    AT_LOWER => self.d[j] < -self.tol_dual,
-                    AT_UPPER => self.d[j] > self.tol_dual,
+        let total = self.n + self.m;
+        let tol = self.tol_dual;
+        let (lo, hi, d) = (&self.lo[..total], &self.hi[..total], &self.d[..total]);
+        self.state[..total].iter().enumerate().any(|(j, &state)| {
+            hi[j] > lo[j]
+                && match state {
+                    AT_LOWER => d[j] < -tol,
+                    AT_UPPER => d[j] > tol,
                     _ => false,
                 }
         })
@@ -739,15 +847,13 @@ impl DualSimplex {
 
     /// Copies bounds and costs and sets the tolerances.
     fn load_problem(&mut self, p: &LpProblem<'_>) {
-        let n = self.n;
+        let (m, n) = (self.m, self.n);
         self.lo[..n].copy_from_slice(p.lo);
         self.hi[..n].copy_from_slice(p.hi);
         self.cost[..n].copy_from_slice(p.c);
-        for k in n..n + self.m {
-            self.lo[k] = 0.0;
-            self.hi[k] = 0.0;
-            self.cost[k] = 0.0;
-        }
+        self.lo[n..n + m].fill(0.0);
+        self.hi[n..n + m].fill(0.0);
+        self.cost[n..n + m].fill(0.0);
         let b_scale = 1.0 + p.b.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
         let c_scale = 1.0 + p.c.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
         self.tol_primal = PRIMAL_TOLERANCE * b_scale;
@@ -764,54 +870,59 @@ impl DualSimplex {
         self.has_duals = false;
         self.basis_usable = false;
         self.iterations = 0;
-        let matrix = (p.a.as_slice().as_ptr() as usize, p.m(), p.n());
-        if !is_well_formed(p, x.len(), matrix != self.checked_matrix) {
+        if !is_well_formed(p, x.len()) || !self.sync_matrix(p) {
             return outcome;
         }
-        self.checked_matrix = matrix;
         if p.lo.iter().zip(p.hi).any(|(l, h)| l > h) {
             outcome.status = LpStatus::Infeasible;
             return outcome;
         }
         self.resize(p.m(), p.n());
         self.load_problem(p);
+        if self.m == SPECIALISED_ROWS {
+            self.solve_loaded::<SPECIALISED_ROWS>(p, start, x, outcome)
+        } else {
+            self.solve_loaded::<0>(p, start, x, outcome)
+        }
+    }
+
+    /// [`DualSimplex::solve_from`] once the problem is loaded, for `M` rows (0: any).
+    fn solve_loaded<const M: usize>(
+        &mut self,
+        p: &LpProblem<'_>,
+        start: Option<&Basis>,
+        x: &mut [f64],
+        mut outcome: LpOutcome,
+    ) -> LpOutcome {
         let a = p.a.as_slice();
         let warm = start.is_some_and(|basis| self.load_basis(basis));
-        let factored = warm && (self.factor_is_current(a) || self.refactor(a));
+        let factored = warm && (self.factor_valid || self.refactor::<M>(a));
         if !factored {
-            self.set_logical_basis(a);
+            self.set_logical_basis::<M>();
         }
-        for j in 0..self.n + self.m {
-            if self.state[j] != BASIC {
-                self.x[j] = if self.state[j] == AT_UPPER {
-                    self.hi[j]
-                } else {
-                    self.lo[j]
-                };
-            }
-        }
-        self.compute_duals(a);
-        self.place_nonbasics();
-        self.compute_basic_values(a, p.b);
+        self.compute_duals::<M>();
+        self.place_nonbasics_and_solve_basics::<M>(a, p.b);
         let limit = self
             .max_iterations
             .unwrap_or_else(|| (20 * (self.n + self.m)).max(500));
-        outcome.status = self.run(a, p.b, limit);
-        if outcome.status == LpStatus::Optimal && !self.write_solution(p, x) {
+        outcome.status = self.run::<M>(a, p.b, limit);
+        let mut written = outcome.status == LpStatus::Optimal && self.write_solution::<M>(p, x);
+        if outcome.status == LpStatus::Optimal && !written {
             // Round-off of the updated inverse: once more from a fresh factorisation.
-            outcome.status = if self.refresh(a, p.b) {
-                self.run(a, p.b, limit)
+            outcome.status = if self.refresh::<M>(a, p.b) {
+                self.run::<M>(a, p.b, limit)
             } else {
                 LpStatus::Failed
             };
+            written = outcome.status == LpStatus::Optimal && self.write_solution::<M>(p, x);
         }
         outcome.iterations = self.iterations;
         self.basis_usable = matches!(outcome.status, LpStatus::Optimal | LpStatus::Infeasible);
-        if outcome.status == LpStatus::Optimal && !self.write_solution(p, x) {
+        if outcome.status == LpStatus::Optimal && !written {
             outcome.status = LpStatus::Failed;
         }
         if outcome.status == LpStatus::Optimal {
-            self.compute_dual_vector();
+            self.compute_dual_vector::<M>();
             self.has_duals = true;
             outcome.objective = p.c.iter().zip(x.iter()).map(|(c, v)| c * v).sum();
         }
@@ -819,24 +930,24 @@ impl DualSimplex {
     }
 
     /// Writes the structural values (clamped onto their bounds) and checks `A x = b`.
-    fn write_solution(&mut self, p: &LpProblem<'_>, x: &mut [f64]) -> bool {
-        let m = self.m;
-        self.residual.copy_from_slice(p.b);
+    fn write_solution<const M: usize>(&mut self, p: &LpProblem<'_>, x: &mut [f64]) -> bool {
+        let (m, n) = (self.rows::<M>(), self.n);
+        let residual = &mut self.residual[..m];
+        residual.copy_from_slice(&p.b[..m]);
         for ((xj, column), ((&value, &lo), &hi)) in x
             .iter_mut()
             .zip(p.a.as_slice().chunks_exact(m.max(1)))
-            .zip(self.x.iter().zip(&self.lo).zip(&self.hi))
+            .zip(self.x[..n].iter().zip(&self.lo[..n]).zip(&self.hi[..n]))
         {
             *xj = value.clamp(lo, hi);
             if *xj != 0.0 {
-                for (r, aij) in self.residual.iter_mut().zip(column) {
+                for (r, aij) in residual.iter_mut().zip(column) {
                     *r -= aij * *xj;
                 }
             }
         }
-        self.residual
-            .iter()
-            .all(|r| r.abs() <= 10.0 * self.tol_primal)
+        let tolerance = 10.0 * self.tol_primal;
+        residual.iter().all(|r| r.abs() <= tolerance)
     }
 
     fn save_basis(&self, basis: &mut Basis) {
@@ -847,11 +958,11 @@ impl DualSimplex {
     }
 }
 
-/// True when the dimensions agree and the data are finite (bounds included; the matrix only
-/// when `check_matrix`, i.e. the first time the solver sees it).
-fn is_well_formed(p: &LpProblem<'_>, x_len: usize, check_matrix: bool) -> bool {
+/// True when the dimensions agree and the vectors are finite (bounds included; the matrix is
+/// checked by [`DualSimplex::sync_matrix`] when it is new).
+fn is_well_formed(p: &LpProblem<'_>, x_len: usize) -> bool {
     let (m, n) = (p.m(), p.n());
-    let finite = |values: &[f64]| values.iter().all(|v| v.is_finite());
+    let finite = all_finite;
     p.b.len() == m
         && p.c.len() == n
         && p.lo.len() == n
@@ -861,7 +972,6 @@ fn is_well_formed(p: &LpProblem<'_>, x_len: usize, check_matrix: bool) -> bool {
         && finite(p.c)
         && finite(p.lo)
         && finite(p.hi)
-        && (!check_matrix || finite(p.a.as_slice()))
 }
 
 impl LpSolver for DualSimplex {
@@ -890,7 +1000,7 @@ impl LpSolver for DualSimplex {
 
     fn matrix_changed(&mut self) {
         self.factor_valid = false;
-        self.checked_matrix = (0, 0, 0);
+        self.matrix_shape = None;
     }
 }
 
