@@ -27,7 +27,9 @@
 //!
 //! Because of `P`, the optimum is found lexicographically: first among assignments without the
 //! dead-zone piece (stage 1, nearly always conclusive), and only if that set is proven empty among
-//! all assignments (stage 2). Each stage is a depth-first branch-and-bound:
+//! all assignments (stage 2). Each stage is a branch-and-bound with plunging best-first node
+//! selection (after a branching the most promising child is solved next, after a closed node the
+//! open node with the lowest bound):
 //!
 //! - a node gives each thruster a set of allowed pieces; its LP relaxation prices a thruster with
 //!   the lower convex envelope of its cost over them (one LP column per envelope segment), the
@@ -49,8 +51,10 @@
 //! - the thruster with the largest envelope gap is branched on, one child per allowed piece, the
 //!   child closest to the LP thrust first.
 //!
-//! Nodes are pruned when their bound is within a relative 1e-9 of the incumbent. The stack never
-//! holds more than `n (P^2 - 1) + 1` nodes (sized in [`MilpAllocator::new`]). A node LP on which the
+//! Nodes are pruned when their bound is within a relative 1e-9 of the incumbent. The node stack
+//! is preallocated ([`MilpAllocator::new`]): 4,096 open nodes for the best-first selection plus
+//! `n (P^2 - 1) + 1`, the most a depth-first search from any node adds; when only that reserve
+//! is left the search goes on depth-first, so the stack never overflows. A node LP on which the
 //! dual simplex fails is re-solved by the primal simplex, then by the interior-point backend
 //! (which allocates); only if all fail is the result [`AllocStatus::SolverFallback`].
 //!
@@ -93,6 +97,8 @@ use search::{NodeStack, SearchEnd};
 const PRUNE_TOLERANCE: f64 = 1e-9;
 /// A thrust within this fraction of `u_max` of a piece counts as inside it (LP round-off).
 const SNAP_TOLERANCE: f64 = 1e-9;
+/// Open nodes the best-first selection may hold beyond the depth-first reserve.
+const BEST_FIRST_NODES: usize = 4096;
 /// Node mask of an unavailable thruster: no piece, thrust exactly zero.
 const FORCED_OFF: u8 = 0;
 /// Incumbent piece of an unavailable thruster.
@@ -204,6 +210,9 @@ pub struct MilpAllocator {
     available: Vec<bool>,
     qp: SignPreservingQp,
     stats: SearchStats,
+    /// Stack slots kept free for a depth-first search from any node (the best-first selection
+    /// pauses when fewer are left).
+    stack_reserve: usize,
 }
 
 impl MilpAllocator {
@@ -251,7 +260,8 @@ impl MilpAllocator {
             .filter(|(_, piece)| piece.dead)
             .fold(0u8, |bits, (index, _)| bits | (1 << index));
         // Each level fixes at least one thruster and pushes at most P^2 children.
-        let capacity = n * (p * p - 1) + 1;
+        let stack_reserve = n * (p * p - 1) + 1;
+        let capacity = stack_reserve + BEST_FIRST_NODES;
         Ok(MilpAllocator {
             method,
             n,
@@ -301,6 +311,7 @@ impl MilpAllocator {
             available: vec![false; n],
             qp: SignPreservingQp::new(ctx, ctx.settings.qp_k),
             stats: SearchStats::default(),
+            stack_reserve,
         })
     }
 

@@ -41,7 +41,7 @@ enum NodeEnd {
     OutOfBudget,
 }
 
-/// Depth-first node stack with preallocated storage: node `k` is `masks[k n .. (k + 1) n]`
+/// Node stack with preallocated storage: node `k` is `masks[k n .. (k + 1) n]`
 /// (allowed pieces per thruster, one bit each), a lower bound and the basis to start from.
 #[derive(Debug, Clone)]
 pub(super) struct NodeStack {
@@ -80,6 +80,32 @@ impl NodeStack {
         self.bases[self.len].copy_from(basis);
         self.len += 1;
         true
+    }
+
+    pub(super) fn capacity(&self) -> usize {
+        self.lower_bounds.len()
+    }
+
+    /// Moves the open node with the smallest lower bound (the most recently pushed among equal
+    /// ones) to the top of the stack.
+    fn raise_best(&mut self) {
+        let Some(top) = self.len.checked_sub(1) else {
+            return;
+        };
+        let mut best = top;
+        for k in (0..top).rev() {
+            if self.lower_bounds[k] < self.lower_bounds[best] {
+                best = k;
+            }
+        }
+        if best == top {
+            return;
+        }
+        let n = self.n;
+        let (head, tail) = self.masks.split_at_mut(top * n);
+        head[best * n..(best + 1) * n].swap_with_slice(&mut tail[..n]);
+        self.lower_bounds.swap(best, top);
+        self.bases.swap(best, top);
     }
 
     /// Pops the top node into `masks` and `basis`, returning its lower bound.
@@ -131,7 +157,7 @@ impl MilpAllocator {
         }
     }
 
-    /// One depth-first branch-and-bound from the root where every available thruster may take
+    /// One branch-and-bound from the root where every available thruster may take
     /// the pieces of `root_mask`.
     fn branch_and_bound(&mut self, root_mask: u8, lp_failed: &mut bool) -> StageEnd {
         for (mask, &available) in self.node_masks.iter_mut().zip(&self.available) {
@@ -143,7 +169,19 @@ impl MilpAllocator {
         self.stack
             .push(&self.node_masks, &[], f64::NEG_INFINITY, &self.cold_basis);
         let mut is_root = true;
-        while let Some(lower_bound) = self.stack.pop(&mut self.node_masks, &mut self.basis) {
+        let mut last = NodeEnd::Closed;
+        loop {
+            // Plunging best-first: after a branching the best child (on top) is next; after a
+            // closed node the open node with the lowest bound, while the stack keeps room for a
+            // depth-first search from any node.
+            if last != NodeEnd::Branched
+                && self.stack.len + self.stack_reserve <= self.stack.capacity()
+            {
+                self.stack.raise_best();
+            }
+            let Some(lower_bound) = self.stack.pop(&mut self.node_masks, &mut self.basis) else {
+                break;
+            };
             if lower_bound >= self.cutoff() {
                 continue;
             }
@@ -151,7 +189,8 @@ impl MilpAllocator {
                 self.stats.node_limit_reached = true;
                 return StageEnd::NodeLimit;
             }
-            match self.process_node(std::mem::replace(&mut is_root, false), lp_failed) {
+            last = self.process_node(std::mem::replace(&mut is_root, false), lp_failed);
+            match last {
                 NodeEnd::RootInfeasible => return StageEnd::RootInfeasible,
                 NodeEnd::OutOfBudget => return StageEnd::NodeLimit,
                 NodeEnd::Closed | NodeEnd::Branched => {}
@@ -214,18 +253,22 @@ impl MilpAllocator {
         }
     }
 
-    /// Cut-off for node bounds: the incumbent minus the relative tolerance; before the search
-    /// has one, the previous solve's assignment plus the tolerance (a ceiling that only removes
+    /// Cut-off for node bounds: the incumbent minus the relative tolerance, or the previous
+    /// solve's assignment plus the tolerance when that is lower (a ceiling that only removes
     /// nodes which cannot hold an assignment as cheap as it, so ties are still found).
     pub(super) fn cutoff(&self) -> f64 {
         let cost = self.incumbent.cost;
-        if cost.is_finite() {
+        let own = if cost.is_finite() {
             cost - PRUNE_TOLERANCE * cost.abs().max(1.0)
-        } else if self.ceiling.is_finite() {
+        } else {
+            f64::INFINITY
+        };
+        let ceiling = if self.ceiling.is_finite() {
             self.ceiling + PRUNE_TOLERANCE * self.ceiling.abs().max(1.0)
         } else {
             f64::INFINITY
-        }
+        };
+        own.min(ceiling)
     }
 
     /// Without an own incumbent, the search falls back to the previous solve's assignment (only
