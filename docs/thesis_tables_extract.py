@@ -19,6 +19,7 @@ Transcription notes (kept in the JSON as `notes`):
   scenarios 3 and 4 "over 160,000" points of an icosahedron triangulation of the sphere.
 """
 import json
+import math
 import re
 import sys
 
@@ -40,6 +41,11 @@ METRICS = [
     (r"overacted forces", "overactuated_force", "mean"),
     (r"overacted torques", "overactuated_torque", "mean"),
     (r"fuel consumption", "fuel", "mean"),
+    # Scenario 1's Table 2.10 counts assignments before the dead-zone cut (LP1: 9.86 in every
+    # column); the appendix's "assigned" Tables B.14, B.28, B.42 fall with f_ctrl for LP1
+    # (B.14: 4.19, 1.64, 0.07, 0.00), whose assignment (eq. 2.12) does not depend on f_ctrl, and
+    # drop for MILP2 at 333 Hz only: they count after the cut, i.e. Table 2.11's measure.
+    (r"scenario [234]: (average )?number of assigned thrusters", "actuated_thrusters", "mean"),
     (r"number of assigned thrusters", "assigned_thrusters", "mean"),
     (r"number of actuated thrusters", "actuated_thrusters", "mean"),
     (r"assigned thrust of actuated thrusters", "mean_actuated_thrust", "mean"),
@@ -58,9 +64,16 @@ def metric_of(caption):
     raise ValueError(f"no metric for caption {caption!r}")
 
 
+def number_or_none(text):
+    """A table entry; the thesis' `Inf` (division by a zero command, see notes) becomes null."""
+    value = float(text)
+    return value if math.isfinite(value) else None
+
+
 def rows_above(lines, index):
     """The method rows of the block ending just above line `index`."""
     rows = {}
+    decimals = 0
     k = index - 1
     while k >= 0 and not lines[k].strip():
         k -= 1
@@ -69,11 +82,12 @@ def rows_above(lines, index):
         label = "IPI" if parts[0] == "IPI2" else parts[0]
         if label not in LABELS or len(parts) != 9:
             raise ValueError(f"line {k + 1}: unexpected table row {lines[k]!r}")
-        rows[label] = [float(x) for x in parts[1:]]
+        rows[label] = [number_or_none(x) for x in parts[1:]]
+        decimals = max(decimals, max(len(x.split(".")[1]) if "." in x else 0 for x in parts[1:]))
         k -= 1
     if sorted(rows) != sorted(LABELS):
         raise ValueError(f"line {index + 1}: rows {sorted(rows)}")
-    return {label: rows[label] for label in LABELS}
+    return {label: rows[label] for label in LABELS}, decimals
 
 
 def extract(text):
@@ -84,15 +98,15 @@ def extract(text):
         if not match:
             continue
         number, scenario, caption = match.group(1), int(match.group(2)), match.group(3)
-        field, statistic = metric_of(caption)
+        field, statistic = metric_of(line.strip())
         tables[number] = {
             "scenario": scenario,
             "caption": caption,
             "source_line": index + 1,
             "field": field,
             "statistic": statistic,
-            "rows": rows_above(lines, index),
         }
+        tables[number]["rows"], tables[number]["decimals"] = rows_above(lines, index)
     return tables
 
 
@@ -105,6 +119,12 @@ def main(seed_path, out_path):
         "notes": [
             "Tables B.11, B.12, B.15 label the IPI row 'IPI2'; stored as IPI.",
             "Table B.37 is the standard deviation of the torque error after modulation.",
+            "Tables B.14, B.28, B.42 ('assigned thrusters') count after the dead-zone cut: "
+            "compared with actuated_thrusters (see METRICS in docs/thesis_tables_extract.py).",
+            "Inf entries (relative errors, Tables B.21, B.22, B.35, B.36) are stored as null: the "
+            "thesis averages |e_j|/|T_j| over all components, so an error on a component "
+            "commanded exactly 0 gives Inf (its icosahedron points have exact zeros); tmf "
+            "averages over non-zero commands only.",
             "Computation times (Tables 2.12, B.16, B.30, B.44) are MATLAB times, not compared.",
         ],
         "tables": tables,
