@@ -53,23 +53,55 @@ READINGS = {"toward zero (tmf)": toward_zero, "sign switch, T = 0 as positive": 
             "both sides on zero": both_sides_on_zero}
 
 
-def solve(b, t, settings, reading):
+def solve(b, t, settings, reading, gap=1e-9):
     tol = np.array([settings.tol_force] * 3 + [settings.tol_torque] * 3)
     ref.wrench_tolerances = lambda method, t_, s: READINGS[reading](t_, tol)
     f, a, rhs, lb, ub, integrality = ref.thesis_formulation("milp_tol", b, t, settings)
     result = milp(f, constraints=LinearConstraint(a, -np.inf, rhs), bounds=Bounds(lb, ub),
-                  integrality=integrality, options={"mip_rel_gap": 1e-9, "presolve": True})
+                  integrality=integrality, options={"mip_rel_gap": gap, "presolve": True})
     if result.status != 0:
         raise RuntimeError(result.message)
     return np.round(result.x[: b.shape[1]], 6)
 
 
+def tie_range(b, t, settings, reading, rows):
+    """Smallest and largest sum of |T_j - B_j u| over `rows` among MILP3's optimal solutions.
+    With the tolerance toward zero, T_j - B_j u has the sign of T_j, so the sum is linear:
+    minimise / maximise it subject to f^T x <= optimum (+1e-9 relative)."""
+    tol = np.array([settings.tol_force] * 3 + [settings.tol_torque] * 3)
+    ref.wrench_tolerances = lambda method, t_, s: READINGS[reading](t_, tol)
+    f, a, rhs, lb, ub, integrality = ref.thesis_formulation("milp_tol", b, t, settings)
+    options = {"mip_rel_gap": 1e-9, "presolve": True}
+    best = milp(f, constraints=LinearConstraint(a, -np.inf, rhs), bounds=Bounds(lb, ub),
+                integrality=integrality, options=options)
+    n = b.shape[1]
+    sign = np.sign(t)
+    # error sum = sum_j sign_j (T_j - B_j u) = const - (sign^T B_rows) u
+    g = np.zeros_like(f)
+    g[:n] = -(sign[rows] @ b[rows])
+    const = float(sign[rows] @ t[rows])
+    cap = LinearConstraint(f[None, :], -np.inf, best.fun + 1e-9 * max(1.0, abs(best.fun)))
+    out = []
+    for direction in (1.0, -1.0):
+        r = milp(direction * g, constraints=[LinearConstraint(a, -np.inf, rhs), cap],
+                 bounds=Bounds(lb, ub), integrality=integrality, options=options)
+        if r.status != 0:
+            raise RuntimeError(r.message)
+        out.append(const + float(g @ r.x))
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--samples", type=int, default=60)
-    parser.add_argument("--scenario", type=int, default=4, choices=[2, 3, 4])
+    parser.add_argument("--scenario", type=int, default=4, choices=[1, 2, 3, 4])
+    parser.add_argument("--gap", type=float, nargs="+", default=[1e-9],
+                        help="relative MIP gaps to compare (MATLAB intlinprog's default is 1e-4)")
+    parser.add_argument("--readings", nargs="+", default=list(READINGS), choices=list(READINGS))
     parser.add_argument("--column", type=int, default=1, help="f_ctrl index 0-3 (1 = 3.33 Hz)")
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--tie-range", action="store_true",
+                        help="print the range of the force and torque errors over the optimal set")
     args = parser.parse_args()
     b = ref.ref24_matrix()
     rng = np.random.default_rng(args.seed)
@@ -77,25 +109,47 @@ def main():
     f_ctrl = F_CTRL[args.column]
     settings = ref.MilpSettings(f_ctrl=f_ctrl, f_pwm=500 / 0.015)
     thesis = json.load(open(ROOT / "tests" / "data" / "thesis_tables.json"))["tables"]
-    first = {2: 3, 3: 17, 4: 31}[args.scenario]
-    tables = [("force error", f"B.{first}"), ("torque error", f"B.{first + 2}"),
-              ("fuel", f"B.{first + 10}")]
+    if args.scenario == 1:
+        tables = [("force error", "2.1"), ("torque error", "B.1"), ("fuel", "2.9")]
+    else:
+        first = {2: 3, 3: 17, 4: 31}[args.scenario]
+        tables = [("force error", f"B.{first}"), ("torque error", f"B.{first + 2}"),
+                  ("fuel", f"B.{first + 10}")]
     print(f"scenario {args.scenario}, {len(wrenches)} wrenches, f_ctrl = {f_ctrl:.2f} Hz, "
           "MILP3 after assignment; mean (standard error)\n")
-    print("| reading of eq. 2.19 | " + " | ".join(f"{n} ({t})" for n, t in tables) + " |")
-    print("|---|" + "---:|" * len(tables))
-    for reading in READINGS:
-        values = []
-        for t in wrenches:
-            u = solve(b, t, settings, reading)
-            e = np.abs(t - b @ u)
-            values.append([e[:3].sum(), e[3:].sum(), u.sum()])
-        values = np.array(values)
-        mean, se = values.mean(axis=0), values.std(axis=0, ddof=1) / np.sqrt(len(values))
-        cells = " | ".join(f"{m:.3f} ({s:.3f})" for m, s in zip(mean, se))
-        print(f"| {reading} | {cells} |")
+    print("| reading of eq. 2.19 | MIP gap | " + " | ".join(f"{n} ({t})" for n, t in tables)
+          + " |")
+    print("|---|---:|" + "---:|" * len(tables))
+    if args.tie_range:
+        ranges = np.array([tie_range(b, t, settings, args.readings[0], [0, 1, 2]) +
+                           tie_range(b, t, settings, args.readings[0], [3, 4, 5]) for t in wrenches])
+        mean = ranges.mean(axis=0)
+        se = ranges.std(axis=0, ddof=1) / np.sqrt(len(ranges))
+        print(f"| {args.readings[0]}, range over the optimal set | 1e-9 | force error "
+              f"{mean[0]:.3f} ({se[0]:.3f}) to {mean[1]:.3f} ({se[1]:.3f}) | torque error "
+              f"{mean[2]:.3f} ({se[2]:.3f}) to {mean[3]:.3f} ({se[3]:.3f}) | |")
+        sys.stdout.flush()
+    first_values = None
+    for reading in args.readings:
+        for gap in args.gap:
+            values = []
+            for t in wrenches:
+                u = solve(b, t, settings, reading, gap)
+                e = np.abs(t - b @ u)
+                values.append([e[:3].sum(), e[3:].sum(), u.sum()])
+            values = np.array(values)
+            mean, se = values.mean(axis=0), values.std(axis=0, ddof=1) / np.sqrt(len(values))
+            cells = " | ".join(f"{m:.3f} ({s:.3f})" for m, s in zip(mean, se))
+            print(f"| {reading} | {gap:g} | {cells} |")
+            if first_values is None:
+                first_values = values
+            else:
+                d = values - first_values
+                paired = " | ".join(f"{m:+.4f} ({s:.4f})" for m, s in
+                                    zip(d.mean(axis=0), d.std(axis=0, ddof=1) / np.sqrt(len(d))))
+                print(f"| paired difference to the first line | | {paired} |")
     theirs = " | ".join(f"{thesis[t]['rows']['MILP3'][2 * args.column + 1]:g}" for _, t in tables)
-    print(f"| thesis | {theirs} |")
+    print(f"| thesis | | {theirs} |")
 
 
 if __name__ == "__main__":

@@ -59,8 +59,8 @@ def inside_envelope(t):
 def sample(scenario, n, rng):
     out = []
     while len(out) < n:
-        if scenario == 2:
-            t = rng.uniform(-1, 1, 6)
+        if scenario in (1, 2):
+            t = rng.uniform(-1, 1, 6) * (40.0 if scenario == 1 else 1.0)
         else:
             v = rng.normal(size=3)
             v = 10 * v / np.linalg.norm(v)
