@@ -11,7 +11,7 @@ f_pwm, then one line per method (label and eight numbers), followed by the capti
 "Table X.Y: Scenario N: ...". The script reads each caption, takes the method lines just above
 it, and maps the caption to the field of `tmf sweep --json` it corresponds to (see METRICS).
 Transcription notes (kept in the JSON as `notes`):
-- Tables B.11, B.12 and B.15 label the last row `IPI2`; it is the IPI row (the list of section
+- Tables 2.5, 2.10, B.11, B.12 and B.15 label the last row `IPI2`; it is the IPI row (the list of section
   2.5.1 has no IPI2, and the row repeats PI2's numbers as IPI does everywhere in scenario 2).
 - Table B.37 (scenario 4) is the standard deviation of the *torque* error after modulation,
   where Tables 2.5, B.9 and B.23 give the force error's.
@@ -117,7 +117,7 @@ def main(seed_path, out_path):
         "columns": {"f_ctrl_hz": F_CTRL, "f_pwm_hz": F_PWM},
         "thesis_samples": SAMPLES,
         "notes": [
-            "Tables B.11, B.12, B.15 label the IPI row 'IPI2'; stored as IPI.",
+            "Tables 2.5, 2.10, B.11, B.12, B.15 label the IPI row 'IPI2'; stored as IPI.",
             "Table B.37 is the standard deviation of the torque error after modulation.",
             "Tables B.14, B.28, B.42 ('assigned thrusters') count after the dead-zone cut: "
             "compared with actuated_thrusters (see METRICS in docs/thesis_tables_extract.py).",

@@ -1,0 +1,131 @@
+"""Builds tests/data/thesis_exceptions.json: the cells of the scenario 2-4 tables where tmf
+deviates from the thesis for a documented reason (docs/static_comparison.md), from the cell
+comparisons of docs/static_compare.py. Usage:
+
+    python3 docs/static_compare.py --scenario 4 out/s4_all.json --json out/cmp_s4.json
+    python3 docs/static_compare.py --scenario 4 out/t1000_s4.json --json out/cmp1000_s4.json
+    ...
+    python3 docs/thesis_exceptions_build.py out/cmp_s{2,3,4}.json --small out/cmp1000_s{2,3,4}.json
+
+Each deviating cell is matched against FAMILIES (first match wins); a match becomes part of an
+entry per (family, table, row) whose `columns` are the deviating columns of the full runs and of
+the small (test-sized) runs. An entry none of whose cells deviates at the test's sample count is
+marked `weak` (tests/static_comparison.rs then does not require it to deviate). Cells no family
+explains are printed and left out: the test then fails on them.
+"""
+import argparse
+import json
+import re
+from collections import defaultdict
+
+# (id, scenarios, table numbers, rows, reason, evidence). Tables/rows as regular expressions.
+FAMILIES = [
+    ("qp-optimal-face", {2, 3, 4}, r".*", r"QP[12]",
+     "The QP of eq. 2.41 has an optimal face, not a point, on ref24 (24 thrusters, rank 6): "
+     "which point an interior-point solver returns decides which thrusts fall below u_dead and "
+     "are cut, hence the errors, counts and thrusts after assignment. tmf (clarabel) and the "
+     "thesis (quadprog interior-point-convex) return different points; with exact solutions at "
+     "the centre of the face a pure torque gets no force error at all, with or without eq. 2.42, "
+     "and a vertex of the face gets 0.015-0.02 N, while the thesis shows up to 0.27 N.",
+     "docs/qp_sign_constraints.py"),
+    ("milp3-zero-components", {3, 4}, r".*", r"MILP3",
+     "MILP3's tolerance of eq. 2.19 is read as 'up to 0.1 less in magnitude', so a component "
+     "commanded exactly 0 must be 0 (tmf, and the HiGHS reference of "
+     "tests/python/milp_reference.py); the thesis' numbers need a band open on both sides of 0 "
+     "(HiGHS on the thesis' formulation: 0.000 N force error for scenario 4 with tmf's reading, "
+     "about 0.2 N with +-0.1 on zero components, thesis 0.22 N).",
+     "docs/milp3_zero_components.py"),
+    ("lp-vertex-choice", {2, 3, 4}, r".*", r"LP[123]",
+     "LP1 (eq. 2.12) is degenerate on ref24: its optimal face has many vertices of equal fuel, "
+     "and the dead-zone cut after it makes every error, count and thrust after assignment "
+     "depend on the vertex the simplex returns. HiGHS' dual simplex with the thrusters "
+     "permuted, and HiGHS' interior point with crossover, spread over a range that holds both "
+     "the thesis' (MATLAB dual simplex) and tmf's (bounded dual simplex) values.",
+     "docs/lp_vertex_choice.py"),
+    ("milp-ties", {2, 3, 4}, r".*", r"MILP[123]",
+     "The MILP objective k1 u + k2 y (+ dead-zone penalty) ties between assignments with "
+     "different wrench errors and counts: MILP2 leaves [0, u_disc] unpenalised (eq. 2.33), "
+     "MILP3's tolerance can be used in many ways at equal cost (HiGHS: its force error ranges "
+     "over 0.13-0.30 N within the optimal set on scenario 1), so which optimum a solver keeps "
+     "is arbitrary.",
+     "docs/milp3_zero_components.py --tie-range"),
+    ("pi-sphere-sampling", {3, 4}, r".*", r"PI[12]|IPI",
+     "The pseudoinverse methods' errors after the dead-zone cut depend on the direction "
+     "distribution on the sphere: the thesis samples the vertices of an icosahedron "
+     "triangulation (with exact zero components and a non-uniform density), tmf uniform "
+     "random directions.",
+     "docs/static_comparison.md, section 'Sphere sampling'"),
+]
+
+
+def family_of(scenario, table, label):
+    for fid, scenarios, tables, rows, reason, evidence in FAMILIES:
+        if scenario in scenarios and re.fullmatch(tables, table) and re.fullmatch(rows, label):
+            return fid, reason, evidence
+    return None
+
+
+def scenario_of(records):
+    tables = json.load(open("tests/data/thesis_tables.json"))["tables"]
+    return tables[records[0]["table"]]["scenario"]
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("full", nargs="+")
+    parser.add_argument("--small", nargs="*", default=[])
+    parser.add_argument("--out", default="tests/data/thesis_exceptions.json")
+    args = parser.parse_args()
+    entries = {}
+    small_deviating = defaultdict(set)
+    small_rows = set()
+    for path in args.small:
+        records = json.load(open(path))
+        scenario = scenario_of(records)
+        for r in records:
+            small_rows.add((scenario, r["label"]))
+            if r["status"] == "deviates":
+                small_deviating[(scenario, r["table"], r["label"])].add(r["column"])
+    unexplained = []
+    for path in args.full + args.small:
+        records = json.load(open(path))
+        scenario = scenario_of(records)
+        for r in records:
+            if r["status"] != "deviates":
+                continue
+            match = family_of(scenario, r["table"], r["label"])
+            if match is None:
+                unexplained.append((scenario, r["table"], r["label"], r["column"], r["tmf"],
+                                    r["thesis"]))
+                continue
+            fid, reason, evidence = match
+            key = (fid, scenario, r["table"], r["label"])
+            entry = entries.setdefault(key, {
+                "id": f"{fid}/s{scenario}/{r['table']}/{r['label']}", "family": fid,
+                "scenario": scenario, "table": r["table"], "rows": [r["label"]],
+                "columns": [], "reason": reason, "evidence": evidence})
+            if r["column"] not in entry["columns"]:
+                entry["columns"].append(r["column"])
+    for (fid, scenario, table, label), entry in entries.items():
+        entry["columns"].sort()
+        tested = (scenario, label) in small_rows
+        entry["weak"] = not tested or not (
+            small_deviating[(scenario, table, label)] & set(entry["columns"]))
+    document = {
+        "about": "Cells of the thesis' scenario 2-4 tables (tests/data/thesis_tables.json) where "
+                 "tmf deviates for a documented reason; columns 0-7 = (1.11, 3.33, 6.67, 13.33 Hz) "
+                 "x (333 Hz, 33.3 kHz). Built by docs/thesis_exceptions_build.py; see "
+                 "docs/static_comparison.md.",
+        "exceptions": sorted(entries.values(), key=lambda e: e["id"]),
+    }
+    with open(args.out, "w") as out:
+        json.dump(document, out, indent=1)
+        out.write("\n")
+    print(f"{len(entries)} entries, {sum(len(e['columns']) for e in entries.values())} cells -> "
+          f"{args.out}")
+    for u in sorted(set(unexplained)):
+        print("unexplained:", u)
+
+
+if __name__ == "__main__":
+    main()
