@@ -183,17 +183,26 @@ pub struct SweepConfig {
 pub struct Stat {
     pub mean: f64,
     pub std: f64,
+    /// Standard error of `std` itself (delta method on the fourth central moment:
+    /// `sqrt((m4 - s^4) / n) / (2 s)`); what the standard-deviation tables (Tables 2.5, B.9,
+    /// B.23, B.37) are compared with.
+    #[serde(default)]
+    pub std_se: f64,
 }
 
 impl Stat {
     fn of(values: impl Iterator<Item = f64> + Clone) -> Stat {
         let n = values.clone().count().max(1) as f64;
         let mean = values.clone().sum::<f64>() / n;
-        let var = values.map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1.0).max(1.0);
-        Stat {
-            mean,
-            std: var.sqrt(),
-        }
+        let var = values.clone().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1.0).max(1.0);
+        let m4 = values.map(|v| (v - mean).powi(4)).sum::<f64>() / n;
+        let std = var.sqrt();
+        let std_se = if std > 0.0 {
+            ((m4 - var * var).max(0.0) / n).sqrt() / (2.0 * std)
+        } else {
+            0.0
+        };
+        Stat { mean, std, std_se }
     }
 
     /// Standard error of the mean for `n` samples.
@@ -213,17 +222,31 @@ pub struct CellResult {
     pub torque_error_assigned: Stat,
     pub force_error_modulated: Stat,
     pub torque_error_modulated: Stat,
-    /// Mean relative force error after modulation [%] (Table 2.3).
+    /// Mean relative force error after modulation [%] (Table 2.3): the sum of `|e_j| / |T_j|`
+    /// over all samples and non-zero commanded force components, divided by their count.
     pub relative_force_error_pct: f64,
     /// Mean relative torque error after modulation [%] (Table 2.4).
     pub relative_torque_error_pct: f64,
+    /// Standard errors of the two ratios above [%] (delta method over samples).
+    #[serde(default)]
+    pub relative_force_error_se_pct: f64,
+    #[serde(default)]
+    pub relative_torque_error_se_pct: f64,
     pub corrected_thrust: Stat,
     pub overactuated_force: Stat,
     pub overactuated_torque: Stat,
     pub fuel: Stat,
     pub assigned_thrusters: Stat,
     pub actuated_thrusters: Stat,
+    /// Mean delivered thrust of the actuated thrusters [N] (Tables B.15, B.29, B.43), averaged
+    /// over **all** samples with 0 for a sample in which nothing fires, as the thesis' tables do
+    /// (scenario 2, LP1 at 13.33 Hz: 0.00 with 0.00 thrusters; LP2: 0.14 = its fuel with 0.07
+    /// thrusters, i.e. one thruster of 2 N in 7 % of the samples).
     pub mean_actuated_thrust: Stat,
+    /// The same mean over the samples in which something fires only (tmf's definition before
+    /// issue 9, item 13; kept for the comparison in docs/static_comparison.md).
+    #[serde(default)]
+    pub mean_actuated_thrust_firing_only: Stat,
     /// Allocation time [ms]: median and 99th percentile.
     pub solve_ms_median: f64,
     pub solve_ms_p99: f64,
@@ -372,6 +395,19 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[rank.min(sorted.len() - 1)]
 }
 
+/// Standard error [%] of the pooled ratio `R = sum s_i / sum c_i` over samples `(s_i, c_i)`
+/// (delta method: `sqrt(sum (s_i - R c_i)^2) / sum c_i`); NaN without components.
+fn ratio_standard_error(samples: impl Iterator<Item = (f64, u32)> + Clone) -> f64 {
+    let sum: f64 = samples.clone().map(|(s, _)| s).sum();
+    let count: f64 = samples.clone().map(|(_, c)| c as f64).sum();
+    if count == 0.0 {
+        return f64::NAN;
+    }
+    let ratio = sum / count;
+    let residual: f64 = samples.map(|(s, c)| (s - ratio * c as f64).powi(2)).sum();
+    100.0 * residual.sqrt() / count
+}
+
 fn summarize(label: &str, s: &TmfSettings, rows: &[(WrenchMetrics, f64, usize)]) -> CellResult {
     let stat = |f: fn(&WrenchMetrics) -> f64| Stat::of(rows.iter().map(move |r| f(&r.0)));
     let ratio = |sum: f64, count: u64| {
@@ -391,7 +427,7 @@ fn summarize(label: &str, s: &TmfSettings, rows: &[(WrenchMetrics, f64, usize)])
     for r in rows {
         status_counts[r.2.min(5)] += 1;
     }
-    let actuated: Vec<f64> = rows
+    let firing: Vec<f64> = rows
         .iter()
         .filter(|r| r.0.actuated_thrusters > 0)
         .map(|r| r.0.mean_actuated_thrust)
@@ -407,13 +443,22 @@ fn summarize(label: &str, s: &TmfSettings, rows: &[(WrenchMetrics, f64, usize)])
         torque_error_modulated: stat(|m| m.torque_error_modulated),
         relative_force_error_pct: ratio(rel_force, rel_force_n),
         relative_torque_error_pct: ratio(rel_torque, rel_torque_n),
+        relative_force_error_se_pct: ratio_standard_error(
+            rows.iter()
+                .map(|r| (r.0.relative_force_error_sum, r.0.relative_force_count)),
+        ),
+        relative_torque_error_se_pct: ratio_standard_error(
+            rows.iter()
+                .map(|r| (r.0.relative_torque_error_sum, r.0.relative_torque_count)),
+        ),
         corrected_thrust: stat(|m| m.corrected_thrust),
         overactuated_force: stat(|m| m.overactuated_force),
         overactuated_torque: stat(|m| m.overactuated_torque),
         fuel: stat(|m| m.fuel),
         assigned_thrusters: stat(|m| m.assigned_thrusters as f64),
         actuated_thrusters: stat(|m| m.actuated_thrusters as f64),
-        mean_actuated_thrust: Stat::of(actuated.iter().copied()),
+        mean_actuated_thrust: stat(|m| m.mean_actuated_thrust),
+        mean_actuated_thrust_firing_only: Stat::of(firing.iter().copied()),
         solve_ms_median: percentile(&times, 0.5),
         solve_ms_p99: percentile(&times, 0.99),
         status_counts,
@@ -554,7 +599,7 @@ const TABLES: [TableSpec; 16] = [
         decimals: 2,
     },
     TableSpec {
-        title: "Average assigned thrust of actuated thrusters [N] (Tables B.15, B.29)",
+        title: "Average assigned thrust of actuated thrusters [N] (Tables B.15, B.29, B.43; 0 when nothing fires)",
         value: |c| c.mean_actuated_thrust.mean,
         decimals: 2,
     },
