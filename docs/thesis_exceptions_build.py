@@ -20,41 +20,43 @@ from collections import defaultdict
 
 # (id, scenarios, table numbers, rows, reason, evidence). Tables/rows as regular expressions.
 FAMILIES = [
+    ("sphere-sampling", {3, 4}, r"B\.(21|22|35|36)", r".*",
+     "Relative errors average |e_j| / |T_j| and are dominated by components close to 0; their "
+     "distribution differs between tmf's uniform random directions (each component uniform on "
+     "[-r, r]) and the thesis' icosahedron vertices (denser near the corners, exact zeros that "
+     "give its Inf entries). For PI2 on scenario 4 at 3.33 Hz the icosahedron gives 4.95 % and "
+     "2,000,000 uniform directions 5.15 % (standard errors 0.03 and 0.01).",
+     "docs/relative_error_tail.py"),
+    ("milp3-zero-components", {3, 4}, r"B\.(19|20|26|31|32|39)", r"MILP3",
+     "MILP3's tolerance of eq. 2.19 is read as 'up to 0.1 less in magnitude' (section 2.5.1), "
+     "so a component commanded exactly 0 must stay 0 (tmf, and the HiGHS reference of "
+     "tests/python/milp_reference.py). The thesis' 0.22 N of force error on pure torques needs "
+     "a band open on both sides of 0: HiGHS on the thesis' own formulation gives 0.000 N with "
+     "tmf's reading and about 0.2 N with +-0.1 on zero-commanded components.",
+     "docs/milp3_zero_components.py --scenario 4"),
     ("qp-optimal-face", {2, 3, 4}, r".*", r"QP[12]",
-     "The QP of eq. 2.41 has an optimal face, not a point, on ref24 (24 thrusters, rank 6): "
-     "which point an interior-point solver returns decides which thrusts fall below u_dead and "
-     "are cut, hence the errors, counts and thrusts after assignment. tmf (clarabel) and the "
-     "thesis (quadprog interior-point-convex) return different points; with exact solutions at "
-     "the centre of the face a pure torque gets no force error at all, with or without eq. 2.42, "
-     "and a vertex of the face gets 0.015-0.02 N, while the thesis shows up to 0.27 N.",
+     "The QP of eq. 2.41 has an optimal face, not a point, on ref24 (24 thrusters, rank 6): which "
+     "point an interior-point solver returns decides which thrusts fall below u_dead and are "
+     "cut, and so every error, count and thrust after assignment. tmf (clarabel) and the thesis "
+     "(quadprog interior-point-convex) return different points. Exact solutions on scenario 4: "
+     "the centre of the face gives a pure torque no force error at all, with or without "
+     "eq. 2.42, a vertex (HiGHS) 0.015-0.02 N; the thesis shows up to 0.27 N.",
      "docs/qp_sign_constraints.py"),
-    ("milp3-zero-components", {3, 4}, r".*", r"MILP3",
-     "MILP3's tolerance of eq. 2.19 is read as 'up to 0.1 less in magnitude', so a component "
-     "commanded exactly 0 must be 0 (tmf, and the HiGHS reference of "
-     "tests/python/milp_reference.py); the thesis' numbers need a band open on both sides of 0 "
-     "(HiGHS on the thesis' formulation: 0.000 N force error for scenario 4 with tmf's reading, "
-     "about 0.2 N with +-0.1 on zero components, thesis 0.22 N).",
-     "docs/milp3_zero_components.py"),
     ("lp-vertex-choice", {2, 3, 4}, r".*", r"LP[123]",
      "LP1 (eq. 2.12) is degenerate on ref24: its optimal face has many vertices of equal fuel, "
-     "and the dead-zone cut after it makes every error, count and thrust after assignment "
+     "and the dead-zone cut after it makes the errors, counts and thrusts after assignment "
      "depend on the vertex the simplex returns. HiGHS' dual simplex with the thrusters "
-     "permuted, and HiGHS' interior point with crossover, spread over a range that holds both "
-     "the thesis' (MATLAB dual simplex) and tmf's (bounded dual simplex) values.",
+     "permuted and HiGHS' interior point with crossover spread over ranges as wide as the "
+     "differences between tmf (bounded dual simplex) and the thesis (MATLAB dual simplex).",
      "docs/lp_vertex_choice.py"),
     ("milp-ties", {2, 3, 4}, r".*", r"MILP[123]",
-     "The MILP objective k1 u + k2 y (+ dead-zone penalty) ties between assignments with "
-     "different wrench errors and counts: MILP2 leaves [0, u_disc] unpenalised (eq. 2.33), "
-     "MILP3's tolerance can be used in many ways at equal cost (HiGHS: its force error ranges "
-     "over 0.13-0.30 N within the optimal set on scenario 1), so which optimum a solver keeps "
-     "is arbitrary.",
-     "docs/milp3_zero_components.py --tie-range"),
-    ("pi-sphere-sampling", {3, 4}, r".*", r"PI[12]|IPI",
-     "The pseudoinverse methods' errors after the dead-zone cut depend on the direction "
-     "distribution on the sphere: the thesis samples the vertices of an icosahedron "
-     "triangulation (with exact zero components and a non-uniform density), tmf uniform "
-     "random directions.",
-     "docs/static_comparison.md, section 'Sphere sampling'"),
+     "The MILP objective k1 u + k2 y (+ the dead-zone penalty) ties between assignments with "
+     "different wrench errors and counts: MILP2 leaves [0, u_disc] unpenalised (eq. 2.33) and "
+     "its band thrust, cut after assignment, ranges over 0.008-0.07 N within the optimal set "
+     "(HiGHS, scenario 4, 1.11 Hz); MILP3's tolerance can be used in many ways at equal cost "
+     "(its force error ranges over 0.18-0.30 N within the optimal set on scenario 1). Which "
+     "optimum a solver keeps is arbitrary.",
+     "docs/milp2_band_ties.py, docs/milp3_zero_components.py --tie-range"),
 ]
 
 

@@ -70,7 +70,10 @@ fn measure(cell: &CellResult, field: &str, statistic: &str) -> (f64, f64) {
     match statistic {
         "mean" => {
             let stat = &json[field];
-            let (mean, std) = (stat["mean"].as_f64().unwrap(), stat["std"].as_f64().unwrap());
+            let (mean, std) = (
+                stat["mean"].as_f64().unwrap(),
+                stat["std"].as_f64().unwrap(),
+            );
             (mean, std / n.sqrt())
         }
         "std" => (
@@ -131,7 +134,11 @@ fn compare(scenario: u32, cells: &[CellResult]) -> Vec<Check> {
                 column: column_of(cell),
                 tmf,
                 thesis,
-                sigmas: if se_diff > 0.0 { diff / se_diff } else { f64::INFINITY },
+                sigmas: if se_diff > 0.0 {
+                    diff / se_diff
+                } else {
+                    f64::INFINITY
+                },
                 deviates: diff > 3.0 * se_diff && diff > 0.02 * thesis.abs() && diff > half_digit,
             });
         }
@@ -256,7 +263,11 @@ fn mean_actuated_thrust_counts_samples_without_firing_as_zero() {
     let thesis = load("tests/data/thesis_tables.json");
     for cell in cells.iter().filter(|c| column_of(c) >= 6) {
         let column = column_of(cell);
-        let table = |t: &str| thesis["tables"][t]["rows"][&cell.label][column].as_f64().unwrap();
+        let table = |t: &str| {
+            thesis["tables"][t]["rows"][&cell.label][column]
+                .as_f64()
+                .unwrap()
+        };
         let (b15, b13) = (table("B.15"), table("B.13"));
         let n = cell.samples as f64;
         let tolerance = 3.0 * cell.mean_actuated_thrust.std / n.sqrt() + 0.005;
