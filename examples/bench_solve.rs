@@ -20,6 +20,9 @@
 //! no warm start; `--mode warm`: the wrenches are one sequence of control ticks) and writes one
 //! row per wrench: `index, status, ns, nodes, lp_solves, objective` (nodes and the eq. 2.16
 //! objective for the MILP methods; LP1's fuel for `lp`), then `u1..un` (raw assignment).
+//! `--method qp_kernel` times one sign-preserving QP solve (eqs. 2.41-2.42, the active-set
+//! kernel, cold in `cold` mode) without the dead-zone re-solves of `qp`: exactly the QP the
+//! peer (daqp) solves; its objective column is the eq. 2.41 objective.
 
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
@@ -27,6 +30,7 @@ use rand_chacha::ChaCha8Rng;
 use std::io::Write;
 use std::time::Instant;
 use tmf::alloc::milp::MilpAllocator;
+use tmf::alloc::qp::SignPreservingQp;
 use tmf::alloc::{self, AllocContext, Allocation, Allocator, Method};
 use tmf::sweep::{sample_wrenches, Scenario};
 use tmf::{Geometry, TmfSettings, Wrench};
@@ -182,7 +186,45 @@ fn read_wrenches(path: &str) -> Vec<DVector<f64>> {
         .collect()
 }
 
+/// `--method qp_kernel`: times [`SignPreservingQp::solve`] alone.
+fn solve_qp_kernel(args: &[String]) {
+    let geometry = Geometry::load(arg(args, "--layout").unwrap_or("ref24")).unwrap();
+    let s = settings(args, Method::Qp);
+    let ctx = AllocContext::new(&geometry, &s);
+    let wrenches = read_wrenches(arg(args, "--wrenches").expect("--wrenches"));
+    let warm = arg(args, "--mode") == Some("warm");
+    let n = geometry.n_thrusters();
+    let available = availability(args, n);
+    let mut qp = SignPreservingQp::new(&ctx, s.alloc.qp_k);
+    let mut u = vec![0.0; n];
+    let mut out = std::fs::File::create(arg(args, "--output").expect("--output")).unwrap();
+    let header: Vec<String> = ["index", "status", "ns", "nodes", "lp_solves", "objective"]
+        .iter()
+        .map(|s| s.to_string())
+        .chain((1..=n).map(|i| format!("u{i}")))
+        .collect();
+    writeln!(out, "{}", header.join(",")).unwrap();
+    for (index, t) in wrenches.iter().enumerate() {
+        if !warm {
+            qp.reset();
+        }
+        let start = Instant::now();
+        let ok = qp.solve(t, &available, &mut u);
+        let ns = start.elapsed().as_nanos();
+        let status = if ok { "ok" } else { "solver_fallback" };
+        let mut row = format!("{index},{status},{ns},0,0,{:.12e}", qp.objective_of(t, &u));
+        for v in &u {
+            row.push_str(&format!(",{v:.12e}"));
+        }
+        writeln!(out, "{row}").unwrap();
+    }
+    eprintln!("qp_kernel: {} Clarabel fallbacks", qp.fallback_solves());
+}
+
 fn solve(args: &[String]) {
+    if arg(args, "--method") == Some("qp_kernel") {
+        return solve_qp_kernel(args);
+    }
     let geometry = Geometry::load(arg(args, "--layout").unwrap_or("ref24")).unwrap();
     let method: Method = arg(args, "--method").expect("--method").parse().unwrap();
     let s = settings(args, method);

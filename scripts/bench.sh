@@ -25,11 +25,11 @@ trap 'rm -rf "$WORK"' EXIT
 "$BENCH" generate --set uniform1 --count "$N2" --seed 2 --output "$WORK/uniform1.csv"
 "$BENCH" generate --set closed_loop --count "$N3" --seed 3 --output "$WORK/closed_loop.csv"
 for set in scenario1 uniform1 closed_loop; do
-  for method in lp milp milp_band milp_tol qp; do
+  for method in lp milp milp_band milp_tol qp qp_kernel; do
     "$BENCH" solve --method "$method" --wrenches "$WORK/$set.csv" --mode cold --output "$WORK/tmf_${method}_${set}_cold.csv"
   done
 done
-for method in lp milp milp_tol; do
+for method in lp milp milp_tol qp_kernel; do
   "$BENCH" solve --method "$method" --wrenches "$WORK/closed_loop.csv" --mode warm --output "$WORK/tmf_${method}_closed_loop_warm.csv"
 done
 echo "# $(date -u +%Y-%m-%d), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"

@@ -11,7 +11,8 @@ times in ns, node counts and objectives from ``examples/bench_solve.rs``).
   ``tests/python/milp_reference.py``; only the bounds of the wrench rows change; relative gap
   1e-9 (tmf's pruning tolerance), one thread.
 - ``qp``: eqs. 2.41-2.42 (H = B^T W B, f = k 1 - B^T W T, 0 <= u <= u_max, the sign rows) by
-  daqp.
+  daqp. tmf's ``qp_kernel`` rows time one solve of that QP (the active-set kernel); ``qp`` rows
+  time the whole allocator (the QP plus the dead-zone re-solves that keep eq. 2.42).
 """
 
 from __future__ import annotations
@@ -117,23 +118,29 @@ def time_highs_milp(method: str, b: np.ndarray, wrenches: np.ndarray, settings: 
 
 
 def time_daqp_qp(b: np.ndarray, wrenches: np.ndarray, k: float = 0.01):
+    """daqp on eqs. 2.41-2.42 (W = I): per-solve times [us] and objectives 1/2 |Bu - T|^2 + k 1'u
+    (NaN when daqp reports no solution). H = B^T B is singular (rank m): daqp's proximal-point
+    iterations (its default) handle it."""
     import daqp
-    from ctypes import c_double, c_int
+    from ctypes import c_int
 
     m, n = b.shape
     hessian = b.T @ b
-    constraint = np.vstack([b])
-    times = []
+    times, objectives = [], []
     for t in wrenches:
         f = k * np.ones(n) - b.T @ t
         upper = np.concatenate([np.full(n, U_MAX), np.where(t >= 0, t, 0.0)])
         lower = np.concatenate([np.zeros(n), np.where(t >= 0, 0.0, t)])
         sense = np.zeros(n + m, dtype=c_int)
         start = time.perf_counter()
-        daqp.solve(hessian, f, constraint, upper, lower, sense)
+        x, _, exitflag, _ = daqp.solve(hessian, f, b, upper, lower, sense)
         times.append((time.perf_counter() - start) * 1e6)
-    _ = c_double
-    return times
+        if exitflag >= 1:
+            r = b @ x - t
+            objectives.append(0.5 * r @ r + k * np.sum(x))
+        else:
+            objectives.append(float("nan"))
+    return times, objectives
 
 
 def fmt(value: float) -> str:
@@ -161,6 +168,7 @@ def main() -> None:
         "| method | wrenches | tmf mode | tmf median / p99 / max | nodes median / p99 / max | peer | peer median (n) | ratio of medians | tmf p99 / peer median |",
         "|---|---|---|---:|---:|---|---:|---:|---:|",
     ]
+    notes = []
     for wrench_set in ["scenario1", "uniform1", "closed_loop"]:
         wrenches = np.loadtxt(folder / f"{wrench_set}.csv", delimiter=",", skiprows=1, ndmin=2)
         count = min(peer_counts[wrench_set], len(wrenches))
@@ -173,8 +181,21 @@ def main() -> None:
                     "HiGHS, reused model",
                     time_highs_milp(method, b, subset, settings)[0],
                 )
-        peers["qp"] = ("daqp", time_daqp_qp(b, subset))
-        for method in ["lp", "milp", "milp_band", "milp_tol", "qp"]:
+        daqp_times, daqp_objectives = time_daqp_qp(b, subset)
+        peers["qp"] = ("daqp", daqp_times)
+        peers["qp_kernel"] = ("daqp", daqp_times)
+        kernel = tmf_rows(folder, "qp_kernel", wrench_set, "cold")
+        if kernel is not None:
+            ours = np.asarray(kernel["objective"][: len(daqp_objectives)])
+            theirs = np.asarray(daqp_objectives)
+            ok = np.isfinite(theirs)
+            gap = np.abs(ours[ok] - theirs[ok]) / np.maximum(1.0, np.abs(theirs[ok]))
+            notes.append(
+                f"- {wrench_set}: qp_kernel objective - daqp objective: max {np.max(gap, initial=0):.1e} "
+                f"(relative, floor 1), mean of tmf - daqp {np.mean(ours[ok] - theirs[ok]):.1e}, "
+                f"daqp without a solution {int(np.sum(~ok))} of {len(theirs)}"
+            )
+        for method in ["lp", "milp", "milp_band", "milp_tol", "qp", "qp_kernel"]:
             for mode in ["cold", "warm"]:
                 rows = tmf_rows(folder, method, wrench_set, mode)
                 if rows is None or method not in peers:
@@ -193,7 +214,7 @@ def main() -> None:
                     f"{fmt(peer_median)} ({len(peer_times)}) | {ratio(peer_median / median)} | "
                     f"{ratio(peer_median / p99)} |"
                 )
-    print("\n".join(lines))
+    print("\n".join(lines + [""] + notes))
 
 
 if __name__ == "__main__":

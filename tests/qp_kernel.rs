@@ -188,8 +188,7 @@ fn the_kernel_matches_clarabel_on_thousands_of_qps() {
     }
     eprintln!("{solved} QPs, {failed} kernel failures, worst objective difference {worst:e}");
     assert!(solved >= 3000, "{solved}");
-    // Rare degenerate cycles end in a reported failure (the allocators then use Clarabel).
-    assert!(failed * 500 <= solved, "{failed} failures");
+    assert_eq!(failed, 0);
 }
 
 #[test]

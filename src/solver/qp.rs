@@ -231,7 +231,14 @@ impl ActiveSetQp {
         if !outcome.warm {
             self.cold_start();
         }
-        match self.iterate() {
+        let mut result = self.iterate(false);
+        if result.is_none() {
+            // A degenerate cycle or a near-singular working set: once more from u = 0 with the
+            // first violated multiplier leaving (Bland's rule) instead of the largest.
+            self.cold_start();
+            result = self.iterate(true);
+        }
+        match result {
             Some(iterations) if self.is_feasible() => {
                 outcome.iterations = iterations;
                 outcome.status = QpStatus::Optimal;
@@ -355,8 +362,9 @@ impl ActiveSetQp {
         })
     }
 
-    /// The active-set loop from a feasible iterate; Some(iterations) at an optimum.
-    fn iterate(&mut self) -> Option<usize> {
+    /// The active-set loop from a feasible iterate; Some(iterations) at an optimum. `bland`:
+    /// the first violated multiplier leaves rather than the largest.
+    fn iterate(&mut self, bland: bool) -> Option<usize> {
         for iteration in 0..self.max_iterations {
             if !self.solve_subproblem() {
                 return None;
@@ -364,7 +372,7 @@ impl ActiveSetQp {
             if self.step_to_subproblem_optimum() {
                 continue;
             }
-            match self.most_violated_multiplier() {
+            match self.most_violated_multiplier(bland) {
                 None => return Some(iteration),
                 Some(Leaving::Row(r)) => self.drop_row(r),
                 Some(Leaving::Variable(j)) => {
@@ -520,7 +528,7 @@ impl ActiveSetQp {
 
     /// The multiplier of the working set with the largest sign violation, if any beyond the
     /// tolerance. Requires the subproblem solution (`mu`) of the current iterate.
-    fn most_violated_multiplier(&self) -> Option<Leaving> {
+    fn most_violated_multiplier(&self, bland: bool) -> Option<Leaving> {
         let mut residual = [0.0; MAX_ROWS];
         let mut scale = 0.0f64;
         for (i, r) in residual.iter_mut().enumerate().take(self.m) {
@@ -543,6 +551,9 @@ impl ActiveSetQp {
             }
             scale = scale.max(d.abs());
             let violation = if side == Side::Lower { -d } else { d };
+            if bland && violation > DUAL_TOLERANCE * (1.0 + d.abs()) * 1e3 {
+                return Some(Leaving::Variable(j));
+            }
             if violation > worst {
                 worst = violation;
                 leaving = Some(Leaving::Variable(j));
@@ -559,6 +570,9 @@ impl ActiveSetQp {
             } else {
                 self.mu[r]
             };
+            if bland && violation > DUAL_TOLERANCE * (1.0 + self.mu[r].abs()) * 1e3 {
+                return Some(Leaving::Row(r));
+            }
             if violation > worst {
                 worst = violation;
                 leaving = Some(Leaving::Row(r));
