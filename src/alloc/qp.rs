@@ -93,8 +93,8 @@ impl SignPreservingQp {
 
     /// The QP, then dead-zone handling that keeps eq. 2.42: while some `0 < u_i < u_dead`, those
     /// thrusters are fixed off and the QP re-solved. `first` gets the first QP solution, `u` the
-    /// final assignment; returns the thrust cut from the dead zone (summed over the rounds), or
-    /// None if the solver failed. The first solve starts cold, so the result depends on the
+    /// final assignment; returns the thrust the dead-zone handling changed, `sum |first - u|`
+    /// (Table 2.6's corrected thrust), or None if the solver failed. The first solve starts cold, so the result depends on the
     /// inputs only.
     pub fn solve_clear_of_dead_zone(
         &mut self,
@@ -109,18 +109,16 @@ impl SignPreservingQp {
             return None;
         }
         u.copy_from_slice(first);
-        let mut corrected = 0.0;
         loop {
             let mut cut = false;
             for (ui, on) in u.iter().zip(self.on.iter_mut()) {
                 if *ui > 0.0 && *ui < u_dead {
                     *on = false;
-                    corrected += *ui;
                     cut = true;
                 }
             }
             if !cut {
-                return Some(corrected);
+                return Some(first.iter().zip(u.iter()).map(|(a, b)| (a - b).abs()).sum());
             }
             if !self.solve_on(t, u) {
                 return None;
