@@ -266,3 +266,47 @@ fn a_moved_matrix_is_used_by_the_next_solve() {
         assert!(same_objective(outcome.objective, reference));
     }
 }
+
+#[test]
+fn dead_zone_re_solves_warm_start_without_fallback_and_stay_optimal() {
+    // Small wrenches (uniform +-1, scenario 2) put most QP thrusts in the dead zone, so the
+    // allocator re-solves several times per wrench from the previous working set with fewer
+    // thrusters: every re-solve must succeed in the kernel, and the final assignment must be the
+    // QP optimum over the thrusters it uses (Clarabel on that support).
+    use nalgebra::DVector;
+    use tmf::alloc::qp::SignPreservingQp;
+    use tmf::alloc::AllocContext;
+    use tmf::TmfSettings;
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for (label, geometry) in [
+        ("ref24", Geometry::load("ref24").unwrap()),
+        ("ref24 rotated", rotated("ref24", 20.0, None)),
+    ] {
+        let ctx = AllocContext::new(&geometry, &TmfSettings::default());
+        let n = ctx.n();
+        let mut qp = SignPreservingQp::new(&ctx, 0.01);
+        for _ in 0..300 {
+            let t = DVector::from_vec(wrench(&mut rng, 6, 1.5));
+            let (mut first, mut u) = (vec![0.0; n], vec![0.0; n]);
+            let corrected = qp
+                .solve_clear_of_dead_zone(&t, &vec![true; n], ctx.u_dead, &mut first, &mut u)
+                .unwrap();
+            assert!(corrected >= 0.0);
+            assert!(
+                u.iter().all(|&v| v == 0.0 || v >= ctx.u_dead),
+                "{label}: {u:?}"
+            );
+            let support: Vec<f64> = u
+                .iter()
+                .map(|&v| if v > 0.0 { U_MAX } else { 0.0 })
+                .collect();
+            let reference = clarabel_objective(&ctx.b, &[1.0; 6], 0.01, t.as_slice(), &support);
+            let ours = qp.objective_of(&t, &u);
+            assert!(
+                same_objective(ours, reference),
+                "{label}: {ours} vs {reference}"
+            );
+        }
+        assert_eq!(qp.fallback_solves(), 0, "{label}");
+    }
+}

@@ -231,15 +231,20 @@ impl ActiveSetQp {
         if !outcome.warm {
             self.cold_start();
         }
-        let mut result = self.iterate(false);
+        let mut result = self.iterate(false).filter(|_| self.is_feasible());
+        if result.is_none() && outcome.warm {
+            outcome.warm = false;
+            self.cold_start();
+            result = self.iterate(false).filter(|_| self.is_feasible());
+        }
         if result.is_none() {
             // A degenerate cycle or a near-singular working set: once more from u = 0 with the
             // first violated multiplier leaving (Bland's rule) instead of the largest.
             self.cold_start();
-            result = self.iterate(true);
+            result = self.iterate(true).filter(|_| self.is_feasible());
         }
         match result {
-            Some(iterations) if self.is_feasible() => {
+            Some(iterations) => {
                 outcome.iterations = iterations;
                 outcome.status = QpStatus::Optimal;
                 u.copy_from_slice(&self.u);
@@ -356,9 +361,23 @@ impl ActiveSetQp {
             self.u[j] = self.x[f];
         }
         self.refresh_value();
+        // Inactive rows must hold; active ones hold by construction unless redundant (dependent
+        // on the others, which on new data need not be consistent).
         (0..self.m).all(|i| {
-            self.row_side[i] != Side::Free
-                || (self.value[i] >= self.row_lo[i] && self.value[i] <= self.row_hi[i])
+            let slack =
+                ROW_DIRECTION_TOLERANCE * (1.0 + self.row_lo[i].abs().max(self.row_hi[i].abs()));
+            let active = self.row_side[i] != Side::Free;
+            let lo = if active {
+                self.row_lo[i] - slack
+            } else {
+                self.row_lo[i]
+            };
+            let hi = if active {
+                self.row_hi[i] + slack
+            } else {
+                self.row_hi[i]
+            };
+            self.value[i] >= lo && self.value[i] <= hi
         })
     }
 
