@@ -140,6 +140,13 @@ pub struct DualSimplex {
     flips: Vec<usize>,
     /// `binv` is the inverse of the basis `head` of the matrix in `matrix`.
     factor_valid: bool,
+    /// `y` and `d` are what [`DualSimplex::compute_duals`] gives for the current `binv`, `head`
+    /// and costs (no pivot, refactorisation or cost change since): a warm solve whose basis is
+    /// still optimal then skips recomputing them.
+    duals_fresh: bool,
+    /// No pivot since the nonbasic variables were placed by their fresh reduced costs: the basis
+    /// is dual feasible by construction.
+    placed_by_fresh_duals: bool,
     pivots_since_refactor: usize,
     iterations: usize,
     tol_primal: f64,
@@ -215,6 +222,8 @@ impl DualSimplex {
             candidates: Vec::with_capacity(max_n + max_m),
             flips: Vec::with_capacity(max_n + max_m),
             factor_valid: false,
+            duals_fresh: false,
+            placed_by_fresh_duals: false,
             pivots_since_refactor: 0,
             iterations: 0,
             tol_primal: PRIMAL_TOLERANCE,
@@ -249,8 +258,12 @@ impl DualSimplex {
 
     /// Sets the working dimensions; reallocates only when they exceed the capacity.
     fn resize(&mut self, m: usize, n: usize) {
+        if (m, n) == (self.m, self.n) && self.state.len() == n + m {
+            return;
+        }
         if (m, n) != (self.m, self.n) {
             self.factor_valid = false;
+            self.duals_fresh = false;
         }
         self.m = m;
         self.n = n;
@@ -288,6 +301,7 @@ impl DualSimplex {
         }
         self.matrix_shape = None;
         self.factor_valid = false;
+        self.duals_fresh = false;
         if !all_finite(a) {
             return false;
         }
@@ -321,11 +335,17 @@ impl DualSimplex {
 
     fn mark_factored(&mut self) {
         self.factor_valid = true;
+        self.duals_fresh = false;
+        self.placed_by_fresh_duals = false;
         self.pivots_since_refactor = 0;
     }
 
     /// Takes over `basis` when it fits this problem; false otherwise.
     fn load_basis(&mut self, basis: &Basis) -> bool {
+        if self.factor_valid && basis.head == self.head && basis.state == self.state {
+            // The basis this solver ended on (a consistent one): nothing to check or copy.
+            return true;
+        }
         let total = self.n + self.m;
         if basis.head.len() != self.m || basis.state.len() != total {
             return false;
@@ -340,6 +360,7 @@ impl DualSimplex {
         }
         if basis.head != self.head {
             self.factor_valid = false;
+            self.duals_fresh = false;
             self.head.copy_from_slice(&basis.head);
         }
         self.state.copy_from_slice(&basis.state);
@@ -444,6 +465,7 @@ impl DualSimplex {
         {
             *d = if state == BASIC { 0.0 } else { cost - yi };
         }
+        self.duals_fresh = true;
     }
 
     /// Puts every nonbasic variable at the bound its reduced cost points to (dual feasibility;
@@ -484,6 +506,7 @@ impl DualSimplex {
         for (i, &p) in self.head[..m].iter().enumerate() {
             x[p] = dot(&binv[i * m..(i + 1) * m], residual);
         }
+        self.placed_by_fresh_duals = self.duals_fresh;
     }
 
     /// Fresh factorisation, duals, bound placement and basic values.
@@ -662,6 +685,9 @@ impl DualSimplex {
         if self.flips.is_empty() {
             return;
         }
+        // Flipped columns sit at the bound their reduced cost does not point to (until the dual
+        // step, if any, is taken).
+        self.placed_by_fresh_duals = false;
         let (m, n) = (self.rows::<M>(), self.n);
         let residual = &mut self.residual[..m];
         residual.fill(0.0);
@@ -774,6 +800,8 @@ impl DualSimplex {
             }
         }
         self.pivots_since_refactor += 1;
+        self.duals_fresh = false;
+        self.placed_by_fresh_duals = false;
         true
     }
 
@@ -790,7 +818,7 @@ impl DualSimplex {
             let Some((r, delta)) = self.choose_leaving::<M>(bland) else {
                 // Apparent optimum. The updated reduced costs may have drifted across a bound
                 // (Harris' tolerance): then refactorise, repair and go on.
-                if !self.has_dual_infeasibility() {
+                if self.placed_by_fresh_duals || !self.has_dual_infeasibility() {
                     return LpStatus::Optimal;
                 }
                 cleanups += 1;
@@ -831,11 +859,13 @@ impl DualSimplex {
         }
     }
 
+    /// Some nonbasic structural column sits at the wrong bound for its reduced cost (the
+    /// logicals are fixed and cannot be dual infeasible).
     fn has_dual_infeasibility(&self) -> bool {
-        let total = self.n + self.m;
+        let n = self.n;
         let tol = self.tol_dual;
-        let (lo, hi, d) = (&self.lo[..total], &self.hi[..total], &self.d[..total]);
-        self.state[..total].iter().enumerate().any(|(j, &state)| {
+        let (lo, hi, d) = (&self.lo[..n], &self.hi[..n], &self.d[..n]);
+        self.state[..n].iter().enumerate().any(|(j, &state)| {
             hi[j] > lo[j]
                 && match state {
                     AT_LOWER => d[j] < -tol,
@@ -845,12 +875,27 @@ impl DualSimplex {
         })
     }
 
-    /// Copies bounds and costs and sets the tolerances.
-    fn load_problem(&mut self, p: &LpProblem<'_>) {
+    /// Copies bounds and costs and sets the tolerances (after [`DualSimplex::resize`] to the
+    /// problem's dimensions). Returns (every value finite, some lower bound above its upper).
+    fn load_problem(&mut self, p: &LpProblem<'_>) -> (bool, bool) {
         let (m, n) = (self.m, self.n);
-        self.lo[..n].copy_from_slice(p.lo);
-        self.hi[..n].copy_from_slice(p.hi);
-        self.cost[..n].copy_from_slice(p.c);
+        let mut finite = all_finite(p.b) & all_finite(p.c);
+        let mut crossed = false;
+        for (((lo, hi), &l), &h) in self.lo[..n]
+            .iter_mut()
+            .zip(&mut self.hi[..n])
+            .zip(p.lo)
+            .zip(p.hi)
+        {
+            finite &= l.is_finite() & h.is_finite();
+            crossed |= l > h;
+            *lo = l;
+            *hi = h;
+        }
+        if !same_bits(&self.cost[..n], p.c) {
+            self.cost[..n].copy_from_slice(p.c);
+            self.duals_fresh = false;
+        }
         self.lo[n..n + m].fill(0.0);
         self.hi[n..n + m].fill(0.0);
         self.cost[n..n + m].fill(0.0);
@@ -858,6 +903,7 @@ impl DualSimplex {
         let c_scale = 1.0 + p.c.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
         self.tol_primal = PRIMAL_TOLERANCE * b_scale;
         self.tol_dual = DUAL_TOLERANCE * c_scale;
+        (finite, crossed)
     }
 
     /// Shared solve: validated input, basis loaded (or cold), then the dual simplex.
@@ -870,15 +916,18 @@ impl DualSimplex {
         self.has_duals = false;
         self.basis_usable = false;
         self.iterations = 0;
-        if !is_well_formed(p, x.len()) || !self.sync_matrix(p) {
-            return outcome;
-        }
-        if p.lo.iter().zip(p.hi).any(|(l, h)| l > h) {
-            outcome.status = LpStatus::Infeasible;
+        if !has_dimensions(p, x.len()) {
             return outcome;
         }
         self.resize(p.m(), p.n());
-        self.load_problem(p);
+        let (finite, crossed) = self.load_problem(p);
+        if !finite || !self.sync_matrix(p) {
+            return outcome;
+        }
+        if crossed {
+            outcome.status = LpStatus::Infeasible;
+            return outcome;
+        }
         if self.m == SPECIALISED_ROWS {
             self.solve_loaded::<SPECIALISED_ROWS>(p, start, x, outcome)
         } else {
@@ -900,7 +949,9 @@ impl DualSimplex {
         if !factored {
             self.set_logical_basis::<M>();
         }
-        self.compute_duals::<M>();
+        if !self.duals_fresh {
+            self.compute_duals::<M>();
+        }
         self.place_nonbasics_and_solve_basics::<M>(a, p.b);
         let limit = self
             .max_iterations
@@ -922,7 +973,9 @@ impl DualSimplex {
             outcome.status = LpStatus::Failed;
         }
         if outcome.status == LpStatus::Optimal {
-            self.compute_dual_vector::<M>();
+            if !self.duals_fresh {
+                self.compute_dual_vector::<M>();
+            }
             self.has_duals = true;
             outcome.objective = p.c.iter().zip(x.iter()).map(|(c, v)| c * v).sum();
         }
@@ -934,16 +987,16 @@ impl DualSimplex {
         let (m, n) = (self.rows::<M>(), self.n);
         let residual = &mut self.residual[..m];
         residual.copy_from_slice(&p.b[..m]);
-        for ((xj, column), ((&value, &lo), &hi)) in x
+        for (xj, ((&value, &lo), &hi)) in x
             .iter_mut()
-            .zip(p.a.as_slice().chunks_exact(m.max(1)))
             .zip(self.x[..n].iter().zip(&self.lo[..n]).zip(&self.hi[..n]))
         {
             *xj = value.clamp(lo, hi);
-            if *xj != 0.0 {
-                for (r, aij) in residual.iter_mut().zip(column) {
-                    *r -= aij * *xj;
-                }
+        }
+        // Zero entries of x subtract nothing (their terms are kept: no branch in the loop).
+        for (column, &xj) in p.a.as_slice().chunks_exact(m.max(1)).zip(x.iter()) {
+            for (r, aij) in residual.iter_mut().zip(column) {
+                *r -= aij * xj;
             }
         }
         let tolerance = 10.0 * self.tol_primal;
@@ -958,20 +1011,11 @@ impl DualSimplex {
     }
 }
 
-/// True when the dimensions agree and the vectors are finite (bounds included; the matrix is
-/// checked by [`DualSimplex::sync_matrix`] when it is new).
-fn is_well_formed(p: &LpProblem<'_>, x_len: usize) -> bool {
+/// True when the dimensions agree (finiteness is checked by [`DualSimplex::load_problem`] and,
+/// for a new matrix, [`DualSimplex::sync_matrix`]).
+fn has_dimensions(p: &LpProblem<'_>, x_len: usize) -> bool {
     let (m, n) = (p.m(), p.n());
-    let finite = all_finite;
-    p.b.len() == m
-        && p.c.len() == n
-        && p.lo.len() == n
-        && p.hi.len() == n
-        && x_len == n
-        && finite(p.b)
-        && finite(p.c)
-        && finite(p.lo)
-        && finite(p.hi)
+    p.b.len() == m && p.c.len() == n && p.lo.len() == n && p.hi.len() == n && x_len == n
 }
 
 impl LpSolver for DualSimplex {
