@@ -1401,6 +1401,79 @@ mod tests {
     }
 
     #[test]
+    fn a_repeated_warm_solve_needs_no_pivot_and_gives_the_same_vertex_and_duals() {
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        let mut solver = DualSimplex::new(6, 100);
+        for index in 0..40 {
+            let case = random_case(&mut rng, true);
+            let problem = case.problem();
+            let n = problem.n();
+            let (mut cold_x, mut warm_x) = (vec![0.0; n], vec![0.0; n]);
+            let cold = solver.solve(&problem, &mut cold_x);
+            let cold_duals = solver.duals().unwrap().to_vec();
+            let mut basis = Basis::default();
+            solver.solve_warm(&problem, &mut basis, &mut warm_x);
+            // Again from the basis just found: still optimal, x_B recomputed from B^-1 (equal to
+            // the updated values up to round-off), the duals of the same inverse.
+            let again = solver.solve_warm(&problem, &mut basis, &mut warm_x);
+            assert_eq!(again.status, LpStatus::Optimal, "case {index}");
+            assert_eq!(again.iterations, 0, "case {index}");
+            let scale = 1.0f64.max(cold.objective.abs());
+            assert!((again.objective - cold.objective).abs() <= 1e-9 * scale);
+            for (w, c) in warm_x.iter().zip(&cold_x) {
+                assert!(
+                    (w - c).abs() <= 1e-9 * (1.0 + c.abs()),
+                    "case {index}: {w} vs {c}"
+                );
+            }
+            assert_eq!(solver.duals().unwrap(), &cold_duals[..], "case {index}");
+            // A third time the kept duals are used: exactly the second solve's result.
+            let second_x = warm_x.clone();
+            let third = solver.solve_warm(&problem, &mut basis, &mut warm_x);
+            assert_eq!(third, again, "case {index}");
+            assert_eq!(warm_x, second_x, "case {index}");
+            assert_eq!(solver.duals().unwrap(), &cold_duals[..], "case {index}");
+        }
+    }
+
+    #[test]
+    fn a_matrix_changed_in_place_is_noticed_without_being_told() {
+        // As `a_changed_matrix_is_refactorised`, but without `matrix_changed`: the solver keeps a
+        // copy of the matrix and compares it on every solve.
+        let mut a = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 1.0, 0.0, 1.0, 1.0]);
+        let (c, lo, hi) = ([1.0, 1.0, 1.5], [0.0; 3], [10.0; 3]);
+        let b = [1.0, 1.0];
+        let mut solver = DualSimplex::new(2, 3);
+        let mut basis = Basis::default();
+        let mut x = [0.0; 3];
+        let out = solver.solve_warm(
+            &LpProblem {
+                a: &a,
+                b: &b,
+                c: &c,
+                lo: &lo,
+                hi: &hi,
+            },
+            &mut basis,
+            &mut x,
+        );
+        assert!((out.objective - 1.5).abs() < 1e-12, "{x:?}");
+        a[(0, 2)] = 2.0;
+        let problem = LpProblem {
+            a: &a,
+            b: &b,
+            c: &c,
+            lo: &lo,
+            hi: &hi,
+        };
+        let out = solver.solve_warm(&problem, &mut basis, &mut x);
+        assert_eq!(out.status, LpStatus::Optimal);
+        assert!((out.objective - 1.25).abs() < 1e-12, "{x:?}");
+        let cold = solver.solve(&problem, &mut x);
+        assert!((cold.objective - 1.25).abs() < 1e-12, "{x:?}");
+    }
+
+    #[test]
     fn a_changed_matrix_is_refactorised() {
         // Same storage, entries changed in place (an allocator after update_geometry).
         let mut a = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 1.0, 0.0, 1.0, 1.0]);
