@@ -125,6 +125,8 @@ pub struct DualSimplex {
     x: Vec<f64>,
     lo: Vec<f64>,
     hi: Vec<f64>,
+    /// `hi - lo` of the structural columns.
+    range: Vec<f64>,
     cost: Vec<f64>,
     /// Reduced costs `c_j - y^T a_j` (zero for basic variables).
     d: Vec<f64>,
@@ -212,6 +214,7 @@ impl DualSimplex {
             x: Vec::new(),
             lo: Vec::new(),
             hi: Vec::new(),
+            range: Vec::new(),
             cost: Vec::new(),
             d: Vec::new(),
             y: Vec::new(),
@@ -275,6 +278,7 @@ impl DualSimplex {
             &mut self.x,
             &mut self.lo,
             &mut self.hi,
+            &mut self.range,
             &mut self.cost,
             &mut self.d,
             &mut self.alpha_row,
@@ -580,13 +584,12 @@ impl DualSimplex {
         self.flips.clear();
         // Only structural columns: the logicals are fixed at 0 and never enter.
         let n = self.n;
-        let (states, lo, hi) = (&self.state[..n], &self.lo[..n], &self.hi[..n]);
+        let (states, ranges) = (&self.state[..n], &self.range[..n]);
         let (d, alpha_row) = (&self.d[..n], &self.alpha_row[..n]);
         let mut reach = 0.0;
         for j in 0..n {
             let state = states[j];
-            let range = hi[j] - lo[j];
-            if state == BASIC || range <= 0.0 {
+            if state == BASIC {
                 continue;
             }
             let alpha = s * alpha_row[j];
@@ -595,6 +598,10 @@ impl DualSimplex {
                 AT_UPPER if alpha > 0.0 => -d[j],
                 _ => continue,
             };
+            let range = ranges[j];
+            if range <= 0.0 {
+                continue;
+            }
             let magnitude = alpha.abs();
             reach += magnitude * range;
             if magnitude > PIVOT_TOLERANCE {
@@ -881,9 +888,10 @@ impl DualSimplex {
         let (m, n) = (self.m, self.n);
         let mut finite = all_finite(p.b) & all_finite(p.c);
         let mut crossed = false;
-        for (((lo, hi), &l), &h) in self.lo[..n]
+        for ((((lo, hi), range), &l), &h) in self.lo[..n]
             .iter_mut()
             .zip(&mut self.hi[..n])
+            .zip(&mut self.range[..n])
             .zip(p.lo)
             .zip(p.hi)
         {
@@ -891,6 +899,7 @@ impl DualSimplex {
             crossed |= l > h;
             *lo = l;
             *hi = h;
+            *range = h - l;
         }
         if !same_bits(&self.cost[..n], p.c) {
             self.cost[..n].copy_from_slice(p.c);
