@@ -194,7 +194,7 @@ impl MilpAllocator {
     }
 
     /// The interval wrench row `r` must hit: `[T_r, T_r]`, or MILP3's tolerated interval.
-    fn row_interval(&self, r: usize) -> (f64, f64) {
+    pub(super) fn row_interval(&self, r: usize) -> (f64, f64) {
         let lower = self.lp.b[r];
         match &self.row_tolerance {
             None => (lower, lower),

@@ -44,6 +44,9 @@
 //!   decides which optimum is returned), and a rounding of the root LP vertex that lifts every
 //!   dead-zone thrust and its antagonist by `u_dead` (the counter-thrust of eq. 2.36, which keeps
 //!   the wrench), polished by the LP with those pieces fixed, is the first incumbent;
+//! - before its LP, each node's pieces are propagated over the wrench rows ([`propagate`]):
+//!   pieces no thrust vector meeting the rows can use are removed, and a node whose rows cannot
+//!   be met at all is closed without an LP (it halves the node LPs on large wrenches);
 //! - the exact simplex duals `lambda` of each node give the Lagrangian bound
 //!   `L = lambda^T b + sum_i min_{p allowed} min_{u in p} (cost_p(u) - lambda^T B_i u)` (plus the
 //!   MILP3 slack terms), which removes every piece whose bound reaches the incumbent
@@ -75,6 +78,7 @@
 
 pub mod bounds;
 pub mod pieces;
+pub mod propagate;
 pub mod search;
 
 pub use pieces::{dead_zone_penalty, thrust_pieces, Piece};
@@ -117,6 +121,10 @@ pub struct SearchStats {
     pub max_stack: usize,
     /// Pieces removed by the Lagrangian (reduced-cost) test.
     pub eliminated: usize,
+    /// Pieces removed by the bound propagation over the rows.
+    pub propagated: usize,
+    /// Nodes the bound propagation proved infeasible (closed without an LP).
+    pub propagation_closed: usize,
     /// Node LPs the dual simplex failed on and a backup kernel solved.
     pub backup_solves: usize,
     /// The search stopped at `milp_node_limit`.
@@ -198,6 +206,7 @@ pub struct MilpAllocator {
     node_piece: Vec<u8>,
     heuristic_piece: Vec<u8>,
     lagrangian: Lagrangian,
+    domains: propagate::Domains,
     child_order: Vec<(f64, f64, u8, u8)>,
     incumbent: Incumbent,
     /// The previous solve's assignment re-solved for this wrench (a ceiling and a fallback).
@@ -260,6 +269,7 @@ impl MilpAllocator {
             .filter(|(_, piece)| piece.dead)
             .fold(0u8, |bits, (index, _)| bits | (1 << index));
         // Each level fixes at least one thruster and pushes at most P^2 children.
+        let domains = propagate::Domains::new(&ctx.b, &pieces);
         let stack_reserve = n * (p * p - 1) + 1;
         let capacity = stack_reserve + BEST_FIRST_NODES;
         Ok(MilpAllocator {
@@ -289,6 +299,7 @@ impl MilpAllocator {
             node_piece: vec![0; n],
             heuristic_piece: vec![0; n],
             lagrangian: Lagrangian::new(n, rows, p),
+            domains,
             child_order: Vec::with_capacity(p * p),
             incumbent: Incumbent {
                 u: vec![0.0; n],
@@ -436,6 +447,7 @@ impl Allocator for MilpAllocator {
             }
         }
         self.solver.matrix_changed();
+        self.domains.set_matrix(&geometry.b);
         self.qp.set_matrix(&geometry.b);
     }
 

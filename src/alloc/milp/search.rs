@@ -208,6 +208,13 @@ impl MilpAllocator {
                 self.stats.node_limit_reached = true;
                 return NodeEnd::OutOfBudget;
             }
+            if !self.propagate() {
+                self.stats.propagation_closed += 1;
+                return match is_root {
+                    true => NodeEnd::RootInfeasible,
+                    false => NodeEnd::Closed,
+                };
+            }
             self.stats.nodes += 1;
             let constant = self.set_node_columns();
             let (status, objective) = self.solve_node_lp();
@@ -289,7 +296,7 @@ impl MilpAllocator {
 
     /// Right-hand side of the wrench rows: `T` (eq. 2.20 with p = 0), or for MILP3 the lower end
     /// of each row's tolerated interval, the slack's upper bound being the interval's width.
-    fn set_wrench_rows(&mut self, t: &DVector<f64>) {
+    pub(super) fn set_wrench_rows(&mut self, t: &DVector<f64>) {
         let slack_start = self.n * self.lp.columns_per_thruster;
         for j in 0..self.lp.wrench_rows {
             let target = t[j];
@@ -515,7 +522,7 @@ impl MilpAllocator {
     }
 
     /// Index of the piece containing zero thrust (`off`, or MILP2's band).
-    fn off_piece(&self) -> u8 {
+    pub(super) fn off_piece(&self) -> u8 {
         self.pieces.iter().position(|p| p.lo <= 0.0).unwrap_or(0) as u8
     }
 
