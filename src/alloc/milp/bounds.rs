@@ -90,7 +90,8 @@ impl MilpAllocator {
     }
 
     /// Removes the pieces whose Lagrangian bound reaches the cut-off. Returns (changed, empty):
-    /// whether a mask shrank and whether some thruster has no piece left (node pruned).
+    /// whether a removal moved the LP optimum (some mask shrank under its LP thrust: the node is
+    /// solved again) and whether some thruster has no piece left (node pruned).
     pub(super) fn eliminate_pieces(&mut self) -> (bool, bool) {
         let cutoff = self.cutoff();
         let mut changed = false;
@@ -111,10 +112,24 @@ impl MilpAllocator {
             if kept != mask {
                 self.stats.eliminated += (mask ^ kept).count_ones() as usize;
                 self.node_masks[i] = kept;
-                changed = true;
+                changed |= !self.prices_alike(i, mask, kept);
             }
         }
         (changed, false)
+    }
+
+    /// True when the envelope of `kept` contains thruster `i`'s LP thrust and prices it as the
+    /// envelope of `mask` did: the LP point is then feasible for the restricted node at the same
+    /// cost, so it stays optimal and the node need not be solved again.
+    fn prices_alike(&self, i: usize, mask: u8, kept: u8) -> bool {
+        let u = self.lp_thrust(i);
+        let tol = super::SNAP_TOLERANCE * self.u_max;
+        let (old, new) = (
+            &self.envelopes[mask as usize],
+            &self.envelopes[kept as usize],
+        );
+        let end = new.start_u + new.segments.iter().map(|s| s.width).sum::<f64>();
+        u >= new.start_u - tol && u <= end + tol && (new.at(u) - old.at(u)).abs() <= tol
     }
 }
 
