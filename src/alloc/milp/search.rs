@@ -228,7 +228,7 @@ impl MilpAllocator {
                 }
             }
             let bound = objective + constant;
-            if is_root && std::env::var("MILP_TRACE").is_ok() {
+            if is_root && tracing() {
                 eprintln!("root bound {bound:.6}");
             }
             if bound >= self.cutoff() {
@@ -424,7 +424,7 @@ impl MilpAllocator {
             self.incumbent.u.copy_from_slice(&self.node_u);
             self.incumbent.piece.copy_from_slice(&self.node_piece);
             self.incumbent.cost = true_cost;
-            if std::env::var("MILP_TRACE").is_ok() {
+            if tracing() {
                 eprintln!(
                     "incumbent {true_cost:.6} at node {} lp {}",
                     self.stats.nodes, self.stats.lp_solves
@@ -582,4 +582,10 @@ impl MilpAllocator {
         }
         self.stats.max_stack = self.stats.max_stack.max(self.stack.len);
     }
+}
+
+/// `MILP_TRACE` set: the search prints its root bounds and incumbents to stderr (read once).
+fn tracing() -> bool {
+    static TRACE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *TRACE.get_or_init(|| std::env::var_os("MILP_TRACE").is_some())
 }
