@@ -7,7 +7,8 @@
 Several JSON files of one scenario are merged (e.g. fast methods and MILP rows run apart).
 
 A cell deviates when the difference exceeds all of
-- 3 standard errors of the difference: the tmf cell's standard error (std / sqrt(N), the
+- 3 standard errors of the difference (`--sigmas`; tests/static_comparison.rs uses 4.5 so that
+  noise alone over its ~2,000 compared cells sets off no failure): the tmf cell's standard error (std / sqrt(N), the
   delta-method error for the relative errors and for standard deviations) times
   sqrt(1 + N / N_thesis), i.e. the thesis' sample (6,000 in scenario 2, 160,000 in 3 and 4) is
   assumed to have the same spread;
@@ -73,7 +74,7 @@ def ours(cell, table, before):
     return value, se
 
 
-def compare(scenario, cells, before=False, exceptions=()):
+def compare(scenario, cells, before=False, exceptions=(), sigmas=3.0, rows=None):
     tables = json.load(open(ROOT_TABLES))
     n_thesis = tables["thesis_samples"][str(scenario)]
     listed = {}
@@ -91,7 +92,7 @@ def compare(scenario, cells, before=False, exceptions=()):
         for label, values in table["rows"].items():
             for column, theirs in enumerate(values):
                 cell = cells.get((label, column))
-                if cell is None:
+                if cell is None or (rows and label not in rows):
                     continue
                 value, se = ours(cell, table, before)
                 record = {"table": number, "label": label, "column": column,
@@ -104,7 +105,7 @@ def compare(scenario, cells, before=False, exceptions=()):
                     se_diff = se * math.sqrt(1 + n / n_thesis) if math.isfinite(se) else 0.0
                     diff = abs(value - theirs)
                     record["sigmas"] = diff / se_diff if se_diff > 0 else (math.inf if diff > 0 else 0.0)
-                    deviates = diff > 3 * se_diff and diff > 0.02 * abs(theirs) and diff > half_digit
+                    deviates = diff > sigmas * se_diff and diff > 0.02 * abs(theirs) and diff > half_digit
                     record["status"] = "deviates" if deviates else "agrees"
                 out.append(record)
     return out
@@ -131,10 +132,13 @@ def main():
     parser.add_argument("--before", action="store_true")
     parser.add_argument("--list", action="store_true", help="print every deviating cell")
     parser.add_argument("--json")
+    parser.add_argument("--sigmas", type=float, default=3.0,
+                        help="standard errors a deviation must exceed (the test uses 4.5)")
+    parser.add_argument("--rows", nargs="*", help="compare only these rows")
     args = parser.parse_args()
     exceptions = json.load(open(args.exceptions))["exceptions"] if args.exceptions else []
     cells = load_cells(args.results)
-    records = compare(args.scenario, cells, args.before, exceptions)
+    records = compare(args.scenario, cells, args.before, exceptions, args.sigmas, args.rows)
     n = next(iter(cells.values()))["samples"]
     print(f"scenario {args.scenario}, N = {n}, rows {sorted({k[0] for k in cells})}, "
           f"{'definitions before item 13' if args.before else 'current definitions'}: "

@@ -57,11 +57,19 @@ FAMILIES = [
      "(its force error ranges over 0.18-0.30 N within the optimal set on scenario 1). Which "
      "optimum a solver keeps is arbitrary.",
      "docs/milp2_band_ties.py, docs/milp3_zero_components.py --tie-range"),
+    ("noise-level", {2, 3, 4}, r".*", r".*",
+     "Between 3 and 4.5 standard errors with no pattern across columns or tables: about 2-3 "
+     "such cells per scenario are expected from sampling noise alone (0.27 % of ~800 cells at "
+     "3 standard errors); the test's 4.5-standard-error threshold does not flag them.",
+     "docs/static_comparison.md, 'The rule'"),
 ]
+NOISE_SIGMAS = 4.5
 
 
-def family_of(scenario, table, label):
+def family_of(scenario, table, label, sigmas):
     for fid, scenarios, tables, rows, reason, evidence in FAMILIES:
+        if fid == "noise-level" and sigmas >= NOISE_SIGMAS:
+            continue
         if scenario in scenarios and re.fullmatch(tables, table) and re.fullmatch(rows, label):
             return fid, reason, evidence
     return None
@@ -83,6 +91,8 @@ def main():
     small_rows = set()
     for path in args.small:
         records = json.load(open(path))
+        if not records:
+            continue
         scenario = scenario_of(records)
         for r in records:
             small_rows.add((scenario, r["label"]))
@@ -91,11 +101,13 @@ def main():
     unexplained = []
     for path in args.full + args.small:
         records = json.load(open(path))
+        if not records:
+            continue
         scenario = scenario_of(records)
         for r in records:
             if r["status"] != "deviates":
                 continue
-            match = family_of(scenario, r["table"], r["label"])
+            match = family_of(scenario, r["table"], r["label"], r["sigmas"])
             if match is None:
                 unexplained.append((scenario, r["table"], r["label"], r["column"], r["tmf"],
                                     r["thesis"]))

@@ -4,10 +4,10 @@
 //! reason; evidence in docs/static_comparison.md).
 //!
 //! The thesis' numbers come from `tests/data/thesis_tables.json` (transcribed by
-//! docs/thesis_tables_extract.py). A cell deviates when the difference exceeds 3 standard errors
-//! of the difference (tmf's standard error at this test's sample count times
+//! docs/thesis_tables_extract.py). A cell deviates when the difference exceeds `SIGMAS` standard
+//! errors of the difference (tmf's standard error at this test's sample count times
 //! `sqrt(1 + N / N_thesis)`), 2 % of the thesis' value and half a unit of its last printed digit
-//! (the rule of docs/static_compare.py). Each test fails if an unlisted cell deviates, or if a
+//! (the rule of docs/static_compare.py, whose documented runs use 3 standard errors). Each test fails if an unlisted cell deviates, or if a
 //! listed exception entry that is not marked `weak` has no deviating cell any more.
 //!
 //! Default runs: the fast rows (LP1-3, QP1-2, PI1-2, IPI) at `SAMPLES` wrenches over the full
@@ -26,6 +26,10 @@ use tmf::{Geometry, Method, TmfSettings};
 /// in the exceptions file (they are required to deviate only by the full runs).
 const SAMPLES: usize = 1000;
 const SEED: u64 = 1;
+/// Standard errors a deviation must exceed. The documented 20,000-sample comparison uses 3 per
+/// cell; over the ~2,000 cells compared here that alone would flag about 5 cells by chance
+/// (0.27 % each), so the test uses 4.5 (Bonferroni: about 1 in 70 runs has a chance flag).
+const SIGMAS: f64 = 4.5;
 const FAST_ROWS: [&str; 8] = ["LP1", "LP2", "LP3", "QP1", "QP2", "PI1", "PI2", "IPI"];
 const MILP_ROWS: [&str; 3] = ["MILP1", "MILP2", "MILP3"];
 
@@ -139,7 +143,9 @@ fn compare(scenario: u32, cells: &[CellResult]) -> Vec<Check> {
                 } else {
                     f64::INFINITY
                 },
-                deviates: diff > 3.0 * se_diff && diff > 0.02 * thesis.abs() && diff > half_digit,
+                deviates: diff > SIGMAS * se_diff
+                    && diff > 0.02 * thesis.abs()
+                    && diff > half_digit,
             });
         }
     }
