@@ -12,6 +12,12 @@
 //!
 //! Each wrench is one independent control interval: the modulator starts from its initial state
 //! for every sample, as in the thesis' per-interval comparison.
+//!
+//! Every measure is averaged over all samples, the mean thrust of actuated thrusters too (0 for
+//! a sample in which nothing fires, as the thesis' Tables B.15, B.29 and B.43 count it). Each
+//! cell carries standard errors (of the means, of the standard deviations and of the relative
+//! errors) so that docs/static_compare.py and tests/static_comparison.rs can compare it with the
+//! thesis' tables cell by cell.
 
 use crate::alloc::{self, AllocContext, Allocation, Method};
 use crate::analysis::report::fixed;
