@@ -46,9 +46,18 @@ def main():
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--permutations", type=int, default=4)
     parser.add_argument("--json")
+    parser.add_argument("--icosahedron", type=int, default=0,
+                        help="scenarios 3/4: use the vertices of the k-fold subdivided icosahedron "
+                             "(the thesis' sampling) instead of uniform random directions")
     args = parser.parse_args()
     rng = np.random.default_rng(args.seed)
-    wrenches = sample(args.scenario, args.samples, rng)
+    if args.icosahedron:
+        from relative_error_tail import icosahedron_vertices
+        v = 10 * icosahedron_vertices(args.icosahedron)
+        zeros = np.zeros_like(v)
+        wrenches = list(np.hstack([v, zeros] if args.scenario == 3 else [zeros, v]))
+    else:
+        wrenches = sample(args.scenario, args.samples, rng)
     identity = np.arange(24)
     choices = [("highs-ds, thesis order", identity, "highs-ds"),
                ("highs-ipm + crossover", identity, "highs-ipm"),
@@ -62,7 +71,8 @@ def main():
              ("LP1 actuated", f"B.{first + 11}", "LP1")]
     solutions = {name: [lp1(t, order, method) for t in wrenches] for name, order, method in choices}
     out = []
-    print(f"scenario {args.scenario}, {len(wrenches)} wrenches, seed {args.seed}; "
+    how = f"icosahedron k = {args.icosahedron}" if args.icosahedron else f"seed {args.seed}"
+    print(f"scenario {args.scenario}, {len(wrenches)} wrenches, {how}; "
           "cells after the dead-zone cut; thesis at f_pwm = 33.3 kHz\n")
     print("| f_ctrl [Hz] | cell | " + " | ".join(name for name, _, _ in choices) +
           " | spread (min-max) | 3 SE | thesis |")
