@@ -152,8 +152,11 @@ fn compare(scenario: u32, cells: &[CellResult]) -> Vec<Check> {
     checks
 }
 
-/// Listed exceptions of a scenario: (table, row, column) -> entry id, and the entries.
-fn exceptions(scenario: u32) -> (BTreeMap<(String, String, usize), String>, Vec<Value>) {
+/// A cell of the thesis' tables: (table number, row label, column 0-7).
+type CellKey = (String, String, usize);
+
+/// Listed exceptions of a scenario: cell -> entry id, and the entries.
+fn exceptions(scenario: u32) -> (BTreeMap<CellKey, String>, Vec<Value>) {
     let all = load("tests/data/thesis_exceptions.json");
     let entries: Vec<Value> = all["exceptions"]
         .as_array()
