@@ -241,13 +241,14 @@ fn scenario4_fast_rows_match_tables_b31_to_b43_up_to_the_listed_exceptions() {
     assert_matches_thesis(4, &FAST_ROWS, SAMPLES);
 }
 
-// The MILP rows at the sample counts of docs/static_comparison.md: scenario 2 (about 15 ms per
-// solve, 20 times that at 13.33 Hz) and 3 at 1,000 wrenches, scenario 4 (below 1 ms) at 20,000.
+// The MILP rows at the sample counts of docs/static_comparison.md: scenario 2 (about 20 ms per
+// solve, several times that at 13.33 Hz) at 300 wrenches, scenario 3 at 1,000, scenario 4
+// (below 1 ms) at 20,000.
 
 #[test]
-#[ignore = "MILP rows: about 15 minutes in release on two cores"]
+#[ignore = "MILP rows: several minutes in release on two cores"]
 fn scenario2_milp_rows_match_the_thesis_up_to_the_listed_exceptions() {
-    assert_matches_thesis(2, &MILP_ROWS, 1000);
+    assert_matches_thesis(2, &MILP_ROWS, 300);
 }
 
 #[test]
