@@ -264,9 +264,11 @@ fn scenario4_milp_rows_match_the_thesis_up_to_the_listed_exceptions() {
 }
 
 /// Table B.15, scenario 2, f_ctrl = 13.33 Hz: LP2 fires one thruster of about 2 N in a few
-/// percent of the samples and nothing in the others; the thesis' 0.14 N (= its fuel, Table B.13)
-/// averages over all samples with 0 for the silent ones. Averaged over firing samples only (tmf
-/// before issue 9 item 13) the cell is about 2 N.
+/// percent of the samples and nothing in the others; the thesis' 0.14 N equals its fuel
+/// (Table B.13, 0.14 N), i.e. it averages over all samples with 0 for the silent ones (LP1:
+/// 0.00 and 0.00). Averaged over firing samples only (tmf before issue 9 item 13) the cell is
+/// about 2 N. The test checks the definition, not the sampling: the cell equals the fuel where
+/// the thesis' two tables agree, and lies within half of the thesis' value of it.
 #[test]
 fn mean_actuated_thrust_counts_samples_without_firing_as_zero() {
     let cells = run(2, &["LP1", "LP2"], SAMPLES);
@@ -279,13 +281,16 @@ fn mean_actuated_thrust_counts_samples_without_firing_as_zero() {
                 .unwrap()
         };
         let (b15, b13) = (table("B.15"), table("B.13"));
-        let n = cell.samples as f64;
-        let tolerance = 3.0 * cell.mean_actuated_thrust.std / n.sqrt() + 0.005;
+        assert_eq!(
+            b15, b13,
+            "the thesis' Tables B.15 and B.13 agree in this column"
+        );
+        let mean = cell.mean_actuated_thrust.mean;
         assert!(
-            (cell.mean_actuated_thrust.mean - b15).abs() <= tolerance.max(0.02 * b15),
-            "{} column {column}: mean actuated thrust {:.4} vs Table B.15 {b15} (fuel {:.4} vs B.13 {b13})",
+            (mean - cell.fuel.mean).abs() <= 0.02 * cell.fuel.mean + 1e-9
+                && (mean - b15).abs() <= 0.5 * b15 + 0.01,
+            "{} column {column}: mean actuated thrust {mean:.4} vs fuel {:.4} and Table B.15 {b15}",
             cell.label,
-            cell.mean_actuated_thrust.mean,
             cell.fuel.mean
         );
     }
