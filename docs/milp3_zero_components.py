@@ -110,11 +110,13 @@ def main():
     settings = ref.MilpSettings(f_ctrl=f_ctrl, f_pwm=500 / 0.015)
     thesis = json.load(open(ROOT / "tests" / "data" / "thesis_tables.json"))["tables"]
     if args.scenario == 1:
-        tables = [("force error", "2.1"), ("torque error", "B.1"), ("fuel", "2.9")]
+        tables = [("force error", "2.1"), ("torque error", "B.1"), ("fuel", "2.9"),
+                  ("overactuated force", "2.7"), ("overactuated torque", "2.8")]
     else:
         first = {2: 3, 3: 17, 4: 31}[args.scenario]
         tables = [("force error", f"B.{first}"), ("torque error", f"B.{first + 2}"),
-                  ("fuel", f"B.{first + 10}")]
+                  ("fuel", f"B.{first + 10}"), ("overactuated force", f"B.{first + 8}"),
+                  ("overactuated torque", f"B.{first + 9}")]
     print(f"scenario {args.scenario}, {len(wrenches)} wrenches, f_ctrl = {f_ctrl:.2f} Hz, "
           "MILP3 after assignment; mean (standard error)\n")
     print("| reading of eq. 2.19 | MIP gap | " + " | ".join(f"{n} ({t})" for n, t in tables)
@@ -135,8 +137,12 @@ def main():
             values = []
             for t in wrenches:
                 u = solve(b, t, settings, reading, gap)
-                e = np.abs(t - b @ u)
-                values.append([e[:3].sum(), e[3:].sum(), u.sum()])
+                applied = b @ u
+                e = np.abs(t - applied)
+                flipped = t * applied < 0
+                over = np.where(flipped, np.abs(applied),
+                                np.maximum(np.abs(applied) - np.abs(t), 0.0))
+                values.append([e[:3].sum(), e[3:].sum(), u.sum(), over[:3].sum(), over[3:].sum()])
             values = np.array(values)
             mean, se = values.mean(axis=0), values.std(axis=0, ddof=1) / np.sqrt(len(values))
             cells = " | ".join(f"{m:.3f} ({s:.3f})" for m, s in zip(mean, se))

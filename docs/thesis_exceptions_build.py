@@ -27,13 +27,15 @@ FAMILIES = [
      "give its Inf entries). For PI2 on scenario 4 at 3.33 Hz the icosahedron gives 4.95 % and "
      "2,000,000 uniform directions 5.15 % (standard errors 0.03 and 0.01).",
      "docs/relative_error_tail.py"),
-    ("milp3-zero-components", {3, 4}, r"B\.(19|20|26|31|32|39)", r"MILP3",
-     "MILP3's tolerance of eq. 2.19 is read as 'up to 0.1 less in magnitude' (section 2.5.1), "
-     "so a component commanded exactly 0 must stay 0 (tmf, and the HiGHS reference of "
-     "tests/python/milp_reference.py). The thesis' 0.22 N of force error on pure torques needs "
-     "a band open on both sides of 0: HiGHS on the thesis' own formulation gives 0.000 N with "
-     "tmf's reading and about 0.2 N with +-0.1 on zero-commanded components.",
-     "docs/milp3_zero_components.py --scenario 4"),
+    ("milp3-tolerance-reading", {2, 3, 4}, r"B\.(11|12|19|20|26|31|32|39)", r"MILP3",
+     "MILP3's tolerance of eq. 2.19 is read as 'up to 0.1 less in magnitude' (section 2.5.1): "
+     "tmf (and the HiGHS reference of tests/python/milp_reference.py) keeps the band between 0 "
+     "and T_j, so a component commanded 0 stays 0 and no component changes sign. The thesis' "
+     "numbers need a band that reaches past 0: HiGHS on the thesis' own formulation gives, for "
+     "pure torques, 0.000 N of force error with tmf's reading and 0.213 N with +-0.1 on "
+     "zero-commanded components (thesis 0.221 N), and in scenario 2 an overactuated torque of "
+     "0.000 with tmf's reading and 0.011 N m with the band [T - 0.1, T] uncapped (thesis 0.012).",
+     "docs/milp3_zero_components.py --scenario 4; --scenario 2 --column 0"),
     ("qp-optimal-face", {2, 3, 4}, r".*", r"QP[12]",
      "The QP of eq. 2.41 has an optimal face, not a point, on ref24 (24 thrusters, rank 6): which "
      "point an interior-point solver returns decides which thrusts fall below u_dead and are "
