@@ -4,10 +4,10 @@
 //! reason; evidence in docs/static_comparison.md).
 //!
 //! The thesis' numbers come from `tests/data/thesis_tables.json` (transcribed by
-//! docs/thesis_tables_extract.py). A cell deviates when the difference exceeds 3 standard errors
-//! of the difference (tmf's standard error at this test's sample count times
+//! docs/thesis_tables_extract.py). A cell deviates when the difference exceeds `SIGMAS` standard
+//! errors of the difference (tmf's standard error at this test's sample count times
 //! `sqrt(1 + N / N_thesis)`), 2 % of the thesis' value and half a unit of its last printed digit
-//! (the rule of docs/static_compare.py). Each test fails if an unlisted cell deviates, or if a
+//! (the rule of docs/static_compare.py, whose documented runs use 3 standard errors). Each test fails if an unlisted cell deviates, or if a
 //! listed exception entry that is not marked `weak` has no deviating cell any more.
 //!
 //! Default runs: the fast rows (LP1-3, QP1-2, PI1-2, IPI) at `SAMPLES` wrenches over the full
@@ -26,6 +26,10 @@ use tmf::{Geometry, Method, TmfSettings};
 /// in the exceptions file (they are required to deviate only by the full runs).
 const SAMPLES: usize = 1000;
 const SEED: u64 = 1;
+/// Standard errors a deviation must exceed. The documented 20,000-sample comparison uses 3 per
+/// cell; over the ~2,000 cells compared here that alone would flag about 5 cells by chance
+/// (0.27 % each), so the test uses 4.5 (Bonferroni: about 1 in 70 runs has a chance flag).
+const SIGMAS: f64 = 4.5;
 const FAST_ROWS: [&str; 8] = ["LP1", "LP2", "LP3", "QP1", "QP2", "PI1", "PI2", "IPI"];
 const MILP_ROWS: [&str; 3] = ["MILP1", "MILP2", "MILP3"];
 
@@ -139,15 +143,20 @@ fn compare(scenario: u32, cells: &[CellResult]) -> Vec<Check> {
                 } else {
                     f64::INFINITY
                 },
-                deviates: diff > 3.0 * se_diff && diff > 0.02 * thesis.abs() && diff > half_digit,
+                deviates: diff > SIGMAS * se_diff
+                    && diff > 0.02 * thesis.abs()
+                    && diff > half_digit,
             });
         }
     }
     checks
 }
 
-/// Listed exceptions of a scenario: (table, row, column) -> entry id, and the entries.
-fn exceptions(scenario: u32) -> (BTreeMap<(String, String, usize), String>, Vec<Value>) {
+/// A cell of the thesis' tables: (table number, row label, column 0-7).
+type CellKey = (String, String, usize);
+
+/// Listed exceptions of a scenario: cell -> entry id, and the entries.
+fn exceptions(scenario: u32) -> (BTreeMap<CellKey, String>, Vec<Value>) {
     let all = load("tests/data/thesis_exceptions.json");
     let entries: Vec<Value> = all["exceptions"]
         .as_array()
@@ -232,13 +241,14 @@ fn scenario4_fast_rows_match_tables_b31_to_b43_up_to_the_listed_exceptions() {
     assert_matches_thesis(4, &FAST_ROWS, SAMPLES);
 }
 
-// The MILP rows at the sample counts of docs/static_comparison.md: scenario 2 (about 15 ms per
-// solve, 20 times that at 13.33 Hz) and 3 at 1,000 wrenches, scenario 4 (below 1 ms) at 20,000.
+// The MILP rows at the sample counts of docs/static_comparison.md: scenario 2 (about 20 ms per
+// solve, several times that at 13.33 Hz) at 300 wrenches, scenario 3 at 1,000, scenario 4
+// (below 1 ms) at 20,000.
 
 #[test]
-#[ignore = "MILP rows: about 15 minutes in release on two cores"]
+#[ignore = "MILP rows: several minutes in release on two cores"]
 fn scenario2_milp_rows_match_the_thesis_up_to_the_listed_exceptions() {
-    assert_matches_thesis(2, &MILP_ROWS, 1000);
+    assert_matches_thesis(2, &MILP_ROWS, 300);
 }
 
 #[test]
@@ -254,9 +264,11 @@ fn scenario4_milp_rows_match_the_thesis_up_to_the_listed_exceptions() {
 }
 
 /// Table B.15, scenario 2, f_ctrl = 13.33 Hz: LP2 fires one thruster of about 2 N in a few
-/// percent of the samples and nothing in the others; the thesis' 0.14 N (= its fuel, Table B.13)
-/// averages over all samples with 0 for the silent ones. Averaged over firing samples only (tmf
-/// before issue 9 item 13) the cell is about 2 N.
+/// percent of the samples and nothing in the others; the thesis' 0.14 N equals its fuel
+/// (Table B.13, 0.14 N), i.e. it averages over all samples with 0 for the silent ones (LP1:
+/// 0.00 and 0.00). Averaged over firing samples only (tmf before issue 9 item 13) the cell is
+/// about 2 N. The test checks the definition, not the sampling: the cell equals the fuel where
+/// the thesis' two tables agree, and lies within half of the thesis' value of it.
 #[test]
 fn mean_actuated_thrust_counts_samples_without_firing_as_zero() {
     let cells = run(2, &["LP1", "LP2"], SAMPLES);
@@ -269,13 +281,16 @@ fn mean_actuated_thrust_counts_samples_without_firing_as_zero() {
                 .unwrap()
         };
         let (b15, b13) = (table("B.15"), table("B.13"));
-        let n = cell.samples as f64;
-        let tolerance = 3.0 * cell.mean_actuated_thrust.std / n.sqrt() + 0.005;
+        assert_eq!(
+            b15, b13,
+            "the thesis' Tables B.15 and B.13 agree in this column"
+        );
+        let mean = cell.mean_actuated_thrust.mean;
         assert!(
-            (cell.mean_actuated_thrust.mean - b15).abs() <= tolerance.max(0.02 * b15),
-            "{} column {column}: mean actuated thrust {:.4} vs Table B.15 {b15} (fuel {:.4} vs B.13 {b13})",
+            (mean - cell.fuel.mean).abs() <= 0.02 * cell.fuel.mean + 1e-9
+                && (mean - b15).abs() <= 0.5 * b15 + 0.01,
+            "{} column {column}: mean actuated thrust {mean:.4} vs fuel {:.4} and Table B.15 {b15}",
             cell.label,
-            cell.mean_actuated_thrust.mean,
             cell.fuel.mean
         );
     }

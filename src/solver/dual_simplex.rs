@@ -125,6 +125,8 @@ pub struct DualSimplex {
     x: Vec<f64>,
     lo: Vec<f64>,
     hi: Vec<f64>,
+    /// `hi - lo` of the structural columns.
+    range: Vec<f64>,
     cost: Vec<f64>,
     /// Reduced costs `c_j - y^T a_j` (zero for basic variables).
     d: Vec<f64>,
@@ -140,6 +142,13 @@ pub struct DualSimplex {
     flips: Vec<usize>,
     /// `binv` is the inverse of the basis `head` of the matrix in `matrix`.
     factor_valid: bool,
+    /// `y` and `d` are what [`DualSimplex::compute_duals`] gives for the current `binv`, `head`
+    /// and costs (no pivot, refactorisation or cost change since): a warm solve whose basis is
+    /// still optimal then skips recomputing them.
+    duals_fresh: bool,
+    /// No pivot since the nonbasic variables were placed by their fresh reduced costs: the basis
+    /// is dual feasible by construction.
+    placed_by_fresh_duals: bool,
     pivots_since_refactor: usize,
     iterations: usize,
     tol_primal: f64,
@@ -205,6 +214,7 @@ impl DualSimplex {
             x: Vec::new(),
             lo: Vec::new(),
             hi: Vec::new(),
+            range: Vec::new(),
             cost: Vec::new(),
             d: Vec::new(),
             y: Vec::new(),
@@ -215,6 +225,8 @@ impl DualSimplex {
             candidates: Vec::with_capacity(max_n + max_m),
             flips: Vec::with_capacity(max_n + max_m),
             factor_valid: false,
+            duals_fresh: false,
+            placed_by_fresh_duals: false,
             pivots_since_refactor: 0,
             iterations: 0,
             tol_primal: PRIMAL_TOLERANCE,
@@ -249,8 +261,12 @@ impl DualSimplex {
 
     /// Sets the working dimensions; reallocates only when they exceed the capacity.
     fn resize(&mut self, m: usize, n: usize) {
+        if (m, n) == (self.m, self.n) && self.state.len() == n + m {
+            return;
+        }
         if (m, n) != (self.m, self.n) {
             self.factor_valid = false;
+            self.duals_fresh = false;
         }
         self.m = m;
         self.n = n;
@@ -262,6 +278,7 @@ impl DualSimplex {
             &mut self.x,
             &mut self.lo,
             &mut self.hi,
+            &mut self.range,
             &mut self.cost,
             &mut self.d,
             &mut self.alpha_row,
@@ -288,6 +305,7 @@ impl DualSimplex {
         }
         self.matrix_shape = None;
         self.factor_valid = false;
+        self.duals_fresh = false;
         if !all_finite(a) {
             return false;
         }
@@ -321,11 +339,17 @@ impl DualSimplex {
 
     fn mark_factored(&mut self) {
         self.factor_valid = true;
+        self.duals_fresh = false;
+        self.placed_by_fresh_duals = false;
         self.pivots_since_refactor = 0;
     }
 
     /// Takes over `basis` when it fits this problem; false otherwise.
     fn load_basis(&mut self, basis: &Basis) -> bool {
+        if self.factor_valid && basis.head == self.head && basis.state == self.state {
+            // The basis this solver ended on (a consistent one): nothing to check or copy.
+            return true;
+        }
         let total = self.n + self.m;
         if basis.head.len() != self.m || basis.state.len() != total {
             return false;
@@ -340,6 +364,7 @@ impl DualSimplex {
         }
         if basis.head != self.head {
             self.factor_valid = false;
+            self.duals_fresh = false;
             self.head.copy_from_slice(&basis.head);
         }
         self.state.copy_from_slice(&basis.state);
@@ -444,6 +469,7 @@ impl DualSimplex {
         {
             *d = if state == BASIC { 0.0 } else { cost - yi };
         }
+        self.duals_fresh = true;
     }
 
     /// Puts every nonbasic variable at the bound its reduced cost points to (dual feasibility;
@@ -484,6 +510,7 @@ impl DualSimplex {
         for (i, &p) in self.head[..m].iter().enumerate() {
             x[p] = dot(&binv[i * m..(i + 1) * m], residual);
         }
+        self.placed_by_fresh_duals = self.duals_fresh;
     }
 
     /// Fresh factorisation, duals, bound placement and basic values.
@@ -557,13 +584,12 @@ impl DualSimplex {
         self.flips.clear();
         // Only structural columns: the logicals are fixed at 0 and never enter.
         let n = self.n;
-        let (states, lo, hi) = (&self.state[..n], &self.lo[..n], &self.hi[..n]);
+        let (states, ranges) = (&self.state[..n], &self.range[..n]);
         let (d, alpha_row) = (&self.d[..n], &self.alpha_row[..n]);
         let mut reach = 0.0;
         for j in 0..n {
             let state = states[j];
-            let range = hi[j] - lo[j];
-            if state == BASIC || range <= 0.0 {
+            if state == BASIC {
                 continue;
             }
             let alpha = s * alpha_row[j];
@@ -572,6 +598,10 @@ impl DualSimplex {
                 AT_UPPER if alpha > 0.0 => -d[j],
                 _ => continue,
             };
+            let range = ranges[j];
+            if range <= 0.0 {
+                continue;
+            }
             let magnitude = alpha.abs();
             reach += magnitude * range;
             if magnitude > PIVOT_TOLERANCE {
@@ -662,6 +692,9 @@ impl DualSimplex {
         if self.flips.is_empty() {
             return;
         }
+        // Flipped columns sit at the bound their reduced cost does not point to (until the dual
+        // step, if any, is taken).
+        self.placed_by_fresh_duals = false;
         let (m, n) = (self.rows::<M>(), self.n);
         let residual = &mut self.residual[..m];
         residual.fill(0.0);
@@ -774,6 +807,8 @@ impl DualSimplex {
             }
         }
         self.pivots_since_refactor += 1;
+        self.duals_fresh = false;
+        self.placed_by_fresh_duals = false;
         true
     }
 
@@ -790,7 +825,7 @@ impl DualSimplex {
             let Some((r, delta)) = self.choose_leaving::<M>(bland) else {
                 // Apparent optimum. The updated reduced costs may have drifted across a bound
                 // (Harris' tolerance): then refactorise, repair and go on.
-                if !self.has_dual_infeasibility() {
+                if self.placed_by_fresh_duals || !self.has_dual_infeasibility() {
                     return LpStatus::Optimal;
                 }
                 cleanups += 1;
@@ -831,11 +866,13 @@ impl DualSimplex {
         }
     }
 
+    /// Some nonbasic structural column sits at the wrong bound for its reduced cost (the
+    /// logicals are fixed and cannot be dual infeasible).
     fn has_dual_infeasibility(&self) -> bool {
-        let total = self.n + self.m;
+        let n = self.n;
         let tol = self.tol_dual;
-        let (lo, hi, d) = (&self.lo[..total], &self.hi[..total], &self.d[..total]);
-        self.state[..total].iter().enumerate().any(|(j, &state)| {
+        let (lo, hi, d) = (&self.lo[..n], &self.hi[..n], &self.d[..n]);
+        self.state[..n].iter().enumerate().any(|(j, &state)| {
             hi[j] > lo[j]
                 && match state {
                     AT_LOWER => d[j] < -tol,
@@ -845,12 +882,29 @@ impl DualSimplex {
         })
     }
 
-    /// Copies bounds and costs and sets the tolerances.
-    fn load_problem(&mut self, p: &LpProblem<'_>) {
+    /// Copies bounds and costs and sets the tolerances (after [`DualSimplex::resize`] to the
+    /// problem's dimensions). Returns (every value finite, some lower bound above its upper).
+    fn load_problem(&mut self, p: &LpProblem<'_>) -> (bool, bool) {
         let (m, n) = (self.m, self.n);
-        self.lo[..n].copy_from_slice(p.lo);
-        self.hi[..n].copy_from_slice(p.hi);
-        self.cost[..n].copy_from_slice(p.c);
+        let mut finite = all_finite(p.b) & all_finite(p.c);
+        let mut crossed = false;
+        for ((((lo, hi), range), &l), &h) in self.lo[..n]
+            .iter_mut()
+            .zip(&mut self.hi[..n])
+            .zip(&mut self.range[..n])
+            .zip(p.lo)
+            .zip(p.hi)
+        {
+            finite &= l.is_finite() & h.is_finite();
+            crossed |= l > h;
+            *lo = l;
+            *hi = h;
+            *range = h - l;
+        }
+        if !same_bits(&self.cost[..n], p.c) {
+            self.cost[..n].copy_from_slice(p.c);
+            self.duals_fresh = false;
+        }
         self.lo[n..n + m].fill(0.0);
         self.hi[n..n + m].fill(0.0);
         self.cost[n..n + m].fill(0.0);
@@ -858,6 +912,7 @@ impl DualSimplex {
         let c_scale = 1.0 + p.c.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
         self.tol_primal = PRIMAL_TOLERANCE * b_scale;
         self.tol_dual = DUAL_TOLERANCE * c_scale;
+        (finite, crossed)
     }
 
     /// Shared solve: validated input, basis loaded (or cold), then the dual simplex.
@@ -870,15 +925,18 @@ impl DualSimplex {
         self.has_duals = false;
         self.basis_usable = false;
         self.iterations = 0;
-        if !is_well_formed(p, x.len()) || !self.sync_matrix(p) {
-            return outcome;
-        }
-        if p.lo.iter().zip(p.hi).any(|(l, h)| l > h) {
-            outcome.status = LpStatus::Infeasible;
+        if !has_dimensions(p, x.len()) {
             return outcome;
         }
         self.resize(p.m(), p.n());
-        self.load_problem(p);
+        let (finite, crossed) = self.load_problem(p);
+        if !finite || !self.sync_matrix(p) {
+            return outcome;
+        }
+        if crossed {
+            outcome.status = LpStatus::Infeasible;
+            return outcome;
+        }
         if self.m == SPECIALISED_ROWS {
             self.solve_loaded::<SPECIALISED_ROWS>(p, start, x, outcome)
         } else {
@@ -900,7 +958,9 @@ impl DualSimplex {
         if !factored {
             self.set_logical_basis::<M>();
         }
-        self.compute_duals::<M>();
+        if !self.duals_fresh {
+            self.compute_duals::<M>();
+        }
         self.place_nonbasics_and_solve_basics::<M>(a, p.b);
         let limit = self
             .max_iterations
@@ -922,7 +982,9 @@ impl DualSimplex {
             outcome.status = LpStatus::Failed;
         }
         if outcome.status == LpStatus::Optimal {
-            self.compute_dual_vector::<M>();
+            if !self.duals_fresh {
+                self.compute_dual_vector::<M>();
+            }
             self.has_duals = true;
             outcome.objective = p.c.iter().zip(x.iter()).map(|(c, v)| c * v).sum();
         }
@@ -934,16 +996,16 @@ impl DualSimplex {
         let (m, n) = (self.rows::<M>(), self.n);
         let residual = &mut self.residual[..m];
         residual.copy_from_slice(&p.b[..m]);
-        for ((xj, column), ((&value, &lo), &hi)) in x
+        for (xj, ((&value, &lo), &hi)) in x
             .iter_mut()
-            .zip(p.a.as_slice().chunks_exact(m.max(1)))
             .zip(self.x[..n].iter().zip(&self.lo[..n]).zip(&self.hi[..n]))
         {
             *xj = value.clamp(lo, hi);
-            if *xj != 0.0 {
-                for (r, aij) in residual.iter_mut().zip(column) {
-                    *r -= aij * *xj;
-                }
+        }
+        // Zero entries of x subtract nothing (their terms are kept: no branch in the loop).
+        for (column, &xj) in p.a.as_slice().chunks_exact(m.max(1)).zip(x.iter()) {
+            for (r, aij) in residual.iter_mut().zip(column) {
+                *r -= aij * xj;
             }
         }
         let tolerance = 10.0 * self.tol_primal;
@@ -958,20 +1020,11 @@ impl DualSimplex {
     }
 }
 
-/// True when the dimensions agree and the vectors are finite (bounds included; the matrix is
-/// checked by [`DualSimplex::sync_matrix`] when it is new).
-fn is_well_formed(p: &LpProblem<'_>, x_len: usize) -> bool {
+/// True when the dimensions agree (finiteness is checked by [`DualSimplex::load_problem`] and,
+/// for a new matrix, [`DualSimplex::sync_matrix`]).
+fn has_dimensions(p: &LpProblem<'_>, x_len: usize) -> bool {
     let (m, n) = (p.m(), p.n());
-    let finite = all_finite;
-    p.b.len() == m
-        && p.c.len() == n
-        && p.lo.len() == n
-        && p.hi.len() == n
-        && x_len == n
-        && finite(p.b)
-        && finite(p.c)
-        && finite(p.lo)
-        && finite(p.hi)
+    p.b.len() == m && p.c.len() == n && p.lo.len() == n && p.hi.len() == n && x_len == n
 }
 
 impl LpSolver for DualSimplex {
@@ -1354,6 +1407,79 @@ mod tests {
         let out = DualSimplex::new(1, 1).solve(&case.problem(), &mut x);
         assert_eq!(out.status, LpStatus::Optimal);
         assert!(max_residual(&case, &x) < 1e-8);
+    }
+
+    #[test]
+    fn a_repeated_warm_solve_needs_no_pivot_and_gives_the_same_vertex_and_duals() {
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        let mut solver = DualSimplex::new(6, 100);
+        for index in 0..40 {
+            let case = random_case(&mut rng, true);
+            let problem = case.problem();
+            let n = problem.n();
+            let (mut cold_x, mut warm_x) = (vec![0.0; n], vec![0.0; n]);
+            let cold = solver.solve(&problem, &mut cold_x);
+            let cold_duals = solver.duals().unwrap().to_vec();
+            let mut basis = Basis::default();
+            solver.solve_warm(&problem, &mut basis, &mut warm_x);
+            // Again from the basis just found: still optimal, x_B recomputed from B^-1 (equal to
+            // the updated values up to round-off), the duals of the same inverse.
+            let again = solver.solve_warm(&problem, &mut basis, &mut warm_x);
+            assert_eq!(again.status, LpStatus::Optimal, "case {index}");
+            assert_eq!(again.iterations, 0, "case {index}");
+            let scale = 1.0f64.max(cold.objective.abs());
+            assert!((again.objective - cold.objective).abs() <= 1e-9 * scale);
+            for (w, c) in warm_x.iter().zip(&cold_x) {
+                assert!(
+                    (w - c).abs() <= 1e-9 * (1.0 + c.abs()),
+                    "case {index}: {w} vs {c}"
+                );
+            }
+            assert_eq!(solver.duals().unwrap(), &cold_duals[..], "case {index}");
+            // A third time the kept duals are used: exactly the second solve's result.
+            let second_x = warm_x.clone();
+            let third = solver.solve_warm(&problem, &mut basis, &mut warm_x);
+            assert_eq!(third, again, "case {index}");
+            assert_eq!(warm_x, second_x, "case {index}");
+            assert_eq!(solver.duals().unwrap(), &cold_duals[..], "case {index}");
+        }
+    }
+
+    #[test]
+    fn a_matrix_changed_in_place_is_noticed_without_being_told() {
+        // As `a_changed_matrix_is_refactorised`, but without `matrix_changed`: the solver keeps a
+        // copy of the matrix and compares it on every solve.
+        let mut a = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 1.0, 0.0, 1.0, 1.0]);
+        let (c, lo, hi) = ([1.0, 1.0, 1.5], [0.0; 3], [10.0; 3]);
+        let b = [1.0, 1.0];
+        let mut solver = DualSimplex::new(2, 3);
+        let mut basis = Basis::default();
+        let mut x = [0.0; 3];
+        let out = solver.solve_warm(
+            &LpProblem {
+                a: &a,
+                b: &b,
+                c: &c,
+                lo: &lo,
+                hi: &hi,
+            },
+            &mut basis,
+            &mut x,
+        );
+        assert!((out.objective - 1.5).abs() < 1e-12, "{x:?}");
+        a[(0, 2)] = 2.0;
+        let problem = LpProblem {
+            a: &a,
+            b: &b,
+            c: &c,
+            lo: &lo,
+            hi: &hi,
+        };
+        let out = solver.solve_warm(&problem, &mut basis, &mut x);
+        assert_eq!(out.status, LpStatus::Optimal);
+        assert!((out.objective - 1.25).abs() < 1e-12, "{x:?}");
+        let cold = solver.solve(&problem, &mut x);
+        assert!((cold.objective - 1.25).abs() < 1e-12, "{x:?}");
     }
 
     #[test]

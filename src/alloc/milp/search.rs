@@ -208,6 +208,13 @@ impl MilpAllocator {
                 self.stats.node_limit_reached = true;
                 return NodeEnd::OutOfBudget;
             }
+            if !self.propagate() {
+                self.stats.propagation_closed += 1;
+                return match is_root {
+                    true => NodeEnd::RootInfeasible,
+                    false => NodeEnd::Closed,
+                };
+            }
             self.stats.nodes += 1;
             let constant = self.set_node_columns();
             let (status, objective) = self.solve_node_lp();
@@ -221,7 +228,7 @@ impl MilpAllocator {
                 }
             }
             let bound = objective + constant;
-            if is_root && std::env::var("MILP_TRACE").is_ok() {
+            if is_root && tracing() {
                 eprintln!("root bound {bound:.6}");
             }
             if bound >= self.cutoff() {
@@ -289,7 +296,7 @@ impl MilpAllocator {
 
     /// Right-hand side of the wrench rows: `T` (eq. 2.20 with p = 0), or for MILP3 the lower end
     /// of each row's tolerated interval, the slack's upper bound being the interval's width.
-    fn set_wrench_rows(&mut self, t: &DVector<f64>) {
+    pub(super) fn set_wrench_rows(&mut self, t: &DVector<f64>) {
         let slack_start = self.n * self.lp.columns_per_thruster;
         for j in 0..self.lp.wrench_rows {
             let target = t[j];
@@ -417,7 +424,7 @@ impl MilpAllocator {
             self.incumbent.u.copy_from_slice(&self.node_u);
             self.incumbent.piece.copy_from_slice(&self.node_piece);
             self.incumbent.cost = true_cost;
-            if std::env::var("MILP_TRACE").is_ok() {
+            if tracing() {
                 eprintln!(
                     "incumbent {true_cost:.6} at node {} lp {}",
                     self.stats.nodes, self.stats.lp_solves
@@ -515,7 +522,7 @@ impl MilpAllocator {
     }
 
     /// Index of the piece containing zero thrust (`off`, or MILP2's band).
-    fn off_piece(&self) -> u8 {
+    pub(super) fn off_piece(&self) -> u8 {
         self.pieces.iter().position(|p| p.lo <= 0.0).unwrap_or(0) as u8
     }
 
@@ -575,4 +582,10 @@ impl MilpAllocator {
         }
         self.stats.max_stack = self.stats.max_stack.max(self.stack.len);
     }
+}
+
+/// `MILP_TRACE` set: the search prints its root bounds and incumbents to stderr (read once).
+fn tracing() -> bool {
+    static TRACE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *TRACE.get_or_init(|| std::env::var_os("MILP_TRACE").is_some())
 }
