@@ -131,6 +131,8 @@ pub struct ActiveSetQp {
     mu: [f64; MAX_ROWS],
     /// Active-row slots that depend on the other active rows (multiplier 0).
     redundant: [bool; MAX_ROWS],
+    /// Cholesky factor of `N = B_F^T W B_F` of the last subproblem.
+    factor: Square,
     // Warm start: the working set of the last optimum.
     warm_valid: bool,
     warm_side: Vec<Side>,
@@ -167,6 +169,7 @@ impl ActiveSetQp {
             x: [0.0; MAX_ROWS],
             mu: [0.0; MAX_ROWS],
             redundant: [false; MAX_ROWS],
+            factor: [[0.0; MAX_ROWS]; MAX_ROWS],
             warm_valid: false,
             warm_side: vec![Side::Lower; n],
             warm_row_side: [Side::Free; MAX_ROWS],
@@ -670,25 +673,23 @@ impl ActiveSetQp {
         true
     }
 
-    /// None when column `j` is independent of the free columns (or there is room), else
-    /// Some(w) with `B_F w = b_j` (Some(None) when the factorisation fails).
+    /// None when column `j` is independent of the free columns, else Some(w) with `B_F w = b_j`
+    /// (Some(None) is kept for a failed factorisation). Uses the factor of the last subproblem,
+    /// whose free set is the current one.
     fn dependence_on_free(&self, j: usize) -> Option<Option<[f64; MAX_ROWS]>> {
         let (m, f) = (self.m, self.n_free);
         let bj = self.column(j);
         if f == 0 {
             return None;
         }
-        let mut normal: Square = [[0.0; MAX_ROWS]; MAX_ROWS];
+        // The factor of N = B_F^T W B_F from the subproblem just solved (same free set).
+        let normal = &self.factor;
         let mut rhs = [0.0; MAX_ROWS];
-        self.normal_matrix(&mut normal);
         for (a, r) in rhs.iter_mut().enumerate().take(f) {
             let ca = self.column(self.free[a]);
             *r = (0..m).map(|i| ca[i] * self.weights[i] * bj[i]).sum();
         }
-        if !cholesky(&mut normal, f) {
-            return Some(None);
-        }
-        cholesky_solve(&normal, f, &mut rhs);
+        cholesky_solve(normal, f, &mut rhs);
         let mut residual_norm = 0.0;
         let mut column_norm = 0.0;
         for i in 0..m {
@@ -760,6 +761,7 @@ impl ActiveSetQp {
         let a = self.n_rows;
         self.x = x;
         self.mu = mu;
+        self.factor = normal;
         x[..f].iter().all(|v| v.is_finite()) && mu[..a].iter().all(|v| v.is_finite())
     }
 
