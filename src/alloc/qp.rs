@@ -181,16 +181,6 @@ impl SignPreservingQp {
     pub fn objective_of(&self, t: &DVector<f64>, u: &[f64]) -> f64 {
         self.kernel.objective_of(t.as_slice(), u)
     }
-
-    /// The active-set kernel (warm-start state for saved simulation states).
-    pub fn kernel(&self) -> &ActiveSetQp {
-        &self.kernel
-    }
-
-    /// Mutable access to the kernel (restoring saved states).
-    pub fn kernel_mut(&mut self) -> &mut ActiveSetQp {
-        &mut self.kernel
-    }
 }
 
 /// The `qp` method: eq. 2.41 with `k = qp_k` (QP1 0.01, QP2 0.001), with the dead-zone handling
