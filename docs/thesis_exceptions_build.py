@@ -20,7 +20,7 @@ from collections import defaultdict
 
 # (id, scenarios, table numbers, rows, reason, evidence). Tables/rows as regular expressions.
 FAMILIES = [
-    ("sphere-sampling", {3, 4}, r"B\.(21|22|35|36)", r".*",
+    ("sphere-sampling", {3, 4}, r"B\.(21|22|35|36)", r"(?!QP).*",
      "Relative errors average |e_j| / |T_j| and are dominated by components close to 0; their "
      "distribution differs between tmf's uniform random directions (each component uniform on "
      "[-r, r]) and the thesis' icosahedron vertices (denser near the corners, exact zeros that "
@@ -38,12 +38,17 @@ FAMILIES = [
      "docs/milp3_zero_components.py --scenario 4; --scenario 2 --column 0"),
     ("qp-optimal-face", {2, 3, 4}, r".*", r"QP[12]",
      "The QP of eq. 2.41 has an optimal face, not a point, on ref24 (24 thrusters, rank 6): which "
-     "point an interior-point solver returns decides which thrusts fall below u_dead and are "
-     "cut, and so every error, count and thrust after assignment. tmf (clarabel) and the thesis "
-     "(quadprog interior-point-convex) return different points. Exact solutions on scenario 4: "
-     "the centre of the face gives a pure torque no force error at all, with or without "
-     "eq. 2.42, a vertex (HiGHS) 0.015-0.02 N; the thesis shows up to 0.27 N.",
-     "docs/qp_sign_constraints.py"),
+     "point a solver returns decides which thrusts fall below u_dead, and so every error, count "
+     "and thrust after assignment. The thesis' quadprog (interior-point-convex, like clarabel) "
+     "returns the centre of the face, every thruster the face allows on; tmf's active-set kernel "
+     "(src/solver/qp.rs) returns a vertex-like point (at most 6 free thrusters between the "
+     "bounds), so far fewer thrusters are assigned, each with more thrust. tmf also handles the "
+     "dead zone differently: instead of cutting assignments below u_dead it switches those "
+     "thrusters off and re-solves the QP (sign-preserving, src/alloc/qp.rs), which changes the "
+     "errors after assignment. Exact solutions on scenario 4 (cut, no re-solve): the centre of the "
+     "face gives a pure torque no force error at all, with or without eq. 2.42, a vertex (HiGHS) "
+     "0.015-0.02 N; the thesis shows up to 0.27 N.",
+     "docs/qp_sign_constraints.py; README, QP paragraph under the method table"),
     ("lp-vertex-choice", {2, 3, 4}, r".*", r"LP[123]",
      "LP1 (eq. 2.12) is degenerate on ref24: its optimal face has many vertices of equal fuel, "
      "and the dead-zone cut after it makes the errors, counts and thrusts after assignment "
