@@ -165,7 +165,7 @@ def main() -> None:
     b = np.loadtxt(folder / "B.csv", delimiter=",", ndmin=2)
     settings = MilpSettings(f_ctrl=10.0 / 3.0, f_pwm=1000.0 / 3.0)
     lines = [
-        "| method | wrenches | tmf mode | tmf median / p99 / max | nodes median / p99 / max | peer | peer median (n) | ratio of medians | tmf p99 / peer median |",
+        "| method | wrenches | tmf mode | tmf median / p99 / max | nodes median / p99 / max | peer | peer median (n) | ratio of medians | peer median / tmf p99 |",
         "|---|---|---|---:|---:|---|---:|---:|---:|",
     ]
     notes = []
