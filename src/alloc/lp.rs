@@ -27,7 +27,10 @@
 //! thrust).
 
 use super::qp::SignPreservingQp;
-use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
+use super::{
+    clip_and_cut, has_buffers_for, no_antagonist, AllocContext, AllocStatus, Allocation, Allocator,
+    Method,
+};
 use crate::geometry::antagonist_pairs;
 use crate::geometry::Geometry;
 use crate::settings::SettingsError;
@@ -163,21 +166,6 @@ fn round_dead_zone(u: &mut [f64], u_dead: f64) {
         } else if *ui < u_dead {
             *ui = u_dead;
         }
-    }
-}
-
-/// True when the allocation buffers have length n.
-pub(crate) fn has_buffers_for(out: &Allocation, n: usize) -> bool {
-    out.u.len() == n && out.u_raw.len() == n
-}
-
-/// The error for a layout without antagonistic pairs (the context carries no thruster names, so
-/// the thruster is named by its 1-based column).
-pub(crate) fn no_antagonist(method: &'static str, ctx: &AllocContext, i: usize) -> SettingsError {
-    SettingsError::NoAntagonist {
-        method,
-        layout: ctx.layout.clone(),
-        thruster: format!("#{}", i + 1),
     }
 }
 

@@ -237,3 +237,18 @@ pub fn clip_and_cut(u_raw: &[f64], u: &mut [f64], u_max: f64, u_dead: f64) -> f6
     }
     corrected
 }
+
+/// True when the allocation buffers have length n.
+pub(crate) fn has_buffers_for(out: &Allocation, n: usize) -> bool {
+    out.u.len() == n && out.u_raw.len() == n
+}
+
+/// The error for a layout without antagonistic pairs (the context carries no thruster names, so
+/// the thruster is named by its 1-based column).
+pub(crate) fn no_antagonist(method: &'static str, ctx: &AllocContext, i: usize) -> SettingsError {
+    SettingsError::NoAntagonist {
+        method,
+        layout: ctx.layout.clone(),
+        thruster: format!("#{}", i + 1),
+    }
+}

@@ -18,8 +18,10 @@
 //! IPI computes its per-iteration pseudoinverses as `B^T (B B^T)^+` (eq. 2.6 with eps = 0, valid for
 //! any rank) on a stack-allocated 6 x 6 eigendecomposition, so it does not allocate either.
 
-use super::lp::{has_buffers_for, no_antagonist};
-use super::{clip_and_cut, AllocContext, AllocStatus, Allocation, Allocator, Method};
+use super::{
+    clip_and_cut, has_buffers_for, no_antagonist, AllocContext, AllocStatus, Allocation, Allocator,
+    Method,
+};
 use crate::geometry::antagonist_pairs;
 use crate::geometry::Geometry;
 use crate::settings::SettingsError;
