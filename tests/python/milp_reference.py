@@ -130,7 +130,39 @@ def highs_optimum(
         return None
     if result.status != 0:
         raise RuntimeError(f"HiGHS: {result.message} for T = {t}")
+    n = b.shape[1]
+    if objective_of(method, result.x[:n], s) is None:
+        # HiGHS' default integrality/feasibility tolerance (1e-6) lets a flag of 2.5e-7 open a
+        # thrust of M * 2.5e-7 = 2.5e-6 N outside its pieces (seen on ref24_uniform1 case 1680:
+        # 4.670 instead of 4.693): re-solve with the flags held to 1e-10.
+        return _highs_tight(f, a, rhs, lb, ub, integrality)
     return float(result.fun)
+
+
+def _highs_tight(f, a, rhs, lb, ub, integrality) -> float | None:
+    """The same MILP through highspy with mip_feasibility_tolerance 1e-10."""
+    import highspy
+    import scipy.sparse as sparse
+
+    highs = highspy.Highs()
+    highs.setOptionValue("output_flag", False)
+    highs.setOptionValue("mip_rel_gap", 1e-10)
+    highs.setOptionValue("mip_feasibility_tolerance", 1e-10)
+    lp = highspy.HighsLp()
+    lp.num_col_, lp.num_row_ = len(f), a.shape[0]
+    lp.col_cost_, lp.col_lower_, lp.col_upper_ = f, lb, ub
+    lp.row_lower_ = np.full(a.shape[0], -highspy.kHighsInf)
+    lp.row_upper_ = rhs
+    csc = sparse.csc_matrix(a)
+    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
+    lp.a_matrix_.start_, lp.a_matrix_.index_, lp.a_matrix_.value_ = csc.indptr, csc.indices, csc.data
+    kinds = highspy.HighsVarType
+    lp.integrality_ = [kinds.kInteger if v else kinds.kContinuous for v in integrality]
+    highs.passModel(lp)
+    highs.run()
+    if highs.getModelStatus() == highspy.HighsModelStatus.kInfeasible:
+        return None
+    return float(highs.getInfo().objective_function_value)
 
 
 def flags_of(method: str, u: np.ndarray, s: MilpSettings):
