@@ -229,9 +229,14 @@ impl ThrForceMappingSettings {
                     return Err(invalid(
                         j,
                         format!(
-                            "axes {} and {} are not orthogonal (dot product {dot})",
-                            i + 1,
-                            j + 1
+                            "axes {i1} and {j1} are not orthogonal (dot product {dot}; axis {i1} = \
+                             ({}, {}, {}), control_axes[{i1},1], control_axes[{i1},2], \
+                             control_axes[{i1},3])",
+                            other[0],
+                            other[1],
+                            other[2],
+                            i1 = i + 1,
+                            j1 = j + 1,
                         ),
                     ));
                 }
@@ -667,6 +672,11 @@ mod tests {
         assert!(e.contains("axis 1") && e.contains("unit"), "{e}");
         let e = axis_error(with_axes([[1.0, 0.0, 0.0], [0.6, 0.8, 0.0], zero]), 2);
         assert!(e.contains("not orthogonal"), "{e}");
+        // A tilt of axis 2 small enough to keep it a unit vector is caught as non-orthogonal to
+        // axis 3: the message names the elements of both (found by tests/settings_extremes.rs).
+        let tilted = [[1.0, 0.0, 0.0], [0.0, 1.0, -1.4e-4], [0.0, 0.0, 1.0]];
+        let e = axis_error(with_axes(tilted), 3);
+        assert!(e.contains("control_axes[2,3]"), "{e}");
         let e = axis_error(with_axes([[1.0, 0.0, 0.0], zero, [0.0, 0.0, 1.0]]), 2);
         assert!(e.contains("axis 3 after it is not"), "{e}");
         named(
