@@ -11,6 +11,19 @@ use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
+/// Clarabel settings of the reference backends: gap and feasibility tolerances 1e-10, at most 200
+/// iterations, silent.
+pub(crate) fn tight_settings() -> DefaultSettings<f64> {
+    DefaultSettingsBuilder::default()
+        .verbose(false)
+        .tol_gap_abs(1e-10)
+        .tol_gap_rel(1e-10)
+        .tol_feas(1e-10)
+        .max_iter(200)
+        .build()
+        .expect("static clarabel settings are valid")
+}
+
 /// Interior-point LP backend. Builds a Clarabel problem per solve (allocates).
 #[derive(Debug, Clone)]
 pub struct ClarabelLp {
@@ -26,14 +39,7 @@ impl Default for ClarabelLp {
 impl ClarabelLp {
     /// Backend with tight tolerances (1e-9), as the thesis' solver settings (section 2.5.1).
     pub fn new() -> ClarabelLp {
-        let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .tol_gap_abs(1e-10)
-            .tol_gap_rel(1e-10)
-            .tol_feas(1e-10)
-            .max_iter(200)
-            .build()
-            .expect("static clarabel settings are valid");
+        let settings = tight_settings();
         ClarabelLp { settings }
     }
 }

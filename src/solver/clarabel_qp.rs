@@ -7,11 +7,10 @@
 //! the interior point method no strictly feasible interior. Interior-point iterates reach bounds
 //! only asymptotically, so [`ClarabelQp::solve`] clamps `u` into its box.
 
+use super::clarabel_lp::tight_settings;
 use super::qp::QpData;
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::DMatrix;
 
 /// Interior-point QP backend with tight tolerances (1e-10).
@@ -29,14 +28,7 @@ impl Default for ClarabelQp {
 impl ClarabelQp {
     /// Backend with gap and feasibility tolerances of 1e-10.
     pub fn new() -> ClarabelQp {
-        let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .tol_gap_abs(1e-10)
-            .tol_gap_rel(1e-10)
-            .tol_feas(1e-10)
-            .max_iter(200)
-            .build()
-            .expect("static clarabel settings are valid");
+        let settings = tight_settings();
         ClarabelQp { settings }
     }
 
