@@ -6,50 +6,15 @@
 //! `R = R_G^B`, the body origin `p` seen from G and the centre of mass `c` (eq. 2.4 and the
 //! moment shift), independently of `tmf::geometry`.
 
+mod body_frame;
+
+use body_frame::{body_columns, rotation, Vec3};
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use tmf::alloc::{build, AllocContext, Allocation, Method};
 use tmf::config::{FrameSpec, Layout};
 use tmf::{Geometry, TmfSettings};
-
-type Vec3 = [f64; 3];
-
-fn cross(a: Vec3, b: Vec3) -> Vec3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn rotate(r: &[[f64; 3]; 3], v: Vec3) -> Vec3 {
-    [0, 1, 2].map(|i| (0..3).map(|j| r[i][j] * v[j]).sum())
-}
-
-/// Rotation by `angle` about the unit vector along `axis` (Rodrigues).
-fn rotation(axis: Vec3, angle: f64) -> [[f64; 3]; 3] {
-    let norm = axis.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let k = axis.map(|v| v / norm);
-    let (s, c) = angle.sin_cos();
-    let mut r = [[0.0; 3]; 3];
-    for (i, row) in r.iter_mut().enumerate() {
-        for (j, value) in row.iter_mut().enumerate() {
-            let skew = match (i, j) {
-                (0, 1) => -k[2],
-                (0, 2) => k[1],
-                (1, 0) => k[2],
-                (1, 2) => -k[0],
-                (2, 0) => -k[1],
-                (2, 1) => k[0],
-                _ => 0.0,
-            };
-            let identity = if i == j { 1.0 } else { 0.0 };
-            *value = c * identity + s * skew + (1.0 - c) * k[i] * k[j];
-        }
-    }
-    r
-}
 
 /// ref24's thrusters in a geometry frame rotated by 20 degrees and offset against the body
 /// frame, controlling `axes`, with the centre of mass `com`.
@@ -63,27 +28,6 @@ fn rotated_ref24(axes: &[&str], com: Vec3) -> Layout {
         body_origin: [0.12, -0.07, 0.05],
     });
     layout
-}
-
-/// Body-frame wrench columns about `com`, from the layout's positions and directions.
-fn body_columns(layout: &Layout) -> Vec<[f64; 6]> {
-    let frame = layout.frame.clone().unwrap();
-    let com = layout.center_of_mass.unwrap();
-    layout
-        .thrusters
-        .iter()
-        .map(|t| {
-            let (r, d) = (t.position.unwrap(), t.direction.unwrap());
-            let offset = [0, 1, 2].map(|k| r[k] - frame.body_origin[k]);
-            let r_body = rotate(&frame.rotation, offset);
-            let d_body = rotate(&frame.rotation, d);
-            let arm = [0, 1, 2].map(|k| r_body[k] - com[k]);
-            let torque = cross(arm, d_body);
-            [
-                d_body[0], d_body[1], d_body[2], torque[0], torque[1], torque[2],
-            ]
-        })
-        .collect()
 }
 
 /// Small dead zone so that the continuous assignment reaches the modulator unchanged.

@@ -11,7 +11,10 @@
 //! thrusters it uses: the dead-zone handling re-solves the QP with the dead-zone thrusters off,
 //! so the result is the QP optimum over the thrusters left on, which include its support.
 
+mod body_frame;
 mod qp_oracle;
+
+use body_frame::{body_columns, rotation, Vec3};
 
 use nalgebra::{DMatrix, DVector};
 use qp_oracle::clarabel_objective;
@@ -20,8 +23,6 @@ use rand_chacha::ChaCha8Rng;
 use tmf::alloc::{build, AllocContext, Allocation, Method};
 use tmf::config::{FrameSpec, Layout, ThrusterSpec};
 use tmf::{AllocStatus, Geometry, ModulatorKind, Tmf, TmfSettings, Wrench};
-
-type Vec3 = [f64; 3];
 
 const METHODS: [Method; 7] = [
     Method::Lp,
@@ -32,34 +33,6 @@ const METHODS: [Method; 7] = [
     Method::MilpTol,
     Method::Qp,
 ];
-
-fn cross(a: Vec3, b: Vec3) -> Vec3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn rotate(r: &[[f64; 3]; 3], v: Vec3) -> Vec3 {
-    [0, 1, 2].map(|i| (0..3).map(|j| r[i][j] * v[j]).sum())
-}
-
-/// Rotation by `angle` about the unit vector along `axis` (Rodrigues).
-fn rotation(axis: Vec3, angle: f64) -> [[f64; 3]; 3] {
-    let norm = axis.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let k = axis.map(|v| v / norm);
-    let (s, c) = angle.sin_cos();
-    let skew = [[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]];
-    let mut r = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            let identity = if i == j { 1.0 } else { 0.0 };
-            r[i][j] = c * identity + s * skew[i][j] + (1.0 - c) * k[i] * k[j];
-        }
-    }
-    r
-}
 
 /// Seven lines of action, each carrying an antagonistic pair (the partner sits further along
 /// the line and pushes the other way, so its column is exactly the negative).
@@ -110,27 +83,6 @@ fn pairs14(axes: Option<&[&str]>) -> Layout {
         }),
         thrusters,
     }
-}
-
-/// Body-frame columns about the centre of mass, built from the layout by hand.
-fn body_columns(layout: &Layout) -> Vec<[f64; 6]> {
-    let frame = layout.frame.clone().unwrap();
-    let com = layout.center_of_mass.unwrap();
-    layout
-        .thrusters
-        .iter()
-        .map(|t| {
-            let (r, d) = (t.position.unwrap(), t.direction.unwrap());
-            let offset = [0, 1, 2].map(|k| r[k] - frame.body_origin[k]);
-            let r_body = rotate(&frame.rotation, offset);
-            let d_body = rotate(&frame.rotation, d);
-            let arm = [0, 1, 2].map(|k| r_body[k] - com[k]);
-            let torque = cross(arm, d_body);
-            [
-                d_body[0], d_body[1], d_body[2], torque[0], torque[1], torque[2],
-            ]
-        })
-        .collect()
 }
 
 /// Commands well outside the envelope: random directions, 40-150 N / N m, some exact zeros.
