@@ -35,8 +35,11 @@
 //!   progress, which rules out cycling.
 //!
 //! Speed (a cold LP1 of a 6 x 24 layout takes about ten pivots, a warm one usually none): the
-//! kernel is compiled once for exactly six rows (loops over rows unrolled, no bounds checks in the
-//! m x m algebra) and once for any row count; the matrix is kept as a copy in both column and row
+//! kernel is compiled for exactly six rows (LP1) and twelve (the MILP node LPs: six wrench rows
+//! and six row cuts), loops over rows unrolled and no bounds checks in the m x m algebra, and
+//! once for any row count; the basis inverse is saved with the basis it belongs to (stamped with
+//! the identity of the matrix), so that a branch-and-bound child started from its parent's basis
+//! after other nodes were solved needs no refactorisation; the matrix is kept as a copy in both column and row
 //! order, so that the pivot row `rho^T A` is a sum of the rows `rho_i A_i` with `rho_i != 0`
 //! (vectorised over the columns, and only one row at the start of a cold solve). Every sum is
 //! taken in the same order as in a straightforward implementation, so the pivot sequence, and
@@ -69,6 +72,8 @@ const PIVOT_AGREEMENT: f64 = 1e-7;
 const MAX_CLEANUPS: usize = 4;
 /// The row count with a kernel of its own (the six axes of a full 6-DoF layout).
 const SPECIALISED_ROWS: usize = 6;
+/// The MILP node LPs: six wrench rows plus one row cut per wrench row (see `alloc::milp`).
+const SPECIALISED_ROWS_WITH_CUTS: usize = 12;
 
 const AT_LOWER: u8 = Basis::AT_LOWER;
 const AT_UPPER: u8 = Basis::AT_UPPER;
@@ -120,6 +125,9 @@ pub struct DualSimplex {
     matrix_rows: Vec<f64>,
     /// `matrix` and `matrix_rows` hold the matrix of an m x n problem.
     matrix_shape: Option<(usize, usize)>,
+    /// Process-wide unique identity of the matrix in `matrix` (0: none), stamped on the
+    /// factorisations saved into bases so that only the same matrix takes them back.
+    matrix_id: u64,
     head: Vec<usize>,
     state: Vec<u8>,
     x: Vec<f64>,
@@ -209,6 +217,7 @@ impl DualSimplex {
             matrix: Vec::with_capacity(max_m * max_n),
             matrix_rows: Vec::with_capacity(max_m * max_n),
             matrix_shape: None,
+            matrix_id: 0,
             head: Vec::new(),
             state: Vec::new(),
             x: Vec::new(),
@@ -304,6 +313,7 @@ impl DualSimplex {
             return true;
         }
         self.matrix_shape = None;
+        self.matrix_id = 0;
         self.factor_valid = false;
         self.duals_fresh = false;
         if !all_finite(a) {
@@ -318,6 +328,7 @@ impl DualSimplex {
             }
         }
         self.matrix_shape = Some((m, n));
+        self.matrix_id = next_matrix_id();
         true
     }
 
@@ -366,9 +377,23 @@ impl DualSimplex {
             self.factor_valid = false;
             self.duals_fresh = false;
             self.head.copy_from_slice(&basis.head);
+            self.take_factor(basis);
         }
         self.state.copy_from_slice(&basis.state);
         true
+    }
+
+    /// Takes over the factorisation saved with `basis` when it was computed for this matrix
+    /// (then no refactorisation is needed; its age keeps the refactorisation interval).
+    fn take_factor(&mut self, basis: &Basis) {
+        let mm = self.m * self.m;
+        if self.matrix_id == 0 || basis.factor_matrix != self.matrix_id || basis.factor.len() != mm
+        {
+            return;
+        }
+        self.binv[..mm].copy_from_slice(&basis.factor);
+        self.mark_factored();
+        self.pivots_since_refactor = basis.factor_age;
     }
 
     /// Recomputes `B^-1` from the basic columns (Gauss-Jordan, partial pivoting). False when the
@@ -939,6 +964,8 @@ impl DualSimplex {
         }
         if self.m == SPECIALISED_ROWS {
             self.solve_loaded::<SPECIALISED_ROWS>(p, start, x, outcome)
+        } else if self.m == SPECIALISED_ROWS_WITH_CUTS {
+            self.solve_loaded::<SPECIALISED_ROWS_WITH_CUTS>(p, start, x, outcome)
         } else {
             self.solve_loaded::<0>(p, start, x, outcome)
         }
@@ -1017,7 +1044,22 @@ impl DualSimplex {
         basis.head.extend_from_slice(&self.head);
         basis.state.clear();
         basis.state.extend_from_slice(&self.state);
+        basis.factor_matrix = 0;
+        if self.factor_valid && self.matrix_id != 0 {
+            basis.factor.clear();
+            basis
+                .factor
+                .extend_from_slice(&self.binv[..self.m * self.m]);
+            basis.factor_matrix = self.matrix_id;
+            basis.factor_age = self.pivots_since_refactor;
+        }
     }
+}
+
+/// A fresh process-wide matrix identity (never 0).
+fn next_matrix_id() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 /// True when the dimensions agree (finiteness is checked by [`DualSimplex::load_problem`] and,
@@ -1054,6 +1096,7 @@ impl LpSolver for DualSimplex {
     fn matrix_changed(&mut self) {
         self.factor_valid = false;
         self.matrix_shape = None;
+        self.matrix_id = 0;
     }
 }
 
@@ -1200,6 +1243,63 @@ mod tests {
     }
 
     #[test]
+    fn a_stored_factor_is_reused_only_for_its_matrix_and_changes_no_result() {
+        // Branch-and-bound style: a parent basis (with the factor saved in it) is the start of
+        // several children solved one after another, and of a problem with another matrix.
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        let mut tree = DualSimplex::new(6, 100);
+        let mut reference = DualSimplex::new(6, 100);
+        for sequence in 0..40 {
+            let parent = random_case(&mut rng, true);
+            let problem = parent.problem();
+            let n = problem.n();
+            let mut x = vec![0.0; n];
+            let mut parent_basis = Basis::default();
+            if tree.solve_warm(&problem, &mut parent_basis, &mut x).status != LpStatus::Optimal {
+                continue;
+            }
+            assert_ne!(
+                parent_basis.factor_matrix, 0,
+                "an optimal basis carries its factor"
+            );
+            for child in 0..4 {
+                let case = perturb(&parent, &mut rng);
+                let problem = case.problem();
+                let mut start = parent_basis.clone();
+                let mut plain = parent_basis.clone();
+                plain.factor_matrix = 0;
+                let (mut xt, mut xr) = (vec![0.0; n], vec![0.0; n]);
+                let t = tree.solve_warm(&problem, &mut start, &mut xt);
+                let r = reference.solve_warm(&problem, &mut plain, &mut xr);
+                assert_eq!(t.status, r.status, "sequence {sequence} child {child}");
+                if r.status == LpStatus::Optimal {
+                    let scale = 1.0f64.max(r.objective.abs());
+                    assert!(
+                        (t.objective - r.objective).abs() <= 1e-9 * scale,
+                        "sequence {sequence} child {child}: {} vs {}",
+                        t.objective,
+                        r.objective
+                    );
+                }
+            }
+            // Another matrix of the same shape: the stored factor must not be taken over.
+            let other = random_case(&mut rng, true);
+            if other.problem().n() != n || other.problem().m() != problem.m() {
+                continue;
+            }
+            let mut start = parent_basis.clone();
+            let (mut xt, mut xr) = (vec![0.0; n], vec![0.0; n]);
+            let t = tree.solve_warm(&other.problem(), &mut start, &mut xt);
+            let r = reference.solve(&other.problem(), &mut xr);
+            assert_eq!(t.status, r.status, "sequence {sequence}: other matrix");
+            if r.status == LpStatus::Optimal {
+                let scale = 1.0f64.max(r.objective.abs());
+                assert!((t.objective - r.objective).abs() <= 1e-9 * scale);
+            }
+        }
+    }
+
+    #[test]
     fn warm_starts_change_no_status_and_no_objective() {
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let mut warm = DualSimplex::new(6, 100);
@@ -1282,6 +1382,7 @@ mod tests {
         let mut garbage = Basis {
             head: vec![0; problem.m()],
             state: vec![Basis::BASIC; n + problem.m()],
+            ..Basis::default()
         };
         let out = DualSimplex::new(6, 100).solve_warm(&problem, &mut garbage, &mut x);
         assert_eq!(out.status, LpStatus::Optimal);

@@ -75,13 +75,34 @@ pub struct LpOutcome {
 /// basic in each row and at which bound every nonbasic variable sits. Variables `0..n` are the
 /// problem's columns, `n..n + m` the row logicals a kernel may use (column `e_i`, fixed at 0).
 /// An empty basis means "no start information" (a cold start).
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+///
+/// A kernel may also leave its factorisation of the basis in it ([`Basis::factor`]), so that a
+/// later warm start from this basis (a branch-and-bound child starting from its parent's basis)
+/// needs no refactorisation; it is only taken over for the very matrix it was computed for.
+#[derive(Debug, Clone, Default)]
 pub struct Basis {
     /// Basic variable of each row.
     pub(crate) head: Vec<usize>,
     /// Per variable: [`Basis::AT_LOWER`], [`Basis::AT_UPPER`] or [`Basis::BASIC`].
     pub(crate) state: Vec<u8>,
+    /// The kernel's factorisation of this basis (for the dual simplex: `B^-1`, row-major, row
+    /// `i` belonging to `head[i]`), valid when `factor_matrix != 0`.
+    pub(crate) factor: Vec<f64>,
+    /// Identity of the matrix `factor` belongs to (0: no factor).
+    pub(crate) factor_matrix: u64,
+    /// Updates applied to `factor` since it was computed from scratch.
+    pub(crate) factor_age: usize,
 }
+
+impl PartialEq for Basis {
+    /// Two bases are equal when they pick the same basic variables and bounds (a stored
+    /// factorisation is a cache, not part of the basis).
+    fn eq(&self, other: &Basis) -> bool {
+        self.head == other.head && self.state == other.state
+    }
+}
+
+impl Eq for Basis {}
 
 impl Basis {
     pub(crate) const AT_LOWER: u8 = 0;
@@ -93,6 +114,9 @@ impl Basis {
         Basis {
             head: Vec::with_capacity(m),
             state: Vec::with_capacity(n + m),
+            factor: Vec::with_capacity(m * m),
+            factor_matrix: 0,
+            factor_age: 0,
         }
     }
 
@@ -100,6 +124,7 @@ impl Basis {
     pub fn clear(&mut self) {
         self.head.clear();
         self.state.clear();
+        self.factor_matrix = 0;
     }
 
     /// True when there is no start information.
@@ -113,6 +138,12 @@ impl Basis {
         self.head.extend_from_slice(&other.head);
         self.state.clear();
         self.state.extend_from_slice(&other.state);
+        self.factor_matrix = other.factor_matrix;
+        if other.factor_matrix != 0 {
+            self.factor.clear();
+            self.factor.extend_from_slice(&other.factor);
+            self.factor_age = other.factor_age;
+        }
     }
 
     /// Appends the basis as numbers (for saved simulation states): row count, variable count,
@@ -146,6 +177,7 @@ impl Basis {
         }
         self.head = head;
         self.state = state;
+        self.factor_matrix = 0;
         Some(used)
     }
 }

@@ -107,6 +107,8 @@ const BEST_FIRST_NODES: usize = 4096;
 const FORCED_OFF: u8 = 0;
 /// Incumbent piece of an unavailable thruster.
 const NO_PIECE: u8 = u8::MAX;
+/// Marks a thruster whose LP columns are not known to match any mask.
+const UNWRITTEN: u8 = u8::MAX;
 
 /// Work counters of the last solve (for benchmarks and tests).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -127,6 +129,8 @@ pub struct SearchStats {
     pub propagation_closed: usize,
     /// Node LPs the dual simplex failed on and a backup kernel solved.
     pub backup_solves: usize,
+    /// Node LPs whose bound reached the cut-off (closed by the bound after the LP).
+    pub cut_off: usize,
     /// The search stopped at `milp_node_limit`.
     pub node_limit_reached: bool,
     /// The search needed stage 2 (no assignment without dead-zone thrust realises the wrench).
@@ -201,6 +205,10 @@ pub struct MilpAllocator {
     /// Scratch basis of the incumbent heuristics.
     heuristic_basis: Basis,
     node_masks: Vec<u8>,
+    /// The masks whose columns are in `lp` ([`UNWRITTEN`]: unknown) and each thruster's constant
+    /// cost term: a node rewrites only the thrusters whose mask changed.
+    written_masks: Vec<u8>,
+    written_constants: Vec<f64>,
     saved_masks: Vec<u8>,
     node_u: Vec<f64>,
     node_piece: Vec<u8>,
@@ -294,6 +302,8 @@ impl MilpAllocator {
             basis: Basis::with_capacity(rows, columns),
             heuristic_basis: Basis::with_capacity(rows, columns),
             node_masks: vec![0; n],
+            written_masks: vec![UNWRITTEN; n],
+            written_constants: vec![0.0; n],
             saved_masks: vec![0; n],
             node_u: vec![0.0; n],
             node_piece: vec![0; n],

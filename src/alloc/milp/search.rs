@@ -92,12 +92,9 @@ impl NodeStack {
         let Some(top) = self.len.checked_sub(1) else {
             return;
         };
-        let mut best = top;
-        for k in (0..top).rev() {
-            if self.lower_bounds[k] < self.lower_bounds[best] {
-                best = k;
-            }
-        }
+        let bounds = &self.lower_bounds[..=top];
+        let smallest = smallest_value(bounds);
+        let best = bounds.iter().rposition(|&v| v == smallest).unwrap_or(top);
         if best == top {
             return;
         }
@@ -122,6 +119,7 @@ impl MilpAllocator {
     /// when stage 1 proves that no assignment without it exists.
     pub(super) fn search(&mut self, t: &DVector<f64>) -> SearchEnd {
         self.stats = Default::default();
+        self.written_masks.fill(super::UNWRITTEN);
         self.incumbent.cost = f64::INFINITY;
         self.incumbent.piece.fill(NO_PIECE);
         self.set_wrench_rows(t);
@@ -150,6 +148,9 @@ impl MilpAllocator {
             }
         }
         self.fall_back_to_carried();
+        if tracing() {
+            eprintln!("stats {:?}", self.stats);
+        }
         match (lp_failed, self.incumbent.cost.is_finite()) {
             (true, _) => SearchEnd::LpFailed,
             (false, true) => SearchEnd::Optimal,
@@ -232,6 +233,7 @@ impl MilpAllocator {
                 eprintln!("root bound {bound:.6}");
             }
             if bound >= self.cutoff() {
+                self.stats.cut_off += 1;
                 return NodeEnd::Closed;
             }
             let branch_on = self.examine_node(bound);
@@ -318,31 +320,43 @@ impl MilpAllocator {
         }
     }
 
-    /// Writes bounds and costs of the node in `node_masks`; returns the constant cost term.
+    /// Writes bounds and costs of the node in `node_masks` (only for thrusters whose mask
+    /// changed since the last write); returns the constant cost term.
     fn set_node_columns(&mut self) -> f64 {
-        let k = self.lp.columns_per_thruster;
         let mut constant = 0.0;
         for i in 0..self.n {
-            let columns = i * k..(i + 1) * k;
-            self.lp.lo[columns.clone()].fill(0.0);
-            self.lp.hi[columns.clone()].fill(0.0);
-            self.lp.c[columns].fill(0.0);
             let mask = self.node_masks[i];
-            if mask == FORCED_OFF {
-                continue;
+            if mask != self.written_masks[i] {
+                self.written_constants[i] = self.write_thruster_columns(i, mask);
+                self.written_masks[i] = mask;
             }
-            let envelope = &self.envelopes[mask as usize];
-            // The first column carries the envelope's start point as its lower bound.
-            self.lp.lo[i * k] = envelope.start_u;
-            self.lp.hi[i * k] = envelope.start_u;
-            constant += envelope.start_cost;
-            for (s, segment) in envelope.segments.iter().enumerate() {
-                self.lp.hi[i * k + s] += segment.width;
-                self.lp.c[i * k + s] = segment.slope;
-            }
-            if let Some(first) = envelope.segments.first() {
-                constant -= first.slope * envelope.start_u;
-            }
+            constant += self.written_constants[i];
+        }
+        constant
+    }
+
+    /// Writes the columns of thruster `i` for the allowed pieces `mask`; returns their constant
+    /// cost term.
+    fn write_thruster_columns(&mut self, i: usize, mask: u8) -> f64 {
+        let k = self.lp.columns_per_thruster;
+        let columns = i * k..(i + 1) * k;
+        self.lp.lo[columns.clone()].fill(0.0);
+        self.lp.hi[columns.clone()].fill(0.0);
+        self.lp.c[columns].fill(0.0);
+        if mask == FORCED_OFF {
+            return 0.0;
+        }
+        let envelope = &self.envelopes[mask as usize];
+        // The first column carries the envelope's start point as its lower bound.
+        self.lp.lo[i * k] = envelope.start_u;
+        self.lp.hi[i * k] = envelope.start_u;
+        let mut constant = envelope.start_cost;
+        for (s, segment) in envelope.segments.iter().enumerate() {
+            self.lp.hi[i * k + s] += segment.width;
+            self.lp.c[i * k + s] = segment.slope;
+        }
+        if let Some(first) = envelope.segments.first() {
+            constant -= first.slope * envelope.start_u;
         }
         constant
     }
@@ -582,6 +596,25 @@ impl MilpAllocator {
         }
         self.stats.max_stack = self.stats.max_stack.max(self.stack.len);
     }
+}
+
+/// The smallest of `values` (+inf for none; no NaN expected), in four lanes so that the
+/// compiler can use vector minima.
+fn smallest_value(values: &[f64]) -> f64 {
+    let mut lanes = [f64::INFINITY; 4];
+    let chunks = values.chunks_exact(4);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (lane, &v) in lanes.iter_mut().zip(chunk) {
+            *lane = if v < *lane { v } else { *lane };
+        }
+    }
+    for &v in rest {
+        lanes[0] = if v < lanes[0] { v } else { lanes[0] };
+    }
+    lanes
+        .into_iter()
+        .fold(f64::INFINITY, |a, b| if b < a { b } else { a })
 }
 
 /// `MILP_TRACE` set: the search prints its root bounds and incumbents to stderr (read once).
