@@ -10,6 +10,10 @@
 
 use super::{MilpAllocator, FORCED_OFF};
 
+/// Relative margin by which a row target must fall short of the smallest one-thruster
+/// contribution before [`row_cut_positive`] counts it as unreachable from that side.
+const ROW_CUT_TOLERANCE: f64 = 1e-8;
+
 /// Duals and Lagrangian bounds of the current node.
 #[derive(Debug, Clone)]
 pub(super) struct Lagrangian {
@@ -139,15 +143,20 @@ impl MilpAllocator {
 /// each side. A `tau` below `dp` cannot come from the positive side alone (its smallest
 /// contribution overshoots), so the negative side fires too, by at least `max(dn, dp - tau)`, and
 /// `sum |a_i| u_i = tau + 2 (negative side)`. Infinite when no assignment fits.
-fn row_cut_positive(lo: f64, hi: f64, dp: f64, dn: f64) -> f64 {
+///
+/// A `tau` within [`ROW_CUT_TOLERANCE`] below `dp` counts as reachable from the positive side
+/// (a wrench made of thrusts of exactly `u_dead` is `dp` up to rounding, and the node LPs hold
+/// their rows only to a tolerance), so the cut never excludes such an assignment.
+pub(super) fn row_cut_positive(lo: f64, hi: f64, dp: f64, dn: f64) -> f64 {
     if !dp.is_finite() {
         return f64::INFINITY;
     }
+    let reach = dp - ROW_CUT_TOLERANCE * (1.0 + dp + hi.abs());
     let mut best = f64::INFINITY;
-    if hi >= dp {
-        best = lo.max(dp);
+    if hi >= reach {
+        best = lo.max(dp.min(hi));
     }
-    if lo < dp && dn.is_finite() {
+    if lo < reach && dn.is_finite() {
         // tau + 2 max(dn, dp - tau) falls until dp - dn, then rises.
         let t = (dp - dn).clamp(lo, hi.min(dp));
         best = best.min(t + 2.0 * dn.max(dp - t));
@@ -163,6 +172,8 @@ impl MilpAllocator {
     /// alone only knows `sum_i |B_ri| u_i >= |tau_r|`. Returns false when some row has no
     /// semi-continuous solution at all. Disabled (stage 2), every `psi_r` is 0.
     pub(super) fn set_row_cuts(&mut self, enabled: bool) -> bool {
+        self.restore_single_cut_rows();
+        self.cuts_enabled = enabled;
         let (m, k) = (self.lp.wrench_rows, self.lp.columns_per_thruster);
         let scale = 1.0
             + self.lp.b[..m]

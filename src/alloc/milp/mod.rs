@@ -44,6 +44,11 @@
 //!   decides which optimum is returned), and a rounding of the root LP vertex that lifts every
 //!   dead-zone thrust and its antagonist by `u_dead` (the counter-thrust of eq. 2.36, which keeps
 //!   the wrench), polished by the LP with those pieces fixed, is the first incumbent;
+//! - stage 1's node LPs carry one row cut per wrench row (`sum_i |B_ri| u_i >= psi_r`, valid for
+//!   every assignment without dead-zone thrust, [`bounds`]); at the root, combinations of the
+//!   wrench rows whose cuts the root LP point violates replace the non-binding ones for a few
+//!   rounds ([`cuts`]): on `ref24` with uniform +-1 wrenches the root bound rises from about 2/3
+//!   to about 5/6 of the optimum and the node count halves;
 //! - before its LP, each node's pieces are propagated over the wrench rows ([`propagate`]):
 //!   pieces no thrust vector meeting the rows can use are removed, and a node whose rows cannot
 //!   be met at all is closed without an LP (it halves the node LPs on large wrenches);
@@ -77,6 +82,7 @@
 //! `solve` (checked with a counting allocator).
 
 pub mod bounds;
+pub mod cuts;
 pub mod pieces;
 pub mod propagate;
 pub mod search;
@@ -92,6 +98,7 @@ use crate::solver::dual_simplex::DualSimplex;
 use crate::solver::simplex::Simplex;
 use crate::solver::{Basis, LpSolver};
 use bounds::Lagrangian;
+use cuts::{CutFamily, CutRow};
 use nalgebra::{DMatrix, DVector};
 use pieces::{columns_per_thruster, envelopes_of, pieces_for, Envelope};
 use search::{NodeStack, SearchEnd};
@@ -131,6 +138,8 @@ pub struct SearchStats {
     pub backup_solves: usize,
     /// Node LPs whose bound reached the cut-off (closed by the bound after the LP).
     pub cut_off: usize,
+    /// Root re-solves after combination cuts were added ([`cuts`]).
+    pub cut_rounds: usize,
     /// The search stopped at `milp_node_limit`.
     pub node_limit_reached: bool,
     /// The search needed stage 2 (no assignment without dead-zone thrust realises the wrench).
@@ -230,6 +239,16 @@ pub struct MilpAllocator {
     /// Stack slots kept free for a depth-first search from any node (the best-first selection
     /// pauses when fewer are left).
     stack_reserve: usize,
+    /// Candidate combination cuts ([`cuts`]) and what each cut row of the node LP holds.
+    cut_family: CutFamily,
+    /// Candidates with a useful cut for this search's wrench, and their `psi`.
+    cut_candidates: Vec<(usize, f64)>,
+    cut_rows: Vec<CutRow>,
+    /// Separation round in which each cut row was last written, and the current round.
+    cut_written_round: Vec<usize>,
+    cut_round: usize,
+    /// Stage 1: the row cuts are on.
+    cuts_enabled: bool,
 }
 
 impl MilpAllocator {
@@ -269,6 +288,7 @@ impl MilpAllocator {
         let cuts = method != Method::MilpBand;
         let lp = node_lp(ctx, columns_per_thruster, row_tolerance.is_some(), cuts);
         let (rows, columns) = (lp.a.nrows(), lp.c.len());
+        let cut_rows = lp.cut_rows;
         let p = pieces.len();
         let full_mask = ((1u16 << p) - 1) as u8;
         let dead_bits = pieces
@@ -333,6 +353,12 @@ impl MilpAllocator {
             qp: SignPreservingQp::new(ctx, ctx.settings.qp_k),
             stats: SearchStats::default(),
             stack_reserve,
+            cut_family: CutFamily::new(&ctx.b),
+            cut_candidates: Vec::with_capacity(cuts::family_size(ctx.m())),
+            cut_rows: vec![CutRow::Single; cut_rows],
+            cut_written_round: vec![0; cut_rows],
+            cut_round: 0,
+            cuts_enabled: false,
         })
     }
 
@@ -459,6 +485,8 @@ impl Allocator for MilpAllocator {
                 }
             }
         }
+        self.cut_rows.fill(CutRow::Single);
+        self.cut_family.set_matrix(&geometry.b);
         self.solver.matrix_changed();
         self.domains.set_matrix(&geometry.b);
         self.qp.set_matrix(&geometry.b);
@@ -780,6 +808,39 @@ mod tests {
         let out = allocate(Method::Milp, &ctx, &[0.2], &[false, true]);
         assert_eq!(out.status, AllocStatus::OutsideEnvelope);
         assert_close(&out.u, &[0.0, 0.0], "T1 unavailable");
+    }
+
+    #[test]
+    fn a_wrench_of_thrusts_at_exactly_u_dead_is_allocated_to_those_thrusters() {
+        // One thruster (or two) at exactly u_dead, the wrench rounded a few ulps below (as a
+        // frame rotation leaves it): the row cuts must still count it reachable, so the optimum
+        // is those thrusters, at u_dead + k2 each, not a costlier counter-thrust assignment.
+        let ctx = context("ref24", 10.0 / 3.0);
+        let k2 = ctx.settings.k2;
+        for on in [vec![0], vec![5], vec![0, 9], vec![3, 17]] {
+            let mut u = vec![0.0; 24];
+            for &i in &on {
+                u[i] = ctx.u_dead;
+            }
+            for shrink in [1.0, 1.0 - 1e-12, 1.0 - 1e-11] {
+                let t: Vec<f64> = (&ctx.b * DVector::from_column_slice(&u) * shrink)
+                    .iter()
+                    .copied()
+                    .collect();
+                for method in [Method::Milp, Method::MilpTol] {
+                    let mut allocator = MilpAllocator::new(method, &ctx).unwrap();
+                    let mut out = Allocation::new(24);
+                    allocator.allocate(&DVector::from_column_slice(&t), &[true; 24], &mut out);
+                    let cost = allocator.objective_of(&out.u_raw).unwrap();
+                    let expected = on.len() as f64 * (ctx.u_dead + k2);
+                    // MILP3 may shrink the wrench by its tolerance: at most as expensive.
+                    assert!(
+                        cost <= expected + 1e-6,
+                        "{method} on {on:?} shrink {shrink}: cost {cost} > {expected}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -129,6 +129,7 @@ impl MilpAllocator {
         self.ceiling = f64::INFINITY;
         self.carried_incumbent.cost = f64::INFINITY;
         if self.set_row_cuts(true) {
+            self.prepare_cut_candidates();
             self.try_carried_assignment();
             match self.branch_and_bound(self.clean_mask, &mut lp_failed) {
                 StageEnd::NodeLimit => {
@@ -203,6 +204,7 @@ impl MilpAllocator {
     /// Solves one node (again after each reduced-cost fixing) and branches or closes it.
     fn process_node(&mut self, is_root: bool, lp_failed: &mut bool) -> NodeEnd {
         let mut rounded = !is_root;
+        let mut cut_rounds = if is_root { self.cut_rounds() } else { 0 };
         loop {
             if self.node_limit > 0 && self.stats.nodes as u64 >= self.node_limit {
                 // Re-solves count as nodes: out of budget, the node stays unexplored.
@@ -235,6 +237,15 @@ impl MilpAllocator {
             if bound >= self.cutoff() {
                 self.stats.cut_off += 1;
                 return NodeEnd::Closed;
+            }
+            if cut_rounds > 0 {
+                cut_rounds -= 1;
+                self.cut_round += 1;
+                if self.separate_root_cuts() {
+                    self.stats.cut_rounds += 1;
+                    continue;
+                }
+                cut_rounds = 0;
             }
             let branch_on = self.examine_node(bound);
             if !rounded && branch_on.is_some() {
