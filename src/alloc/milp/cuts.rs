@@ -43,6 +43,13 @@ pub(super) struct CutFamily {
     n: usize,
     /// `a` of candidate `c` at `c m .. (c + 1) m`, in units of the unscaled rows.
     combination: Vec<f64>,
+    /// The same weights row by row: row `r`'s weight of candidate `c` at `r count + c` (the
+    /// combined intervals of all candidates are then computed in vector loops).
+    by_row: Vec<f64>,
+    /// Combined interval `[lo, hi]` of every candidate and its scale (scratch).
+    combined_lo: Vec<f64>,
+    combined_hi: Vec<f64>,
+    combined_scale: Vec<f64>,
     /// `g = B^T a` of candidate `c` at `c n .. (c + 1) n`.
     coefficient: Vec<f64>,
     /// `|g_i|` of candidate `c` at `c n .. (c + 1) n` (the cut row's entries).
@@ -81,6 +88,10 @@ impl CutFamily {
             m,
             n,
             combination: vec![0.0; count * m],
+            by_row: vec![0.0; count * m],
+            combined_lo: vec![0.0; count],
+            combined_hi: vec![0.0; count],
+            combined_scale: vec![0.0; count],
             coefficient: vec![0.0; count * n],
             magnitude: vec![0.0; count * n],
             norm: vec![0.0; count],
@@ -115,6 +126,7 @@ impl CutFamily {
                     false => 0.0,
                 };
                 self.combination[c * m + r] = value;
+                self.by_row[r * self.norm.len() + c] = value;
                 weight += value.abs();
             }
             let zero = ZERO_ENTRY * weight * largest;
@@ -161,12 +173,48 @@ impl CutFamily {
         self.smallest_dead = u_dead;
     }
 
-    fn magnitudes(&self, c: usize) -> &[f64] {
-        &self.magnitude[c * self.n..(c + 1) * self.n]
+    /// Combined intervals of every candidate for the wrench row intervals `[row_lo, row_hi]`.
+    fn combine_intervals(&mut self, row_lo: &[f64], row_hi: &[f64]) {
+        let count = self.len();
+        self.combined_lo.fill(0.0);
+        self.combined_hi.fill(0.0);
+        self.combined_scale.fill(1.0);
+        if row_lo == row_hi {
+            // Equality rows (MILP1): a plain weighted sum per candidate.
+            for (r, &t) in row_lo.iter().enumerate() {
+                let weights = &self.by_row[r * count..(r + 1) * count];
+                for ((&w, tau), scale) in weights
+                    .iter()
+                    .zip(&mut self.combined_lo)
+                    .zip(&mut self.combined_scale)
+                {
+                    *tau += w * t;
+                    *scale += (w * t).abs();
+                }
+            }
+            self.combined_hi.copy_from_slice(&self.combined_lo);
+            return;
+        }
+        for (r, (&l, &h)) in row_lo.iter().zip(row_hi).enumerate() {
+            let weights = &self.by_row[r * count..(r + 1) * count];
+            for (((&w, lo), hi), scale) in weights
+                .iter()
+                .zip(&mut self.combined_lo)
+                .zip(&mut self.combined_hi)
+                .zip(&mut self.combined_scale)
+            {
+                let (x, y) = (w * l, w * h);
+                let (low, high) = if x <= y { (x, y) } else { (y, x) };
+                *lo += low;
+                *hi += high;
+                let size = if -low > high { -low } else { high };
+                *scale = if size > *scale { size } else { *scale };
+            }
+        }
     }
 
-    fn combination(&self, c: usize) -> &[f64] {
-        &self.combination[c * self.m..(c + 1) * self.m]
+    fn magnitudes(&self, c: usize) -> &[f64] {
+        &self.magnitude[c * self.n..(c + 1) * self.n]
     }
 }
 
@@ -196,8 +244,10 @@ impl MilpAllocator {
         for r in 0..m {
             (row_lo[r], row_hi[r]) = self.row_interval(r);
         }
+        self.cut_family
+            .combine_intervals(&row_lo[..m], &row_hi[..m]);
         for c in 0..self.cut_family.len() {
-            if let Some(psi) = self.combination_cut(c, &row_lo[..m], &row_hi[..m]) {
+            if let Some(psi) = self.combination_cut(c) {
                 self.cut_candidates.push((c, psi));
             }
         }
@@ -243,18 +293,14 @@ impl MilpAllocator {
         changed
     }
 
-    /// `psi` of candidate `c` for the wrench row intervals `[row_lo, row_hi]` and the current
-    /// availability, when its combined interval excludes zero, some assignment fits, and the cut
-    /// says more than `sum_i |g_i| u_i >= |tau|` (otherwise no cut).
-    fn combination_cut(&self, c: usize, row_lo: &[f64], row_hi: &[f64]) -> Option<f64> {
-        let a = self.cut_family.combination(c);
-        let (mut lo, mut hi, mut scale) = (0.0, 0.0, 1.0f64);
-        for ((&weight, &l), &h) in a.iter().zip(row_lo).zip(row_hi) {
-            let (x, y) = (weight * l, weight * h);
-            lo += x.min(y);
-            hi += x.max(y);
-            scale = scale.max(x.abs().max(y.abs()));
-        }
+    /// `psi` of candidate `c` for its combined interval (see
+    /// [`CutFamily::combine_intervals`]) and the current availability, when the interval
+    /// excludes zero, some assignment fits, and the cut says more than
+    /// `sum_i |g_i| u_i >= |tau|` (otherwise no cut).
+    fn combination_cut(&self, c: usize) -> Option<f64> {
+        let family = &self.cut_family;
+        let (lo, hi) = (family.combined_lo[c], family.combined_hi[c]);
+        let scale = family.combined_scale[c];
         let (dp, dn) = (
             self.cut_family.smallest_positive[c],
             self.cut_family.smallest_negative[c],
