@@ -203,7 +203,11 @@ pub struct MilpAllocator {
     /// Antagonist of each thruster (`b_j = -b_i`), where it has one.
     antagonist: Vec<Option<usize>>,
     node_limit: u64,
+    /// The node LP of the running stage; `other_lp` is the other stage's (stage 1's has fewer
+    /// columns: no envelope includes the dead-zone piece).
     lp: NodeLp,
+    other_lp: NodeLp,
+    stage2_lp_active: bool,
     solver: Box<dyn LpSolver>,
     /// Used only when `solver` fails on a node: the primal simplex, then the interior point.
     backup: Simplex,
@@ -275,7 +279,7 @@ impl MilpAllocator {
         let (n, m) = (ctx.n(), ctx.m());
         let pieces = pieces_for(method, ctx);
         let envelopes = envelopes_of(&pieces, ctx.settings.k1);
-        let columns_per_thruster = columns_per_thruster(&envelopes);
+        let stage2_columns = columns_per_thruster(&envelopes);
         let row_tolerance = (method == Method::MilpTol).then(|| {
             ctx.axes
                 .iter()
@@ -286,9 +290,6 @@ impl MilpAllocator {
                 .collect()
         });
         let cuts = method != Method::MilpBand;
-        let lp = node_lp(ctx, columns_per_thruster, row_tolerance.is_some(), cuts);
-        let (rows, columns) = (lp.a.nrows(), lp.c.len());
-        let cut_rows = lp.cut_rows;
         let p = pieces.len();
         let full_mask = ((1u16 << p) - 1) as u8;
         let dead_bits = pieces
@@ -296,6 +297,22 @@ impl MilpAllocator {
             .enumerate()
             .filter(|(_, piece)| piece.dead)
             .fold(0u8, |bits, (index, _)| bits | (1 << index));
+        let clean_mask = full_mask & !dead_bits;
+        // Stage 1 never allows the dead-zone piece: its envelopes need fewer columns (one per
+        // thruster for MILP1/MILP3), which makes every stage-1 node LP smaller.
+        let stage1_columns = columns_per_thruster(
+            &envelopes
+                .iter()
+                .enumerate()
+                .filter(|&(mask, _)| mask & !(clean_mask as usize) == 0)
+                .map(|(_, envelope)| envelope.clone())
+                .collect::<Vec<_>>(),
+        );
+        let slack = row_tolerance.is_some();
+        let lp = node_lp(ctx, stage1_columns, slack, cuts);
+        let stage2_lp = node_lp(ctx, stage2_columns, slack, cuts);
+        let (rows, columns) = (stage2_lp.a.nrows(), stage2_lp.c.len());
+        let cut_rows = lp.cut_rows;
         // Each level fixes at least one thruster and pushes at most P^2 children.
         let domains = propagate::Domains::new(&ctx.b, &pieces);
         let stack_reserve = n * (p * p - 1) + 1;
@@ -308,13 +325,15 @@ impl MilpAllocator {
             u_max: ctx.u_max,
             u_dead: ctx.u_dead,
             full_mask,
-            clean_mask: full_mask & !dead_bits,
+            clean_mask,
             envelopes,
             pieces,
             row_tolerance,
             antagonist: crate::geometry::antagonist_partners(&ctx.b),
             node_limit: ctx.settings.milp_node_limit,
             lp,
+            other_lp: stage2_lp,
+            stage2_lp_active: false,
             solver,
             backup: Simplex::new(rows, columns),
             backup_interior: ClarabelLp::new(),
@@ -473,17 +492,8 @@ impl Allocator for MilpAllocator {
         if geometry.b.shape() != (self.m, self.n) {
             return;
         }
-        let (k, m) = (self.lp.columns_per_thruster, self.m);
-        for i in 0..self.n {
-            for column in i * k..(i + 1) * k {
-                for r in 0..m {
-                    let value = geometry.b[(r, i)];
-                    self.lp.a[(r, column)] = value;
-                    if r < self.lp.cut_rows {
-                        self.lp.a[(m + r, column)] = value.abs();
-                    }
-                }
-            }
+        for lp in [&mut self.lp, &mut self.other_lp] {
+            write_thruster_columns(lp, &geometry.b);
         }
         self.cut_rows.fill(CutRow::Single);
         self.cut_family.set_matrix(&geometry.b);
@@ -620,6 +630,23 @@ fn node_lp(ctx: &AllocContext, columns_per_thruster: usize, slack: bool, cuts: b
         wrench_rows: m,
         cut_rows,
         cut_slack_start,
+    }
+}
+
+/// Copies `b` into every thruster column of `lp` (wrench rows and single-row cuts; further cut
+/// rows empty).
+fn write_thruster_columns(lp: &mut NodeLp, b: &DMatrix<f64>) {
+    let (m, k) = (lp.wrench_rows, lp.columns_per_thruster);
+    for i in 0..b.ncols() {
+        for column in i * k..(i + 1) * k {
+            for r in 0..m {
+                let value = b[(r, i)];
+                lp.a[(r, column)] = value;
+                if r < lp.cut_rows {
+                    lp.a[(m + r, column)] = value.abs();
+                }
+            }
+        }
     }
 }
 

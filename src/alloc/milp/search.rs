@@ -119,7 +119,7 @@ impl MilpAllocator {
     /// when stage 1 proves that no assignment without it exists.
     pub(super) fn search(&mut self, t: &DVector<f64>) -> SearchEnd {
         self.stats = Default::default();
-        self.written_masks.fill(super::UNWRITTEN);
+        self.use_stage_lp(false);
         self.incumbent.cost = f64::INFINITY;
         self.incumbent.piece.fill(NO_PIECE);
         self.set_wrench_rows(t);
@@ -141,6 +141,8 @@ impl MilpAllocator {
         }
         if !self.incumbent.cost.is_finite() && !lp_failed {
             self.stats.dead_zone_stage = true;
+            self.use_stage_lp(true);
+            self.set_wrench_rows(t);
             self.set_row_cuts(false);
             match self.branch_and_bound(self.full_mask, &mut lp_failed) {
                 StageEnd::RootInfeasible => return SearchEnd::RootInfeasible,
@@ -157,6 +159,16 @@ impl MilpAllocator {
             (false, true) => SearchEnd::Optimal,
             (false, false) => SearchEnd::NoSolution,
         }
+    }
+
+    /// Makes the node LP of stage 1 (`false`) or stage 2 (`true`) the running one; its thruster
+    /// columns are rewritten at the next node.
+    fn use_stage_lp(&mut self, stage2: bool) {
+        if stage2 != self.stage2_lp_active {
+            std::mem::swap(&mut self.lp, &mut self.other_lp);
+            self.stage2_lp_active = stage2;
+        }
+        self.written_masks.fill(super::UNWRITTEN);
     }
 
     /// One branch-and-bound from the root where every available thruster may take
