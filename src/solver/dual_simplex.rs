@@ -72,6 +72,8 @@ const PIVOT_AGREEMENT: f64 = 1e-7;
 const MAX_CLEANUPS: usize = 4;
 /// The row count with a kernel of its own (the six axes of a full 6-DoF layout).
 const SPECIALISED_ROWS: usize = 6;
+/// Relative margin above the objective limit before a solve stops with `AboveLimit`.
+const LIMIT_MARGIN: f64 = 1e-9;
 /// The MILP node LPs: six wrench rows plus one row cut per wrench row (see `alloc::milp`).
 const SPECIALISED_ROWS_WITH_CUTS: usize = 12;
 
@@ -164,6 +166,10 @@ pub struct DualSimplex {
     has_duals: bool,
     /// The last solve ended on a factorised basis worth handing back (optimal or infeasible).
     basis_usable: bool,
+    /// [`LpSolver::set_objective_limit`] for the next solve (+inf: none).
+    objective_limit: f64,
+    /// The dual objective that proved [`LpStatus::AboveLimit`].
+    bound_above_limit: f64,
 }
 
 /// Entry `row` of column `j` of `[A | I]` (`a` column-major with m rows and n columns).
@@ -242,6 +248,8 @@ impl DualSimplex {
             tol_dual: DUAL_TOLERANCE,
             has_duals: false,
             basis_usable: false,
+            objective_limit: f64::INFINITY,
+            bound_above_limit: f64::NAN,
         };
         solver.resize(max_m, max_n);
         solver
@@ -881,6 +889,9 @@ impl DualSimplex {
                         continue;
                     }
                     retried = false;
+                    if self.dual_objective_exceeds_limit() {
+                        return LpStatus::AboveLimit;
+                    }
                     degenerate_streak = if step <= DEGENERATE_STEP {
                         degenerate_streak + 1
                     } else {
@@ -889,6 +900,30 @@ impl DualSimplex {
                 }
             }
         }
+    }
+
+    /// True when the objective of the current basic solution, which after a dual simplex
+    /// pivot is the objective of a dual feasible point and so a lower bound on the optimum,
+    /// exceeds the objective limit by more than the dual tolerance could account for.
+    fn dual_objective_exceeds_limit(&mut self) -> bool {
+        if !self.objective_limit.is_finite() {
+            return false;
+        }
+        let n = self.n;
+        let objective: f64 = self.cost[..n]
+            .iter()
+            .zip(&self.x[..n])
+            .map(|(c, x)| c * x)
+            .sum();
+        // Reduced costs on the wrong side by up to the tolerance can make the value exceed the
+        // true dual bound by at most sum_j tol |range_j|.
+        let slack: f64 = self.tol_dual * self.range[..n].iter().map(|r| r.abs()).sum::<f64>();
+        let margin = slack + LIMIT_MARGIN * (1.0 + self.objective_limit.abs());
+        if objective > self.objective_limit + margin {
+            self.bound_above_limit = objective - slack;
+            return true;
+        }
+        false
     }
 
     /// Some nonbasic structural column sits at the wrong bound for its reduced cost (the
@@ -950,6 +985,9 @@ impl DualSimplex {
         self.has_duals = false;
         self.basis_usable = false;
         self.iterations = 0;
+        // The limit applies to this solve only, and only once the input is accepted.
+        let limit = std::mem::replace(&mut self.objective_limit, f64::INFINITY);
+        self.bound_above_limit = f64::NAN;
         if !has_dimensions(p, x.len()) {
             return outcome;
         }
@@ -962,6 +1000,7 @@ impl DualSimplex {
             outcome.status = LpStatus::Infeasible;
             return outcome;
         }
+        self.objective_limit = limit;
         if self.m == SPECIALISED_ROWS {
             self.solve_loaded::<SPECIALISED_ROWS>(p, start, x, outcome)
         } else if self.m == SPECIALISED_ROWS_WITH_CUTS {
@@ -1004,6 +1043,10 @@ impl DualSimplex {
             written = outcome.status == LpStatus::Optimal && self.write_solution::<M>(p, x);
         }
         outcome.iterations = self.iterations;
+        self.objective_limit = f64::INFINITY;
+        if outcome.status == LpStatus::AboveLimit {
+            outcome.objective = self.bound_above_limit;
+        }
         self.basis_usable = matches!(outcome.status, LpStatus::Optimal | LpStatus::Infeasible);
         if outcome.status == LpStatus::Optimal && !written {
             outcome.status = LpStatus::Failed;
@@ -1097,6 +1140,10 @@ impl LpSolver for DualSimplex {
         self.factor_valid = false;
         self.matrix_shape = None;
         self.matrix_id = 0;
+    }
+
+    fn set_objective_limit(&mut self, limit: f64) {
+        self.objective_limit = if limit.is_nan() { f64::INFINITY } else { limit };
     }
 }
 
@@ -1297,6 +1344,51 @@ mod tests {
                 assert!((t.objective - r.objective).abs() <= 1e-9 * scale);
             }
         }
+    }
+
+    #[test]
+    fn an_objective_limit_stops_only_above_the_optimum_with_a_valid_bound() {
+        let mut rng = ChaCha8Rng::seed_from_u64(23);
+        let mut limited = DualSimplex::new(6, 100);
+        let mut plain = DualSimplex::new(6, 100);
+        let (mut stopped, mut finished) = (0, 0);
+        for case_index in 0..300 {
+            let case = random_case(&mut rng, true);
+            let problem = case.problem();
+            let n = problem.n();
+            let (mut xl, mut xp) = (vec![0.0; n], vec![0.0; n]);
+            let reference = plain.solve(&problem, &mut xp);
+            if reference.status != LpStatus::Optimal {
+                continue;
+            }
+            let optimum = reference.objective;
+            let scale = 1.0 + optimum.abs();
+            // A limit above the optimum changes nothing.
+            limited.set_objective_limit(optimum + 1e-3 * scale);
+            let out = limited.solve(&problem, &mut xl);
+            assert_eq!(out.status, LpStatus::Optimal, "case {case_index}");
+            assert!((out.objective - optimum).abs() <= 1e-9 * scale);
+            // Below it the solve may stop, with a bound between the limit and the optimum.
+            let limit = optimum - rng.gen_range(0.0..1.0) * scale;
+            limited.set_objective_limit(limit);
+            let out = limited.solve(&problem, &mut xl);
+            match out.status {
+                LpStatus::AboveLimit => {
+                    stopped += 1;
+                    assert!(out.objective > limit, "case {case_index}");
+                    assert!(out.objective <= optimum + 1e-9 * scale, "case {case_index}");
+                }
+                LpStatus::Optimal => {
+                    finished += 1;
+                    assert!((out.objective - optimum).abs() <= 1e-9 * scale);
+                }
+                other => panic!("case {case_index}: {other:?}"),
+            }
+            // The limit applies to one solve only.
+            let out = limited.solve(&problem, &mut xl);
+            assert_eq!(out.status, LpStatus::Optimal, "case {case_index}");
+        }
+        assert!(stopped > 20, "stopped {stopped}, finished {finished}");
     }
 
     #[test]

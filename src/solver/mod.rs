@@ -59,6 +59,9 @@ pub enum LpStatus {
     Infeasible,
     /// The solver stopped without a reliable answer (iteration limit, numerical trouble).
     Failed,
+    /// The optimum provably exceeds the limit given by [`LpSolver::set_objective_limit`]: the
+    /// objective of the outcome is a lower bound above it, `x` is not written.
+    AboveLimit,
 }
 
 /// Status plus objective value of a solve.
@@ -209,4 +212,9 @@ pub trait LpSolver: Send {
     /// Tells the solver that the entries of the constraint matrix it saw last changed in place
     /// (cached factorisations become invalid).
     fn matrix_changed(&mut self) {}
+
+    /// For the next solve only: the caller has no use for an optimum above `limit` (a
+    /// branch-and-bound cut-off), so the solver may stop with [`LpStatus::AboveLimit`] once it
+    /// has proven that. Backends that cannot prove it ignore the limit and solve to the end.
+    fn set_objective_limit(&mut self, _limit: f64) {}
 }

@@ -232,9 +232,14 @@ impl MilpAllocator {
             }
             self.stats.nodes += 1;
             let constant = self.set_node_columns();
+            self.solver.set_objective_limit(self.cutoff() - constant);
             let (status, objective) = self.solve_node_lp();
             match status {
                 LpStatus::Optimal => {}
+                LpStatus::AboveLimit => {
+                    self.stats.cut_off += 1;
+                    return NodeEnd::Closed;
+                }
                 LpStatus::Infeasible if is_root => return NodeEnd::RootInfeasible,
                 LpStatus::Infeasible => return NodeEnd::Closed,
                 LpStatus::Failed => {
