@@ -293,6 +293,20 @@ impl MilpAllocator {
         changed
     }
 
+    /// True when every combination candidate's cut holds at the thrusts `u`.
+    pub(super) fn combination_cuts_hold_at(&self, u: &[f64]) -> bool {
+        self.cut_candidates.iter().all(|&(c, psi)| {
+            let lhs: f64 = self
+                .cut_family
+                .magnitudes(c)
+                .iter()
+                .zip(u)
+                .map(|(g, u)| g * u)
+                .sum();
+            lhs >= psi - VIOLATION * (1.0 + psi)
+        })
+    }
+
     /// `psi` of candidate `c` for its combined interval (see
     /// [`CutFamily::combine_intervals`]) and the current availability, when the interval
     /// excludes zero, some assignment fits, and the cut says more than

@@ -49,6 +49,10 @@
 //!   wrench rows whose cuts the root LP point violates replace the non-binding ones for a few
 //!   rounds ([`cuts`]): on `ref24` with uniform +-1 wrenches the root bound rises from about 2/3
 //!   to about 5/6 of the optimum and the node count halves;
+//! - stage 1 first solves its root without cut rows; when that optimum meets every single-row
+//!   and combination cut (large wrenches, rows far from the dead zone), the search runs on
+//!   that smaller LP (the six-row kernel) from its root basis, otherwise on the LP with cuts;
+//!   stage 1's LPs have only the columns its envelopes need (one per thruster for MILP1/MILP3);
 //! - before its LP, each node's pieces are propagated over the wrench rows ([`propagate`]):
 //!   pieces no thrust vector meeting the rows can use are removed, and a node whose rows cannot
 //!   be met at all is closed without an LP (it halves the node LPs on large wrenches);
@@ -146,6 +150,19 @@ pub struct SearchStats {
     pub dead_zone_stage: bool,
 }
 
+/// Which node LP a search runs on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum LpKind {
+    /// Stage 1 with the row cuts (the columns stage 1's envelopes need).
+    Cuts = 0,
+    /// Stage 1 without cut rows, for wrenches whose cuts say nothing the LP rows do not (large
+    /// components: every row target beyond one thruster's smallest contribution, no
+    /// combination cut): the six-row kernel, no empty rows.
+    Plain = 1,
+    /// Stage 2 (the dead-zone piece allowed): more columns per thruster, cuts off.
+    Stage2 = 2,
+}
+
 /// The node LP in the bounded equality form of [`crate::solver`]: `K` columns per thruster (its
 /// envelope segments), then one slack column per wrench row for MILP3. `a` never changes.
 #[derive(Debug, Clone)]
@@ -203,11 +220,11 @@ pub struct MilpAllocator {
     /// Antagonist of each thruster (`b_j = -b_i`), where it has one.
     antagonist: Vec<Option<usize>>,
     node_limit: u64,
-    /// The node LP of the running stage; `other_lp` is the other stage's (stage 1's has fewer
-    /// columns: no envelope includes the dead-zone piece).
+    /// The node LP in use ([`LpKind`] `active`); the others are parked (`None` at the active
+    /// kind's index).
     lp: NodeLp,
-    other_lp: NodeLp,
-    stage2_lp_active: bool,
+    parked_lps: Vec<Option<NodeLp>>,
+    active_lp: LpKind,
     solver: Box<dyn LpSolver>,
     /// Used only when `solver` fails on a node: the primal simplex, then the interior point.
     backup: Simplex,
@@ -236,6 +253,10 @@ pub struct MilpAllocator {
     ceiling: f64,
     /// An empty basis: the root starts cold.
     cold_basis: Basis,
+    /// Optimal basis of the plain root LP solved to choose stage 1's LP, and whether the root
+    /// starts from it (a function of the wrench: it was solved cold).
+    probe_basis: Basis,
+    root_start_from_probe: bool,
     carried: Carried,
     available: Vec<bool>,
     qp: SignPreservingQp,
@@ -310,6 +331,7 @@ impl MilpAllocator {
         );
         let slack = row_tolerance.is_some();
         let lp = node_lp(ctx, stage1_columns, slack, cuts);
+        let plain_lp = node_lp(ctx, stage1_columns, slack, false);
         let stage2_lp = node_lp(ctx, stage2_columns, slack, cuts);
         let (rows, columns) = (stage2_lp.a.nrows(), stage2_lp.c.len());
         let cut_rows = lp.cut_rows;
@@ -332,8 +354,8 @@ impl MilpAllocator {
             antagonist: crate::geometry::antagonist_partners(&ctx.b),
             node_limit: ctx.settings.milp_node_limit,
             lp,
-            other_lp: stage2_lp,
-            stage2_lp_active: false,
+            parked_lps: vec![None, Some(plain_lp), Some(stage2_lp)],
+            active_lp: LpKind::Cuts,
             solver,
             backup: Simplex::new(rows, columns),
             backup_interior: ClarabelLp::new(),
@@ -362,6 +384,8 @@ impl MilpAllocator {
             },
             ceiling: f64::INFINITY,
             cold_basis: Basis::default(),
+            probe_basis: Basis::with_capacity(rows, columns),
+            root_start_from_probe: false,
             carried: Carried {
                 valid: false,
                 piece: vec![NO_PIECE; n],
@@ -492,7 +516,8 @@ impl Allocator for MilpAllocator {
         if geometry.b.shape() != (self.m, self.n) {
             return;
         }
-        for lp in [&mut self.lp, &mut self.other_lp] {
+        write_thruster_columns(&mut self.lp, &geometry.b);
+        for lp in self.parked_lps.iter_mut().flatten() {
             write_thruster_columns(lp, &geometry.b);
         }
         self.cut_rows.fill(CutRow::Single);

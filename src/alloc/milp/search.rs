@@ -1,7 +1,7 @@
 //! The branch-and-bound of the MILP allocator: node stack, node LPs on warm bases, incumbent
 //! heuristics and branching (see the module documentation of [`super`]).
 
-use super::{MilpAllocator, FORCED_OFF, NO_PIECE, PRUNE_TOLERANCE};
+use super::{LpKind, MilpAllocator, FORCED_OFF, NO_PIECE, PRUNE_TOLERANCE};
 use crate::solver::{Basis, LpProblem, LpSolver, LpStatus};
 use nalgebra::DVector;
 
@@ -119,7 +119,7 @@ impl MilpAllocator {
     /// when stage 1 proves that no assignment without it exists.
     pub(super) fn search(&mut self, t: &DVector<f64>) -> SearchEnd {
         self.stats = Default::default();
-        self.use_stage_lp(false);
+        self.use_lp(LpKind::Cuts);
         self.incumbent.cost = f64::INFINITY;
         self.incumbent.piece.fill(NO_PIECE);
         self.set_wrench_rows(t);
@@ -130,6 +130,7 @@ impl MilpAllocator {
         self.carried_incumbent.cost = f64::INFINITY;
         if self.set_row_cuts(true) {
             self.prepare_cut_candidates();
+            self.choose_stage1_lp(t);
             self.try_carried_assignment();
             match self.branch_and_bound(self.clean_mask, &mut lp_failed) {
                 StageEnd::NodeLimit => {
@@ -141,7 +142,8 @@ impl MilpAllocator {
         }
         if !self.incumbent.cost.is_finite() && !lp_failed {
             self.stats.dead_zone_stage = true;
-            self.use_stage_lp(true);
+            self.root_start_from_probe = false;
+            self.use_lp(LpKind::Stage2);
             self.set_wrench_rows(t);
             self.set_row_cuts(false);
             match self.branch_and_bound(self.full_mask, &mut lp_failed) {
@@ -161,14 +163,69 @@ impl MilpAllocator {
         }
     }
 
-    /// Makes the node LP of stage 1 (`false`) or stage 2 (`true`) the running one; its thruster
-    /// columns are rewritten at the next node.
-    fn use_stage_lp(&mut self, stage2: bool) {
-        if stage2 != self.stage2_lp_active {
-            std::mem::swap(&mut self.lp, &mut self.other_lp);
-            self.stage2_lp_active = stage2;
+    /// Makes the node LP of `kind` the running one; its thruster columns are rewritten at the
+    /// next node.
+    fn use_lp(&mut self, kind: LpKind) {
+        if kind != self.active_lp {
+            let next = self.parked_lps[kind as usize]
+                .take()
+                .expect("every inactive node LP is parked");
+            let previous = std::mem::replace(&mut self.lp, next);
+            self.parked_lps[self.active_lp as usize] = Some(previous);
+            self.active_lp = kind;
         }
         self.written_masks.fill(super::UNWRITTEN);
+    }
+
+    /// Chooses stage 1's node LP (after the row cuts and the cut candidates are set on the
+    /// LP with cut rows): the root relaxation is solved without cut rows, and when its optimum
+    /// meets every single-row and combination cut, the cuts would not change the root and the
+    /// search runs on the smaller LP (large wrenches, whose rows are far from the dead zone),
+    /// starting from that root basis; otherwise on the LP with the cut rows, from a cold root.
+    fn choose_stage1_lp(&mut self, t: &DVector<f64>) {
+        self.root_start_from_probe = false;
+        if self.lp.cut_rows == 0 {
+            return;
+        }
+        self.use_lp(LpKind::Plain);
+        self.set_wrench_rows(t);
+        for (mask, &available) in self.node_masks.iter_mut().zip(&self.available) {
+            *mask = if available {
+                self.clean_mask
+            } else {
+                FORCED_OFF
+            };
+        }
+        self.probe_basis.clear();
+        std::mem::swap(&mut self.basis, &mut self.probe_basis);
+        self.set_node_columns();
+        let optimal = self.solve_node_lp().0 == LpStatus::Optimal;
+        std::mem::swap(&mut self.basis, &mut self.probe_basis);
+        if optimal && self.probe_point_meets_the_cuts() {
+            self.root_start_from_probe = true;
+            return;
+        }
+        self.use_lp(LpKind::Cuts);
+    }
+
+    /// True when the plain LP's point meets every row cut of the (parked) LP with cut rows and
+    /// every combination candidate.
+    fn probe_point_meets_the_cuts(&mut self) -> bool {
+        for i in 0..self.n {
+            self.node_u[i] = self.lp_thrust(i);
+        }
+        let Some(cuts_lp) = self.parked_lps[LpKind::Cuts as usize].as_ref() else {
+            return false;
+        };
+        let (m, k) = (cuts_lp.wrench_rows, cuts_lp.columns_per_thruster);
+        let holds = |lhs: f64, psi: f64| lhs >= psi - 1e-9 * (1.0 + psi);
+        let single_rows_hold = (0..cuts_lp.cut_rows).all(|r| {
+            let lhs: f64 = (0..self.n)
+                .map(|i| cuts_lp.a[(m + r, i * k)] * self.node_u[i])
+                .sum();
+            holds(lhs, cuts_lp.b[m + r])
+        });
+        single_rows_hold && self.combination_cuts_hold_at(&self.node_u)
     }
 
     /// One branch-and-bound from the root where every available thruster may take
@@ -180,8 +237,12 @@ impl MilpAllocator {
         self.stack.len = 0;
         // The root starts cold: the result must not depend on earlier solves (in optimum ties
         // the LP vertex, and with it the search path, depends on the start basis).
+        let start = match self.root_start_from_probe {
+            true => &self.probe_basis,
+            false => &self.cold_basis,
+        };
         self.stack
-            .push(&self.node_masks, &[], f64::NEG_INFINITY, &self.cold_basis);
+            .push(&self.node_masks, &[], f64::NEG_INFINITY, start);
         let mut is_root = true;
         let mut last = NodeEnd::Closed;
         loop {
@@ -413,7 +474,7 @@ impl MilpAllocator {
         self.lagrangian.has_duals = false;
         if outcome.status == LpStatus::Optimal {
             if let Some(duals) = self.solver.duals() {
-                self.lagrangian.lambda.copy_from_slice(duals);
+                self.lagrangian.lambda[..duals.len()].copy_from_slice(duals);
                 self.lagrangian.has_duals = true;
             }
         } else if outcome.status == LpStatus::Failed {
