@@ -9,7 +9,8 @@
 //! to what the others leave (`a_i u_i >= t_lo - sum_{j != i} max_j` and
 //! `a_i u_i <= t_hi - sum_{j != i} min_j`), and pieces outside that interval are removed. Both
 //! steps only drop points that violate a row, so the node's optimum is kept (the search stays
-//! exact); a few rounds run, each on the intervals the last one tightened.
+//! exact); a few rounds run, each on the intervals the last one tightened. Stage 1 propagates
+//! only on the plain node LP (large wrenches), not on the one with cut rows (small wrenches).
 
 use super::{MilpAllocator, Piece, FORCED_OFF};
 
@@ -90,7 +91,14 @@ impl MilpAllocator {
     /// Propagates the rows over the node in `node_masks`, removing pieces no feasible point can
     /// use. Returns false when the node is infeasible.
     pub(super) fn propagate(&mut self) -> bool {
+        if self.active_lp == super::LpKind::Cuts {
+            // Small wrenches (the row cuts are on): every row is far inside its reach, and
+            // propagating cost more than the pieces it removed (ref24 uniform +-1: 8 % more
+            // instructions with it; scenario 1 runs on the plain LP and gains 13 %).
+            return true;
+        }
         self.load_domains();
+        let mut tightened_any = false;
         for _ in 0..ROUNDS {
             let mut tightened = false;
             for r in 0..self.lp.wrench_rows {
@@ -100,11 +108,13 @@ impl MilpAllocator {
                     Some(changed) => tightened |= changed,
                 }
             }
+            tightened_any |= tightened;
             if !tightened {
                 break;
             }
         }
-        self.drop_pieces_outside_domains()
+        // Untightened domains are the hulls of the allowed pieces: no piece lies outside.
+        !tightened_any || self.drop_pieces_outside_domains()
     }
 
     /// The hull of every thruster's allowed pieces.
@@ -232,6 +242,7 @@ mod tests {
         let mut milp = milp1_ref24();
         let mut t = DVector::zeros(6);
         t[0] = 35.0;
+        milp.use_lp(crate::alloc::milp::LpKind::Plain);
         milp.available.fill(true);
         milp.set_wrench_rows(&t);
         milp.node_masks.fill(milp.clean_mask);

@@ -165,7 +165,7 @@ impl MilpAllocator {
 
     /// Makes the node LP of `kind` the running one; its thruster columns are rewritten at the
     /// next node.
-    fn use_lp(&mut self, kind: LpKind) {
+    pub(super) fn use_lp(&mut self, kind: LpKind) {
         if kind != self.active_lp {
             let next = self.parked_lps[kind as usize]
                 .take()
