@@ -95,26 +95,45 @@ enum Side {
     Lower,
     Upper,
     Free,
+    /// Held at a value inside its box (a warm start scaled into the new rows); released in
+    /// either direction.
+    Fixed,
 }
 
 /// Inline m x m scratch (m <= 6).
 type Square = [[f64; MAX_ROWS]; MAX_ROWS];
+/// A column of `B` (or an m-vector), zero-padded to [`MAX_ROWS`] so every product has a fixed
+/// length.
+type Column = [f64; MAX_ROWS];
+
+fn dot(a: &Column, b: &Column) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// `out += s a`.
+fn add_scaled(out: &mut Column, s: f64, a: &Column) {
+    for (o, &v) in out.iter_mut().zip(a) {
+        *o += s * v;
+    }
+}
 
 /// The active-set QP solver for a fixed matrix shape, weights and linear cost.
 #[derive(Debug, Clone)]
 pub struct ActiveSetQp {
     m: usize,
     n: usize,
-    /// `B`, column-major (`b[j * m + i]`).
-    b: Vec<f64>,
-    weights: [f64; MAX_ROWS],
+    /// Columns of `B`, zero-padded.
+    cols: Vec<Column>,
+    /// Columns of `W B` (`W b_j`), zero-padded.
+    weighted: Vec<Column>,
+    weights: Column,
     /// Largest `|B_ij|` of each row (the scale of row directions).
-    row_scale: [f64; MAX_ROWS],
+    row_scale: Column,
     cost: Vec<f64>,
     // Data of the current solve.
-    target: [f64; MAX_ROWS],
-    row_lo: [f64; MAX_ROWS],
-    row_hi: [f64; MAX_ROWS],
+    target: Column,
+    row_lo: Column,
+    row_hi: Column,
     upper: Vec<f64>,
     // Working set and iterate.
     u: Vec<f64>,
@@ -125,17 +144,27 @@ pub struct ActiveSetQp {
     rows: [usize; MAX_ROWS],
     n_rows: usize,
     /// `B u` of the iterate.
-    value: [f64; MAX_ROWS],
+    value: Column,
+    /// `B u` over the variables that are not free (kept up to date as they change).
+    fixed: Column,
     // Subproblem results.
-    x: [f64; MAX_ROWS],
-    mu: [f64; MAX_ROWS],
+    x: Column,
+    mu: Column,
     /// Active-row slots that depend on the other active rows (multiplier 0).
     redundant: [bool; MAX_ROWS],
-    /// Cholesky factor of `N = B_F^T W B_F` of the last subproblem.
+    /// `N = B_F^T W B_F` over the free slots, kept up to date as the free set changes.
+    normal: Square,
+    /// Cholesky factor `L` of `N`, padded with identity rows to [`MAX_ROWS`]; its leading
+    /// `factored` rows are valid (a column joining or leaving the free set only invalidates the
+    /// rows from its slot on).
     factor: Square,
-    // Warm start: the working set of the last optimum.
+    /// Reciprocals of the diagonal of `factor`.
+    inverse_diagonal: Column,
+    factored: usize,
+    // Warm start: the working set and point of the last optimum.
     warm_valid: bool,
     warm_side: Vec<Side>,
+    warm_u: Vec<f64>,
     warm_row_side: [Side; MAX_ROWS],
     max_iterations: usize,
 }
@@ -150,7 +179,8 @@ impl ActiveSetQp {
         let mut qp = ActiveSetQp {
             m,
             n,
-            b: vec![0.0; m * n],
+            cols: vec![[0.0; MAX_ROWS]; n],
+            weighted: vec![[0.0; MAX_ROWS]; n],
             weights: [1.0; MAX_ROWS],
             row_scale: [0.0; MAX_ROWS],
             cost: if usable { cost.to_vec() } else { vec![0.0; n] },
@@ -166,12 +196,17 @@ impl ActiveSetQp {
             rows: [0; MAX_ROWS],
             n_rows: 0,
             value: [0.0; MAX_ROWS],
+            fixed: [0.0; MAX_ROWS],
             x: [0.0; MAX_ROWS],
             mu: [0.0; MAX_ROWS],
             redundant: [false; MAX_ROWS],
+            normal: [[0.0; MAX_ROWS]; MAX_ROWS],
             factor: [[0.0; MAX_ROWS]; MAX_ROWS],
+            inverse_diagonal: [1.0; MAX_ROWS],
+            factored: 0,
             warm_valid: false,
             warm_side: vec![Side::Lower; n],
+            warm_u: vec![0.0; n],
             warm_row_side: [Side::Free; MAX_ROWS],
             max_iterations: 6 * (n + m) + 60,
         };
@@ -193,7 +228,8 @@ impl ActiveSetQp {
         self.row_scale = [0.0; MAX_ROWS];
         for j in 0..self.n {
             for i in 0..self.m {
-                self.b[j * self.m + i] = b[(i, j)];
+                self.cols[j][i] = b[(i, j)];
+                self.weighted[j][i] = self.weights[i] * b[(i, j)];
                 self.row_scale[i] = self.row_scale[i].max(b[(i, j)].abs());
             }
         }
@@ -213,13 +249,13 @@ impl ActiveSetQp {
     pub fn objective_of(&self, target: &[f64], u: &[f64]) -> f64 {
         let mut value = [0.0; MAX_ROWS];
         self.multiply(u, &mut value);
-        let quadratic: f64 = (0..self.m)
+        let quadratic: f64 = (0..self.m.min(target.len()))
             .map(|i| 0.5 * self.weights[i] * (value[i] - target[i]).powi(2))
             .sum();
         quadratic + self.cost.iter().zip(u).map(|(c, x)| c * x).sum::<f64>()
     }
 
-    /// Solves the QP, warm-started from the last optimal working set, writing `u` (length n).
+    /// Solves the QP, warm-started from the last optimum, writing `u` (length n).
     pub fn solve(&mut self, data: &QpData<'_>, u: &mut [f64]) -> QpOutcome {
         let mut outcome = QpOutcome {
             status: QpStatus::Failed,
@@ -234,17 +270,17 @@ impl ActiveSetQp {
         if !outcome.warm {
             self.cold_start();
         }
-        let mut result = self.iterate(false).filter(|_| self.is_feasible());
+        let mut result = self.iterate(false).filter(|_| self.verified());
         if result.is_none() && outcome.warm {
             outcome.warm = false;
             self.cold_start();
-            result = self.iterate(false).filter(|_| self.is_feasible());
+            result = self.iterate(false).filter(|_| self.verified());
         }
         if result.is_none() {
             // A degenerate cycle or a near-singular working set: once more from u = 0 with the
             // first violated multiplier leaving (Bland's rule) instead of the largest.
             self.cold_start();
-            result = self.iterate(true).filter(|_| self.is_feasible());
+            result = self.iterate(true).filter(|_| self.verified());
         }
         match result {
             Some(iterations) => {
@@ -253,6 +289,7 @@ impl ActiveSetQp {
                 u.copy_from_slice(&self.u);
                 outcome.objective = self.objective_of(data.target, u);
                 self.warm_side.copy_from_slice(&self.side);
+                self.warm_u.copy_from_slice(&self.u);
                 self.warm_row_side = self.row_side;
                 self.warm_valid = true;
             }
@@ -290,26 +327,53 @@ impl ActiveSetQp {
         true
     }
 
-    fn column(&self, j: usize) -> &[f64] {
-        &self.b[j * self.m..(j + 1) * self.m]
-    }
-
     /// `out = B u`.
-    fn multiply(&self, u: &[f64], out: &mut [f64; MAX_ROWS]) {
-        out.fill(0.0);
-        for (j, &uj) in u.iter().enumerate() {
+    fn multiply(&self, u: &[f64], out: &mut Column) {
+        *out = [0.0; MAX_ROWS];
+        for (column, &uj) in self.cols.iter().zip(u) {
             if uj != 0.0 {
-                for (o, &bij) in out.iter_mut().zip(self.column(j)) {
-                    *o += bij * uj;
-                }
+                add_scaled(out, uj, column);
             }
         }
     }
 
+    /// `value = fixed + B_F u_F`.
     fn refresh_value(&mut self) {
+        let mut value = self.fixed;
+        for f in 0..self.n_free {
+            let j = self.free[f];
+            add_scaled(&mut value, self.u[j], &self.cols[j]);
+        }
+        self.value = value;
+    }
+
+    /// `fixed` and `value` recomputed from `u`.
+    fn recompute_products(&mut self) {
+        let mut fixed = [0.0; MAX_ROWS];
+        for j in 0..self.n {
+            if self.side[j] != Side::Free && self.u[j] != 0.0 {
+                add_scaled(&mut fixed, self.u[j], &self.cols[j]);
+            }
+        }
+        self.fixed = fixed;
+        self.refresh_value();
+    }
+
+    /// Sets the value of a variable that is not free, keeping `fixed` up to date.
+    fn set_fixed_value(&mut self, j: usize, value: f64) {
+        let change = value - self.u[j];
+        if change != 0.0 {
+            add_scaled(&mut self.fixed, change, &self.cols[j]);
+        }
+        self.u[j] = value;
+    }
+
+    /// The exact `B u` of the final iterate and the feasibility check.
+    fn verified(&mut self) -> bool {
         let mut value = [0.0; MAX_ROWS];
         self.multiply(&self.u, &mut value);
         self.value = value;
+        self.is_feasible()
     }
 
     /// `u = 0`, every variable at its lower bound, no active rows.
@@ -318,70 +382,190 @@ impl ActiveSetQp {
         self.side.fill(Side::Lower);
         self.row_side = [Side::Free; MAX_ROWS];
         self.n_free = 0;
+        self.factored = 0;
         self.n_rows = 0;
         self.value = [0.0; MAX_ROWS];
+        self.fixed = [0.0; MAX_ROWS];
     }
 
-    /// The previous working set on the new data; true when its subproblem optimum is feasible
-    /// (it then is the iterate).
+    /// Column `j` joins the free set (last slot); `N` gains its row.
+    fn push_free(&mut self, j: usize) {
+        // Its value stays; its part of B u moves from `fixed` to the free part.
+        let value = self.u[j];
+        self.set_fixed_value(j, 0.0);
+        self.u[j] = value;
+        let f = self.n_free;
+        self.free[f] = j;
+        self.side[j] = Side::Free;
+        self.n_free += 1;
+        self.fill_normal_row(f);
+    }
+
+    /// The free variable in slot `f` leaves the free set; the last slot moves into it.
+    fn remove_free(&mut self, f: usize) {
+        let last = self.n_free - 1;
+        if f != last {
+            self.free[f] = self.free[last];
+            let moved = self.normal[last];
+            for s in 0..last {
+                if s != f {
+                    self.normal[f][s] = moved[s];
+                    self.normal[s][f] = moved[s];
+                }
+            }
+            self.normal[f][f] = moved[last];
+        }
+        self.n_free -= 1;
+        self.factored = self.factored.min(f);
+    }
+
+    /// Row and column `f` of `N` for the column now in slot `f`.
+    fn fill_normal_row(&mut self, f: usize) {
+        let bj = self.cols[self.free[f]];
+        for s in 0..self.n_free {
+            let v = dot(&bj, &self.weighted[self.free[s]]);
+            self.normal[f][s] = v;
+            self.normal[s][f] = v;
+        }
+        self.factored = self.factored.min(f);
+    }
+
+    /// Completes the Cholesky factor of `N` from row `factored` on; false when a pivot is not
+    /// clearly positive (the free columns are numerically dependent).
+    fn factorize(&mut self) -> bool {
+        let k = self.n_free;
+        let largest = (0..k).fold(0.0f64, |m, i| m.max(self.normal[i][i]));
+        if k > 0 && (largest.is_nan() || largest <= 0.0) {
+            return false;
+        }
+        let a = &mut self.factor;
+        for j in self.factored..k {
+            for q in 0..j {
+                let mut s = self.normal[j][q];
+                for p in 0..q {
+                    s -= a[j][p] * a[q][p];
+                }
+                a[j][q] = s * self.inverse_diagonal[q];
+            }
+            for q in j..MAX_ROWS {
+                a[j][q] = 0.0;
+            }
+            let mut d = self.normal[j][j];
+            for p in 0..j {
+                d -= a[j][p] * a[j][p];
+            }
+            if d.is_nan() || d <= CHOLESKY_TOLERANCE * largest {
+                self.factored = j;
+                return false;
+            }
+            a[j][j] = d.sqrt();
+            self.inverse_diagonal[j] = 1.0 / a[j][j];
+        }
+        for j in k.max(self.factored)..MAX_ROWS {
+            a[j] = [0.0; MAX_ROWS];
+            a[j][j] = 1.0;
+            self.inverse_diagonal[j] = 1.0;
+        }
+        self.factored = k;
+        true
+    }
+
+    /// The previous optimum on the new data (thrust clamped into the new bounds, then scaled
+    /// towards `u = 0` until the rows hold) with its working set as far as it still applies;
+    /// false when it cannot be used.
     fn warm_start(&mut self) -> bool {
         self.n_free = 0;
+        self.factored = 0;
         self.n_rows = 0;
         for j in 0..self.n {
-            let side = match self.warm_side[j] {
-                _ if self.upper[j] == 0.0 => Side::Lower,
+            let hi = self.upper[j];
+            let previous = self.warm_u[j].clamp(0.0, hi);
+            let (side, value) = match self.warm_side[j] {
+                _ if hi == 0.0 => (Side::Lower, 0.0),
+                Side::Lower => (Side::Lower, 0.0),
+                Side::Upper => (Side::Upper, hi),
                 Side::Free if self.n_free < self.m => {
                     self.free[self.n_free] = j;
                     self.n_free += 1;
-                    Side::Free
+                    (Side::Free, previous)
                 }
                 Side::Free => return false,
-                other => other,
+                Side::Fixed => (Side::Fixed, previous),
             };
             self.side[j] = side;
-            self.u[j] = if side == Side::Upper {
-                self.upper[j]
-            } else {
-                0.0
-            };
-        }
-        self.row_side = [Side::Free; MAX_ROWS];
-        for i in 0..self.m {
-            if self.warm_row_side[i] != Side::Free && self.n_rows < self.n_free {
-                self.row_side[i] = self.warm_row_side[i];
-                self.rows[self.n_rows] = i;
-                self.n_rows += 1;
-            }
-        }
-        if !self.solve_subproblem() {
-            return false;
+            self.u[j] = value;
         }
         for f in 0..self.n_free {
-            let j = self.free[f];
-            if !(self.x[f] >= 0.0 && self.x[f] <= self.upper[j]) {
-                return false;
-            }
-            self.u[j] = self.x[f];
+            self.fill_normal_row(f);
         }
-        self.refresh_value();
-        // Inactive rows must hold; active ones hold by construction unless redundant (dependent
-        // on the others, which on new data need not be consistent).
-        (0..self.m).all(|i| {
-            let slack =
-                ROW_DIRECTION_TOLERANCE * (1.0 + self.row_lo[i].abs().max(self.row_hi[i].abs()));
-            let active = self.row_side[i] != Side::Free;
-            let lo = if active {
-                self.row_lo[i] - slack
+        self.recompute_products();
+        // Largest s in [0, 1] with row_lo <= s B u <= row_hi (u = 0 is feasible).
+        let mut scale = 1.0f64;
+        let mut limiting = None;
+        for i in 0..self.m {
+            let v = self.value[i];
+            let (bound, side) = if v > self.row_hi[i] {
+                (self.row_hi[i], Side::Upper)
+            } else if v < self.row_lo[i] {
+                (self.row_lo[i], Side::Lower)
             } else {
-                self.row_lo[i]
+                continue;
             };
-            let hi = if active {
-                self.row_hi[i] + slack
-            } else {
-                self.row_hi[i]
-            };
-            self.value[i] >= lo && self.value[i] <= hi
-        })
+            if bound / v < scale {
+                scale = bound / v;
+                limiting = Some((i, side));
+            }
+        }
+        if scale < 1.0 {
+            for j in 0..self.n {
+                self.u[j] *= scale;
+                if self.side[j] == Side::Upper {
+                    self.side[j] = Side::Fixed;
+                }
+            }
+        }
+        for j in 0..self.n {
+            if self.side[j] == Side::Fixed {
+                if self.u[j] <= 0.0 {
+                    (self.u[j], self.side[j]) = (0.0, Side::Lower);
+                } else if self.u[j] >= self.upper[j] {
+                    (self.u[j], self.side[j]) = (self.upper[j], Side::Upper);
+                }
+            }
+        }
+        self.recompute_products();
+        self.row_side = [Side::Free; MAX_ROWS];
+        if let Some((i, side)) = limiting {
+            self.activate_row(i, side);
+        }
+        for i in 0..self.m {
+            let side = self.warm_row_side[i];
+            if side != Side::Free && self.row_side[i] == Side::Free && self.at_row_bound(i, side) {
+                self.activate_row(i, side);
+            }
+        }
+        true
+    }
+
+    /// Row `i` joins the working set at its bound `side` (while there are fewer active rows
+    /// than free variables; more would be dependent).
+    fn activate_row(&mut self, i: usize, side: Side) {
+        if self.n_rows < self.n_free {
+            self.row_side[i] = side;
+            self.rows[self.n_rows] = i;
+            self.n_rows += 1;
+        }
+    }
+
+    /// Row `i` of the iterate is at its bound `side` (to rounding).
+    fn at_row_bound(&self, i: usize, side: Side) -> bool {
+        let bound = if side == Side::Upper {
+            self.row_hi[i]
+        } else {
+            self.row_lo[i]
+        };
+        let slack = ROW_DIRECTION_TOLERANCE * (1.0 + self.row_lo[i].abs().max(self.row_hi[i].abs()));
+        (self.value[i] - bound).abs() <= slack
     }
 
     /// The active-set loop from a feasible iterate; Some(iterations) at an optimum. `bland`:
@@ -397,8 +581,8 @@ impl ActiveSetQp {
             match self.most_violated_multiplier(bland) {
                 None => return Some(iteration),
                 Some(Leaving::Row(r)) => self.drop_row(r),
-                Some(Leaving::Variable(j)) => {
-                    if !self.free_variable(j) {
+                Some(Leaving::Variable(j, sigma)) => {
+                    if !self.free_variable(j, sigma) {
                         return None;
                     }
                 }
@@ -418,45 +602,44 @@ impl ActiveSetQp {
             step_norm = step_norm.max(direction[f].abs());
             size = size.max(self.u[j].abs()).max(self.upper[j]);
         }
-        if step_norm <= NEGLIGIBLE_STEP * size {
+        let blocking = if step_norm <= NEGLIGIBLE_STEP * size {
             // Already at the subproblem optimum (up to rounding).
+            None
+        } else {
+            let mut row_step = [0.0; MAX_ROWS];
             for f in 0..self.n_free {
-                let j = self.free[f];
-                self.u[j] = self.x[f].clamp(0.0, self.upper[j]);
+                add_scaled(&mut row_step, direction[f], &self.cols[self.free[f]]);
             }
-            self.refresh_value();
-            return false;
-        }
-        let mut row_step = [0.0; MAX_ROWS];
-        for f in 0..self.n_free {
-            for (r, &bij) in row_step.iter_mut().zip(self.column(self.free[f])) {
-                *r += bij * direction[f];
+            let (alpha, blocking) = self.ratio_test(&direction, step_norm, &row_step);
+            if blocking.is_some() {
+                for f in 0..self.n_free {
+                    let j = self.free[f];
+                    self.u[j] = (self.u[j] + alpha * direction[f]).clamp(0.0, self.upper[j]);
+                }
             }
-        }
-        let (alpha, blocking) = self.ratio_test(&direction, &row_step);
-        if blocking.is_none() {
-            for f in 0..self.n_free {
-                let j = self.free[f];
-                self.u[j] = self.x[f].clamp(0.0, self.upper[j]);
-            }
-            self.refresh_value();
-            return false;
-        }
-        for f in 0..self.n_free {
-            let j = self.free[f];
-            self.u[j] = (self.u[j] + alpha * direction[f]).clamp(0.0, self.upper[j]);
-        }
-        self.refresh_value();
+            blocking
+        };
         match blocking {
-            Some(Blocking::Variable(f, side)) => self.fix_free(f, side),
+            None => {
+                for f in 0..self.n_free {
+                    let j = self.free[f];
+                    self.u[j] = self.x[f].clamp(0.0, self.upper[j]);
+                }
+                self.refresh_value();
+                false
+            }
+            Some(Blocking::Variable(f, side)) => {
+                self.fix_free(f, side);
+                true
+            }
             Some(Blocking::Row(i, side)) => {
+                self.refresh_value();
                 self.row_side[i] = side;
                 self.rows[self.n_rows] = i;
                 self.n_rows += 1;
+                true
             }
-            None => {}
         }
-        true
     }
 
     /// Largest step in `[0, 1]` along `direction` (free variables) and `row_step` (`B p`).
@@ -465,12 +648,10 @@ impl ActiveSetQp {
     /// joins (the well-conditioned choice at degenerate points).
     fn ratio_test(
         &self,
-        direction: &[f64; MAX_ROWS],
-        row_step: &[f64; MAX_ROWS],
+        direction: &Column,
+        step_norm: f64,
+        row_step: &Column,
     ) -> (f64, Option<Blocking>) {
-        let step_norm = direction[..self.n_free]
-            .iter()
-            .fold(0.0f64, |a, d| a.max(d.abs()));
         let mut candidates = [(0.0, 0.0, Blocking::Variable(0, Side::Lower)); 2 * MAX_ROWS];
         let mut count = 0;
         for f in 0..self.n_free {
@@ -483,12 +664,14 @@ impl ActiveSetQp {
             } else {
                 ((self.upper[j] - self.u[j]) / d, Side::Upper)
             };
-            candidates[count] = (
-                limit.max(0.0),
-                d.abs() / step_norm,
-                Blocking::Variable(f, side),
-            );
-            count += 1;
+            if limit < 1.0 {
+                candidates[count] = (
+                    limit.max(0.0),
+                    d.abs() / step_norm,
+                    Blocking::Variable(f, side),
+                );
+                count += 1;
+            }
         }
         for i in 0..self.m {
             if self.row_side[i] != Side::Free {
@@ -504,9 +687,11 @@ impl ActiveSetQp {
             } else {
                 ((self.row_lo[i] - self.value[i]) / d, Side::Lower)
             };
-            let pivot = d.abs() / (step_norm * scale);
-            candidates[count] = (limit.max(0.0), pivot, Blocking::Row(i, side));
-            count += 1;
+            if limit < 1.0 {
+                let pivot = d.abs() / (step_norm * scale);
+                candidates[count] = (limit.max(0.0), pivot, Blocking::Row(i, side));
+                count += 1;
+            }
         }
         let shortest = candidates[..count].iter().fold(1.0f64, |a, c| a.min(c.0));
         if shortest >= 1.0 {
@@ -529,14 +714,15 @@ impl ActiveSetQp {
     /// Fixes the free variable in slot `f` at its bound `side`.
     fn fix_free(&mut self, f: usize, side: Side) {
         let j = self.free[f];
-        self.u[j] = if side == Side::Upper {
+        let bound = if side == Side::Upper {
             self.upper[j]
         } else {
             0.0
         };
+        self.u[j] = 0.0;
+        self.set_fixed_value(j, bound);
         self.side[j] = side;
-        self.free[f] = self.free[self.n_free - 1];
-        self.n_free -= 1;
+        self.remove_free(f);
         self.refresh_value();
     }
 
@@ -549,13 +735,17 @@ impl ActiveSetQp {
     }
 
     /// The multiplier of the working set with the largest sign violation, if any beyond the
-    /// tolerance. Requires the subproblem solution (`mu`) of the current iterate.
+    /// tolerance. Requires the subproblem solution (`mu`) of the current iterate. The reduced
+    /// cost of a fixed variable is `d_j = c_j + b_j^T y` with `y = W (B u - t) + C^T mu`.
     fn most_violated_multiplier(&self, bland: bool) -> Option<Leaving> {
-        let mut residual = [0.0; MAX_ROWS];
-        let mut scale = 0.0f64;
-        for (i, r) in residual.iter_mut().enumerate().take(self.m) {
-            *r = self.weights[i] * (self.value[i] - self.target[i]);
+        let mut y = [0.0; MAX_ROWS];
+        for i in 0..self.m {
+            y[i] = self.weights[i] * (self.value[i] - self.target[i]);
         }
+        for r in 0..self.n_rows {
+            y[self.rows[r]] += self.mu[r];
+        }
+        let mut scale = 0.0f64;
         let mut worst = 0.0;
         let mut leaving = None;
         for j in 0..self.n {
@@ -563,22 +753,20 @@ impl ActiveSetQp {
             if side == Side::Free || self.upper[j] == 0.0 {
                 continue;
             }
-            let column = self.column(j);
-            let mut d = self.cost[j];
-            for (i, &bij) in column.iter().enumerate() {
-                d += bij * residual[i];
-            }
-            for r in 0..self.n_rows {
-                d += self.mu[r] * column[self.rows[r]];
-            }
+            let d = self.cost[j] + dot(&self.cols[j], &y);
             scale = scale.max(d.abs());
-            let violation = if side == Side::Lower { -d } else { d };
+            // sigma: the direction in which releasing the bound lowers the objective.
+            let (violation, sigma) = match side {
+                Side::Lower => (-d, 1.0),
+                Side::Upper => (d, -1.0),
+                _ => (d.abs(), if d < 0.0 { 1.0 } else { -1.0 }),
+            };
             if bland && violation > DUAL_TOLERANCE * (1.0 + d.abs()) * 1e3 {
-                return Some(Leaving::Variable(j));
+                return Some(Leaving::Variable(j, sigma));
             }
             if violation > worst {
                 worst = violation;
-                leaving = Some(Leaving::Variable(j));
+                leaving = Some(Leaving::Variable(j, sigma));
             }
         }
         for r in 0..self.n_rows {
@@ -604,26 +792,24 @@ impl ActiveSetQp {
         (worst > tolerance).then_some(leaving).flatten()
     }
 
-    /// Releases the bound of variable `j` (its multiplier has the wrong sign). When its column
-    /// is independent of the free ones it simply becomes free; otherwise the objective is linear
-    /// along the null direction and the exchange step is taken. False on numerical failure.
-    fn free_variable(&mut self, j: usize) -> bool {
+    /// Releases the bound of variable `j` in direction `sigma` (+1: up, -1: down; its
+    /// multiplier has the wrong sign). When its column is independent of the free ones it
+    /// simply becomes free; otherwise the objective is linear along the null direction and the
+    /// exchange step is taken. False on numerical failure.
+    fn free_variable(&mut self, j: usize, sigma: f64) -> bool {
         let Some(w) = self.dependence_on_free(j) else {
-            self.side[j] = Side::Free;
-            self.free[self.n_free] = j;
-            self.n_free += 1;
+            self.push_free(j);
             return true;
         };
         let Some(w) = w else {
             return false;
         };
         // z_j = sigma, z_F = -sigma w: B z = 0, the objective falls linearly along z.
-        let sigma = if self.side[j] == Side::Lower {
-            1.0
+        let own_limit = if sigma > 0.0 {
+            self.upper[j] - self.u[j]
         } else {
-            -1.0
+            self.u[j]
         };
-        let own_limit = self.upper[j];
         let mut alpha = own_limit;
         let mut blocking: Option<(usize, Side)> = None;
         for f in 0..self.n_free {
@@ -653,105 +839,93 @@ impl ActiveSetQp {
                 } else {
                     Side::Lower
                 };
-                self.u[j] = if sigma > 0.0 { self.upper[j] } else { 0.0 };
-                self.refresh_value();
+                self.set_fixed_value(j, if sigma > 0.0 { self.upper[j] } else { 0.0 });
             }
             Some((f, side)) => {
-                self.u[j] = (self.u[j] + sigma * alpha).clamp(0.0, self.upper[j]);
+                let released = self.u[j];
+                self.set_fixed_value(j, 0.0);
+                self.u[j] = (released + sigma * alpha).clamp(0.0, self.upper[j]);
                 let i = self.free[f];
-                self.u[i] = if side == Side::Upper {
+                let bound = if side == Side::Upper {
                     self.upper[i]
                 } else {
                     0.0
                 };
+                self.u[i] = 0.0;
+                self.set_fixed_value(i, bound);
                 self.side[i] = side;
                 self.side[j] = Side::Free;
                 self.free[f] = j;
-                self.refresh_value();
+                self.fill_normal_row(f);
             }
         }
+        self.refresh_value();
         true
     }
 
     /// None when column `j` is independent of the free columns, else Some(w) with `B_F w = b_j`
     /// (Some(None) is kept for a failed factorisation). Uses the factor of the last subproblem,
     /// whose free set is the current one.
-    fn dependence_on_free(&self, j: usize) -> Option<Option<[f64; MAX_ROWS]>> {
-        let (m, f) = (self.m, self.n_free);
-        let bj = self.column(j);
+    fn dependence_on_free(&mut self, j: usize) -> Option<Option<Column>> {
+        let f = self.n_free;
         if f == 0 {
             return None;
         }
-        // The factor of N = B_F^T W B_F from the subproblem just solved (same free set).
-        let normal = &self.factor;
-        let mut rhs = [0.0; MAX_ROWS];
-        for (a, r) in rhs.iter_mut().enumerate().take(f) {
-            let ca = self.column(self.free[a]);
-            *r = (0..m).map(|i| ca[i] * self.weights[i] * bj[i]).sum();
+        if self.factored < f && !self.factorize() {
+            return Some(None);
         }
-        cholesky_solve(normal, f, &mut rhs);
+        let bj = self.cols[j];
+        let wbj = self.weighted[j];
+        let mut rhs = [0.0; MAX_ROWS];
+        for a in 0..f {
+            rhs[a] = dot(&self.cols[self.free[a]], &wbj);
+        }
+        forward(&self.factor, &self.inverse_diagonal, &mut rhs);
+        backward(&self.factor, &self.inverse_diagonal, &mut rhs);
+        let mut fitted = [0.0; MAX_ROWS];
+        for a in 0..f {
+            add_scaled(&mut fitted, rhs[a], &self.cols[self.free[a]]);
+        }
         let mut residual_norm = 0.0;
         let mut column_norm = 0.0;
-        for i in 0..m {
-            let fitted: f64 = (0..f).map(|a| self.column(self.free[a])[i] * rhs[a]).sum();
-            residual_norm += self.weights[i] * (bj[i] - fitted).powi(2);
-            column_norm += self.weights[i] * bj[i] * bj[i];
+        for i in 0..self.m {
+            residual_norm += self.weights[i] * (bj[i] - fitted[i]).powi(2);
+            column_norm += wbj[i] * bj[i];
         }
-        let dependent = f >= m
+        let dependent = f >= self.m
             || residual_norm.sqrt() <= DEPENDENCE_TOLERANCE * column_norm.sqrt().max(f64::MIN);
         dependent.then_some(Some(rhs))
-    }
-
-    /// `N = B_F^T W B_F` into the leading f x f block.
-    fn normal_matrix(&self, normal: &mut Square) {
-        let f = self.n_free;
-        for a in 0..f {
-            let ca = self.column(self.free[a]);
-            for b in 0..=a {
-                let cb = self.column(self.free[b]);
-                let v: f64 = (0..self.m).map(|i| ca[i] * self.weights[i] * cb[i]).sum();
-                normal[a][b] = v;
-                normal[b][a] = v;
-            }
-        }
     }
 
     /// Solves the equality subproblem of the working set into `x` (free values) and `mu` (row
     /// multipliers); false when a factorisation fails.
     fn solve_subproblem(&mut self) -> bool {
-        let (m, f, a) = (self.m, self.n_free, self.n_rows);
+        let f = self.n_free;
+        self.mu = [0.0; MAX_ROWS];
+        self.redundant = [false; MAX_ROWS];
         if f == 0 {
-            return a == 0;
+            // Active rows without free variables hold with the fixed ones (multiplier 0).
+            self.redundant = [true; MAX_ROWS];
+            return true;
         }
-        // Fixed part of B u.
-        let mut fixed = [0.0; MAX_ROWS];
-        for j in 0..self.n {
-            if self.side[j] == Side::Upper && self.u[j] != 0.0 {
-                for (o, &bij) in fixed.iter_mut().zip(self.column(j)) {
-                    *o += bij * self.u[j];
-                }
-            }
-        }
-        let mut normal: Square = [[0.0; MAX_ROWS]; MAX_ROWS];
-        self.normal_matrix(&mut normal);
-        if !cholesky(&mut normal, f) {
+        if !self.factorize() {
             return false;
         }
-        // h = -(B_F^T W (fixed - t) + c_F); x0 = N^-1 h.
-        let mut x = [0.0; MAX_ROWS];
-        for (s, xs) in x.iter_mut().enumerate().take(f) {
-            let j = self.free[s];
-            let cj = self.column(j);
-            let g: f64 = (0..m)
-                .map(|i| cj[i] * self.weights[i] * (fixed[i] - self.target[i]))
-                .sum();
-            *xs = -(g + self.cost[j]);
+        // q = L^-1 h with h = -(B_F^T W (fixed - t) + c_F): x0 = N^-1 h = L^-T q.
+        let mut offset = [0.0; MAX_ROWS];
+        for i in 0..self.m {
+            offset[i] = self.fixed[i] - self.target[i];
         }
-        cholesky_solve(&normal, f, &mut x);
+        let mut q = [0.0; MAX_ROWS];
+        for s in 0..f {
+            let j = self.free[s];
+            q[s] = -(dot(&self.weighted[j], &offset) + self.cost[j]);
+        }
+        forward(&self.factor, &self.inverse_diagonal, &mut q);
+        let mut x = [0.0; MAX_ROWS];
         let mut mu = [0.0; MAX_ROWS];
-        self.redundant = [false; MAX_ROWS];
         loop {
-            match self.apply_active_rows(&normal, &fixed, &mut x, &mut mu) {
+            match self.apply_active_rows(&q, &mut x, &mut mu) {
                 Ok(()) => break,
                 // A row that depends on the others (a degenerate point) holds with them: it
                 // stays in the working set with multiplier 0, outside the Schur system.
@@ -761,20 +935,13 @@ impl ActiveSetQp {
         let a = self.n_rows;
         self.x = x;
         self.mu = mu;
-        self.factor = normal;
         x[..f].iter().all(|v| v.is_finite()) && mu[..a].iter().all(|v| v.is_finite())
     }
 
-    /// Corrects the unconstrained subproblem optimum `x` (in: `N^-1 h`) for the active rows:
-    /// `Y = N^-1 C^T`, `S = C Y`, `mu = S^-1 (C x - d)`, `x -= Y mu`. Err(slot) names an active
-    /// row that depends on the others.
-    fn apply_active_rows(
-        &self,
-        normal: &Square,
-        fixed: &[f64; MAX_ROWS],
-        x: &mut [f64; MAX_ROWS],
-        mu: &mut [f64; MAX_ROWS],
-    ) -> Result<(), usize> {
+    /// The subproblem optimum with the active rows `C x = d`: `Z = L^-1 C^T`, `S = Z^T Z`
+    /// (`= C N^-1 C^T`), `mu = S^-1 (Z^T q - d)`, `x = L^-T (q - Z mu)`. Err(slot) names an
+    /// active row that depends on the others.
+    fn apply_active_rows(&self, q: &Column, x: &mut Column, mu: &mut Column) -> Result<(), usize> {
         let f = self.n_free;
         let mut slots = [0usize; MAX_ROWS];
         let mut a = 0;
@@ -784,45 +951,39 @@ impl ActiveSetQp {
                 a += 1;
             }
         }
-        mu.fill(0.0);
-        if a == 0 {
-            return Ok(());
-        }
-        let mut y: Square = [[0.0; MAX_ROWS]; MAX_ROWS];
-        for (r, yr) in y.iter_mut().enumerate().take(a) {
-            let i = self.rows[slots[r]];
-            for (s, v) in yr.iter_mut().enumerate().take(f) {
-                *v = self.column(self.free[s])[i];
-            }
-            cholesky_solve(normal, f, yr);
-        }
-        let mut schur: Square = [[0.0; MAX_ROWS]; MAX_ROWS];
-        let mut rhs = [0.0; MAX_ROWS];
-        for r in 0..a {
-            let i = self.rows[slots[r]];
-            let bound = if self.row_side[i] == Side::Upper {
-                self.row_hi[i]
-            } else {
-                self.row_lo[i]
-            };
-            let mut cx = 0.0;
-            for s in 0..f {
-                let c = self.column(self.free[s])[i];
-                cx += c * x[s];
-                for q in 0..=r {
-                    schur[r][q] += c * y[q][s];
+        *mu = [0.0; MAX_ROWS];
+        *x = *q;
+        if a > 0 {
+            let mut z: Square = [[0.0; MAX_ROWS]; MAX_ROWS];
+            for r in 0..a {
+                let i = self.rows[slots[r]];
+                for s in 0..f {
+                    z[r][s] = self.cols[self.free[s]][i];
                 }
+                forward(&self.factor, &self.inverse_diagonal, &mut z[r]);
             }
-            rhs[r] = cx - (bound - fixed[i]);
-        }
-        cholesky_pivot(&mut schur, a).map_err(|r| slots[r])?;
-        cholesky_solve(&schur, a, &mut rhs);
-        for r in 0..a {
-            for s in 0..f {
-                x[s] -= y[r][s] * rhs[r];
+            let mut schur: Square = [[0.0; MAX_ROWS]; MAX_ROWS];
+            let mut rhs = [0.0; MAX_ROWS];
+            for r in 0..a {
+                let i = self.rows[slots[r]];
+                let bound = if self.row_side[i] == Side::Upper {
+                    self.row_hi[i]
+                } else {
+                    self.row_lo[i]
+                };
+                for p in 0..=r {
+                    schur[r][p] = dot(&z[r], &z[p]);
+                }
+                rhs[r] = dot(&z[r], q) - (bound - self.fixed[i]);
             }
-            mu[slots[r]] = rhs[r];
+            cholesky_pivot(&mut schur, a).map_err(|r| slots[r])?;
+            cholesky_solve(&schur, a, &mut rhs);
+            for r in 0..a {
+                add_scaled(x, -rhs[r], &z[r]);
+                mu[slots[r]] = rhs[r];
+            }
         }
+        backward(&self.factor, &self.inverse_diagonal, x);
         Ok(())
     }
 
@@ -849,16 +1010,11 @@ enum Blocking {
 enum Leaving {
     /// Slot in the active-row list.
     Row(usize),
-    Variable(usize),
+    /// Variable and the direction (+1 up, -1 down) in which it is released.
+    Variable(usize, f64),
 }
 
-/// In-place Cholesky `A = L L^T` of the leading k x k block (lower triangle used); false when
-/// a pivot is not clearly positive.
-fn cholesky(a: &mut Square, k: usize) -> bool {
-    cholesky_pivot(a, k).is_ok()
-}
-
-/// [`cholesky`], naming the first pivot that is not clearly positive: row `j` is (numerically)
+/// In-place Cholesky `A = L L^T` of the leading k x k block (lower triangle used), naming the first pivot that is not clearly positive: row `j` is (numerically)
 /// a combination of rows `0..j`.
 fn cholesky_pivot(a: &mut Square, k: usize) -> Result<(), usize> {
     let largest = (0..k).fold(0.0f64, |m, i| m.max(a[i][i]));
@@ -884,6 +1040,29 @@ fn cholesky_pivot(a: &mut Square, k: usize) -> Result<(), usize> {
         }
     }
     Ok(())
+}
+
+/// Solves `L z = b` in place with a factor padded to [`MAX_ROWS`] (identity rows past its
+/// size; `b` zero there) and the reciprocals of its diagonal.
+fn forward(l: &Square, inverse_diagonal: &Column, b: &mut Column) {
+    for i in 0..MAX_ROWS {
+        let mut s = b[i];
+        for p in 0..i {
+            s -= l[i][p] * b[p];
+        }
+        b[i] = s * inverse_diagonal[i];
+    }
+}
+
+/// Solves `L^T z = b` in place (the padded factor of [`forward`]).
+fn backward(l: &Square, inverse_diagonal: &Column, b: &mut Column) {
+    for i in (0..MAX_ROWS).rev() {
+        let mut s = b[i];
+        for p in i + 1..MAX_ROWS {
+            s -= l[p][i] * b[p];
+        }
+        b[i] = s * inverse_diagonal[i];
+    }
 }
 
 /// Solves `L L^T x = b` in place with the factor of [`cholesky`].
