@@ -154,8 +154,7 @@ pub struct ActiveSetQp {
     redundant: [bool; MAX_ROWS],
     /// `N = B_F^T W B_F` over the free slots, kept up to date as the free set changes.
     normal: Square,
-    /// Cholesky factor `L` of `N`, padded with identity rows to [`MAX_ROWS`]; its leading
-    /// `factored` rows are valid (a column joining or leaving the free set only invalidates the
+    /// Cholesky factor `L` of `N`; its leading `factored` rows are valid (a column joining or leaving the free set only invalidates the
     /// rows from its slot on).
     factor: Square,
     /// Reciprocals of the diagonal of `factor`.
@@ -434,6 +433,9 @@ impl ActiveSetQp {
     /// clearly positive (the free columns are numerically dependent).
     fn factorize(&mut self) -> bool {
         let k = self.n_free;
+        if self.factored == k {
+            return true;
+        }
         let largest = (0..k).fold(0.0f64, |m, i| m.max(self.normal[i][i]));
         if k > 0 && (largest.is_nan() || largest <= 0.0) {
             return false;
@@ -447,9 +449,6 @@ impl ActiveSetQp {
                 }
                 a[j][q] = s * self.inverse_diagonal[q];
             }
-            for q in j..MAX_ROWS {
-                a[j][q] = 0.0;
-            }
             let mut d = self.normal[j][j];
             for p in 0..j {
                 d -= a[j][p] * a[j][p];
@@ -460,11 +459,6 @@ impl ActiveSetQp {
             }
             a[j][j] = d.sqrt();
             self.inverse_diagonal[j] = 1.0 / a[j][j];
-        }
-        for j in k.max(self.factored)..MAX_ROWS {
-            a[j] = [0.0; MAX_ROWS];
-            a[j][j] = 1.0;
-            self.inverse_diagonal[j] = 1.0;
         }
         self.factored = k;
         true
@@ -564,7 +558,8 @@ impl ActiveSetQp {
         } else {
             self.row_lo[i]
         };
-        let slack = ROW_DIRECTION_TOLERANCE * (1.0 + self.row_lo[i].abs().max(self.row_hi[i].abs()));
+        let slack =
+            ROW_DIRECTION_TOLERANCE * (1.0 + self.row_lo[i].abs().max(self.row_hi[i].abs()));
         (self.value[i] - bound).abs() <= slack
     }
 
@@ -880,8 +875,8 @@ impl ActiveSetQp {
         for a in 0..f {
             rhs[a] = dot(&self.cols[self.free[a]], &wbj);
         }
-        forward(&self.factor, &self.inverse_diagonal, &mut rhs);
-        backward(&self.factor, &self.inverse_diagonal, &mut rhs);
+        forward(&self.factor, &self.inverse_diagonal, f, &mut rhs);
+        backward(&self.factor, &self.inverse_diagonal, f, &mut rhs);
         let mut fitted = [0.0; MAX_ROWS];
         for a in 0..f {
             add_scaled(&mut fitted, rhs[a], &self.cols[self.free[a]]);
@@ -921,7 +916,7 @@ impl ActiveSetQp {
             let j = self.free[s];
             q[s] = -(dot(&self.weighted[j], &offset) + self.cost[j]);
         }
-        forward(&self.factor, &self.inverse_diagonal, &mut q);
+        forward(&self.factor, &self.inverse_diagonal, f, &mut q);
         let mut x = [0.0; MAX_ROWS];
         let mut mu = [0.0; MAX_ROWS];
         loop {
@@ -960,7 +955,7 @@ impl ActiveSetQp {
                 for s in 0..f {
                     z[r][s] = self.cols[self.free[s]][i];
                 }
-                forward(&self.factor, &self.inverse_diagonal, &mut z[r]);
+                forward(&self.factor, &self.inverse_diagonal, f, &mut z[r]);
             }
             let mut schur: Square = [[0.0; MAX_ROWS]; MAX_ROWS];
             let mut rhs = [0.0; MAX_ROWS];
@@ -983,7 +978,7 @@ impl ActiveSetQp {
                 mu[slots[r]] = rhs[r];
             }
         }
-        backward(&self.factor, &self.inverse_diagonal, x);
+        backward(&self.factor, &self.inverse_diagonal, f, x);
         Ok(())
     }
 
@@ -1042,10 +1037,11 @@ fn cholesky_pivot(a: &mut Square, k: usize) -> Result<(), usize> {
     Ok(())
 }
 
-/// Solves `L z = b` in place with a factor padded to [`MAX_ROWS`] (identity rows past its
-/// size; `b` zero there) and the reciprocals of its diagonal.
-fn forward(l: &Square, inverse_diagonal: &Column, b: &mut Column) {
-    for i in 0..MAX_ROWS {
+/// Solves `L z = b` in place for the leading k x k block of a factor, given the reciprocals of
+/// its diagonal (entries of `b` past k are left alone).
+fn forward(l: &Square, inverse_diagonal: &Column, k: usize, b: &mut Column) {
+    let k = k.min(MAX_ROWS);
+    for i in 0..k {
         let mut s = b[i];
         for p in 0..i {
             s -= l[i][p] * b[p];
@@ -1054,11 +1050,12 @@ fn forward(l: &Square, inverse_diagonal: &Column, b: &mut Column) {
     }
 }
 
-/// Solves `L^T z = b` in place (the padded factor of [`forward`]).
-fn backward(l: &Square, inverse_diagonal: &Column, b: &mut Column) {
-    for i in (0..MAX_ROWS).rev() {
+/// Solves `L^T z = b` in place (the block and factor of [`forward`]).
+fn backward(l: &Square, inverse_diagonal: &Column, k: usize, b: &mut Column) {
+    let k = k.min(MAX_ROWS);
+    for i in (0..k).rev() {
         let mut s = b[i];
-        for p in i + 1..MAX_ROWS {
+        for p in i + 1..k {
             s -= l[p][i] * b[p];
         }
         b[i] = s * inverse_diagonal[i];
