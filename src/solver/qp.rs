@@ -159,6 +159,10 @@ pub struct ActiveSetQp {
     factor: Square,
     /// Reciprocals of the diagonal of `factor`.
     inverse_diagonal: Column,
+    /// `G = L^-1 B_F^T` (row s: slot s, over the m rows of B) and `L^-1 c_F`, valid with the
+    /// factor rows: the subproblem needs no triangular solve but the last one.
+    projected: Square,
+    projected_cost: Column,
     factored: usize,
     // Warm start: the working set and point of the last optimum.
     warm_valid: bool,
@@ -202,6 +206,8 @@ impl ActiveSetQp {
             normal: [[0.0; MAX_ROWS]; MAX_ROWS],
             factor: [[0.0; MAX_ROWS]; MAX_ROWS],
             inverse_diagonal: [1.0; MAX_ROWS],
+            projected: [[0.0; MAX_ROWS]; MAX_ROWS],
+            projected_cost: [0.0; MAX_ROWS],
             factored: 0,
             warm_valid: false,
             warm_side: vec![Side::Lower; n],
@@ -458,7 +464,21 @@ impl ActiveSetQp {
                 return false;
             }
             a[j][j] = d.sqrt();
-            self.inverse_diagonal[j] = 1.0 / a[j][j];
+            let inverse = 1.0 / a[j][j];
+            self.inverse_diagonal[j] = inverse;
+            // Row j of L G = B_F^T and of L g = c_F.
+            let column = self.free[j];
+            let mut g = self.cols[column];
+            let mut gc = self.cost[column];
+            for p in 0..j {
+                add_scaled(&mut g, -a[j][p], &self.projected[p]);
+                gc -= a[j][p] * self.projected_cost[p];
+            }
+            for v in g.iter_mut() {
+                *v *= inverse;
+            }
+            self.projected[j] = g;
+            self.projected_cost[j] = gc * inverse;
         }
         self.factored = k;
         true
@@ -871,11 +891,11 @@ impl ActiveSetQp {
         }
         let bj = self.cols[j];
         let wbj = self.weighted[j];
+        // w = N^-1 B_F^T W b_j = L^-T (G W b_j).
         let mut rhs = [0.0; MAX_ROWS];
         for a in 0..f {
-            rhs[a] = dot(&self.cols[self.free[a]], &wbj);
+            rhs[a] = dot(&self.projected[a], &wbj);
         }
-        forward(&self.factor, &self.inverse_diagonal, f, &mut rhs);
         backward(&self.factor, &self.inverse_diagonal, f, &mut rhs);
         let mut fitted = [0.0; MAX_ROWS];
         for a in 0..f {
@@ -906,17 +926,16 @@ impl ActiveSetQp {
         if !self.factorize() {
             return false;
         }
-        // q = L^-1 h with h = -(B_F^T W (fixed - t) + c_F): x0 = N^-1 h = L^-T q.
+        // q = L^-1 h with h = -(B_F^T W (fixed - t) + c_F), so q = -(G W (fixed - t) + L^-1 c_F)
+        // and x0 = N^-1 h = L^-T q.
         let mut offset = [0.0; MAX_ROWS];
         for i in 0..self.m {
-            offset[i] = self.fixed[i] - self.target[i];
+            offset[i] = self.weights[i] * (self.fixed[i] - self.target[i]);
         }
         let mut q = [0.0; MAX_ROWS];
         for s in 0..f {
-            let j = self.free[s];
-            q[s] = -(dot(&self.weighted[j], &offset) + self.cost[j]);
+            q[s] = -(dot(&self.projected[s], &offset) + self.projected_cost[s]);
         }
-        forward(&self.factor, &self.inverse_diagonal, f, &mut q);
         let mut x = [0.0; MAX_ROWS];
         let mut mu = [0.0; MAX_ROWS];
         loop {
@@ -949,13 +968,13 @@ impl ActiveSetQp {
         *mu = [0.0; MAX_ROWS];
         *x = *q;
         if a > 0 {
+            // Z = L^-1 C^T: the columns of G of the active rows.
             let mut z: Square = [[0.0; MAX_ROWS]; MAX_ROWS];
             for r in 0..a {
                 let i = self.rows[slots[r]];
                 for s in 0..f {
-                    z[r][s] = self.cols[self.free[s]][i];
+                    z[r][s] = self.projected[s][i];
                 }
-                forward(&self.factor, &self.inverse_diagonal, f, &mut z[r]);
             }
             let mut schur: Square = [[0.0; MAX_ROWS]; MAX_ROWS];
             let mut rhs = [0.0; MAX_ROWS];
@@ -1037,20 +1056,8 @@ fn cholesky_pivot(a: &mut Square, k: usize) -> Result<(), usize> {
     Ok(())
 }
 
-/// Solves `L z = b` in place for the leading k x k block of a factor, given the reciprocals of
-/// its diagonal (entries of `b` past k are left alone).
-fn forward(l: &Square, inverse_diagonal: &Column, k: usize, b: &mut Column) {
-    let k = k.min(MAX_ROWS);
-    for i in 0..k {
-        let mut s = b[i];
-        for p in 0..i {
-            s -= l[i][p] * b[p];
-        }
-        b[i] = s * inverse_diagonal[i];
-    }
-}
-
-/// Solves `L^T z = b` in place (the block and factor of [`forward`]).
+/// Solves `L^T z = b` in place for the leading k x k block of a Cholesky factor `L`, given the
+/// reciprocals of its diagonal (entries of `b` past k are left alone).
 fn backward(l: &Square, inverse_diagonal: &Column, k: usize, b: &mut Column) {
     let k = k.min(MAX_ROWS);
     for i in (0..k).rev() {
