@@ -260,6 +260,20 @@ impl ActiveSetQp {
         quadratic + self.cost.iter().zip(u).map(|(c, x)| c * x).sum::<f64>()
     }
 
+    /// The objective at the iterate from its (exact) `B u`.
+    fn objective_at_value(&self, target: &[f64]) -> f64 {
+        let quadratic: f64 = (0..self.m.min(target.len()))
+            .map(|i| 0.5 * self.weights[i] * (self.value[i] - target[i]).powi(2))
+            .sum();
+        quadratic
+            + self
+                .cost
+                .iter()
+                .zip(&self.u)
+                .map(|(c, x)| c * x)
+                .sum::<f64>()
+    }
+
     /// Solves the QP, warm-started from the last optimum, writing `u` (length n).
     pub fn solve(&mut self, data: &QpData<'_>, u: &mut [f64]) -> QpOutcome {
         let mut outcome = QpOutcome {
@@ -292,7 +306,7 @@ impl ActiveSetQp {
                 outcome.iterations = iterations;
                 outcome.status = QpStatus::Optimal;
                 u.copy_from_slice(&self.u);
-                outcome.objective = self.objective_of(data.target, u);
+                outcome.objective = self.objective_at_value(data.target);
                 self.warm_side.copy_from_slice(&self.side);
                 self.warm_u.copy_from_slice(&self.u);
                 self.warm_row_side = self.row_side;
@@ -760,28 +774,35 @@ impl ActiveSetQp {
         for r in 0..self.n_rows {
             y[self.rows[r]] += self.mu[r];
         }
+        // sigma: the direction in which releasing a bound lowers the objective (d < 0: up).
+        let sigma = |d: f64| if d < 0.0 { 1.0 } else { -1.0 };
         let mut scale = 0.0f64;
         let mut worst = 0.0;
         let mut leaving = None;
-        for j in 0..self.n {
-            let side = self.side[j];
-            if side == Side::Free || self.upper[j] == 0.0 {
+        let variables = self
+            .side
+            .iter()
+            .zip(&self.upper)
+            .zip(&self.cols)
+            .zip(&self.cost);
+        for (j, (((&side, &hi), column), &cost)) in variables.enumerate() {
+            if side == Side::Free || hi == 0.0 {
                 continue;
             }
-            let d = self.cost[j] + dot(&self.cols[j], &y);
-            scale = scale.max(d.abs());
-            // sigma: the direction in which releasing the bound lowers the objective.
-            let (violation, sigma) = match side {
-                Side::Lower => (-d, 1.0),
-                Side::Upper => (d, -1.0),
-                _ => (d.abs(), if d < 0.0 { 1.0 } else { -1.0 }),
+            let d = cost + dot(column, &y);
+            let magnitude = d.abs();
+            scale = scale.max(magnitude);
+            let violation = match side {
+                Side::Lower => -d,
+                Side::Upper => d,
+                _ => magnitude,
             };
-            if bland && violation > DUAL_TOLERANCE * (1.0 + d.abs()) * 1e3 {
-                return Some(Leaving::Variable(j, sigma));
+            if bland && violation > DUAL_TOLERANCE * (1.0 + magnitude) * 1e3 {
+                return Some(Leaving::Variable(j, sigma(d)));
             }
             if violation > worst {
                 worst = violation;
-                leaving = Some(Leaving::Variable(j, sigma));
+                leaving = Some(Leaving::Variable(j, sigma(d)));
             }
         }
         for r in 0..self.n_rows {
