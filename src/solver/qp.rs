@@ -107,7 +107,9 @@ type Square = [[f64; MAX_ROWS]; MAX_ROWS];
 type Column = [f64; MAX_ROWS];
 
 fn dot(a: &Column, b: &Column) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    const _: () = assert!(MAX_ROWS == 6, "dot is written out for six rows");
+    // Pairwise: three independent products-sums instead of one chain of six.
+    (a[0] * b[0] + a[1] * b[1]) + (a[2] * b[2] + a[3] * b[3]) + (a[4] * b[4] + a[5] * b[5])
 }
 
 /// `out += s a`.
@@ -170,6 +172,9 @@ pub struct ActiveSetQp {
     warm_u: Vec<f64>,
     warm_row_side: [Side; MAX_ROWS],
     max_iterations: usize,
+    /// Scratch of the Schur system (`Z` and `S`), kept to avoid clearing it every subproblem.
+    scratch_z: Square,
+    scratch_schur: Square,
 }
 
 impl ActiveSetQp {
@@ -214,6 +219,8 @@ impl ActiveSetQp {
             warm_u: vec![0.0; n],
             warm_row_side: [Side::Free; MAX_ROWS],
             max_iterations: 6 * (n + m) + 60,
+            scratch_z: [[0.0; MAX_ROWS]; MAX_ROWS],
+            scratch_schur: [[0.0; MAX_ROWS]; MAX_ROWS],
         };
         if usable {
             qp.weights[..m].copy_from_slice(weights);
@@ -681,7 +688,10 @@ impl ActiveSetQp {
         step_norm: f64,
         row_step: &Column,
     ) -> (f64, Option<Blocking>) {
-        let mut candidates = [(0.0, 0.0, Blocking::Variable(0, Side::Lower)); 2 * MAX_ROWS];
+        // Candidates: limit, relative pivot, what blocks (in small separate arrays).
+        let mut limits = [0.0; 2 * MAX_ROWS];
+        let mut pivots = [0.0; 2 * MAX_ROWS];
+        let mut blocks = [(0u8, Side::Lower); 2 * MAX_ROWS];
         let mut count = 0;
         for f in 0..self.n_free {
             let (j, d) = (self.free[f], direction[f]);
@@ -694,11 +704,9 @@ impl ActiveSetQp {
                 ((self.upper[j] - self.u[j]) / d, Side::Upper)
             };
             if limit < 1.0 {
-                candidates[count] = (
-                    limit.max(0.0),
-                    d.abs() / step_norm,
-                    Blocking::Variable(f, side),
-                );
+                limits[count] = limit.max(0.0);
+                pivots[count] = d.abs() / step_norm;
+                blocks[count] = (f as u8, side);
                 count += 1;
             }
         }
@@ -717,25 +725,33 @@ impl ActiveSetQp {
                 ((self.row_lo[i] - self.value[i]) / d, Side::Lower)
             };
             if limit < 1.0 {
-                let pivot = d.abs() / (step_norm * scale);
-                candidates[count] = (limit.max(0.0), pivot, Blocking::Row(i, side));
+                limits[count] = limit.max(0.0);
+                pivots[count] = d.abs() / (step_norm * scale);
+                blocks[count] = ((MAX_ROWS + i) as u8, side);
                 count += 1;
             }
         }
-        let shortest = candidates[..count].iter().fold(1.0f64, |a, c| a.min(c.0));
+        let shortest = limits[..count].iter().fold(1.0f64, |a, &c| a.min(c));
         if shortest >= 1.0 {
             return (1.0, None);
         }
         let reach = shortest + TIE_TOLERANCE * (1.0 + shortest);
-        let chosen = candidates[..count].iter().filter(|c| c.0 <= reach).fold(
-            None::<&(f64, f64, Blocking)>,
-            |best, c| match best {
-                Some(b) if b.1 >= c.1 => Some(b),
-                _ => Some(c),
-            },
-        );
+        let mut chosen = None::<usize>;
+        for c in 0..count {
+            if limits[c] <= reach && chosen.is_none_or(|b| pivots[b] < pivots[c]) {
+                chosen = Some(c);
+            }
+        }
         match chosen {
-            Some(&(limit, _, blocking)) => (limit.min(1.0), Some(blocking)),
+            Some(c) => {
+                let (index, side) = (usize::from(blocks[c].0), blocks[c].1);
+                let blocking = if index < MAX_ROWS {
+                    Blocking::Variable(index, side)
+                } else {
+                    Blocking::Row(index - MAX_ROWS, side)
+                };
+                (limits[c].min(1.0), Some(blocking))
+            }
             None => (1.0, None),
         }
     }
@@ -976,7 +992,12 @@ impl ActiveSetQp {
     /// The subproblem optimum with the active rows `C x = d`: `Z = L^-1 C^T`, `S = Z^T Z`
     /// (`= C N^-1 C^T`), `mu = S^-1 (Z^T q - d)`, `x = L^-T (q - Z mu)`. Err(slot) names an
     /// active row that depends on the others.
-    fn apply_active_rows(&self, q: &Column, x: &mut Column, mu: &mut Column) -> Result<(), usize> {
+    fn apply_active_rows(
+        &mut self,
+        q: &Column,
+        x: &mut Column,
+        mu: &mut Column,
+    ) -> Result<(), usize> {
         let f = self.n_free;
         let mut slots = [0usize; MAX_ROWS];
         let mut a = 0;
@@ -989,15 +1010,18 @@ impl ActiveSetQp {
         *mu = [0.0; MAX_ROWS];
         *x = *q;
         if a > 0 {
-            // Z = L^-1 C^T: the columns of G of the active rows.
-            let mut z: Square = [[0.0; MAX_ROWS]; MAX_ROWS];
+            // Z = L^-1 C^T: the columns of G of the active rows (scratch rows, zero past f).
+            let z = &mut self.scratch_z;
             for r in 0..a {
                 let i = self.rows[slots[r]];
+                z[r] = [0.0; MAX_ROWS];
                 for s in 0..f {
                     z[r][s] = self.projected[s][i];
                 }
             }
-            let mut schur: Square = [[0.0; MAX_ROWS]; MAX_ROWS];
+            let z = &self.scratch_z;
+            // Lower triangle only (all that the factorisation reads).
+            let schur = &mut self.scratch_schur;
             let mut rhs = [0.0; MAX_ROWS];
             for r in 0..a {
                 let i = self.rows[slots[r]];
@@ -1011,8 +1035,9 @@ impl ActiveSetQp {
                 }
                 rhs[r] = dot(&z[r], q) - (bound - self.fixed[i]);
             }
-            cholesky_pivot(&mut schur, a).map_err(|r| slots[r])?;
-            cholesky_solve(&schur, a, &mut rhs);
+            let mut inverse_pivot = [0.0; MAX_ROWS];
+            cholesky_pivot(schur, a, &mut inverse_pivot).map_err(|r| slots[r])?;
+            cholesky_solve(schur, &inverse_pivot, a, &mut rhs);
             for r in 0..a {
                 add_scaled(x, -rhs[r], &z[r]);
                 mu[slots[r]] = rhs[r];
@@ -1051,7 +1076,8 @@ enum Leaving {
 
 /// In-place Cholesky `A = L L^T` of the leading k x k block (lower triangle used), naming the first pivot that is not clearly positive: row `j` is (numerically)
 /// a combination of rows `0..j`.
-fn cholesky_pivot(a: &mut Square, k: usize) -> Result<(), usize> {
+fn cholesky_pivot(a: &mut Square, k: usize, inverse_diagonal: &mut Column) -> Result<(), usize> {
+    let k = k.min(MAX_ROWS);
     let largest = (0..k).fold(0.0f64, |m, i| m.max(a[i][i]));
     if largest.is_nan() || largest <= 0.0 {
         return Err(0);
@@ -1066,12 +1092,14 @@ fn cholesky_pivot(a: &mut Square, k: usize) -> Result<(), usize> {
         }
         let d = d.sqrt();
         a[j][j] = d;
+        let inverse = 1.0 / d;
+        inverse_diagonal[j] = inverse;
         for i in j + 1..k {
             let mut s = a[i][j];
             for p in 0..j {
                 s -= a[i][p] * a[j][p];
             }
-            a[i][j] = s / d;
+            a[i][j] = s * inverse;
         }
     }
     Ok(())
@@ -1090,20 +1118,16 @@ fn backward(l: &Square, inverse_diagonal: &Column, k: usize, b: &mut Column) {
     }
 }
 
-/// Solves `L L^T x = b` in place with the factor of [`cholesky`].
-fn cholesky_solve(l: &Square, k: usize, b: &mut [f64; MAX_ROWS]) {
+/// Solves `L L^T x = b` in place with the factor of [`cholesky_pivot`] and the reciprocals of
+/// its diagonal.
+fn cholesky_solve(l: &Square, inverse_diagonal: &Column, k: usize, b: &mut Column) {
+    let k = k.min(MAX_ROWS);
     for i in 0..k {
         let mut s = b[i];
         for p in 0..i {
             s -= l[i][p] * b[p];
         }
-        b[i] = s / l[i][i];
+        b[i] = s * inverse_diagonal[i];
     }
-    for i in (0..k).rev() {
-        let mut s = b[i];
-        for p in i + 1..k {
-            s -= l[p][i] * b[p];
-        }
-        b[i] = s / l[i][i];
-    }
+    backward(l, inverse_diagonal, k, b);
 }
