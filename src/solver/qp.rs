@@ -14,8 +14,12 @@
 //! - the working set fixes every variable that is not *free* at one of its bounds and holds some
 //!   rows at one of theirs. The free columns `B_F` are kept linearly independent, so `|F| <= m`
 //!   and the reduced Hessian is positive definite: each equality subproblem is a tiny KKT system
-//!   (`N = B_F^T W B_F`, at most 6 x 6, and its Schur complement for the active rows) solved by two
-//!   Cholesky factorisations on the stack;
+//!   (`N = B_F^T W B_F`, at most 6 x 6, and its Schur complement for the active rows);
+//! - the factorisation is kept, not rebuilt: `N`, its Cholesky factor `L`, `G = L^-1 B_F^T` and
+//!   `L^-1 c_F` change only from the slot of the column that joined or left the free set on, so a
+//!   subproblem costs one row update, the Schur system `S = Z^T Z` (`Z`: the columns of `G` of
+//!   the active rows) and one triangular solve; `B u` over the fixed variables is kept up to
+//!   date as they change (and recomputed exactly at the end);
 //! - a step towards the subproblem optimum is cut by the ratio test (free bounds, inactive rows)
 //!   and the blocking constraint joins the working set, so every iterate is feasible and active
 //!   rows hold *exactly* (to rounding, not to an interior-point tolerance);
@@ -23,8 +27,12 @@
 //!   variable whose column depends on `B_F` is the semidefinite case: along the null direction
 //!   `z` (`B z = 0`) the objective is linear and decreasing, so the kernel steps along `z` until a
 //!   bound blocks and exchanges the two variables (an exact "zero-curvature" step);
-//! - warm start: the working set of the previous optimum is tried first (one subproblem solve);
-//!   when its point is infeasible for the new data the solve starts cold from `u = 0`.
+//! - warm start: the previous optimum, clamped into the new box (a thruster switched off drops
+//!   to 0) and scaled towards `u = 0` until the new rows hold, is a feasible start with the
+//!   previous working set (variables left inside their box by the scaling are held there
+//!   *temporarily* and released in either direction by their multipliers; rows still at a bound
+//!   stay active). A re-solve after a few bounds changed therefore takes a few pivots, not a
+//!   cold restart; a working set that became singular (new matrix) falls back to `u = 0`.
 //!
 //! The solution is an exact optimum of the QP (finite termination; no regularisation, no
 //! proximal iterations). Everything is sized in [`ActiveSetQp::new`]: solves and
@@ -738,7 +746,7 @@ impl ActiveSetQp {
         let reach = shortest + TIE_TOLERANCE * (1.0 + shortest);
         let mut chosen = None::<usize>;
         for c in 0..count {
-            if limits[c] <= reach && chosen.is_none_or(|b| pivots[b] < pivots[c]) {
+            if limits[c] <= reach && chosen.map_or(true, |b| pivots[b] < pivots[c]) {
                 chosen = Some(c);
             }
         }
