@@ -23,7 +23,9 @@
 //! - a step towards the subproblem optimum is cut by the ratio test (free bounds, inactive rows)
 //!   and the blocking constraint joins the working set, so every iterate is feasible and active
 //!   rows hold *exactly* (to rounding, not to an interior-point tolerance);
-//! - at a subproblem optimum the multipliers are exact; the most violated one leaves. Freeing a
+//! - at a subproblem optimum the multipliers are exact; the most violated one leaves (and the
+//!   runner-up of the same pricing too when its column is independent of the free ones, which
+//!   saves an iteration per pair while the free set fills up). Freeing a
 //!   variable whose column depends on `B_F` is the semidefinite case: along the null direction
 //!   `z` (`B z = 0`) the objective is linear and decreasing, so the kernel steps along `z` until a
 //!   bound blocks and exchanges the two variables (an exact "zero-curvature" step);
@@ -43,6 +45,8 @@
 
 use nalgebra::DMatrix;
 
+/// Variables besides the most violated one freed at once when independent.
+const RUNNERS_UP: usize = 1;
 /// Largest number of rows (controlled wrench axes).
 pub const MAX_ROWS: usize = 6;
 /// A free column whose least-squares residual against the other free columns is below this
@@ -180,6 +184,8 @@ pub struct ActiveSetQp {
     warm_u: Vec<f64>,
     warm_row_side: [Side; MAX_ROWS],
     max_iterations: usize,
+    /// Variables with the next-largest sign violations of the last pricing.
+    runners_up: [usize; RUNNERS_UP],
     /// Scratch of the Schur system (`Z` and `S`), kept to avoid clearing it every subproblem.
     scratch_z: Square,
     scratch_schur: Square,
@@ -227,6 +233,7 @@ impl ActiveSetQp {
             warm_u: vec![0.0; n],
             warm_row_side: [Side::Free; MAX_ROWS],
             max_iterations: 6 * (n + m) + 60,
+            runners_up: [usize::MAX; RUNNERS_UP],
             scratch_z: [[0.0; MAX_ROWS]; MAX_ROWS],
             scratch_schur: [[0.0; MAX_ROWS]; MAX_ROWS],
         };
@@ -626,8 +633,12 @@ impl ActiveSetQp {
                 None => return Some(iteration),
                 Some(Leaving::Row(r)) => self.drop_row(r),
                 Some(Leaving::Variable(j, sigma)) => {
+                    let before = self.n_free;
                     if !self.free_variable(j, sigma) {
                         return None;
+                    }
+                    if self.n_free > before && !bland {
+                        self.free_runners_up();
                     }
                 }
             }
@@ -790,7 +801,8 @@ impl ActiveSetQp {
     /// The multiplier of the working set with the largest sign violation, if any beyond the
     /// tolerance. Requires the subproblem solution (`mu`) of the current iterate. The reduced
     /// cost of a fixed variable is `d_j = c_j + b_j^T y` with `y = W (B u - t) + C^T mu`.
-    fn most_violated_multiplier(&self, bland: bool) -> Option<Leaving> {
+    fn most_violated_multiplier(&mut self, bland: bool) -> Option<Leaving> {
+        self.runners_up = [usize::MAX; RUNNERS_UP];
         let mut y = [0.0; MAX_ROWS];
         for i in 0..self.m {
             y[i] = self.weights[i] * (self.value[i] - self.target[i]);
@@ -825,6 +837,10 @@ impl ActiveSetQp {
                 return Some(Leaving::Variable(j, sigma(d)));
             }
             if violation > worst {
+                if let Some(Leaving::Variable(previous, _)) = leaving {
+                    self.runners_up.rotate_right(1);
+                    self.runners_up[0] = previous;
+                }
                 worst = violation;
                 leaving = Some(Leaving::Variable(j, sigma(d)));
             }
@@ -850,6 +866,20 @@ impl ActiveSetQp {
         }
         let tolerance = DUAL_TOLERANCE * (1.0 + scale);
         (worst > tolerance).then_some(leaving).flatten()
+    }
+
+    /// Frees the runners-up of the last pricing whose columns are independent of the free ones
+    /// (their multipliers at the current point have the wrong sign too).
+    fn free_runners_up(&mut self) {
+        for k in 0..RUNNERS_UP {
+            let j = self.runners_up[k];
+            if j == usize::MAX || self.n_free >= self.m || self.side[j] == Side::Free {
+                continue;
+            }
+            if self.dependence_on_free(j).is_none() {
+                self.push_free(j);
+            }
+        }
     }
 
     /// Releases the bound of variable `j` in direction `sigma` (+1: up, -1: down; its
