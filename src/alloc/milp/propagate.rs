@@ -10,7 +10,8 @@
 //! `a_i u_i <= t_hi - sum_{j != i} min_j`), and pieces outside that interval are removed. Both
 //! steps only drop points that violate a row, so the node's optimum is kept (the search stays
 //! exact); a few rounds run, each on the intervals the last one tightened. Stage 1 propagates
-//! only on the plain node LP (large wrenches), not on the one with cut rows (small wrenches).
+//! only on the plain node LP (large wrenches), not on the one with cut rows (small wrenches);
+//! MILP2 (no cut rows) always.
 
 use super::{MilpAllocator, Piece, FORCED_OFF};
 
@@ -91,7 +92,7 @@ impl MilpAllocator {
     /// Propagates the rows over the node in `node_masks`, removing pieces no feasible point can
     /// use. Returns false when the node is infeasible.
     pub(super) fn propagate(&mut self) -> bool {
-        if self.active_lp == super::LpKind::Cuts {
+        if self.active_lp == super::LpKind::Cuts && self.lp.cut_rows > 0 {
             // Small wrenches (the row cuts are on): every row is far inside its reach, and
             // propagating cost more than the pieces it removed (ref24 uniform +-1: 8 % more
             // instructions with it; scenario 1 runs on the plain LP and gains 13 %).
