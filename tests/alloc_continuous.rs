@@ -111,7 +111,7 @@ fn reference_fuel(
     match outcome.status {
         LpStatus::Optimal => Some(outcome.objective),
         LpStatus::Infeasible => None,
-        LpStatus::Failed | LpStatus::AboveLimit => panic!("reference LP failed for {t}"),
+        LpStatus::Failed => panic!("reference LP failed for {t}"),
     }
 }
 

@@ -193,7 +193,7 @@ impl Allocator for LpAllocator {
         let status = match self.solve_lp1(t, available, &mut out.u_raw) {
             LpStatus::Optimal => AllocStatus::Ok,
             LpStatus::Infeasible => AllocStatus::OutsideEnvelope,
-            LpStatus::Failed | LpStatus::AboveLimit => AllocStatus::SolverFallback,
+            LpStatus::Failed => AllocStatus::SolverFallback,
         };
         if status != AllocStatus::Ok {
             // The sign-preserving QP with its own dead-zone handling (eq. 2.42 kept): nothing is

@@ -133,7 +133,7 @@ impl OwnedLp {
         match outcome.status {
             LpStatus::Optimal => LpResult::Value(value(outcome.objective)),
             LpStatus::Infeasible => LpResult::Infeasible,
-            LpStatus::Failed | LpStatus::AboveLimit => LpResult::Failed,
+            LpStatus::Failed => LpResult::Failed,
         }
     }
 }

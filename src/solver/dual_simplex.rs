@@ -72,7 +72,7 @@ const PIVOT_AGREEMENT: f64 = 1e-7;
 const MAX_CLEANUPS: usize = 4;
 /// The row count with a kernel of its own (the six axes of a full 6-DoF layout).
 const SPECIALISED_ROWS: usize = 6;
-/// Relative margin above the objective limit before a solve stops with `AboveLimit`.
+/// Relative margin above the objective limit before a solve stops at it.
 const LIMIT_MARGIN: f64 = 1e-9;
 /// The MILP node LPs: six wrench rows plus one row cut per wrench row (see `alloc::milp`).
 const SPECIALISED_ROWS_WITH_CUTS: usize = 12;
@@ -168,7 +168,8 @@ pub struct DualSimplex {
     basis_usable: bool,
     /// [`LpSolver::set_objective_limit`] for the next solve (+inf: none).
     objective_limit: f64,
-    /// The dual objective that proved [`LpStatus::AboveLimit`].
+    /// The dual objective that proved the optimum above the limit (NaN: the last solve did
+    /// not stop at the limit).
     bound_above_limit: f64,
 }
 
@@ -890,7 +891,7 @@ impl DualSimplex {
                     }
                     retried = false;
                     if self.dual_objective_exceeds_limit() {
-                        return LpStatus::AboveLimit;
+                        return LpStatus::Failed;
                     }
                     degenerate_streak = if step <= DEGENERATE_STEP {
                         degenerate_streak + 1
@@ -1044,7 +1045,7 @@ impl DualSimplex {
         }
         outcome.iterations = self.iterations;
         self.objective_limit = f64::INFINITY;
-        if outcome.status == LpStatus::AboveLimit {
+        if self.bound_above_limit.is_finite() {
             outcome.objective = self.bound_above_limit;
         }
         self.basis_usable = matches!(outcome.status, LpStatus::Optimal | LpStatus::Infeasible);
@@ -1144,6 +1145,10 @@ impl LpSolver for DualSimplex {
 
     fn set_objective_limit(&mut self, limit: f64) {
         self.objective_limit = if limit.is_nan() { f64::INFINITY } else { limit };
+    }
+
+    fn stopped_above_limit(&self) -> bool {
+        self.bound_above_limit.is_finite()
     }
 }
 
@@ -1373,7 +1378,7 @@ mod tests {
             limited.set_objective_limit(limit);
             let out = limited.solve(&problem, &mut xl);
             match out.status {
-                LpStatus::AboveLimit => {
+                LpStatus::Failed if limited.stopped_above_limit() => {
                     stopped += 1;
                     assert!(out.objective > limit, "case {case_index}");
                     assert!(out.objective <= optimum + 1e-9 * scale, "case {case_index}");
@@ -1387,6 +1392,7 @@ mod tests {
             // The limit applies to one solve only.
             let out = limited.solve(&problem, &mut xl);
             assert_eq!(out.status, LpStatus::Optimal, "case {case_index}");
+            assert!(!limited.stopped_above_limit());
         }
         assert!(stopped > 20, "stopped {stopped}, finished {finished}");
     }

@@ -57,11 +57,10 @@ pub enum LpStatus {
     Optimal,
     /// No `x` satisfies the constraints.
     Infeasible,
-    /// The solver stopped without a reliable answer (iteration limit, numerical trouble).
+    /// The solver stopped without a reliable answer (iteration limit, numerical trouble), or
+    /// it stopped because the optimum provably exceeds the limit of
+    /// [`LpSolver::set_objective_limit`] ([`LpSolver::stopped_above_limit`]).
     Failed,
-    /// The optimum provably exceeds the limit given by [`LpSolver::set_objective_limit`]: the
-    /// objective of the outcome is a lower bound above it, `x` is not written.
-    AboveLimit,
 }
 
 /// Status plus objective value of a solve.
@@ -214,7 +213,13 @@ pub trait LpSolver: Send {
     fn matrix_changed(&mut self) {}
 
     /// For the next solve only: the caller has no use for an optimum above `limit` (a
-    /// branch-and-bound cut-off), so the solver may stop with [`LpStatus::AboveLimit`] once it
-    /// has proven that. Backends that cannot prove it ignore the limit and solve to the end.
+    /// branch-and-bound cut-off), so the solver may stop once it has proven that, with status
+    /// [`LpStatus::Failed`], [`LpSolver::stopped_above_limit`] true and as objective a lower
+    /// bound above the limit (`x` not written). Backends that cannot prove it ignore the limit.
     fn set_objective_limit(&mut self, _limit: f64) {}
+
+    /// True when the last solve stopped because its optimum exceeds the objective limit.
+    fn stopped_above_limit(&self) -> bool {
+        false
+    }
 }

@@ -253,6 +253,8 @@ pub struct MilpAllocator {
     ceiling: f64,
     /// An empty basis: the root starts cold.
     cold_basis: Basis,
+    /// The last node LP stopped at the cut-off (its optimum is above it: the node is closed).
+    node_lp_above_cutoff: bool,
     /// Optimal basis of the plain root LP solved to choose stage 1's LP, and whether the root
     /// starts from it (a function of the wrench: it was solved cold).
     probe_basis: Basis,
@@ -384,6 +386,7 @@ impl MilpAllocator {
             },
             ceiling: f64::INFINITY,
             cold_basis: Basis::default(),
+            node_lp_above_cutoff: false,
             probe_basis: Basis::with_capacity(rows, columns),
             root_start_from_probe: false,
             carried: Carried {

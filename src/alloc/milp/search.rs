@@ -297,7 +297,7 @@ impl MilpAllocator {
             let (status, objective) = self.solve_node_lp();
             match status {
                 LpStatus::Optimal => {}
-                LpStatus::AboveLimit => {
+                LpStatus::Failed if self.node_lp_above_cutoff => {
                     self.stats.cut_off += 1;
                     return NodeEnd::Closed;
                 }
@@ -472,6 +472,10 @@ impl MilpAllocator {
         self.stats.lp_solves += 1;
         self.stats.pivots += outcome.iterations;
         self.lagrangian.has_duals = false;
+        self.node_lp_above_cutoff = self.solver.stopped_above_limit();
+        if self.node_lp_above_cutoff {
+            return (outcome.status, outcome.objective);
+        }
         if outcome.status == LpStatus::Optimal {
             if let Some(duals) = self.solver.duals() {
                 self.lagrangian.lambda[..duals.len()].copy_from_slice(duals);
