@@ -41,10 +41,9 @@ pub(super) fn family_size(m: usize) -> usize {
 pub(super) struct CutFamily {
     m: usize,
     n: usize,
-    /// `a` of candidate `c` at `c m .. (c + 1) m`, in units of the unscaled rows.
-    combination: Vec<f64>,
-    /// The same weights row by row: row `r`'s weight of candidate `c` at `r count + c` (the
-    /// combined intervals of all candidates are then computed in vector loops).
+    /// `a` of every candidate in units of the unscaled rows, row by row: row `r`'s weight of
+    /// candidate `c` at `r count + c` (the combined intervals of all candidates are then
+    /// computed in vector loops).
     by_row: Vec<f64>,
     /// Combined interval `[lo, hi]` of every candidate and its scale (scratch).
     combined_lo: Vec<f64>,
@@ -87,7 +86,6 @@ impl CutFamily {
         let mut family = CutFamily {
             m,
             n,
-            combination: vec![0.0; count * m],
             by_row: vec![0.0; count * m],
             combined_lo: vec![0.0; count],
             combined_hi: vec![0.0; count],
@@ -117,7 +115,8 @@ impl CutFamily {
         }
         let (m, n) = (self.m, self.n);
         let largest = b.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
-        for c in 0..self.len() {
+        let count = self.len();
+        for c in 0..count {
             let mut weight = 0.0;
             for r in 0..m {
                 let row_scale = (0..n).fold(0.0f64, |acc, i| acc.max(b[(r, i)].abs()));
@@ -125,16 +124,13 @@ impl CutFamily {
                     true => f64::from(self.pattern[c * m + r]) / row_scale,
                     false => 0.0,
                 };
-                self.combination[c * m + r] = value;
-                self.by_row[r * self.norm.len() + c] = value;
+                self.by_row[r * count + c] = value;
                 weight += value.abs();
             }
             let zero = ZERO_ENTRY * weight * largest;
             let mut square = 0.0;
             for i in 0..n {
-                let g: f64 = (0..m)
-                    .map(|r| self.combination[c * m + r] * b[(r, i)])
-                    .sum();
+                let g: f64 = (0..m).map(|r| self.by_row[r * count + c] * b[(r, i)]).sum();
                 let g = if g.abs() <= zero { 0.0 } else { g };
                 self.coefficient[c * n + i] = g;
                 self.magnitude[c * n + i] = g.abs();
