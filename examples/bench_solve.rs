@@ -187,23 +187,45 @@ fn read_wrenches(path: &str) -> Vec<DVector<f64>> {
 }
 
 /// `--method qp_kernel`: times [`SignPreservingQp::solve`] alone.
+/// `--mode warm` (consecutive control ticks) or `cold` (the default: reset before each solve).
+fn warm_mode(args: &[String]) -> bool {
+    match arg(args, "--mode").unwrap_or("cold") {
+        "cold" => false,
+        "warm" => true,
+        other => panic!("unknown mode '{other}'"),
+    }
+}
+
+/// Header of the `solve` output: the per-solve columns, then `u1..un`.
+fn output_header(n: usize) -> String {
+    ["index", "status", "ns", "nodes", "lp_solves", "objective"]
+        .iter()
+        .map(|s| s.to_string())
+        .chain((1..=n).map(|i| format!("u{i}")))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// `row` followed by the thrusts `u`.
+fn with_thrusts(mut row: String, u: &[f64]) -> String {
+    for v in u {
+        row.push_str(&format!(",{v:.12e}"));
+    }
+    row
+}
+
 fn solve_qp_kernel(args: &[String]) {
     let geometry = Geometry::load(arg(args, "--layout").unwrap_or("ref24")).unwrap();
     let s = settings(args, Method::Qp);
     let ctx = AllocContext::new(&geometry, &s);
     let wrenches = read_wrenches(arg(args, "--wrenches").expect("--wrenches"));
-    let warm = arg(args, "--mode") == Some("warm");
+    let warm = warm_mode(args);
     let n = geometry.n_thrusters();
     let available = availability(args, n);
     let mut qp = SignPreservingQp::new(&ctx, s.alloc.qp_k);
     let mut u = vec![0.0; n];
     let mut out = std::fs::File::create(arg(args, "--output").expect("--output")).unwrap();
-    let header: Vec<String> = ["index", "status", "ns", "nodes", "lp_solves", "objective"]
-        .iter()
-        .map(|s| s.to_string())
-        .chain((1..=n).map(|i| format!("u{i}")))
-        .collect();
-    writeln!(out, "{}", header.join(",")).unwrap();
+    writeln!(out, "{}", output_header(n)).unwrap();
     for (index, t) in wrenches.iter().enumerate() {
         if !warm {
             qp.reset();
@@ -212,11 +234,8 @@ fn solve_qp_kernel(args: &[String]) {
         let ok = qp.solve(t, &available, &mut u);
         let ns = start.elapsed().as_nanos();
         let status = if ok { "ok" } else { "solver_fallback" };
-        let mut row = format!("{index},{status},{ns},0,0,{:.12e}", qp.objective_of(t, &u));
-        for v in &u {
-            row.push_str(&format!(",{v:.12e}"));
-        }
-        writeln!(out, "{row}").unwrap();
+        let row = format!("{index},{status},{ns},0,0,{:.12e}", qp.objective_of(t, &u));
+        writeln!(out, "{}", with_thrusts(row, &u)).unwrap();
     }
     eprintln!("qp_kernel: {} Clarabel fallbacks", qp.fallback_solves());
 }
@@ -230,11 +249,7 @@ fn solve(args: &[String]) {
     let s = settings(args, method);
     let ctx = AllocContext::new(&geometry, &s);
     let wrenches = read_wrenches(arg(args, "--wrenches").expect("--wrenches"));
-    let warm = match arg(args, "--mode").unwrap_or("cold") {
-        "cold" => false,
-        "warm" => true,
-        other => panic!("unknown mode '{other}'"),
-    };
+    let warm = warm_mode(args);
     let n = geometry.n_thrusters();
     let available = availability(args, n);
     let mut out_rows = Vec::with_capacity(wrenches.len());
@@ -262,22 +277,14 @@ fn solve(args: &[String]) {
             }
             None => (0, 0, allocation.u_raw.iter().sum::<f64>() * s.alloc.k1),
         };
-        let mut row = format!(
+        let row = format!(
             "{index},{},{ns},{nodes},{lp_solves},{objective:.12e}",
             allocation.status.name()
         );
-        for u in &allocation.u_raw {
-            row.push_str(&format!(",{u:.12e}"));
-        }
-        out_rows.push(row);
+        out_rows.push(with_thrusts(row, &allocation.u_raw));
     }
     let mut out = std::fs::File::create(arg(args, "--output").expect("--output")).unwrap();
-    let header: Vec<String> = ["index", "status", "ns", "nodes", "lp_solves", "objective"]
-        .iter()
-        .map(|s| s.to_string())
-        .chain((1..=n).map(|i| format!("u{i}")))
-        .collect();
-    writeln!(out, "{}", header.join(",")).unwrap();
+    writeln!(out, "{}", output_header(n)).unwrap();
     for row in out_rows {
         writeln!(out, "{row}").unwrap();
     }

@@ -1644,72 +1644,57 @@ mod tests {
         }
     }
 
+    /// The two-row LP of the matrix-change tests: min x0 + x1 + 1.5 x2, x0 + x2 = 1,
+    /// x1 + x2 = 1, 0 <= x <= 10 (optimum 1.5 at x2 = 1).
+    fn two_row_matrix() -> DMatrix<f64> {
+        DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 1.0, 0.0, 1.0, 1.0])
+    }
+
+    /// Costs, lower and upper bounds of the two-row LP.
+    const TWO_ROW_REST: [[f64; 3]; 3] = [[1.0, 1.0, 1.5], [0.0; 3], [10.0; 3]];
+    const TWO_ROW_B: [f64; 2] = [1.0, 1.0];
+
+    fn two_row_problem(a: &DMatrix<f64>) -> LpProblem<'_> {
+        LpProblem {
+            a,
+            b: &TWO_ROW_B,
+            c: &TWO_ROW_REST[0],
+            lo: &TWO_ROW_REST[1],
+            hi: &TWO_ROW_REST[2],
+        }
+    }
+
     #[test]
     fn a_matrix_changed_in_place_is_noticed_without_being_told() {
         // As `a_changed_matrix_is_refactorised`, but without `matrix_changed`: the solver keeps a
         // copy of the matrix and compares it on every solve.
-        let mut a = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 1.0, 0.0, 1.0, 1.0]);
-        let (c, lo, hi) = ([1.0, 1.0, 1.5], [0.0; 3], [10.0; 3]);
-        let b = [1.0, 1.0];
+        let mut a = two_row_matrix();
         let mut solver = DualSimplex::new(2, 3);
         let mut basis = Basis::default();
         let mut x = [0.0; 3];
-        let out = solver.solve_warm(
-            &LpProblem {
-                a: &a,
-                b: &b,
-                c: &c,
-                lo: &lo,
-                hi: &hi,
-            },
-            &mut basis,
-            &mut x,
-        );
+        let out = solver.solve_warm(&two_row_problem(&a), &mut basis, &mut x);
         assert!((out.objective - 1.5).abs() < 1e-12, "{x:?}");
         a[(0, 2)] = 2.0;
-        let problem = LpProblem {
-            a: &a,
-            b: &b,
-            c: &c,
-            lo: &lo,
-            hi: &hi,
-        };
-        let out = solver.solve_warm(&problem, &mut basis, &mut x);
+        let out = solver.solve_warm(&two_row_problem(&a), &mut basis, &mut x);
         assert_eq!(out.status, LpStatus::Optimal);
         assert!((out.objective - 1.25).abs() < 1e-12, "{x:?}");
-        let cold = solver.solve(&problem, &mut x);
+        let cold = solver.solve(&two_row_problem(&a), &mut x);
         assert!((cold.objective - 1.25).abs() < 1e-12, "{x:?}");
     }
 
     #[test]
     fn a_changed_matrix_is_refactorised() {
         // Same storage, entries changed in place (an allocator after update_geometry).
-        let mut a = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 1.0, 0.0, 1.0, 1.0]);
-        let (c, lo, hi) = ([1.0, 1.0, 1.5], [0.0; 3], [10.0; 3]);
-        let b = [1.0, 1.0];
+        let mut a = two_row_matrix();
         let mut solver = DualSimplex::new(2, 3);
         let mut basis = Basis::default();
         let mut x = [0.0; 3];
-        fn problem<'a>(
-            a: &'a DMatrix<f64>,
-            rest: &'a [[f64; 3]; 3],
-            b: &'a [f64],
-        ) -> LpProblem<'a> {
-            LpProblem {
-                a,
-                b,
-                c: &rest[0],
-                lo: &rest[1],
-                hi: &rest[2],
-            }
-        }
-        let rest = [c, lo, hi];
-        let out = solver.solve_warm(&problem(&a, &rest, &b), &mut basis, &mut x);
+        let out = solver.solve_warm(&two_row_problem(&a), &mut basis, &mut x);
         assert_eq!(out.status, LpStatus::Optimal);
         assert!((x[2] - 1.0).abs() < 1e-12, "{x:?}");
         a[(0, 2)] = 2.0;
         solver.matrix_changed();
-        let out = solver.solve_warm(&problem(&a, &rest, &b), &mut basis, &mut x);
+        let out = solver.solve_warm(&two_row_problem(&a), &mut basis, &mut x);
         assert_eq!(out.status, LpStatus::Optimal);
         // Now x2 = 0.5 would give (1, 0.5): x = (0, 0.5, 0.5) costs 1.25 < 1.5.
         assert!((out.objective - 1.25).abs() < 1e-12, "{x:?}");

@@ -255,23 +255,14 @@ impl MilpAllocator {
         if self.cut_candidates.is_empty() {
             return false;
         }
-        for i in 0..self.n {
-            self.node_u[i] = self.lp_thrust(i);
-        }
+        self.store_lp_thrusts();
         let mut chosen = [(0.0f64, 0usize, 0.0f64); MAX_PER_ROUND];
         let mut count = 0;
         for &(c, psi) in &self.cut_candidates {
             if self.cut_rows.contains(&CutRow::Combination(c)) {
                 continue;
             }
-            let lhs: f64 = self
-                .cut_family
-                .magnitudes(c)
-                .iter()
-                .zip(&self.node_u)
-                .map(|(g, u)| g * u)
-                .sum();
-            let violation = psi - lhs;
+            let violation = self.violation(c, psi, &self.node_u);
             if violation <= VIOLATION * (1.0 + psi) {
                 continue;
             }
@@ -291,16 +282,21 @@ impl MilpAllocator {
 
     /// True when every combination candidate's cut holds at the thrusts `u`.
     pub(super) fn combination_cuts_hold_at(&self, u: &[f64]) -> bool {
-        self.cut_candidates.iter().all(|&(c, psi)| {
-            let lhs: f64 = self
-                .cut_family
-                .magnitudes(c)
-                .iter()
-                .zip(u)
-                .map(|(g, u)| g * u)
-                .sum();
-            lhs >= psi - VIOLATION * (1.0 + psi)
-        })
+        self.cut_candidates
+            .iter()
+            .all(|&(c, psi)| self.violation(c, psi, u) <= VIOLATION * (1.0 + psi))
+    }
+
+    /// By how much the thrusts `u` fall short of candidate `c`'s cut `sum_i |g_i| u_i >= psi`.
+    fn violation(&self, c: usize, psi: f64, u: &[f64]) -> f64 {
+        let lhs: f64 = self
+            .cut_family
+            .magnitudes(c)
+            .iter()
+            .zip(u)
+            .map(|(g, u)| g * u)
+            .sum();
+        psi - lhs
     }
 
     /// `psi` of candidate `c` for its combined interval (see
@@ -311,10 +307,7 @@ impl MilpAllocator {
         let family = &self.cut_family;
         let (lo, hi) = (family.combined_lo[c], family.combined_hi[c]);
         let scale = family.combined_scale[c];
-        let (dp, dn) = (
-            self.cut_family.smallest_positive[c],
-            self.cut_family.smallest_negative[c],
-        );
+        let (dp, dn) = (family.smallest_positive[c], family.smallest_negative[c]);
         // A side whose interval reaches its smallest one-thruster contribution gives only the
         // implied `|tau|` (or nothing when the interval holds zero).
         let zero = 1e-9 * scale;

@@ -255,10 +255,9 @@ pub struct MilpAllocator {
     cold_basis: Basis,
     /// The last node LP stopped at the cut-off (its optimum is above it: the node is closed).
     node_lp_above_cutoff: bool,
-    /// Optimal basis of the plain root LP solved to choose stage 1's LP, and whether the root
-    /// starts from it (a function of the wrench: it was solved cold).
+    /// Optimal basis of the plain root LP solved to choose stage 1's LP; a search on the plain
+    /// LP starts its root from it (a function of the wrench: it was solved cold).
     probe_basis: Basis,
-    root_start_from_probe: bool,
     carried: Carried,
     available: Vec<bool>,
     qp: SignPreservingQp,
@@ -388,7 +387,6 @@ impl MilpAllocator {
             cold_basis: Basis::default(),
             node_lp_above_cutoff: false,
             probe_basis: Basis::with_capacity(rows, columns),
-            root_start_from_probe: false,
             carried: Carried {
                 valid: false,
                 piece: vec![NO_PIECE; n],

@@ -142,7 +142,6 @@ impl MilpAllocator {
         }
         if !self.incumbent.cost.is_finite() && !lp_failed {
             self.stats.dead_zone_stage = true;
-            self.root_start_from_probe = false;
             self.use_lp(LpKind::Stage2);
             self.set_wrench_rows(t);
             self.set_row_cuts(false);
@@ -183,37 +182,26 @@ impl MilpAllocator {
     /// search runs on the smaller LP (large wrenches, whose rows are far from the dead zone),
     /// starting from that root basis; otherwise on the LP with the cut rows, from a cold root.
     fn choose_stage1_lp(&mut self, t: &DVector<f64>) {
-        self.root_start_from_probe = false;
         if self.lp.cut_rows == 0 {
             return;
         }
         self.use_lp(LpKind::Plain);
         self.set_wrench_rows(t);
-        for (mask, &available) in self.node_masks.iter_mut().zip(&self.available) {
-            *mask = if available {
-                self.clean_mask
-            } else {
-                FORCED_OFF
-            };
-        }
+        self.set_root_masks(self.clean_mask);
         self.probe_basis.clear();
         std::mem::swap(&mut self.basis, &mut self.probe_basis);
         self.set_node_columns();
         let optimal = self.solve_node_lp().0 == LpStatus::Optimal;
         std::mem::swap(&mut self.basis, &mut self.probe_basis);
-        if optimal && self.probe_point_meets_the_cuts() {
-            self.root_start_from_probe = true;
-            return;
+        if !(optimal && self.probe_point_meets_the_cuts()) {
+            self.use_lp(LpKind::Cuts);
         }
-        self.use_lp(LpKind::Cuts);
     }
 
     /// True when the plain LP's point meets every row cut of the (parked) LP with cut rows and
     /// every combination candidate.
     fn probe_point_meets_the_cuts(&mut self) -> bool {
-        for i in 0..self.n {
-            self.node_u[i] = self.lp_thrust(i);
-        }
+        self.store_lp_thrusts();
         let Some(cuts_lp) = self.parked_lps[LpKind::Cuts as usize].as_ref() else {
             return false;
         };
@@ -231,15 +219,14 @@ impl MilpAllocator {
     /// One branch-and-bound from the root where every available thruster may take
     /// the pieces of `root_mask`.
     fn branch_and_bound(&mut self, root_mask: u8, lp_failed: &mut bool) -> StageEnd {
-        for (mask, &available) in self.node_masks.iter_mut().zip(&self.available) {
-            *mask = if available { root_mask } else { FORCED_OFF };
-        }
+        self.set_root_masks(root_mask);
         self.stack.len = 0;
-        // The root starts cold: the result must not depend on earlier solves (in optimum ties
-        // the LP vertex, and with it the search path, depends on the start basis).
-        let start = match self.root_start_from_probe {
-            true => &self.probe_basis,
-            false => &self.cold_basis,
+        // The root starts cold, or on the plain LP from the probe's basis, itself solved cold:
+        // the result must not depend on earlier solves (in optimum ties the LP vertex, and with
+        // it the search path, depends on the start basis).
+        let start = match self.active_lp {
+            LpKind::Plain => &self.probe_basis,
+            LpKind::Cuts | LpKind::Stage2 => &self.cold_basis,
         };
         self.stack
             .push(&self.node_masks, &[], f64::NEG_INFINITY, start);
@@ -448,6 +435,20 @@ impl MilpAllocator {
             constant -= first.slope * envelope.start_u;
         }
         constant
+    }
+
+    /// Every available thruster may take the pieces of `root_mask`.
+    fn set_root_masks(&mut self, root_mask: u8) {
+        for (mask, &available) in self.node_masks.iter_mut().zip(&self.available) {
+            *mask = if available { root_mask } else { FORCED_OFF };
+        }
+    }
+
+    /// Copies every thruster's thrust at the current LP point into `node_u`.
+    pub(super) fn store_lp_thrusts(&mut self) {
+        for i in 0..self.n {
+            self.node_u[i] = self.lp_thrust(i);
+        }
     }
 
     /// Thrust of thruster `i` at the current LP point.
