@@ -43,26 +43,46 @@ enum NodeEnd {
 
 /// Node stack with preallocated storage: node `k` is `masks[k n .. (k + 1) n]`
 /// (allowed pieces per thruster, one bit each), a lower bound and the basis to start from.
+/// The bounds are kept in blocks of [`BLOCK`] slots with each block's minimum, so that finding the
+/// open node with the smallest bound scans the block minima and one block rather than every open
+/// node (a full scan per node was a sixth of the search on hard small wrenches, with thousands of
+/// open nodes). Slots at and above `len` hold `+inf`.
 #[derive(Debug, Clone)]
 pub(super) struct NodeStack {
     n: usize,
     masks: Vec<u8>,
     lower_bounds: Vec<f64>,
+    block_minima: Vec<f64>,
     bases: Vec<Basis>,
-    pub(super) len: usize,
+    len: usize,
 }
+
+/// Slots per block of [`NodeStack`]'s bounds.
+const BLOCK: usize = 64;
 
 impl NodeStack {
     pub(super) fn new(n: usize, capacity: usize, rows: usize, columns: usize) -> NodeStack {
         NodeStack {
             n,
             masks: vec![0; n * capacity],
-            lower_bounds: vec![0.0; capacity],
+            lower_bounds: vec![f64::INFINITY; capacity],
+            block_minima: vec![f64::INFINITY; capacity.div_ceil(BLOCK)],
             bases: (0..capacity)
                 .map(|_| Basis::with_capacity(rows, columns))
                 .collect(),
             len: 0,
         }
+    }
+
+    pub(super) fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Drops every open node.
+    pub(super) fn clear(&mut self) {
+        self.lower_bounds[..self.len].fill(f64::INFINITY);
+        self.block_minima[..self.len.div_ceil(BLOCK)].fill(f64::INFINITY);
+        self.len = 0;
     }
 
     /// Pushes `masks` with the thrusters in `fix` fixed to their pieces. Returns false when
@@ -77,6 +97,8 @@ impl NodeStack {
             slot[i] = 1 << piece;
         }
         self.lower_bounds[self.len] = bound;
+        let block = &mut self.block_minima[self.len / BLOCK];
+        *block = block.min(bound);
         self.bases[self.len].copy_from(basis);
         self.len += 1;
         true
@@ -92,10 +114,16 @@ impl NodeStack {
         let Some(top) = self.len.checked_sub(1) else {
             return;
         };
-        let bounds = &self.lower_bounds[..=top];
-        let smallest = smallest_value(bounds);
-        let best = bounds.iter().rposition(|&v| v == smallest).unwrap_or(top);
-        if best == top {
+        let minima = &self.block_minima[..=top / BLOCK];
+        let smallest = smallest_value(minima);
+        let block = minima.iter().rposition(|&v| v == smallest).unwrap_or(0);
+        let start = block * BLOCK;
+        let end = (start + BLOCK).min(self.len);
+        let best = self.lower_bounds[start..end]
+            .iter()
+            .rposition(|&v| v == smallest)
+            .map_or(top, |k| start + k);
+        if best >= top {
             return;
         }
         let n = self.n;
@@ -103,15 +131,45 @@ impl NodeStack {
         head[best * n..(best + 1) * n].swap_with_slice(&mut tail[..n]);
         self.lower_bounds.swap(best, top);
         self.bases.swap(best, top);
+        self.refresh_block(best / BLOCK);
+        self.refresh_block(top / BLOCK);
     }
 
     /// Pops the top node into `masks` and `basis`, returning its lower bound.
     fn pop(&mut self, masks: &mut [u8], basis: &mut Basis) -> Option<f64> {
         self.len = self.len.checked_sub(1)?;
+        let bound = std::mem::replace(&mut self.lower_bounds[self.len], f64::INFINITY);
+        self.refresh_block(self.len / BLOCK);
         masks.copy_from_slice(&self.masks[self.len * self.n..(self.len + 1) * self.n]);
         basis.copy_from(&self.bases[self.len]);
-        Some(self.lower_bounds[self.len])
+        Some(bound)
     }
+
+    /// Recomputes the minimum of `block` over its open slots.
+    fn refresh_block(&mut self, block: usize) {
+        let start = block * BLOCK;
+        let end = (start + BLOCK).min(self.len.max(start));
+        self.block_minima[block] = smallest_value(&self.lower_bounds[start..end]);
+    }
+}
+
+/// The smallest of `values` (+inf for none; no NaN expected), in four lanes so that the
+/// compiler can use vector minima.
+fn smallest_value(values: &[f64]) -> f64 {
+    let mut lanes = [f64::INFINITY; 4];
+    let chunks = values.chunks_exact(4);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (lane, &v) in lanes.iter_mut().zip(chunk) {
+            *lane = if v < *lane { v } else { *lane };
+        }
+    }
+    for &v in rest {
+        lanes[0] = if v < lanes[0] { v } else { lanes[0] };
+    }
+    lanes
+        .into_iter()
+        .fold(f64::INFINITY, |a, b| if b < a { b } else { a })
 }
 
 impl MilpAllocator {
@@ -220,7 +278,7 @@ impl MilpAllocator {
     /// the pieces of `root_mask`.
     fn branch_and_bound(&mut self, root_mask: u8, lp_failed: &mut bool) -> StageEnd {
         self.set_root_masks(root_mask);
-        self.stack.len = 0;
+        self.stack.clear();
         // The root starts cold, or on the plain LP from the probe's basis, itself solved cold:
         // the result must not depend on earlier solves (in optimum ties the LP vertex, and with
         // it the search path, depends on the start basis).
@@ -237,7 +295,7 @@ impl MilpAllocator {
             // closed node the open node with the lowest bound, while the stack keeps room for a
             // depth-first search from any node.
             if last != NodeEnd::Branched
-                && self.stack.len + self.stack_reserve <= self.stack.capacity()
+                && self.stack.len() + self.stack_reserve <= self.stack.capacity()
             {
                 self.stack.raise_best();
             }
@@ -688,27 +746,8 @@ impl MilpAllocator {
                 .push(&self.node_masks, fix, lower_bound, &self.basis);
             debug_assert!(pushed, "stack capacity n (P^2 - 1) + 1 is never exceeded");
         }
-        self.stats.max_stack = self.stats.max_stack.max(self.stack.len);
+        self.stats.max_stack = self.stats.max_stack.max(self.stack.len());
     }
-}
-
-/// The smallest of `values` (+inf for none; no NaN expected), in four lanes so that the
-/// compiler can use vector minima.
-fn smallest_value(values: &[f64]) -> f64 {
-    let mut lanes = [f64::INFINITY; 4];
-    let chunks = values.chunks_exact(4);
-    let rest = chunks.remainder();
-    for chunk in chunks {
-        for (lane, &v) in lanes.iter_mut().zip(chunk) {
-            *lane = if v < *lane { v } else { *lane };
-        }
-    }
-    for &v in rest {
-        lanes[0] = if v < lanes[0] { v } else { lanes[0] };
-    }
-    lanes
-        .into_iter()
-        .fold(f64::INFINITY, |a, b| if b < a { b } else { a })
 }
 
 /// `MILP_TRACE` set: the search prints its root bounds and incumbents to stderr (read once).
