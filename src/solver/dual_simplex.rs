@@ -659,6 +659,54 @@ impl DualSimplex {
         self.harris_with_flips(delta.abs())
     }
 
+    /// Largest rise of the dual objective along the dual simplex ray for a leaving row with
+    /// infeasibility `delta` and its `alpha_row` (see [`LpSolver::bound_change_penalty`]):
+    /// `+inf` when the slope stays above the primal tolerance past every breakpoint (dual
+    /// unbounded, so the child is infeasible). Every eligible column counts, however small its `alpha`, so the
+    /// bound is never too high.
+    fn long_step_dual_rise(&mut self, delta: f64) -> f64 {
+        let s = if delta < 0.0 { 1.0 } else { -1.0 };
+        let n = self.n;
+        self.candidates.clear();
+        for j in 0..n {
+            let alpha = s * self.alpha_row[j];
+            let reduced = match self.state[j] {
+                AT_LOWER if alpha < 0.0 => self.d[j],
+                AT_UPPER if alpha > 0.0 => -self.d[j],
+                _ => continue,
+            };
+            let range = self.range[j];
+            if range <= 0.0 {
+                continue;
+            }
+            let magnitude = alpha.abs();
+            self.candidates.push(Candidate {
+                j,
+                ratio: reduced.max(0.0) / magnitude,
+                magnitude,
+                range,
+                relaxed: 0.0,
+            });
+        }
+        self.candidates
+            .sort_unstable_by(|a, b| a.ratio.total_cmp(&b.ratio));
+        // Reduced costs on the wrong side by up to the tolerance can make the value exceed the
+        // true dual bound by at most sum_j tol |range_j| (as in the objective limit).
+        let slack: f64 = self.tol_dual * self.range[..n].iter().map(|r| r.abs()).sum::<f64>();
+        let (mut slope, mut rise, mut at) = (delta.abs(), 0.0, 0.0);
+        for c in &self.candidates {
+            rise += slope * (c.ratio - at);
+            at = c.ratio;
+            slope -= c.magnitude * c.range;
+            if slope <= self.tol_primal {
+                return (rise - slack).max(0.0);
+            }
+        }
+        // Dual unbounded: the flips cannot absorb the row's infeasibility (as in the ratio
+        // test's Farkas case), so the child has no feasible point.
+        f64::INFINITY
+    }
+
     /// Harris' two passes over the candidates, flipping every breakpoint the dual step passes
     /// while the leaving row's infeasibility `slope` stays positive.
     fn harris_with_flips(&mut self, mut slope: f64) -> Ratio {
@@ -1149,6 +1197,51 @@ impl LpSolver for DualSimplex {
 
     fn stopped_above_limit(&self) -> bool {
         self.bound_above_limit.is_finite()
+    }
+
+    /// From the last optimal basis: a nonbasic column moved onto a new bound changes the dual
+    /// objective by `d_j` times the shift (same duals); a basic column outside `[lo, hi]` is the
+    /// leaving row of a dual simplex step, and the dual objective along that step (with the
+    /// bound flips of the long-step ratio test) is concave, rising at rate `|delta|` and
+    /// losing `|alpha_rj| range_j` at each breakpoint `d_j / |alpha_rj|`; its maximum bounds the
+    /// child's optimum (weak duality: every point of the ray is dual feasible). The
+    /// Driebeek-Tomlin penalty is its first piece.
+    fn bound_change_penalty(&mut self, j: usize, lo: f64, hi: f64) -> Option<f64> {
+        if !self.has_duals || j >= self.n || lo.is_nan() || hi.is_nan() {
+            return None;
+        }
+        if lo > hi {
+            return Some(f64::INFINITY);
+        }
+        let value = self.x[j];
+        if self.state[j] != BASIC {
+            let shift = if value < lo {
+                lo - value
+            } else if value > hi {
+                hi - value
+            } else {
+                return Some(0.0);
+            };
+            return Some((self.d[j] * shift).max(0.0));
+        }
+        // Within the primal tolerance the basis stays feasible for the child (as the solve
+        // itself would judge it).
+        let delta = if value < lo - self.tol_primal {
+            value - lo
+        } else if value > hi + self.tol_primal {
+            value - hi
+        } else {
+            return Some(0.0);
+        };
+        let row = self.head[..self.m].iter().position(|&p| p == j)?;
+        if self.m == SPECIALISED_ROWS {
+            self.compute_alpha_row::<SPECIALISED_ROWS>(row);
+        } else if self.m == SPECIALISED_ROWS_WITH_CUTS {
+            self.compute_alpha_row::<SPECIALISED_ROWS_WITH_CUTS>(row);
+        } else {
+            self.compute_alpha_row::<0>(row);
+        }
+        Some(self.long_step_dual_rise(delta))
     }
 }
 
@@ -1698,5 +1791,70 @@ mod tests {
         assert_eq!(out.status, LpStatus::Optimal);
         // Now x2 = 0.5 would give (1, 0.5): x = (0, 0.5, 0.5) costs 1.25 < 1.5.
         assert!((out.objective - 1.25).abs() < 1e-12, "{x:?}");
+    }
+    #[test]
+    fn bound_change_penalties_never_exceed_the_rise_of_the_child_optimum() {
+        // Children of random LPs: one column's bounds narrowed past its optimal value. The
+        // penalty must lie below the child's optimum rise (interior-point reference), be +inf
+        // only for infeasible children, and be tight for some (one dual step is often all).
+        let mut rng = ChaCha8Rng::seed_from_u64(41);
+        let mut solver = DualSimplex::new(6, 100);
+        let mut reference = ClarabelLp::new();
+        let (mut positive, mut tight, mut infinite) = (0, 0, 0);
+        for case_index in 0..150 {
+            let case = random_case(&mut rng, true);
+            let n = case.c.len();
+            let mut x = vec![0.0; n];
+            let parent = solver.solve(&case.problem(), &mut x);
+            if parent.status != LpStatus::Optimal {
+                continue;
+            }
+            for _ in 0..4 {
+                let j = rng.gen_range(0..n);
+                let (lo, hi, v) = (case.lo[j], case.hi[j], x[j]);
+                let (new_lo, new_hi) = if rng.gen_bool(0.5) && v > lo + 1e-6 {
+                    (lo, lo + rng.gen_range(0.0..0.9) * (v - lo))
+                } else if v < hi - 1e-6 {
+                    (hi - rng.gen_range(0.0..0.9) * (hi - v), hi)
+                } else {
+                    continue;
+                };
+                if new_hi - new_lo < 1e-6 {
+                    continue;
+                }
+                let penalty = solver
+                    .bound_change_penalty(j, new_lo, new_hi)
+                    .expect("the last solve was optimal");
+                let child = case.clone_with_bounds(j, new_lo, new_hi);
+                let mut xc = vec![0.0; n];
+                let out = reference.solve(&child.problem(), &mut xc);
+                let scale = 1.0 + parent.objective.abs();
+                if penalty.is_infinite() {
+                    infinite += 1;
+                    assert_eq!(
+                        out.status,
+                        LpStatus::Infeasible,
+                        "case {case_index} col {j}"
+                    );
+                    continue;
+                }
+                if out.status != LpStatus::Optimal {
+                    continue;
+                }
+                let rise = out.objective - parent.objective;
+                assert!(penalty >= 0.0);
+                assert!(
+                    penalty <= rise + 1e-6 * scale,
+                    "case {case_index} col {j}: penalty {penalty} above rise {rise}"
+                );
+                positive += usize::from(penalty > 1e-6 * scale);
+                tight +=
+                    usize::from(penalty > 1e-6 * scale && (rise - penalty).abs() <= 1e-6 * scale);
+            }
+        }
+        assert!(
+            positive > 50 && tight > 10,
+            "positive {positive}, tight {tight}, inf {infinite}"
+        );
     }
 }

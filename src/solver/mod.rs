@@ -222,4 +222,12 @@ pub trait LpSolver: Send {
     fn stopped_above_limit(&self) -> bool {
         false
     }
+
+    /// A lower bound on the rise of the last optimal solve's objective when column `j`'s bounds
+    /// become `[lo, hi]` and nothing else changes (a branch-and-bound child): `+inf` when that
+    /// LP is proven infeasible. None when the last solve was not optimal or the backend cannot
+    /// tell (0 is then the valid bound).
+    fn bound_change_penalty(&mut self, _j: usize, _lo: f64, _hi: f64) -> Option<f64> {
+        None
+    }
 }

@@ -16,6 +16,21 @@ pub struct Case {
 }
 
 impl Case {
+    /// The same LP with column `j` bounded to `[lo, hi]`.
+    pub fn clone_with_bounds(&self, j: usize, lo: f64, hi: f64) -> Case {
+        let mut case = Case {
+            a: self.a.clone(),
+            b: self.b.clone(),
+            c: self.c.clone(),
+            lo: self.lo.clone(),
+            hi: self.hi.clone(),
+            feasible: self.feasible,
+        };
+        case.lo[j] = lo;
+        case.hi[j] = hi;
+        case
+    }
+
     pub fn problem(&self) -> LpProblem<'_> {
         LpProblem {
             a: &self.a,
