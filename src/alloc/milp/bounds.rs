@@ -8,7 +8,19 @@
 //! node LP's optimal duals, `L` equals the LP bound, so a piece whose restricted bound reaches the
 //! incumbent can be removed without losing the optimum.
 
-use super::{MilpAllocator, FORCED_OFF};
+use super::{LpKind, MilpAllocator, FORCED_OFF};
+use crate::solver::Basis;
+
+/// What the penalty test of a node decided ([`MilpAllocator::penalty_fixing`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum PenaltyOutcome {
+    /// Some thruster has no piece left: the node holds nothing below the cut-off.
+    Closed,
+    /// Pieces were removed under the LP point: the node is solved again.
+    Fixed,
+    /// Nothing removed: branch on this thruster.
+    Branch(usize),
+}
 
 /// Relative margin by which a row target must fall short of the smallest one-thruster
 /// contribution before [`row_cut_positive`] counts it as unreachable from that side.
@@ -134,6 +146,100 @@ impl MilpAllocator {
         );
         let end = new.start_u + new.segments.iter().map(|s| s.width).sum::<f64>();
         u >= new.start_u - tol && u <= end + tol && (new.at(u) - old.at(u)).abs() <= tol
+    }
+}
+
+impl MilpAllocator {
+    /// Penalty test of the thrusters that are basic in the node LP (their reduced cost is zero,
+    /// so the Lagrangian bound of each piece is the node bound and says nothing): restricting
+    /// thruster `i` to piece `p` raises the node's LP optimum by at least the dual simplex
+    /// penalty of moving its column into `[p.lo, p.hi]` ([`crate::solver::LpSolver::
+    /// bound_change_penalty`]; the child's own cost is at least this node's envelope there, so
+    /// the penalty bounds the child). A piece whose bound reaches the cut-off is removed. On the
+    /// plain LP (large wrenches) the branching thruster becomes the one whose smaller and larger
+    /// child penalties have the largest product (Driebeek-Tomlin penalties as a cheap strong
+    /// branching); with cut rows (small wrenches) they rank worse than the envelope gap, which
+    /// `default` comes from. Only for one LP column per thruster.
+    pub(super) fn penalty_fixing(&mut self, default: usize, bound: f64) -> PenaltyOutcome {
+        if self.lp.columns_per_thruster != 1 {
+            return PenaltyOutcome::Branch(default);
+        }
+        let cutoff = self.cutoff();
+        let eps = 1e-9 * (1.0 + bound.abs());
+        let choose = self.active_lp == LpKind::Plain;
+        let mut best = (default, f64::NEG_INFINITY);
+        let mut fixed = false;
+        for i in 0..self.n {
+            let mask = self.node_masks[i];
+            if mask.count_ones() < 2 || self.basis.state.get(i) != Some(&Basis::BASIC) {
+                continue;
+            }
+            let (mut smallest, mut largest) = (f64::INFINITY, 0.0f64);
+            let mut kept = mask;
+            for p in 0..self.pieces.len() {
+                if mask & (1 << p) == 0 {
+                    continue;
+                }
+                let (lo, hi) = (self.pieces[p].lo, self.pieces[p].hi);
+                let penalty = self.piece_penalty(i, lo, hi);
+                if bound + penalty >= cutoff {
+                    kept &= !(1 << p);
+                }
+                smallest = smallest.min(penalty);
+                largest = largest.max(penalty);
+            }
+            if kept == 0 {
+                return PenaltyOutcome::Closed;
+            }
+            if kept != mask {
+                self.stats.penalty_fixed += (mask ^ kept).count_ones() as usize;
+                self.node_masks[i] = kept;
+                fixed = true;
+                continue;
+            }
+            let score = smallest.max(eps) * largest.max(eps);
+            if choose && self.priced_above_envelope(i, eps) && score > best.1 {
+                best = (i, score);
+            }
+        }
+        match fixed {
+            true => PenaltyOutcome::Fixed,
+            false => PenaltyOutcome::Branch(best.0),
+        }
+    }
+
+    /// True when thruster `i`'s LP thrust lies outside its allowed pieces or costs more there
+    /// than its envelope says (a branching candidate).
+    fn priced_above_envelope(&self, i: usize, tolerance: f64) -> bool {
+        let u = self.lp_thrust(i);
+        let mask = self.node_masks[i];
+        match self.cheapest_piece(u, mask) {
+            None => true,
+            Some((_, cost, _)) => cost - self.envelopes[mask as usize].at(u) > tolerance,
+        }
+    }
+
+    /// Penalty of restricting thruster `i`'s (single) LP column to `[lo, hi]`; 0 when the
+    /// solver cannot tell.
+    fn piece_penalty(&mut self, i: usize, lo: f64, hi: f64) -> f64 {
+        self.solver.bound_change_penalty(i, lo, hi).unwrap_or(0.0)
+    }
+
+    /// Fills `penalties[slot][p]` with the penalty of restricting thruster `i` to piece `p` (a
+    /// lower bound on the child's rise, see [`MilpAllocator::penalty_fixing`]); zero (no
+    /// information) when a thruster has several LP columns.
+    pub(super) fn branching_penalties(&mut self, slot: usize, i: usize) {
+        self.penalties[slot].fill(0.0);
+        if self.lp.columns_per_thruster != 1 {
+            return;
+        }
+        let mask = self.node_masks[i];
+        for p in 0..self.pieces.len() {
+            if mask & (1 << p) != 0 {
+                let (lo, hi) = (self.pieces[p].lo, self.pieces[p].hi);
+                self.penalties[slot][p] = self.piece_penalty(i, lo, hi);
+            }
+        }
     }
 }
 

@@ -118,6 +118,8 @@ const BEST_FIRST_NODES: usize = 4096;
 const FORCED_OFF: u8 = 0;
 /// Incumbent piece of an unavailable thruster.
 const NO_PIECE: u8 = u8::MAX;
+/// Most pieces a thruster can have (flag pairs of eqs. 2.25, 2.28, 2.31).
+const MAX_PIECES: usize = 4;
 /// Marks a thruster whose LP columns are not known to match any mask.
 const UNWRITTEN: u8 = u8::MAX;
 
@@ -134,6 +136,8 @@ pub struct SearchStats {
     pub max_stack: usize,
     /// Pieces removed by the Lagrangian (reduced-cost) test.
     pub eliminated: usize,
+    /// Pieces removed by the dual simplex penalties of basic thrusters ([`bounds`]).
+    pub penalty_fixed: usize,
     /// Pieces removed by the bound propagation over the rows.
     pub propagated: usize,
     /// Nodes the bound propagation proved infeasible (closed without an LP).
@@ -275,6 +279,9 @@ pub struct MilpAllocator {
     cut_round: usize,
     /// Stage 1: the row cuts are on.
     cuts_enabled: bool,
+    /// Child bound penalties of the branched thruster (slot 0) and its antagonist (slot 1), per
+    /// piece ([`search`]).
+    penalties: [[f64; MAX_PIECES]; 2],
 }
 
 impl MilpAllocator {
@@ -403,6 +410,7 @@ impl MilpAllocator {
             cut_written_round: vec![0; cut_rows],
             cut_round: 0,
             cuts_enabled: false,
+            penalties: [[0.0; MAX_PIECES]; 2],
         })
     }
 

@@ -1,6 +1,7 @@
 //! The branch-and-bound of the MILP allocator: node stack, node LPs on warm bases, incumbent
 //! heuristics and branching (see the module documentation of [`super`]).
 
+use super::bounds::PenaltyOutcome;
 use super::{LpKind, MilpAllocator, FORCED_OFF, NO_PIECE, PRUNE_TOLERANCE};
 use crate::solver::{Basis, LpProblem, LpSolver, LpStatus};
 use nalgebra::DVector;
@@ -388,14 +389,17 @@ impl MilpAllocator {
             match self.eliminate_pieces() {
                 (_, true) => return NodeEnd::Closed,
                 (true, false) => continue,
-                (false, false) => {
-                    self.push_children(i, bound);
-                    return NodeEnd::Branched;
-                }
+                (false, false) => match self.penalty_fixing(i, bound) {
+                    PenaltyOutcome::Closed => return NodeEnd::Closed,
+                    PenaltyOutcome::Fixed => continue,
+                    PenaltyOutcome::Branch(i) => {
+                        self.push_children(i, bound);
+                        return NodeEnd::Branched;
+                    }
+                },
             }
         }
     }
-
     /// Cut-off for node bounds: the incumbent minus the relative tolerance, or the previous
     /// solve's assignment plus the tolerance when that is lower (a ceiling that only removes
     /// nodes which cannot hold an assignment as cheap as it, so ties are still found).
@@ -705,6 +709,10 @@ impl MilpAllocator {
             Some(j) => (j, self.lp_thrust(j), self.node_masks[j]),
             None => (i, 0.0, 1u8),
         };
+        self.branching_penalties(0, i);
+        if let Some(j) = partner {
+            self.branching_penalties(1, j);
+        }
         let cutoff = self.cutoff();
         self.child_order.clear();
         for (p, piece_i) in self.pieces.iter().enumerate() {
@@ -721,7 +729,11 @@ impl MilpAllocator {
                     lower_bound += self.piece_lower_bound(j, q) - self.lagrangian_total();
                     distance += self.pieces[q].distance(uj);
                 }
-                let lower_bound = bound.max(lower_bound);
+                let penalty = match partner {
+                    Some(_) => self.penalties[0][p].max(self.penalties[1][q]),
+                    None => self.penalties[0][p],
+                };
+                let lower_bound = bound.max(lower_bound).max(bound + penalty);
                 let estimate = lower_bound + self.k1 * distance;
                 self.child_order
                     .push((estimate, lower_bound, p as u8, q as u8));
