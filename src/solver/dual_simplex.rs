@@ -149,6 +149,8 @@ pub struct DualSimplex {
     alpha_col: Vec<f64>,
     residual: Vec<f64>,
     candidates: Vec<Candidate>,
+    /// `sum_j |hi_j - lo_j|` over the structural columns of the loaded problem.
+    range_sum: f64,
     flips: Vec<usize>,
     /// `binv` is the inverse of the basis `head` of the matrix in `matrix`.
     factor_valid: bool,
@@ -239,6 +241,7 @@ impl DualSimplex {
             alpha_col: Vec::new(),
             residual: Vec::new(),
             candidates: Vec::with_capacity(max_n + max_m),
+            range_sum: 0.0,
             flips: Vec::with_capacity(max_n + max_m),
             factor_valid: false,
             duals_fresh: false,
@@ -688,19 +691,27 @@ impl DualSimplex {
                 relaxed: 0.0,
             });
         }
-        self.candidates
-            .sort_unstable_by(|a, b| a.ratio.total_cmp(&b.ratio));
         // Reduced costs on the wrong side by up to the tolerance can make the value exceed the
         // true dual bound by at most sum_j tol |range_j| (as in the objective limit).
-        let slack: f64 = self.tol_dual * self.range[..n].iter().map(|r| r.abs()).sum::<f64>();
+        let slack = self.tol_dual * self.range_sum;
         let (mut slope, mut rise, mut at) = (delta.abs(), 0.0, 0.0);
-        for c in &self.candidates {
+        // Breakpoints in increasing order by selection: the slope is usually spent after one
+        // or two, so a full sort would cost more.
+        let mut remaining = self.candidates.len();
+        while remaining > 0 {
+            let live = &self.candidates[..remaining];
+            let next = (0..remaining)
+                .min_by(|&a, &b| live[a].ratio.total_cmp(&live[b].ratio))
+                .unwrap_or(0);
+            let c = live[next];
             rise += slope * (c.ratio - at);
             at = c.ratio;
             slope -= c.magnitude * c.range;
             if slope <= self.tol_primal {
                 return (rise - slack).max(0.0);
             }
+            self.candidates.swap(next, remaining - 1);
+            remaining -= 1;
         }
         // Dual unbounded: the flips cannot absorb the row's infeasibility (as in the ratio
         // test's Farkas case), so the child has no feasible point.
@@ -966,7 +977,7 @@ impl DualSimplex {
             .sum();
         // Reduced costs on the wrong side by up to the tolerance can make the value exceed the
         // true dual bound by at most sum_j tol |range_j|.
-        let slack: f64 = self.tol_dual * self.range[..n].iter().map(|r| r.abs()).sum::<f64>();
+        let slack = self.tol_dual * self.range_sum;
         let margin = slack + LIMIT_MARGIN * (1.0 + self.objective_limit.abs());
         if objective > self.objective_limit + margin {
             self.bound_above_limit = objective - slack;
@@ -997,6 +1008,7 @@ impl DualSimplex {
         let (m, n) = (self.m, self.n);
         let mut finite = all_finite(p.b) & all_finite(p.c);
         let mut crossed = false;
+        let mut range_sum = 0.0;
         for ((((lo, hi), range), &l), &h) in self.lo[..n]
             .iter_mut()
             .zip(&mut self.hi[..n])
@@ -1009,7 +1021,9 @@ impl DualSimplex {
             *lo = l;
             *hi = h;
             *range = h - l;
+            range_sum += (h - l).abs();
         }
+        self.range_sum = range_sum;
         if !same_bits(&self.cost[..n], p.c) {
             self.cost[..n].copy_from_slice(p.c);
             self.duals_fresh = false;
