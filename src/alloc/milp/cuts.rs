@@ -18,7 +18,7 @@
 //! every stage-1 assignment of the node's wrench and availability, so the search stays exact.
 
 use super::bounds::row_cut_positive;
-use super::MilpAllocator;
+use super::{LpKind, MilpAllocator};
 use crate::solver::Basis;
 use nalgebra::DMatrix;
 
@@ -362,8 +362,15 @@ impl MilpAllocator {
         self.cut_written_round[r] = self.cut_round;
     }
 
-    /// Puts the single-row cuts back into every cut row that holds a combination.
+    /// Puts the single-row cuts back into every cut row that holds a combination. `cut_rows`
+    /// describes the rows of the stage-1 LP with cuts (the only one the separation writes), so
+    /// this acts only while that LP is the active one: restoring another LP's rows and marking
+    /// them single would leave the parked LP's combinations unrestored, and the next search
+    /// would put single-row right-hand sides under combination coefficients (invalid cuts).
     pub(super) fn restore_single_cut_rows(&mut self) {
+        if self.active_lp != LpKind::Cuts {
+            return;
+        }
         let (m, k) = (self.lp.wrench_rows, self.lp.columns_per_thruster);
         for r in 0..self.lp.cut_rows {
             if self.cut_rows[r] == CutRow::Single {

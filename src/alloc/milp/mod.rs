@@ -768,6 +768,76 @@ mod tests {
     }
 
     #[test]
+    fn identical_pieces_keep_the_one_that_delivers_its_thrust() {
+        // MILP2 with u_disc = u_max (f_pwm = f_ctrl, n_disc = 1) and k2 = 0: the band piece
+        // z = y = 0 on [u_dead, u_max] costs what `on` costs; dropping both as dominated left
+        // only `off`, and line2's T = 2.5 N (u_max 3 N, u_dead 1.5 N) became "outside the
+        // envelope". HiGHS (tests/python/milp_reference.py): u = (2.5, 0), f^T x = 2.5.
+        let geometry = Geometry::load("line2").unwrap();
+        let mut settings = TmfSettings {
+            u_max: 3.0,
+            t_mib: 0.05,
+            f_ctrl: 10.0,
+            f_pwm: 10.0,
+            ..Default::default()
+        };
+        settings.alloc.k2 = 0.0;
+        let ctx = AllocContext::new(&geometry, &settings);
+        let milp2 = MilpAllocator::new(Method::MilpBand, &ctx).unwrap();
+        let on = milp2.pieces().iter().filter(|p| p.lo == 1.5 && p.hi == 3.0);
+        assert_eq!(on.clone().count(), 1, "{:?}", milp2.pieces());
+        assert!(on.clone().all(|p| p.active && !p.dead));
+        let out = allocate(Method::MilpBand, &ctx, &[2.5], &[true, true]);
+        assert_eq!(out.status, AllocStatus::Ok);
+        assert_close(&out.u, &[2.5, 0.0], "line2 MILP2");
+    }
+
+    #[test]
+    fn a_search_after_a_dead_zone_stage_keeps_valid_cuts() {
+        // MILP3 on pyth12, u_max 100 N, u_dead 99 N (t_mib 50 ms, f_ctrl 19.8 Hz): the first
+        // wrench separates combination cuts and then needs stage 2; the stage-2 LP's restore
+        // used to mark the parked LP's combination rows single, so the next search put
+        // single-row right-hand sides under combination coefficients. The second wrench is one
+        // thruster at u_dead: HiGHS f^T x = 99.1 (k2 = 0.1); it was 297.3 after the first.
+        let geometry = Geometry::load("pyth12").unwrap();
+        let mut settings = TmfSettings {
+            u_max: 100.0,
+            t_mib: 0.05,
+            f_ctrl: 19.799999999999997,
+            f_pwm: 59.39999999999999,
+            ..Default::default()
+        };
+        settings.alloc.k2 = 0.1;
+        settings.alloc.milp_tol_force = 10.0;
+        settings.alloc.milp_tol_torque = 1.0;
+        let ctx = AllocContext::new(&geometry, &settings);
+        let first = [
+            49.906588787626987,
+            -111.81286796256785,
+            20.995475828549374,
+            -83.013419534751691,
+            -59.996415111232103,
+            129.02752911622264,
+        ];
+        let second = [
+            84.214430026851957,
+            -52.047380099794211,
+            0.0,
+            -52.047380099794218,
+            -84.214430026851943,
+            0.0,
+        ];
+        let available = [true; 12];
+        let mut allocator = MilpAllocator::new(Method::MilpTol, &ctx).unwrap();
+        let mut out = Allocation::new(12);
+        allocator.allocate(&DVector::from_column_slice(&first), &available, &mut out);
+        assert!(allocator.stats().dead_zone_stage && allocator.stats().cut_rounds > 0);
+        allocator.allocate(&DVector::from_column_slice(&second), &available, &mut out);
+        let cost = allocator.objective_of(&out.u_raw).unwrap();
+        assert!((cost - 99.1).abs() < 1e-6, "f^T x = {cost}, HiGHS 99.1");
+    }
+
+    #[test]
     fn envelopes_are_the_convex_underestimators() {
         let ctx = context("ref24", 10.0 / 3.0);
         let milp1 = MilpAllocator::new(Method::Milp, &ctx).unwrap();

@@ -82,12 +82,27 @@ pub fn thrust_pieces(
             }
         }
     }
-    let dominated = |q: &Piece| {
-        pieces
-            .iter()
-            .any(|p| p != q && p.lo <= q.lo && q.hi <= p.hi && p.fixed_cost <= q.fixed_cost)
+    // `p` covers `q` when it allows every thrust of `q` at no higher cost. Of two pieces that
+    // cover each other (same interval and cost: MILP2 with u_disc = u_max and k2 = 0), one must
+    // stay: the one that delivers its thrust (active, not dead), else the first.
+    let covers =
+        |p: &Piece, q: &Piece| p.lo <= q.lo && q.hi <= p.hi && p.fixed_cost <= q.fixed_cost;
+    let preferred = |p: &Piece| (p.active && !p.dead, !p.dead);
+    let dominated = |(b, q): (usize, &Piece)| {
+        pieces.iter().enumerate().any(|(a, p)| {
+            a != b
+                && covers(p, q)
+                && (!covers(q, p)
+                    || preferred(p) > preferred(q)
+                    || (preferred(p) == preferred(q) && a < b))
+        })
     };
-    pieces.iter().filter(|q| !dominated(q)).copied().collect()
+    pieces
+        .iter()
+        .enumerate()
+        .filter(|&entry| !dominated(entry))
+        .map(|(_, piece)| *piece)
+        .collect()
 }
 
 /// One segment of a convex envelope: `width` newtons at `slope` per newton.
