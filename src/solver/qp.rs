@@ -140,6 +140,11 @@ pub struct ActiveSetQp {
     cols: Vec<Column>,
     /// Columns of `W B` (`W b_j`), zero-padded.
     weighted: Vec<Column>,
+    /// The rows of `B` (zero rows past m), so that the reduced costs of all variables are six
+    /// passes over contiguous memory.
+    rows_of_b: [Vec<f64>; MAX_ROWS],
+    /// Scratch of the pricing: reduced costs `d = c + B^T y` of all variables.
+    reduced_cost: Vec<f64>,
     weights: Column,
     /// Largest `|B_ij|` of each row (the scale of row directions).
     row_scale: Column,
@@ -203,6 +208,8 @@ impl ActiveSetQp {
             n,
             cols: vec![[0.0; MAX_ROWS]; n],
             weighted: vec![[0.0; MAX_ROWS]; n],
+            rows_of_b: std::array::from_fn(|_| vec![0.0; n]),
+            reduced_cost: vec![0.0; n],
             weights: [1.0; MAX_ROWS],
             row_scale: [0.0; MAX_ROWS],
             cost: if usable { cost.to_vec() } else { vec![0.0; n] },
@@ -256,6 +263,7 @@ impl ActiveSetQp {
         for j in 0..self.n {
             for i in 0..self.m {
                 self.cols[j][i] = b[(i, j)];
+                self.rows_of_b[i][j] = b[(i, j)];
                 self.weighted[j][i] = self.weights[i] * b[(i, j)];
                 self.row_scale[i] = self.row_scale[i].max(b[(i, j)].abs());
             }
@@ -812,39 +820,15 @@ impl ActiveSetQp {
         }
         // sigma: the direction in which releasing a bound lowers the objective (d < 0: up).
         let sigma = |d: f64| if d < 0.0 { 1.0 } else { -1.0 };
-        let mut scale = 0.0f64;
-        let mut worst = 0.0;
-        let mut leaving = None;
-        let variables = self
-            .side
-            .iter()
-            .zip(&self.upper)
-            .zip(&self.cols)
-            .zip(&self.cost);
-        for (j, (((&side, &hi), column), &cost)) in variables.enumerate() {
-            if side == Side::Free || hi == 0.0 {
-                continue;
-            }
-            let d = cost + dot(column, &y);
-            let magnitude = d.abs();
-            scale = scale.max(magnitude);
-            let violation = match side {
-                Side::Lower => -d,
-                Side::Upper => d,
-                _ => magnitude,
-            };
-            if bland && violation > DUAL_TOLERANCE * (1.0 + magnitude) * 1e3 {
-                return Some(Leaving::Variable(j, sigma(d)));
-            }
-            if violation > worst {
-                if let Some(Leaving::Variable(previous, _)) = leaving {
-                    self.runners_up.rotate_right(1);
-                    self.runners_up[0] = previous;
-                }
-                worst = violation;
-                leaving = Some(Leaving::Variable(j, sigma(d)));
+        self.price_all(&y);
+        if bland {
+            if let Some(j) = self.first_violated_variable() {
+                return Some(Leaving::Variable(j, sigma(self.reduced_cost[j])));
             }
         }
+        let (mut worst, leader, mut scale) = self.most_violated_variable();
+        let mut leaving = (leader != usize::MAX)
+            .then(|| Leaving::Variable(leader, sigma(self.reduced_cost[leader])));
         for r in 0..self.n_rows {
             let i = self.rows[r];
             if self.row_lo[i] == self.row_hi[i] || self.redundant[r] {
@@ -866,6 +850,70 @@ impl ActiveSetQp {
         }
         let tolerance = DUAL_TOLERANCE * (1.0 + scale);
         (worst > tolerance).then_some(leaving).flatten()
+    }
+
+    /// The variable with the largest sign violation of its reduced cost (`usize::MAX` if none is
+    /// positive), that violation and the largest reduced cost in magnitude (over the variables
+    /// that are not free and can move); the variables that led before it are the runners-up.
+    fn most_violated_variable(&mut self) -> (f64, usize, f64) {
+        let (mut worst, mut leader, mut scale) = (0.0, usize::MAX, 0.0f64);
+        let n = self.n;
+        let (sides, upper, reduced) = (&self.side[..n], &self.upper[..n], &self.reduced_cost[..n]);
+        for j in 0..n {
+            // Branch-free apart from a new leader: variables that cannot move count as 0.
+            let (d, side) = (reduced[j], sides[j]);
+            let movable = side != Side::Free && upper[j] != 0.0;
+            let magnitude = if movable { d.abs() } else { 0.0 };
+            let signed = if side == Side::Upper { d } else { -d };
+            let violation = if side == Side::Fixed {
+                magnitude
+            } else if movable {
+                signed
+            } else {
+                0.0
+            };
+            if magnitude > scale {
+                scale = magnitude;
+            }
+            if violation > worst {
+                if leader != usize::MAX {
+                    self.runners_up.rotate_right(1);
+                    self.runners_up[0] = leader;
+                }
+                worst = violation;
+                leader = j;
+            }
+        }
+        (worst, leader, scale)
+    }
+
+    /// Bland's rule: the first variable whose reduced cost violates its sign clearly.
+    fn first_violated_variable(&self) -> Option<usize> {
+        (0..self.n).find(|&j| {
+            let d = self.reduced_cost[j];
+            let violation = match self.side[j] {
+                Side::Lower => -d,
+                Side::Upper => d,
+                Side::Fixed => d.abs(),
+                Side::Free => return false,
+            };
+            self.upper[j] != 0.0 && violation > DUAL_TOLERANCE * (1.0 + d.abs()) * 1e3
+        })
+    }
+
+    /// `reduced_cost = c + B^T y` for every variable, summed in the order of [`dot`] (so each
+    /// entry is bit-identical to `c_j + dot(b_j, y)`).
+    fn price_all(&mut self, y: &Column) {
+        let [r0, r1, r2, r3, r4, r5] = &self.rows_of_b;
+        let n = self.n;
+        let (r0, r1, r2, r3, r4, r5) = (&r0[..n], &r1[..n], &r2[..n], &r3[..n], &r4[..n], &r5[..n]);
+        let (cost, out) = (&self.cost[..n], &mut self.reduced_cost[..n]);
+        for j in 0..n {
+            out[j] = cost[j]
+                + ((r0[j] * y[0] + r1[j] * y[1])
+                    + (r2[j] * y[2] + r3[j] * y[3])
+                    + (r4[j] * y[4] + r5[j] * y[5]));
+        }
     }
 
     /// Frees the runners-up of the last pricing whose columns are independent of the free ones
