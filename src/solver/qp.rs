@@ -719,57 +719,66 @@ impl ActiveSetQp {
         let mut limits = [0.0; 2 * MAX_ROWS];
         let mut pivots = [0.0; 2 * MAX_ROWS];
         let mut blocks = [(0u8, Side::Lower); 2 * MAX_ROWS];
+        // Every candidate is written and kept only when it blocks (count advances by 0 or 1):
+        // selects instead of data-dependent branches.
         let mut count = 0;
+        let mut shortest = 1.0f64;
         for f in 0..self.n_free {
             let (j, d) = (self.free[f], direction[f]);
-            if d.abs() <= VARIABLE_DIRECTION_TOLERANCE * step_norm {
-                continue;
-            }
-            let (limit, side) = if d < 0.0 {
-                (-self.u[j] / d, Side::Lower)
+            let (u, hi) = (self.u[j], self.upper[j]);
+            let (room, side) = if d < 0.0 {
+                (-u, Side::Lower)
             } else {
-                ((self.upper[j] - self.u[j]) / d, Side::Upper)
+                (hi - u, Side::Upper)
             };
-            if limit < 1.0 {
-                limits[count] = limit.max(0.0);
-                pivots[count] = d.abs() / step_norm;
-                blocks[count] = (f as u8, side);
-                count += 1;
-            }
+            let limit = room / d;
+            let blocks_here = d.abs() > VARIABLE_DIRECTION_TOLERANCE * step_norm && limit < 1.0;
+            let clamped = limit.max(0.0);
+            limits[count] = clamped;
+            pivots[count] = d.abs() / step_norm;
+            blocks[count] = (f as u8, side);
+            count += usize::from(blocks_here);
+            shortest = if blocks_here && clamped < shortest {
+                clamped
+            } else {
+                shortest
+            };
         }
         for i in 0..self.m {
-            if self.row_side[i] != Side::Free {
-                continue;
-            }
             let scale = self.row_scale[i];
             let d = row_step[i];
-            if d.abs() <= ROW_DIRECTION_TOLERANCE * step_norm * scale {
-                continue;
-            }
-            let (limit, side) = if d > 0.0 {
-                ((self.row_hi[i] - self.value[i]) / d, Side::Upper)
+            let (room, side) = if d > 0.0 {
+                (self.row_hi[i] - self.value[i], Side::Upper)
             } else {
-                ((self.row_lo[i] - self.value[i]) / d, Side::Lower)
+                (self.row_lo[i] - self.value[i], Side::Lower)
             };
-            if limit < 1.0 {
-                limits[count] = limit.max(0.0);
-                pivots[count] = d.abs() / (step_norm * scale);
-                blocks[count] = ((MAX_ROWS + i) as u8, side);
-                count += 1;
-            }
+            let limit = room / d;
+            let blocks_here = self.row_side[i] == Side::Free
+                && d.abs() > ROW_DIRECTION_TOLERANCE * step_norm * scale
+                && limit < 1.0;
+            let clamped = limit.max(0.0);
+            limits[count] = clamped;
+            pivots[count] = d.abs() / (step_norm * scale);
+            blocks[count] = ((MAX_ROWS + i) as u8, side);
+            count += usize::from(blocks_here);
+            shortest = if blocks_here && clamped < shortest {
+                clamped
+            } else {
+                shortest
+            };
         }
-        let shortest = limits[..count].iter().fold(1.0f64, |a, &c| a.min(c));
         if shortest >= 1.0 {
             return (1.0, None);
         }
         let reach = shortest + TIE_TOLERANCE * (1.0 + shortest);
-        let mut chosen = None::<usize>;
+        let mut chosen = usize::MAX;
+        let mut best_pivot = f64::NEG_INFINITY;
         for c in 0..count {
-            if limits[c] <= reach && chosen.map_or(true, |b| pivots[b] < pivots[c]) {
-                chosen = Some(c);
-            }
+            let better = limits[c] <= reach && (chosen == usize::MAX || best_pivot < pivots[c]);
+            chosen = if better { c } else { chosen };
+            best_pivot = if better { pivots[c] } else { best_pivot };
         }
-        match chosen {
+        match (chosen != usize::MAX).then_some(chosen) {
             Some(c) => {
                 let (index, side) = (usize::from(blocks[c].0), blocks[c].1);
                 let blocking = if index < MAX_ROWS {
@@ -856,11 +865,13 @@ impl ActiveSetQp {
     /// positive), that violation and the largest reduced cost in magnitude (over the variables
     /// that are not free and can move); the variables that led before it are the runners-up.
     fn most_violated_variable(&mut self) -> (f64, usize, f64) {
-        let (mut worst, mut leader, mut scale) = (0.0, usize::MAX, 0.0f64);
+        const _: () = assert!(RUNNERS_UP == 1, "the scan tracks one runner-up");
+        let (mut worst, mut leader, mut runner, mut scale) = (0.0, usize::MAX, usize::MAX, 0.0f64);
         let n = self.n;
         let (sides, upper, reduced) = (&self.side[..n], &self.upper[..n], &self.reduced_cost[..n]);
         for j in 0..n {
-            // Branch-free apart from a new leader: variables that cannot move count as 0.
+            // Selects only (no data-dependent branches, which a CPU mispredicts on such a short
+            // scan): variables that cannot move count as 0.
             let (d, side) = (reduced[j], sides[j]);
             let movable = side != Side::Free && upper[j] != 0.0;
             let magnitude = if movable { d.abs() } else { 0.0 };
@@ -872,18 +883,13 @@ impl ActiveSetQp {
             } else {
                 0.0
             };
-            if magnitude > scale {
-                scale = magnitude;
-            }
-            if violation > worst {
-                if leader != usize::MAX {
-                    self.runners_up.rotate_right(1);
-                    self.runners_up[0] = leader;
-                }
-                worst = violation;
-                leader = j;
-            }
+            scale = if magnitude > scale { magnitude } else { scale };
+            let leads = violation > worst;
+            runner = if leads { leader } else { runner };
+            leader = if leads { j } else { leader };
+            worst = if leads { violation } else { worst };
         }
+        self.runners_up = [runner];
         (worst, leader, scale)
     }
 
