@@ -1166,15 +1166,40 @@ enum Leaving {
     Variable(usize, f64),
 }
 
-/// In-place Cholesky `A = L L^T` of the leading k x k block (lower triangle used), naming the first pivot that is not clearly positive: row `j` is (numerically)
-/// a combination of rows `0..j`.
+/// Calls `$kernel::<K>` for `K = $k` (0..=6): each size is compiled with constant loop bounds
+/// (fully unrolled, no loop exits for the branch predictor to miss), at the price of one
+/// dispatch per call.
+macro_rules! sized {
+    ($kernel:ident, $k:expr, $($arg:expr),*) => {
+        match $k {
+            0 => $kernel::<0>($($arg),*),
+            1 => $kernel::<1>($($arg),*),
+            2 => $kernel::<2>($($arg),*),
+            3 => $kernel::<3>($($arg),*),
+            4 => $kernel::<4>($($arg),*),
+            5 => $kernel::<5>($($arg),*),
+            _ => $kernel::<6>($($arg),*),
+        }
+    };
+}
+
+/// In-place Cholesky `A = L L^T` of the leading k x k block (lower triangle used), naming the
+/// first pivot that is not clearly positive: row `j` is (numerically) a combination of rows
+/// `0..j`.
 fn cholesky_pivot(a: &mut Square, k: usize, inverse_diagonal: &mut Column) -> Result<(), usize> {
-    let k = k.min(MAX_ROWS);
-    let largest = (0..k).fold(0.0f64, |m, i| m.max(a[i][i]));
+    const _: () = assert!(MAX_ROWS == 6, "the sized kernels go up to six");
+    sized!(cholesky_pivot_sized, k, a, inverse_diagonal)
+}
+
+fn cholesky_pivot_sized<const K: usize>(
+    a: &mut Square,
+    inverse_diagonal: &mut Column,
+) -> Result<(), usize> {
+    let largest = (0..K).fold(0.0f64, |m, i| m.max(a[i][i]));
     if largest.is_nan() || largest <= 0.0 {
         return Err(0);
     }
-    for j in 0..k {
+    for j in 0..K {
         let mut d = a[j][j];
         for p in 0..j {
             d -= a[j][p] * a[j][p];
@@ -1186,7 +1211,7 @@ fn cholesky_pivot(a: &mut Square, k: usize, inverse_diagonal: &mut Column) -> Re
         a[j][j] = d;
         let inverse = 1.0 / d;
         inverse_diagonal[j] = inverse;
-        for i in j + 1..k {
+        for i in j + 1..K {
             let mut s = a[i][j];
             for p in 0..j {
                 s -= a[i][p] * a[j][p];
@@ -1200,10 +1225,13 @@ fn cholesky_pivot(a: &mut Square, k: usize, inverse_diagonal: &mut Column) -> Re
 /// Solves `L^T z = b` in place for the leading k x k block of a Cholesky factor `L`, given the
 /// reciprocals of its diagonal (entries of `b` past k are left alone).
 fn backward(l: &Square, inverse_diagonal: &Column, k: usize, b: &mut Column) {
-    let k = k.min(MAX_ROWS);
-    for i in (0..k).rev() {
+    sized!(backward_sized, k, l, inverse_diagonal, b)
+}
+
+fn backward_sized<const K: usize>(l: &Square, inverse_diagonal: &Column, b: &mut Column) {
+    for i in (0..K).rev() {
         let mut s = b[i];
-        for p in i + 1..k {
+        for p in i + 1..K {
             s -= l[p][i] * b[p];
         }
         b[i] = s * inverse_diagonal[i];
@@ -1213,13 +1241,16 @@ fn backward(l: &Square, inverse_diagonal: &Column, k: usize, b: &mut Column) {
 /// Solves `L L^T x = b` in place with the factor of [`cholesky_pivot`] and the reciprocals of
 /// its diagonal.
 fn cholesky_solve(l: &Square, inverse_diagonal: &Column, k: usize, b: &mut Column) {
-    let k = k.min(MAX_ROWS);
-    for i in 0..k {
+    sized!(cholesky_solve_sized, k, l, inverse_diagonal, b)
+}
+
+fn cholesky_solve_sized<const K: usize>(l: &Square, inverse_diagonal: &Column, b: &mut Column) {
+    for i in 0..K {
         let mut s = b[i];
         for p in 0..i {
             s -= l[i][p] * b[p];
         }
         b[i] = s * inverse_diagonal[i];
     }
-    backward(l, inverse_diagonal, k, b);
+    backward_sized::<K>(l, inverse_diagonal, b);
 }
