@@ -112,6 +112,25 @@ enum Side {
     Fixed,
 }
 
+/// Calls `$kernel::<K>` for `K = $k` (0..=6): each size is compiled with constant loop bounds
+/// (fully unrolled, no loop exits for the branch predictor to miss), at the price of one
+/// dispatch per call.
+macro_rules! sized {
+    ($kernel:ident, $k:expr, $($arg:expr),*) => {
+        match $k {
+            0 => $kernel::<0>($($arg),*),
+            1 => $kernel::<1>($($arg),*),
+            2 => $kernel::<2>($($arg),*),
+            3 => $kernel::<3>($($arg),*),
+            4 => $kernel::<4>($($arg),*),
+            5 => $kernel::<5>($($arg),*),
+            _ => $kernel::<6>($($arg),*),
+        }
+    };
+}
+
+const _: () = assert!(MAX_ROWS == 6, "sized! dispatches sizes up to six");
+
 /// Inline m x m scratch (m <= 6).
 type Square = [[f64; MAX_ROWS]; MAX_ROWS];
 /// A column of `B` (or an m-vector), zero-padded to [`MAX_ROWS`] so every product has a fixed
@@ -490,39 +509,24 @@ impl ActiveSetQp {
         if k > 0 && (largest.is_nan() || largest <= 0.0) {
             return false;
         }
-        let a = &mut self.factor;
         for j in self.factored..k {
-            for q in 0..j {
-                let mut s = self.normal[j][q];
-                for p in 0..q {
-                    s -= a[j][p] * a[q][p];
-                }
-                a[j][q] = s * self.inverse_diagonal[q];
-            }
-            let mut d = self.normal[j][j];
-            for p in 0..j {
-                d -= a[j][p] * a[j][p];
-            }
-            if d.is_nan() || d <= CHOLESKY_TOLERANCE * largest {
+            let column = self.free[j];
+            let row = FactorRow {
+                normal: &self.normal[j],
+                column: &self.cols[column],
+                cost: self.cost[column],
+                largest,
+            };
+            let factor = Factor {
+                l: &mut self.factor,
+                inverse_diagonal: &mut self.inverse_diagonal,
+                projected: &mut self.projected,
+                projected_cost: &mut self.projected_cost,
+            };
+            if !sized!(factor_row, j, row, factor) {
                 self.factored = j;
                 return false;
             }
-            a[j][j] = d.sqrt();
-            let inverse = 1.0 / a[j][j];
-            self.inverse_diagonal[j] = inverse;
-            // Row j of L G = B_F^T and of L g = c_F.
-            let column = self.free[j];
-            let mut g = self.cols[column];
-            let mut gc = self.cost[column];
-            for p in 0..j {
-                add_scaled(&mut g, -a[j][p], &self.projected[p]);
-                gc -= a[j][p] * self.projected_cost[p];
-            }
-            for v in g.iter_mut() {
-                *v *= inverse;
-            }
-            self.projected[j] = g;
-            self.projected_cost[j] = gc * inverse;
         }
         self.factored = k;
         true
@@ -1061,9 +1065,11 @@ impl ActiveSetQp {
         for i in 0..self.m {
             offset[i] = self.weights[i] * (self.fixed[i] - self.target[i]);
         }
+        // All six slots (constant bounds), the ones past f set to 0.
         let mut q = [0.0; MAX_ROWS];
-        for s in 0..f {
-            q[s] = -(dot(&self.projected[s], &offset) + self.projected_cost[s]);
+        for s in 0..MAX_ROWS {
+            let value = -(dot(&self.projected[s], &offset) + self.projected_cost[s]);
+            q[s] = if s < f { value } else { 0.0 };
         }
         let mut x = [0.0; MAX_ROWS];
         let mut mu = [0.0; MAX_ROWS];
@@ -1102,36 +1108,36 @@ impl ActiveSetQp {
         *mu = [0.0; MAX_ROWS];
         *x = *q;
         if a > 0 {
-            // Z = L^-1 C^T: the columns of G of the active rows (scratch rows, zero past f).
+            // Z = L^-1 C^T: the columns of G of the active rows (scratch rows, zero past f),
+            // and the row bounds relative to the fixed part.
             let z = &mut self.scratch_z;
+            let mut shift = [0.0; MAX_ROWS];
             for r in 0..a {
                 let i = self.rows[slots[r]];
-                z[r] = [0.0; MAX_ROWS];
-                for s in 0..f {
-                    z[r][s] = self.projected[s][i];
+                for s in 0..MAX_ROWS {
+                    z[r][s] = if s < f { self.projected[s][i] } else { 0.0 };
                 }
-            }
-            let z = &self.scratch_z;
-            // Lower triangle only (all that the factorisation reads).
-            let schur = &mut self.scratch_schur;
-            let mut rhs = [0.0; MAX_ROWS];
-            for r in 0..a {
-                let i = self.rows[slots[r]];
                 let bound = if self.row_side[i] == Side::Upper {
                     self.row_hi[i]
                 } else {
                     self.row_lo[i]
                 };
-                for p in 0..=r {
-                    schur[r][p] = dot(&z[r], &z[p]);
-                }
-                rhs[r] = dot(&z[r], q) - (bound - self.fixed[i]);
+                shift[r] = bound - self.fixed[i];
             }
-            let mut inverse_pivot = [0.0; MAX_ROWS];
-            cholesky_pivot(schur, a, &mut inverse_pivot).map_err(|r| slots[r])?;
-            cholesky_solve(schur, &inverse_pivot, a, &mut rhs);
+            let schur = &mut self.scratch_schur;
+            let mut rhs = [0.0; MAX_ROWS];
+            sized!(
+                schur_solve,
+                a,
+                &self.scratch_z,
+                q,
+                &shift,
+                schur,
+                &mut rhs,
+                x
+            )
+            .map_err(|r| slots[r])?;
             for r in 0..a {
-                add_scaled(x, -rhs[r], &z[r]);
                 mu[slots[r]] = rhs[r];
             }
         }
@@ -1166,31 +1172,9 @@ enum Leaving {
     Variable(usize, f64),
 }
 
-/// Calls `$kernel::<K>` for `K = $k` (0..=6): each size is compiled with constant loop bounds
-/// (fully unrolled, no loop exits for the branch predictor to miss), at the price of one
-/// dispatch per call.
-macro_rules! sized {
-    ($kernel:ident, $k:expr, $($arg:expr),*) => {
-        match $k {
-            0 => $kernel::<0>($($arg),*),
-            1 => $kernel::<1>($($arg),*),
-            2 => $kernel::<2>($($arg),*),
-            3 => $kernel::<3>($($arg),*),
-            4 => $kernel::<4>($($arg),*),
-            5 => $kernel::<5>($($arg),*),
-            _ => $kernel::<6>($($arg),*),
-        }
-    };
-}
-
-/// In-place Cholesky `A = L L^T` of the leading k x k block (lower triangle used), naming the
+/// In-place Cholesky `A = L L^T` of the leading K x K block (lower triangle used), naming the
 /// first pivot that is not clearly positive: row `j` is (numerically) a combination of rows
 /// `0..j`.
-fn cholesky_pivot(a: &mut Square, k: usize, inverse_diagonal: &mut Column) -> Result<(), usize> {
-    const _: () = assert!(MAX_ROWS == 6, "the sized kernels go up to six");
-    sized!(cholesky_pivot_sized, k, a, inverse_diagonal)
-}
-
 fn cholesky_pivot_sized<const K: usize>(
     a: &mut Square,
     inverse_diagonal: &mut Column,
@@ -1238,12 +1222,8 @@ fn backward_sized<const K: usize>(l: &Square, inverse_diagonal: &Column, b: &mut
     }
 }
 
-/// Solves `L L^T x = b` in place with the factor of [`cholesky_pivot`] and the reciprocals of
-/// its diagonal.
-fn cholesky_solve(l: &Square, inverse_diagonal: &Column, k: usize, b: &mut Column) {
-    sized!(cholesky_solve_sized, k, l, inverse_diagonal, b)
-}
-
+/// Solves `L L^T x = b` in place (leading K x K block) with the factor of
+/// [`cholesky_pivot_sized`] and the reciprocals of its diagonal.
 fn cholesky_solve_sized<const K: usize>(l: &Square, inverse_diagonal: &Column, b: &mut Column) {
     for i in 0..K {
         let mut s = b[i];
@@ -1253,4 +1233,83 @@ fn cholesky_solve_sized<const K: usize>(l: &Square, inverse_diagonal: &Column, b
         b[i] = s * inverse_diagonal[i];
     }
     backward_sized::<K>(l, inverse_diagonal, b);
+}
+
+/// The data of row `J` of the factorisation: row `J` of `N`, the column of `B` and the cost of
+/// the variable in slot `J`, and the largest diagonal entry of `N` (the pivot scale).
+struct FactorRow<'a> {
+    normal: &'a Column,
+    column: &'a Column,
+    cost: f64,
+    largest: f64,
+}
+
+/// The factorisation kept by the kernel: `L`, the reciprocals of its diagonal, `G = L^-1 B_F^T`
+/// and `L^-1 c_F` (rows `0..J` valid when row `J` is computed).
+struct Factor<'a> {
+    l: &'a mut Square,
+    inverse_diagonal: &'a mut Column,
+    projected: &'a mut Square,
+    projected_cost: &'a mut Column,
+}
+
+/// Row `J` of `L` (from row `J` of `N` and rows `0..J` of `L`), of `G` and of `L^-1 c_F`; false
+/// when the pivot is not clearly positive.
+fn factor_row<const J: usize>(row: FactorRow<'_>, factor: Factor<'_>) -> bool {
+    let a = factor.l;
+    for q in 0..J {
+        let mut s = row.normal[q];
+        for p in 0..q {
+            s -= a[J][p] * a[q][p];
+        }
+        a[J][q] = s * factor.inverse_diagonal[q];
+    }
+    let mut d = row.normal[J];
+    for p in 0..J {
+        d -= a[J][p] * a[J][p];
+    }
+    if d.is_nan() || d <= CHOLESKY_TOLERANCE * row.largest {
+        return false;
+    }
+    a[J][J] = d.sqrt();
+    let inverse = 1.0 / a[J][J];
+    factor.inverse_diagonal[J] = inverse;
+    // Row J of L G = B_F^T and of L g = c_F.
+    let mut g = *row.column;
+    let mut gc = row.cost;
+    for p in 0..J {
+        add_scaled(&mut g, -a[J][p], &factor.projected[p]);
+        gc -= a[J][p] * factor.projected_cost[p];
+    }
+    for v in g.iter_mut() {
+        *v *= inverse;
+    }
+    factor.projected[J] = g;
+    factor.projected_cost[J] = gc * inverse;
+    true
+}
+
+/// The multipliers of the `A` active rows: `S = Z^T Z` (lower triangle), `rhs = Z^T q - shift`,
+/// `rhs <- S^-1 rhs`, then `x -= Z rhs`. Err(r): active row `r` depends on the others.
+fn schur_solve<const A: usize>(
+    z: &Square,
+    q: &Column,
+    shift: &Column,
+    schur: &mut Square,
+    rhs: &mut Column,
+    x: &mut Column,
+) -> Result<(), usize> {
+    for r in 0..A {
+        for p in 0..=r {
+            schur[r][p] = dot(&z[r], &z[p]);
+        }
+        rhs[r] = dot(&z[r], q) - shift[r];
+    }
+    let mut inverse_pivot = [0.0; MAX_ROWS];
+    cholesky_pivot_sized::<A>(schur, &mut inverse_pivot)?;
+    cholesky_solve_sized::<A>(schur, &inverse_pivot, rhs);
+    for r in 0..A {
+        add_scaled(x, -rhs[r], &z[r]);
+    }
+    Ok(())
 }
