@@ -39,6 +39,14 @@
 //! The solution is an exact optimum of the QP (finite termination; no regularisation, no
 //! proximal iterations). Everything is sized in [`ActiveSetQp::new`]: solves and
 //! [`ActiveSetQp::set_matrix`] allocate nothing.
+//!
+//! A cold solve of a scenario-1 wrench takes some 20 working-set changes of a few thousand
+//! instructions each, so branch mispredictions weigh as much as arithmetic: the small dense
+//! kernels (factor rows, triangular solves, the Schur system) are compiled per size 0..=6
+//! behind one dispatch (constant loop bounds, no loop exits to mispredict), the reduced costs
+//! come from the rows of `B` in one pass, and the pricing scan and the ratio test use selects
+//! instead of data-dependent branches. None of this changes an operation's result: pivots and
+//! outputs are those of the plain loops, bit for bit.
 
 // Dense linear algebra over the free slots indexes several arrays with one loop counter.
 #![allow(clippy::needless_range_loop)]
