@@ -39,6 +39,14 @@
 //! The solution is an exact optimum of the QP (finite termination; no regularisation, no
 //! proximal iterations). Everything is sized in [`ActiveSetQp::new`]: solves and
 //! [`ActiveSetQp::set_matrix`] allocate nothing.
+//!
+//! A cold solve of a scenario-1 wrench takes some 20 working-set changes of a few thousand
+//! instructions each, so branch mispredictions weigh as much as arithmetic: the small dense
+//! kernels (factor rows, triangular solves, the Schur system) are compiled per size 0..=6
+//! behind one dispatch (constant loop bounds, no loop exits to mispredict), the reduced costs
+//! come from the rows of `B` in one pass, and the pricing scan and the ratio test use selects
+//! instead of data-dependent branches. None of this changes an operation's result: pivots and
+//! outputs are those of the plain loops, bit for bit.
 
 // Dense linear algebra over the free slots indexes several arrays with one loop counter.
 #![allow(clippy::needless_range_loop)]
@@ -112,6 +120,25 @@ enum Side {
     Fixed,
 }
 
+/// Calls `$kernel::<K>` for `K = $k` (0..=6): each size is compiled with constant loop bounds
+/// (fully unrolled, no loop exits for the branch predictor to miss), at the price of one
+/// dispatch per call.
+macro_rules! sized {
+    ($kernel:ident, $k:expr, $($arg:expr),*) => {
+        match $k {
+            0 => $kernel::<0>($($arg),*),
+            1 => $kernel::<1>($($arg),*),
+            2 => $kernel::<2>($($arg),*),
+            3 => $kernel::<3>($($arg),*),
+            4 => $kernel::<4>($($arg),*),
+            5 => $kernel::<5>($($arg),*),
+            _ => $kernel::<6>($($arg),*),
+        }
+    };
+}
+
+const _: () = assert!(MAX_ROWS == 6, "sized! dispatches sizes up to six");
+
 /// Inline m x m scratch (m <= 6).
 type Square = [[f64; MAX_ROWS]; MAX_ROWS];
 /// A column of `B` (or an m-vector), zero-padded to [`MAX_ROWS`] so every product has a fixed
@@ -140,6 +167,11 @@ pub struct ActiveSetQp {
     cols: Vec<Column>,
     /// Columns of `W B` (`W b_j`), zero-padded.
     weighted: Vec<Column>,
+    /// The rows of `B` (zero rows past m), so that the reduced costs of all variables are six
+    /// passes over contiguous memory.
+    rows_of_b: [Vec<f64>; MAX_ROWS],
+    /// Scratch of the pricing: reduced costs `d = c + B^T y` of all variables.
+    reduced_cost: Vec<f64>,
     weights: Column,
     /// Largest `|B_ij|` of each row (the scale of row directions).
     row_scale: Column,
@@ -203,6 +235,8 @@ impl ActiveSetQp {
             n,
             cols: vec![[0.0; MAX_ROWS]; n],
             weighted: vec![[0.0; MAX_ROWS]; n],
+            rows_of_b: std::array::from_fn(|_| vec![0.0; n]),
+            reduced_cost: vec![0.0; n],
             weights: [1.0; MAX_ROWS],
             row_scale: [0.0; MAX_ROWS],
             cost: if usable { cost.to_vec() } else { vec![0.0; n] },
@@ -256,6 +290,7 @@ impl ActiveSetQp {
         for j in 0..self.n {
             for i in 0..self.m {
                 self.cols[j][i] = b[(i, j)];
+                self.rows_of_b[i][j] = b[(i, j)];
                 self.weighted[j][i] = self.weights[i] * b[(i, j)];
                 self.row_scale[i] = self.row_scale[i].max(b[(i, j)].abs());
             }
@@ -482,39 +517,24 @@ impl ActiveSetQp {
         if k > 0 && (largest.is_nan() || largest <= 0.0) {
             return false;
         }
-        let a = &mut self.factor;
         for j in self.factored..k {
-            for q in 0..j {
-                let mut s = self.normal[j][q];
-                for p in 0..q {
-                    s -= a[j][p] * a[q][p];
-                }
-                a[j][q] = s * self.inverse_diagonal[q];
-            }
-            let mut d = self.normal[j][j];
-            for p in 0..j {
-                d -= a[j][p] * a[j][p];
-            }
-            if d.is_nan() || d <= CHOLESKY_TOLERANCE * largest {
+            let column = self.free[j];
+            let row = FactorRow {
+                normal: &self.normal[j],
+                column: &self.cols[column],
+                cost: self.cost[column],
+                largest,
+            };
+            let factor = Factor {
+                l: &mut self.factor,
+                inverse_diagonal: &mut self.inverse_diagonal,
+                projected: &mut self.projected,
+                projected_cost: &mut self.projected_cost,
+            };
+            if !sized!(factor_row, j, row, factor) {
                 self.factored = j;
                 return false;
             }
-            a[j][j] = d.sqrt();
-            let inverse = 1.0 / a[j][j];
-            self.inverse_diagonal[j] = inverse;
-            // Row j of L G = B_F^T and of L g = c_F.
-            let column = self.free[j];
-            let mut g = self.cols[column];
-            let mut gc = self.cost[column];
-            for p in 0..j {
-                add_scaled(&mut g, -a[j][p], &self.projected[p]);
-                gc -= a[j][p] * self.projected_cost[p];
-            }
-            for v in g.iter_mut() {
-                *v *= inverse;
-            }
-            self.projected[j] = g;
-            self.projected_cost[j] = gc * inverse;
         }
         self.factored = k;
         true
@@ -711,57 +731,66 @@ impl ActiveSetQp {
         let mut limits = [0.0; 2 * MAX_ROWS];
         let mut pivots = [0.0; 2 * MAX_ROWS];
         let mut blocks = [(0u8, Side::Lower); 2 * MAX_ROWS];
+        // Every candidate is written and kept only when it blocks (count advances by 0 or 1):
+        // selects instead of data-dependent branches.
         let mut count = 0;
+        let mut shortest = 1.0f64;
         for f in 0..self.n_free {
             let (j, d) = (self.free[f], direction[f]);
-            if d.abs() <= VARIABLE_DIRECTION_TOLERANCE * step_norm {
-                continue;
-            }
-            let (limit, side) = if d < 0.0 {
-                (-self.u[j] / d, Side::Lower)
+            let (u, hi) = (self.u[j], self.upper[j]);
+            let (room, side) = if d < 0.0 {
+                (-u, Side::Lower)
             } else {
-                ((self.upper[j] - self.u[j]) / d, Side::Upper)
+                (hi - u, Side::Upper)
             };
-            if limit < 1.0 {
-                limits[count] = limit.max(0.0);
-                pivots[count] = d.abs() / step_norm;
-                blocks[count] = (f as u8, side);
-                count += 1;
-            }
+            let limit = room / d;
+            let blocks_here = d.abs() > VARIABLE_DIRECTION_TOLERANCE * step_norm && limit < 1.0;
+            let clamped = limit.max(0.0);
+            limits[count] = clamped;
+            pivots[count] = d.abs() / step_norm;
+            blocks[count] = (f as u8, side);
+            count += usize::from(blocks_here);
+            shortest = if blocks_here && clamped < shortest {
+                clamped
+            } else {
+                shortest
+            };
         }
         for i in 0..self.m {
-            if self.row_side[i] != Side::Free {
-                continue;
-            }
             let scale = self.row_scale[i];
             let d = row_step[i];
-            if d.abs() <= ROW_DIRECTION_TOLERANCE * step_norm * scale {
-                continue;
-            }
-            let (limit, side) = if d > 0.0 {
-                ((self.row_hi[i] - self.value[i]) / d, Side::Upper)
+            let (room, side) = if d > 0.0 {
+                (self.row_hi[i] - self.value[i], Side::Upper)
             } else {
-                ((self.row_lo[i] - self.value[i]) / d, Side::Lower)
+                (self.row_lo[i] - self.value[i], Side::Lower)
             };
-            if limit < 1.0 {
-                limits[count] = limit.max(0.0);
-                pivots[count] = d.abs() / (step_norm * scale);
-                blocks[count] = ((MAX_ROWS + i) as u8, side);
-                count += 1;
-            }
+            let limit = room / d;
+            let blocks_here = self.row_side[i] == Side::Free
+                && d.abs() > ROW_DIRECTION_TOLERANCE * step_norm * scale
+                && limit < 1.0;
+            let clamped = limit.max(0.0);
+            limits[count] = clamped;
+            pivots[count] = d.abs() / (step_norm * scale);
+            blocks[count] = ((MAX_ROWS + i) as u8, side);
+            count += usize::from(blocks_here);
+            shortest = if blocks_here && clamped < shortest {
+                clamped
+            } else {
+                shortest
+            };
         }
-        let shortest = limits[..count].iter().fold(1.0f64, |a, &c| a.min(c));
         if shortest >= 1.0 {
             return (1.0, None);
         }
         let reach = shortest + TIE_TOLERANCE * (1.0 + shortest);
-        let mut chosen = None::<usize>;
+        let mut chosen = usize::MAX;
+        let mut best_pivot = f64::NEG_INFINITY;
         for c in 0..count {
-            if limits[c] <= reach && chosen.map_or(true, |b| pivots[b] < pivots[c]) {
-                chosen = Some(c);
-            }
+            let better = limits[c] <= reach && (chosen == usize::MAX || best_pivot < pivots[c]);
+            chosen = if better { c } else { chosen };
+            best_pivot = if better { pivots[c] } else { best_pivot };
         }
-        match chosen {
+        match (chosen != usize::MAX).then_some(chosen) {
             Some(c) => {
                 let (index, side) = (usize::from(blocks[c].0), blocks[c].1);
                 let blocking = if index < MAX_ROWS {
@@ -812,39 +841,15 @@ impl ActiveSetQp {
         }
         // sigma: the direction in which releasing a bound lowers the objective (d < 0: up).
         let sigma = |d: f64| if d < 0.0 { 1.0 } else { -1.0 };
-        let mut scale = 0.0f64;
-        let mut worst = 0.0;
-        let mut leaving = None;
-        let variables = self
-            .side
-            .iter()
-            .zip(&self.upper)
-            .zip(&self.cols)
-            .zip(&self.cost);
-        for (j, (((&side, &hi), column), &cost)) in variables.enumerate() {
-            if side == Side::Free || hi == 0.0 {
-                continue;
-            }
-            let d = cost + dot(column, &y);
-            let magnitude = d.abs();
-            scale = scale.max(magnitude);
-            let violation = match side {
-                Side::Lower => -d,
-                Side::Upper => d,
-                _ => magnitude,
-            };
-            if bland && violation > DUAL_TOLERANCE * (1.0 + magnitude) * 1e3 {
-                return Some(Leaving::Variable(j, sigma(d)));
-            }
-            if violation > worst {
-                if let Some(Leaving::Variable(previous, _)) = leaving {
-                    self.runners_up.rotate_right(1);
-                    self.runners_up[0] = previous;
-                }
-                worst = violation;
-                leaving = Some(Leaving::Variable(j, sigma(d)));
+        self.price_all(&y);
+        if bland {
+            if let Some(j) = self.first_violated_variable() {
+                return Some(Leaving::Variable(j, sigma(self.reduced_cost[j])));
             }
         }
+        let (mut worst, leader, mut scale) = self.most_violated_variable();
+        let mut leaving = (leader != usize::MAX)
+            .then(|| Leaving::Variable(leader, sigma(self.reduced_cost[leader])));
         for r in 0..self.n_rows {
             let i = self.rows[r];
             if self.row_lo[i] == self.row_hi[i] || self.redundant[r] {
@@ -866,6 +871,67 @@ impl ActiveSetQp {
         }
         let tolerance = DUAL_TOLERANCE * (1.0 + scale);
         (worst > tolerance).then_some(leaving).flatten()
+    }
+
+    /// The variable with the largest sign violation of its reduced cost (`usize::MAX` if none is
+    /// positive), that violation and the largest reduced cost in magnitude (over the variables
+    /// that are not free and can move); the variables that led before it are the runners-up.
+    fn most_violated_variable(&mut self) -> (f64, usize, f64) {
+        const _: () = assert!(RUNNERS_UP == 1, "the scan tracks one runner-up");
+        let (mut worst, mut leader, mut runner, mut scale) = (0.0, usize::MAX, usize::MAX, 0.0f64);
+        let n = self.n;
+        let (sides, upper, reduced) = (&self.side[..n], &self.upper[..n], &self.reduced_cost[..n]);
+        for j in 0..n {
+            // Selects only (no data-dependent branches, which a CPU mispredicts on such a short
+            // scan): variables that cannot move count as 0.
+            let (d, side) = (reduced[j], sides[j]);
+            let movable = side != Side::Free && upper[j] != 0.0;
+            let magnitude = if movable { d.abs() } else { 0.0 };
+            let signed = if side == Side::Upper { d } else { -d };
+            let violation = if side == Side::Fixed {
+                magnitude
+            } else if movable {
+                signed
+            } else {
+                0.0
+            };
+            scale = if magnitude > scale { magnitude } else { scale };
+            let leads = violation > worst;
+            runner = if leads { leader } else { runner };
+            leader = if leads { j } else { leader };
+            worst = if leads { violation } else { worst };
+        }
+        self.runners_up = [runner];
+        (worst, leader, scale)
+    }
+
+    /// Bland's rule: the first variable whose reduced cost violates its sign clearly.
+    fn first_violated_variable(&self) -> Option<usize> {
+        (0..self.n).find(|&j| {
+            let d = self.reduced_cost[j];
+            let violation = match self.side[j] {
+                Side::Lower => -d,
+                Side::Upper => d,
+                Side::Fixed => d.abs(),
+                Side::Free => return false,
+            };
+            self.upper[j] != 0.0 && violation > DUAL_TOLERANCE * (1.0 + d.abs()) * 1e3
+        })
+    }
+
+    /// `reduced_cost = c + B^T y` for every variable, summed in the order of [`dot`] (so each
+    /// entry is bit-identical to `c_j + dot(b_j, y)`).
+    fn price_all(&mut self, y: &Column) {
+        let [r0, r1, r2, r3, r4, r5] = &self.rows_of_b;
+        let n = self.n;
+        let (r0, r1, r2, r3, r4, r5) = (&r0[..n], &r1[..n], &r2[..n], &r3[..n], &r4[..n], &r5[..n]);
+        let (cost, out) = (&self.cost[..n], &mut self.reduced_cost[..n]);
+        for j in 0..n {
+            out[j] = cost[j]
+                + ((r0[j] * y[0] + r1[j] * y[1])
+                    + (r2[j] * y[2] + r3[j] * y[3])
+                    + (r4[j] * y[4] + r5[j] * y[5]));
+        }
     }
 
     /// Frees the runners-up of the last pricing whose columns are independent of the free ones
@@ -1007,9 +1073,11 @@ impl ActiveSetQp {
         for i in 0..self.m {
             offset[i] = self.weights[i] * (self.fixed[i] - self.target[i]);
         }
+        // All six slots (constant bounds), the ones past f set to 0.
         let mut q = [0.0; MAX_ROWS];
-        for s in 0..f {
-            q[s] = -(dot(&self.projected[s], &offset) + self.projected_cost[s]);
+        for s in 0..MAX_ROWS {
+            let value = -(dot(&self.projected[s], &offset) + self.projected_cost[s]);
+            q[s] = if s < f { value } else { 0.0 };
         }
         let mut x = [0.0; MAX_ROWS];
         let mut mu = [0.0; MAX_ROWS];
@@ -1048,36 +1116,36 @@ impl ActiveSetQp {
         *mu = [0.0; MAX_ROWS];
         *x = *q;
         if a > 0 {
-            // Z = L^-1 C^T: the columns of G of the active rows (scratch rows, zero past f).
+            // Z = L^-1 C^T: the columns of G of the active rows (scratch rows, zero past f),
+            // and the row bounds relative to the fixed part.
             let z = &mut self.scratch_z;
+            let mut shift = [0.0; MAX_ROWS];
             for r in 0..a {
                 let i = self.rows[slots[r]];
-                z[r] = [0.0; MAX_ROWS];
-                for s in 0..f {
-                    z[r][s] = self.projected[s][i];
+                for s in 0..MAX_ROWS {
+                    z[r][s] = if s < f { self.projected[s][i] } else { 0.0 };
                 }
-            }
-            let z = &self.scratch_z;
-            // Lower triangle only (all that the factorisation reads).
-            let schur = &mut self.scratch_schur;
-            let mut rhs = [0.0; MAX_ROWS];
-            for r in 0..a {
-                let i = self.rows[slots[r]];
                 let bound = if self.row_side[i] == Side::Upper {
                     self.row_hi[i]
                 } else {
                     self.row_lo[i]
                 };
-                for p in 0..=r {
-                    schur[r][p] = dot(&z[r], &z[p]);
-                }
-                rhs[r] = dot(&z[r], q) - (bound - self.fixed[i]);
+                shift[r] = bound - self.fixed[i];
             }
-            let mut inverse_pivot = [0.0; MAX_ROWS];
-            cholesky_pivot(schur, a, &mut inverse_pivot).map_err(|r| slots[r])?;
-            cholesky_solve(schur, &inverse_pivot, a, &mut rhs);
+            let schur = &mut self.scratch_schur;
+            let mut rhs = [0.0; MAX_ROWS];
+            sized!(
+                schur_solve,
+                a,
+                &self.scratch_z,
+                q,
+                &shift,
+                schur,
+                &mut rhs,
+                x
+            )
+            .map_err(|r| slots[r])?;
             for r in 0..a {
-                add_scaled(x, -rhs[r], &z[r]);
                 mu[slots[r]] = rhs[r];
             }
         }
@@ -1112,15 +1180,18 @@ enum Leaving {
     Variable(usize, f64),
 }
 
-/// In-place Cholesky `A = L L^T` of the leading k x k block (lower triangle used), naming the first pivot that is not clearly positive: row `j` is (numerically)
-/// a combination of rows `0..j`.
-fn cholesky_pivot(a: &mut Square, k: usize, inverse_diagonal: &mut Column) -> Result<(), usize> {
-    let k = k.min(MAX_ROWS);
-    let largest = (0..k).fold(0.0f64, |m, i| m.max(a[i][i]));
+/// In-place Cholesky `A = L L^T` of the leading K x K block (lower triangle used), naming the
+/// first pivot that is not clearly positive: row `j` is (numerically) a combination of rows
+/// `0..j`.
+fn cholesky_pivot_sized<const K: usize>(
+    a: &mut Square,
+    inverse_diagonal: &mut Column,
+) -> Result<(), usize> {
+    let largest = (0..K).fold(0.0f64, |m, i| m.max(a[i][i]));
     if largest.is_nan() || largest <= 0.0 {
         return Err(0);
     }
-    for j in 0..k {
+    for j in 0..K {
         let mut d = a[j][j];
         for p in 0..j {
             d -= a[j][p] * a[j][p];
@@ -1132,7 +1203,7 @@ fn cholesky_pivot(a: &mut Square, k: usize, inverse_diagonal: &mut Column) -> Re
         a[j][j] = d;
         let inverse = 1.0 / d;
         inverse_diagonal[j] = inverse;
-        for i in j + 1..k {
+        for i in j + 1..K {
             let mut s = a[i][j];
             for p in 0..j {
                 s -= a[i][p] * a[j][p];
@@ -1146,26 +1217,107 @@ fn cholesky_pivot(a: &mut Square, k: usize, inverse_diagonal: &mut Column) -> Re
 /// Solves `L^T z = b` in place for the leading k x k block of a Cholesky factor `L`, given the
 /// reciprocals of its diagonal (entries of `b` past k are left alone).
 fn backward(l: &Square, inverse_diagonal: &Column, k: usize, b: &mut Column) {
-    let k = k.min(MAX_ROWS);
-    for i in (0..k).rev() {
+    sized!(backward_sized, k, l, inverse_diagonal, b)
+}
+
+fn backward_sized<const K: usize>(l: &Square, inverse_diagonal: &Column, b: &mut Column) {
+    for i in (0..K).rev() {
         let mut s = b[i];
-        for p in i + 1..k {
+        for p in i + 1..K {
             s -= l[p][i] * b[p];
         }
         b[i] = s * inverse_diagonal[i];
     }
 }
 
-/// Solves `L L^T x = b` in place with the factor of [`cholesky_pivot`] and the reciprocals of
-/// its diagonal.
-fn cholesky_solve(l: &Square, inverse_diagonal: &Column, k: usize, b: &mut Column) {
-    let k = k.min(MAX_ROWS);
-    for i in 0..k {
+/// Solves `L L^T x = b` in place (leading K x K block) with the factor of
+/// [`cholesky_pivot_sized`] and the reciprocals of its diagonal.
+fn cholesky_solve_sized<const K: usize>(l: &Square, inverse_diagonal: &Column, b: &mut Column) {
+    for i in 0..K {
         let mut s = b[i];
         for p in 0..i {
             s -= l[i][p] * b[p];
         }
         b[i] = s * inverse_diagonal[i];
     }
-    backward(l, inverse_diagonal, k, b);
+    backward_sized::<K>(l, inverse_diagonal, b);
+}
+
+/// The data of row `J` of the factorisation: row `J` of `N`, the column of `B` and the cost of
+/// the variable in slot `J`, and the largest diagonal entry of `N` (the pivot scale).
+struct FactorRow<'a> {
+    normal: &'a Column,
+    column: &'a Column,
+    cost: f64,
+    largest: f64,
+}
+
+/// The factorisation kept by the kernel: `L`, the reciprocals of its diagonal, `G = L^-1 B_F^T`
+/// and `L^-1 c_F` (rows `0..J` valid when row `J` is computed).
+struct Factor<'a> {
+    l: &'a mut Square,
+    inverse_diagonal: &'a mut Column,
+    projected: &'a mut Square,
+    projected_cost: &'a mut Column,
+}
+
+/// Row `J` of `L` (from row `J` of `N` and rows `0..J` of `L`), of `G` and of `L^-1 c_F`; false
+/// when the pivot is not clearly positive.
+fn factor_row<const J: usize>(row: FactorRow<'_>, factor: Factor<'_>) -> bool {
+    let a = factor.l;
+    for q in 0..J {
+        let mut s = row.normal[q];
+        for p in 0..q {
+            s -= a[J][p] * a[q][p];
+        }
+        a[J][q] = s * factor.inverse_diagonal[q];
+    }
+    let mut d = row.normal[J];
+    for p in 0..J {
+        d -= a[J][p] * a[J][p];
+    }
+    if d.is_nan() || d <= CHOLESKY_TOLERANCE * row.largest {
+        return false;
+    }
+    a[J][J] = d.sqrt();
+    let inverse = 1.0 / a[J][J];
+    factor.inverse_diagonal[J] = inverse;
+    // Row J of L G = B_F^T and of L g = c_F.
+    let mut g = *row.column;
+    let mut gc = row.cost;
+    for p in 0..J {
+        add_scaled(&mut g, -a[J][p], &factor.projected[p]);
+        gc -= a[J][p] * factor.projected_cost[p];
+    }
+    for v in g.iter_mut() {
+        *v *= inverse;
+    }
+    factor.projected[J] = g;
+    factor.projected_cost[J] = gc * inverse;
+    true
+}
+
+/// The multipliers of the `A` active rows: `S = Z^T Z` (lower triangle), `rhs = Z^T q - shift`,
+/// `rhs <- S^-1 rhs`, then `x -= Z rhs`. Err(r): active row `r` depends on the others.
+fn schur_solve<const A: usize>(
+    z: &Square,
+    q: &Column,
+    shift: &Column,
+    schur: &mut Square,
+    rhs: &mut Column,
+    x: &mut Column,
+) -> Result<(), usize> {
+    for r in 0..A {
+        for p in 0..=r {
+            schur[r][p] = dot(&z[r], &z[p]);
+        }
+        rhs[r] = dot(&z[r], q) - shift[r];
+    }
+    let mut inverse_pivot = [0.0; MAX_ROWS];
+    cholesky_pivot_sized::<A>(schur, &mut inverse_pivot)?;
+    cholesky_solve_sized::<A>(schur, &inverse_pivot, rhs);
+    for r in 0..A {
+        add_scaled(x, -rhs[r], &z[r]);
+    }
+    Ok(())
 }
