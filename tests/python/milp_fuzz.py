@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import linprog
+from scipy.optimize import Bounds, LinearConstraint, linprog, milp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
@@ -51,7 +51,6 @@ from milp_reference import (  # noqa: E402
     FLAG_TOLERANCE,
     ROOT,
     MilpSettings,
-    _highs_tight,
     flags_of,
     highs_optimum,
     objective_of,
@@ -337,31 +336,38 @@ class Case:
         return controlled_axes(self.layout)
 
 
-def make_case(rng, index: int, family: str, method: str) -> Case:
+FAMILY_CYCLE = BUILTINS + RANDOM_FAMILIES + RANDOM_FAMILIES
+
+
+def case_family_method(index: int) -> tuple[str, str]:
+    """Family and method of case `index`: the families cycle (built-ins once, random twice),
+    the methods rotate against them so every family meets every method."""
+    family = FAMILY_CYCLE[index % len(FAMILY_CYCLE)]
+    method = METHODS[(index // len(FAMILY_CYCLE) + index) % len(METHODS)]
+    return family, method
+
+
+def case_name(index: int) -> str:
+    family, method = case_family_method(index)
+    return f"{index:04d}_{family}_{method}"
+
+
+def generate_case(seed: int, index: int, wrenches_per_case: int) -> Case:
+    """Case `index` of the campaign `seed` (its own random stream: any case can be made alone)."""
+    rng = np.random.default_rng([seed, index])
+    family, method = case_family_method(index)
     settings = random_settings(rng)
     if family in BUILTINS:
         layout = builtin_layout(family)
     else:
         layout = random_layout(rng, family, int(rng.integers(4, 17)))
     b_ctrl = body_matrix(layout)[controlled_axes(layout)]
-    return Case(f"{index:04d}_{family}_{method}", family, layout, method, settings,
-                *random_wrenches(rng, b_ctrl, settings.reference(), 0))
+    wrenches, labels = random_wrenches(rng, b_ctrl, settings.reference(), wrenches_per_case)
+    return Case(case_name(index), family, layout, method, settings, wrenches, labels)
 
 
 def generate_cases(seed: int, count: int, wrenches_per_case: int) -> list[Case]:
-    """`count` cases cycling over the families (built-ins and random) and the methods."""
-    rng = np.random.default_rng(seed)
-    families = BUILTINS + RANDOM_FAMILIES + RANDOM_FAMILIES
-    cases = []
-    for index in range(count):
-        family = families[index % len(families)]
-        method = METHODS[(index // len(families) + index) % len(METHODS)]
-        case = make_case(rng, index, family, method)
-        b_ctrl = body_matrix(case.layout)[case.axes]
-        case.wrenches, case.labels = random_wrenches(rng, b_ctrl, case.settings.reference(),
-                                                     wrenches_per_case)
-        cases.append(case)
-    return cases
+    return [generate_case(seed, index, wrenches_per_case) for index in range(count)]
 
 
 def write_inputs(case: Case, directory: Path, rng_seed: int = 0) -> tuple[Path, Path, Path]:
@@ -398,12 +404,29 @@ def padded_target(case: Case, t_ctrl: np.ndarray) -> np.ndarray:
     return t
 
 
+#: Seconds HiGHS may spend on one wrench before the wrench is left out (counted as a HiGHS
+#: error, never as a tmf failure): a few cube24b MILPs with u_dead near u_max take minutes.
+HIGHS_TIME_LIMIT = 30.0
+
+
 def _highs_job(args):
+    """`highs_optimum` with a time limit (same formulation, same tolerances)."""
     method, b, t, s = args
-    try:
-        return highs_optimum(method, b, t, s)
-    except RuntimeError as error:  # HiGHS stopped without a status we can use
-        return error
+    f, a, rhs, lb, ub, integrality = thesis_formulation(method, b, t, s)
+    result = milp(f, constraints=LinearConstraint(a, -np.inf, rhs), bounds=Bounds(lb, ub),
+                  integrality=integrality,
+                  options={"mip_rel_gap": 1e-10, "presolve": True, "time_limit": HIGHS_TIME_LIMIT})
+    if result.status == 2:
+        return None
+    if result.status != 0:
+        return RuntimeError(f"HiGHS: {result.message}")
+    n = b.shape[1]
+    if objective_of(method, result.x[:n], s) is None:
+        try:
+            return highs_optimum(method, b, t, s)  # its tight re-solve (milp_reference.py)
+        except RuntimeError as error:
+            return error
+    return float(result.fun)
 
 
 def reference_optima(case: Case, workers: int = 2):
@@ -416,10 +439,42 @@ def reference_optima(case: Case, workers: int = 2):
         return list(pool.map(_highs_job, jobs, chunksize=4))
 
 
-def tight_optimum(case: Case, t6: np.ndarray) -> float | None:
+def tight_highs(case: Case, t6: np.ndarray):
+    """The MILP through highspy with the flags held to 1e-10 and the rows to 1e-10 (HiGHS'
+    default primal tolerance 1e-7 lets wrenches of 1e-4 N be met by an assignment that misses
+    them by 7e-8 N: seen on pyth12 with T ~ 1e-4, 8.50 instead of the exact 10.20). Returns
+    (status, objective, thrusts); status "optimal", "infeasible" or "unknown"."""
+    import highspy
+    import scipy.sparse as sparse
+
     f, a, rhs, lb, ub, integrality = thesis_formulation(
         case.method, padded_matrix(case.layout), t6, case.settings.reference())
-    return _highs_tight(f, a, rhs, lb, ub, integrality)
+    highs = highspy.Highs()
+    highs.setOptionValue("output_flag", False)
+    highs.setOptionValue("mip_rel_gap", 1e-10)
+    highs.setOptionValue("mip_feasibility_tolerance", 1e-10)
+    highs.setOptionValue("primal_feasibility_tolerance", 1e-10)
+    highs.setOptionValue("time_limit", 4 * HIGHS_TIME_LIMIT)
+    lp = highspy.HighsLp()
+    lp.num_col_, lp.num_row_ = len(f), a.shape[0]
+    lp.col_cost_, lp.col_lower_, lp.col_upper_ = f, lb, ub
+    lp.row_lower_ = np.full(a.shape[0], -highspy.kHighsInf)
+    lp.row_upper_ = rhs
+    csc = sparse.csc_matrix(a)
+    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
+    lp.a_matrix_.start_, lp.a_matrix_.index_, lp.a_matrix_.value_ = csc.indptr, csc.indices, csc.data
+    kinds = highspy.HighsVarType
+    lp.integrality_ = [kinds.kInteger if v else kinds.kContinuous for v in integrality]
+    highs.passModel(lp)
+    highs.run()
+    status = highs.getModelStatus()
+    if status == highspy.HighsModelStatus.kInfeasible:
+        return "infeasible", None, None
+    if status != highspy.HighsModelStatus.kOptimal:
+        return "unknown", None, None
+    n = len(case.layout["thrusters"])
+    x = np.array(highs.getSolution().col_value[:n])
+    return "optimal", float(highs.getInfo().objective_function_value), x
 
 
 def check_wrench(case: Case, t_ctrl, status, u, raw, optimum) -> list[str]:
@@ -447,13 +502,13 @@ def check_wrench(case: Case, t_ctrl, status, u, raw, optimum) -> list[str]:
         failures.append(f"{label}: raw {raw.tolist()} violates eqs. 2.25-2.31 (not semi-continuous)")
         return failures
     scale = RELATIVE_TOLERANCE * max(1.0, abs(optimum))
-    if ours > optimum + scale:
-        failures.append(f"{label}: tmf f^T x = {ours:.10g} worse than HiGHS {optimum:.10g}")
-    elif ours < optimum - scale:
-        tight = tight_optimum(case, t6)
-        if tight is None or ours < tight - scale:
-            failures.append(f"{label}: tmf f^T x = {ours:.10g} below HiGHS {optimum:.10g} "
-                            f"(tight: {tight})")
+    if abs(ours - optimum) > scale:
+        # Re-checked with tight tolerances before it counts, in either direction.
+        status_tight, tight, _ = tight_highs(case, t6)
+        if status_tight == "optimal" and abs(ours - tight) > RELATIVE_TOLERANCE * max(1.0, abs(tight)):
+            side = "worse than" if ours > tight else "below"
+            failures.append(f"{label}: tmf f^T x = {ours:.10g} {side} HiGHS {tight:.10g} "
+                            f"(default tolerances: {optimum:.10g})")
     produced = b6 @ raw
     p_upper, p_lower = wrench_tolerances(case.method, t6, s)
     slack = 1e-6 * max(1.0, s.u_max)
@@ -513,39 +568,8 @@ def run_case(binary: Path, case: Case, directory: Path, workers: int = 2) -> Cas
 
 def highs_solution(case: Case, t_ctrl: np.ndarray):
     """HiGHS' optimal thrusts u (tight tolerances) for one wrench, or None."""
-    import highspy
-    import scipy.sparse as sparse
-
-    from scipy.optimize import Bounds, LinearConstraint, milp
-
-    f, a, rhs, lb, ub, integrality = thesis_formulation(
-        case.method, padded_matrix(case.layout), padded_target(case, t_ctrl),
-        case.settings.reference())
-    n = len(case.layout["thrusters"])
-    first = milp(f, constraints=LinearConstraint(a, -np.inf, rhs), bounds=Bounds(lb, ub),
-                 integrality=integrality, options={"mip_rel_gap": 1e-10})
-    if first.status == 0 and objective_of(case.method, first.x[:n], case.settings.reference()) is not None:
-        return first.x[:n]
-    highs = highspy.Highs()
-    highs.setOptionValue("time_limit", 60.0)
-    highs.setOptionValue("output_flag", False)
-    highs.setOptionValue("mip_rel_gap", 1e-10)
-    highs.setOptionValue("mip_feasibility_tolerance", 1e-10)
-    lp = highspy.HighsLp()
-    lp.num_col_, lp.num_row_ = len(f), a.shape[0]
-    lp.col_cost_, lp.col_lower_, lp.col_upper_ = f, lb, ub
-    lp.row_lower_ = np.full(a.shape[0], -highspy.kHighsInf)
-    lp.row_upper_ = rhs
-    csc = sparse.csc_matrix(a)
-    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-    lp.a_matrix_.start_, lp.a_matrix_.index_, lp.a_matrix_.value_ = csc.indptr, csc.indices, csc.data
-    kinds = highspy.HighsVarType
-    lp.integrality_ = [kinds.kInteger if v else kinds.kContinuous for v in integrality]
-    highs.passModel(lp)
-    highs.run()
-    if highs.getModelStatus() != highspy.HighsModelStatus.kOptimal:
-        return None
-    return np.array(highs.getSolution().col_value[:n])
+    status, _, u = tight_highs(case, padded_target(case, t_ctrl))
+    return u if status == "optimal" else None
 
 
 def write_repro(case: Case, t_ctrl: np.ndarray, directory: Path, binary: Path,
