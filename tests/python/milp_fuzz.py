@@ -34,6 +34,7 @@ import argparse
 import csv
 import json
 import math
+import multiprocessing
 import subprocess
 import sys
 import tempfile
@@ -422,11 +423,25 @@ def _highs_job(args):
         return RuntimeError(f"HiGHS: {result.message}")
     n = b.shape[1]
     if objective_of(method, result.x[:n], s) is None:
-        try:
-            return highs_optimum(method, b, t, s)  # its tight re-solve (milp_reference.py)
-        except RuntimeError as error:
-            return error
+        # A flag of 2.5e-7 opened a thrust outside its pieces (milp_reference.highs_optimum):
+        # the tight re-solve, with a time limit.
+        status, objective, _ = tight_formulation_optimum(method, b, t, s)
+        return {"optimal": objective, "infeasible": None}.get(status, RuntimeError(status))
     return float(result.fun)
+
+
+_POOL: ProcessPoolExecutor | None = None
+
+
+def highs_pool(workers: int = 2) -> ProcessPoolExecutor:
+    """One pool of HiGHS workers for the whole process, started with `spawn`: a worker forked
+    from a process in which HiGHS has already run (the tight re-checks) inherits its thread
+    pool in a broken state and spins forever."""
+    global _POOL
+    if _POOL is None:
+        _POOL = ProcessPoolExecutor(max_workers=workers,
+                                    mp_context=multiprocessing.get_context("spawn"))
+    return _POOL
 
 
 def reference_optima(case: Case, workers: int = 2):
@@ -435,26 +450,24 @@ def reference_optima(case: Case, workers: int = 2):
     jobs = [(case.method, b, padded_target(case, t), s) for t in case.wrenches]
     if workers <= 1:
         return [_highs_job(j) for j in jobs]
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(_highs_job, jobs, chunksize=4))
+    return list(highs_pool(workers).map(_highs_job, jobs, chunksize=2))
 
 
-def tight_highs(case: Case, t6: np.ndarray):
-    """The MILP through highspy with the flags held to 1e-10 and the rows to 1e-10 (HiGHS'
+def tight_formulation_optimum(method: str, b: np.ndarray, t6: np.ndarray, s: MilpSettings):
+    """The MILP through highspy with the flags held to 1e-10 and the rows to 1e-9 (HiGHS'
     default primal tolerance 1e-7 lets wrenches of 1e-4 N be met by an assignment that misses
     them by 7e-8 N: seen on pyth12 with T ~ 1e-4, 8.50 instead of the exact 10.20). Returns
-    (status, objective, thrusts); status "optimal", "infeasible" or "unknown"."""
+    (status, objective, thrusts); status "optimal", "infeasible" or HiGHS' status text."""
     import highspy
     import scipy.sparse as sparse
 
-    f, a, rhs, lb, ub, integrality = thesis_formulation(
-        case.method, padded_matrix(case.layout), t6, case.settings.reference())
+    f, a, rhs, lb, ub, integrality = thesis_formulation(method, b, t6, s)
     highs = highspy.Highs()
     highs.setOptionValue("output_flag", False)
     highs.setOptionValue("mip_rel_gap", 1e-10)
     highs.setOptionValue("mip_feasibility_tolerance", 1e-10)
-    highs.setOptionValue("primal_feasibility_tolerance", 1e-10)
-    highs.setOptionValue("time_limit", 4 * HIGHS_TIME_LIMIT)
+    highs.setOptionValue("primal_feasibility_tolerance", 1e-9)
+    highs.setOptionValue("time_limit", 2 * HIGHS_TIME_LIMIT)
     lp = highspy.HighsLp()
     lp.num_col_, lp.num_row_ = len(f), a.shape[0]
     lp.col_cost_, lp.col_lower_, lp.col_upper_ = f, lb, ub
@@ -471,10 +484,15 @@ def tight_highs(case: Case, t6: np.ndarray):
     if status == highspy.HighsModelStatus.kInfeasible:
         return "infeasible", None, None
     if status != highspy.HighsModelStatus.kOptimal:
-        return "unknown", None, None
-    n = len(case.layout["thrusters"])
-    x = np.array(highs.getSolution().col_value[:n])
+        return highs.modelStatusToString(status), None, None
+    x = np.array(highs.getSolution().col_value[: b.shape[1]])
     return "optimal", float(highs.getInfo().objective_function_value), x
+
+
+def tight_highs(case: Case, t6: np.ndarray):
+    """`tight_formulation_optimum` of a case's wrench (6 padded components)."""
+    return tight_formulation_optimum(case.method, padded_matrix(case.layout), t6,
+                                     case.settings.reference())
 
 
 def check_wrench(case: Case, t_ctrl, status, u, raw, optimum) -> list[str]:

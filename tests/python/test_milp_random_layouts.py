@@ -49,7 +49,7 @@ from milp_fuzz import (
 
 #: Normal suite: cases 0..NORMAL_CASES-1 of campaign NORMAL_SEED, NORMAL_WRENCHES wrenches
 #: each, without the 24-thruster layouts (HiGHS needs up to minutes on some of their MILPs).
-NORMAL_SEED, NORMAL_CASES, NORMAL_WRENCHES = 2021, 40, 8
+NORMAL_SEED, NORMAL_CASES, NORMAL_WRENCHES = 2021, 80, 10
 NORMAL_SKIPPED_FAMILIES = {"cube24", "cube24b"}
 #: Slow marker: a larger campaign, every family.
 SLOW_SEED, SLOW_CASES, SLOW_WRENCHES = 4242, 160, 16
@@ -170,7 +170,9 @@ def test_reproduction_without_carried_state_reaches_the_optimum(tmf_binary, tmp_
         case = reproduction(name)
         case.wrenches = case.wrenches[-1:]
         case.labels = case.labels[-1:]
-        assert_case_matches_highs(tmf_binary, case, tmp_path / name)
+        directory = tmp_path / name
+        directory.mkdir()
+        assert_case_matches_highs(tmf_binary, case, directory)
 
 
 def cli_error(binary, tmp_path, layout: dict, *settings: str):
