@@ -343,8 +343,9 @@ FAMILY_CYCLE = BUILTINS + RANDOM_FAMILIES + RANDOM_FAMILIES
 def case_family_method(index: int) -> tuple[str, str]:
     """Family and method of case `index`: the families cycle (built-ins once, random twice),
     the methods rotate against them so every family meets every method."""
-    family = FAMILY_CYCLE[index % len(FAMILY_CYCLE)]
-    method = METHODS[(index // len(FAMILY_CYCLE) + index) % len(METHODS)]
+    position, cycle = index % len(FAMILY_CYCLE), index // len(FAMILY_CYCLE)
+    family = FAMILY_CYCLE[position]
+    method = METHODS[(position + cycle) % len(METHODS)]
     return family, method
 
 

@@ -72,6 +72,8 @@ KNOWN_FAILURES: dict[str, str] = {
     "0003_cube16_milp": CARRIED_STATE_BUG,
     "0010_parallel_milp_band": BAND_BUG,
     "0011_antagonist_milp_tol": CARRIED_STATE_BUG,
+    "0031_antagonist_milp": CARRIED_STATE_BUG,
+    "0037_antagonist_milp": CARRIED_STATE_BUG,
 }
 #: Slow-sample cases a known tmf bug fails.
 KNOWN_SLOW_FAILURES: dict[str, str] = {}
