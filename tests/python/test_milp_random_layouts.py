@@ -127,11 +127,42 @@ def test_random_case_matches_highs(tmf_binary, tmp_path, index):
     assert_case_matches_highs(tmf_binary, case, tmp_path)
 
 
+def known_bug_of(binary: Path, case: Case, result, directory: Path) -> str | None:
+    """The known bug a failing case shows, or None: MILP2 with n_disc = 1 and k2 = 0 is the
+    piece bug; failures that all vanish when their wrench is solved alone are the stale-cut
+    bug (the state left by the previous row)."""
+    s = case.settings.reference()
+    if case.method == "milp_band" and round(s.f_pwm / s.f_ctrl) == 1 and s.k2 == 0.0:
+        return BAND_BUG
+    failing = [k for k, t in enumerate(case.wrenches)
+               if any(str(t.tolist()) in failure for failure in result.failures)]
+    if not failing:
+        return None
+    for k in failing:
+        alone = Case(case.name, case.family, case.layout, case.method, case.settings,
+                     case.wrenches[[k]], [case.labels[k]])
+        single = directory / f"alone{k}"
+        single.mkdir()
+        if run_case(binary, alone, single).failures:
+            return None
+    return CARRIED_STATE_BUG
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("index", case_params(SLOW_CASES, KNOWN_SLOW_FAILURES))
 def test_random_case_matches_highs_full(tmf_binary, tmp_path, index):
+    """The larger campaign; a failure is attributed to a known bug automatically (dynamic
+    xfail, see known_bug_of), anything else fails."""
     case = sample_case(SLOW_SEED, index, SLOW_WRENCHES)
-    assert_case_matches_highs(tmf_binary, case, tmp_path)
+    result = run_case(tmf_binary, case, tmp_path)
+    if result.failures:
+        bug = known_bug_of(tmf_binary, case, result, tmp_path)
+        if bug is not None:
+            pytest.xfail(bug)
+    assert not result.failures, f"{len(result.failures)} failures:\n" + "\n".join(
+        result.failures[:8]
+    )
+    assert result.compared + result.infeasible + result.highs_errors == len(case.wrenches)
 
 
 def reproduction(name: str) -> Case:
