@@ -51,7 +51,8 @@ from milp_fuzz import (
 #: each, without the 24-thruster layouts (HiGHS needs up to minutes on some of their MILPs).
 NORMAL_SEED, NORMAL_CASES, NORMAL_WRENCHES = 2021, 80, 10
 NORMAL_SKIPPED_FAMILIES = {"cube24", "cube24b"}
-#: Slow marker: a larger campaign, every family.
+#: Slow marker: a larger campaign, every family. Long: HiGHS spends up to its time limit
+#: (milp_fuzz.HIGHS_TIME_LIMIT) on some cube24b wrenches, several minutes per such case.
 SLOW_SEED, SLOW_CASES, SLOW_WRENCHES = 4242, 160, 16
 
 REPRO = ROOT / "repro"
