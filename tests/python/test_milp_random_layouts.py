@@ -15,8 +15,10 @@ thesis formulation solved by HiGHS (milp_reference.py): status, f^T x of the raw
 1e-6 relative, wrench rows (eq. 2.20 / 2.19), semi-continuous thrusts, and outside_envelope when
 HiGHS proves the MILP infeasible.
 
-The normal run has a small seeded sample; the slow marker runs a larger one. Cases a known tmf
-bug fails are xfail(strict=True) with the bug named (reproductions in repro/).
+The normal run has a small seeded sample; the slow marker runs a larger one. The sampling found
+two tmf bugs, fixed in 977306f (stale combination cut rows after a dead-zone stage; MILP2 with
+n_disc = 1 and k2 = 0 losing both coinciding pieces); their reproductions in
+tests/data/milp_fuzz_repro/ (README.md there has the diagnosis) are regression cases now.
 """
 
 from __future__ import annotations
@@ -55,38 +57,15 @@ NORMAL_SKIPPED_FAMILIES = {"cube24", "cube24b"}
 #: (milp_fuzz.HIGHS_TIME_LIMIT) on some cube24b wrenches, several minutes per such case.
 SLOW_SEED, SLOW_CASES, SLOW_WRENCHES = 4242, 160, 16
 
-REPRO = ROOT / "repro"
-CARRIED_STATE_BUG = (
-    "tmf bug: after a solve that separated combination cuts and went to stage 2, the next "
-    "solve keeps stale combination cut rows in the stage-1 LP and returns a costlier "
-    "assignment than the optimum (repro/README.md, section 1)"
-)
-BAND_BUG = (
-    "tmf bug: MILP2 with n_disc = 1 and k2 = 0 (the band piece dominates every other) reports "
-    "outside_envelope (or a costlier assignment) for wrenches HiGHS realises "
-    "(repro/README.md, section 2: both coinciding pieces are dropped as dominated)"
-)
-
-#: Normal-sample cases a known tmf bug fails (case name -> reason); strict, so a fix shows up
-#: as XPASS.
-KNOWN_FAILURES: dict[str, str] = {
-    "0003_cube16_milp": CARRIED_STATE_BUG,
-    "0010_parallel_milp_band": BAND_BUG,
-    "0011_antagonist_milp_tol": CARRIED_STATE_BUG,
-    "0031_antagonist_milp": CARRIED_STATE_BUG,
-    "0037_antagonist_milp": CARRIED_STATE_BUG,
-}
-#: Slow-sample cases a known tmf bug fails.
-KNOWN_SLOW_FAILURES: dict[str, str] = {}
-
-#: The reproductions in repro/ (directory -> reason).
-REPRODUCTIONS = {
-    "milp_band_ndisc1_k2zero_outside_envelope": BAND_BUG,
-    "milp_band_ndisc1_k2zero_line2": BAND_BUG,
-    "milp_tol_carried_state_suboptimal_pyth12": CARRIED_STATE_BUG,
-    "milp_tol_carried_state_suboptimal_cube24_k1zero": CARRIED_STATE_BUG,
-    "milp_carried_state_suboptimal_duplicated_k1zero": CARRIED_STATE_BUG,
-}
+REPRO = ROOT / "tests" / "data" / "milp_fuzz_repro"
+#: The reproductions of the two fixed bugs (directory names under REPRO).
+REPRODUCTIONS = [
+    "milp_band_ndisc1_k2zero_outside_envelope",
+    "milp_band_ndisc1_k2zero_line2",
+    "milp_tol_carried_state_suboptimal_pyth12",
+    "milp_tol_carried_state_suboptimal_cube24_k1zero",
+    "milp_carried_state_suboptimal_duplicated_k1zero",
+]
 
 
 @pytest.fixture(scope="session")
@@ -100,15 +79,12 @@ def sample_case(seed: int, index: int, wrenches: int) -> Case:
     return generate_case(seed, index, wrenches)
 
 
-def case_params(count: int, known: dict[str, str], skipped=frozenset()):
-    params = []
-    for index in range(count):
-        name = case_name(index)
-        if case_family_method(index)[0] in skipped:
-            continue
-        marks = [pytest.mark.xfail(strict=True, reason=known[name])] if name in known else []
-        params.append(pytest.param(index, id=name, marks=marks))
-    return params
+def case_params(count: int, skipped=frozenset()):
+    return [
+        pytest.param(index, id=case_name(index))
+        for index in range(count)
+        if case_family_method(index)[0] not in skipped
+    ]
 
 
 def assert_case_matches_highs(binary: Path, case: Case, directory: Path) -> None:
@@ -121,45 +97,19 @@ def assert_case_matches_highs(binary: Path, case: Case, directory: Path) -> None
 
 
 @pytest.mark.parametrize(
-    "index", case_params(NORMAL_CASES, KNOWN_FAILURES, NORMAL_SKIPPED_FAMILIES)
+    "index", case_params(NORMAL_CASES, NORMAL_SKIPPED_FAMILIES)
 )
 def test_random_case_matches_highs(tmf_binary, tmp_path, index):
     case = sample_case(NORMAL_SEED, index, NORMAL_WRENCHES)
     assert_case_matches_highs(tmf_binary, case, tmp_path)
 
 
-def known_bug_of(binary: Path, case: Case, result, directory: Path) -> str | None:
-    """The known bug a failing case shows, or None: MILP2 with n_disc = 1 and k2 = 0 is the
-    piece bug; failures that all vanish when their wrench is solved alone are the stale-cut
-    bug (the state left by the previous row)."""
-    s = case.settings.reference()
-    if case.method == "milp_band" and round(s.f_pwm / s.f_ctrl) == 1 and s.k2 == 0.0:
-        return BAND_BUG
-    failing = [k for k, t in enumerate(case.wrenches)
-               if any(str(t.tolist()) in failure for failure in result.failures)]
-    if not failing:
-        return None
-    for k in failing:
-        alone = Case(case.name, case.family, case.layout, case.method, case.settings,
-                     case.wrenches[[k]], [case.labels[k]])
-        single = directory / f"alone{k}"
-        single.mkdir()
-        if run_case(binary, alone, single).failures:
-            return None
-    return CARRIED_STATE_BUG
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("index", case_params(SLOW_CASES, KNOWN_SLOW_FAILURES))
+@pytest.mark.parametrize("index", case_params(SLOW_CASES))
 def test_random_case_matches_highs_full(tmf_binary, tmp_path, index):
-    """The larger campaign; a failure is attributed to a known bug automatically (dynamic
-    xfail, see known_bug_of), anything else fails."""
+    """The larger campaign, every family (a wrench HiGHS times out on is skipped)."""
     case = sample_case(SLOW_SEED, index, SLOW_WRENCHES)
     result = run_case(tmf_binary, case, tmp_path)
-    if result.failures:
-        bug = known_bug_of(tmf_binary, case, result, tmp_path)
-        if bug is not None:
-            pytest.xfail(bug)
     assert not result.failures, f"{len(result.failures)} failures:\n" + "\n".join(
         result.failures[:8]
     )
@@ -167,7 +117,7 @@ def test_random_case_matches_highs_full(tmf_binary, tmp_path, index):
 
 
 def reproduction(name: str) -> Case:
-    """A repro/ directory as a case: layout.json, W.csv (6 columns) and case.json."""
+    """A tests/data/milp_fuzz_repro/ directory as a case: layout.json, W.csv (6 columns) and case.json."""
     directory = REPRO / name
     layout = json.loads((directory / "layout.json").read_text())
     spec = json.loads((directory / "case.json").read_text())
@@ -177,10 +127,7 @@ def reproduction(name: str) -> Case:
                 wrenches, ["repro"] * len(wrenches))
 
 
-@pytest.mark.parametrize(
-    "name",
-    [pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=r)) for n, r in REPRODUCTIONS.items()],
-)
+@pytest.mark.parametrize("name", REPRODUCTIONS)
 def test_reproduction_matches_highs(tmf_binary, tmp_path, name):
     """The last wrench of each reproduction (after the earlier rows, whose carried state it
     needs) must reach HiGHS' optimum."""
