@@ -89,7 +89,7 @@ pub enum ConfigError {
 #[serde(deny_unknown_fields)]
 pub struct ThrusterSpec {
     pub name: String,
-    /// Position in the geometry frame [m].
+    /// Position in the geometry frame \[m\].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub position: Option<[f64; 3]>,
     /// Unit direction of the force on the body (opposite to the plume), geometry frame.
@@ -113,7 +113,7 @@ pub struct FrameSpec {
     /// `R_G^B`: maps geometry-frame vectors to body-frame vectors (row-major 3x3).
     #[serde(default = "identity3")]
     pub rotation: [[f64; 3]; 3],
-    /// `p_B^G`: the body-frame origin expressed in the geometry frame [m].
+    /// `p_B^G`: the body-frame origin expressed in the geometry frame \[m\].
     #[serde(default)]
     pub body_origin: [f64; 3],
 }
@@ -141,7 +141,7 @@ pub struct Layout {
     /// Controlled wrench axes (default: all six). `line2` controls only `Fx`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub axes: Option<Vec<String>>,
-    /// Centre of mass in the body frame [m]; when given, torques are taken about it instead of
+    /// Centre of mass in the body frame \[m\]; when given, torques are taken about it instead of
     /// the body origin.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub center_of_mass: Option<[f64; 3]>,

@@ -123,7 +123,7 @@ impl Geometry {
         self.axes.len()
     }
 
-    /// The current torque reference point (body frame) [m].
+    /// The current torque reference point (body frame) \[m\].
     pub fn center_of_mass(&self) -> [f64; 3] {
         self.center_of_mass.into()
     }
@@ -210,7 +210,7 @@ const ANTAGONIST_TOLERANCE: f64 = 1e-9;
 
 /// Antagonistic pairs, a property of the geometry used by PI2 (eq. 2.11), LP3 (eq. 2.34) and the
 /// MILP search: pairs every thruster with an antagonist (a column with `b_j = -b_i` within
-/// [`ANTAGONIST_TOLERANCE`] of the column norm), greedily in column order so that the pairing is
+/// `ANTAGONIST_TOLERANCE` of the column norm), greedily in column order so that the pairing is
 /// one-to-one (eq. 2.34). `Err(i)` names the first thruster without an unpaired antagonist.
 pub fn antagonist_pairs(b: &DMatrix<f64>) -> Result<Vec<usize>, usize> {
     let partners = antagonist_partners(b);

@@ -16,17 +16,17 @@ use crate::alloc::Allocation;
 use crate::geometry::{Geometry, Wrench};
 use serde::{Deserialize, Serialize};
 
-/// A thrust below this counts as zero when counting thrusters [N].
+/// A thrust below this counts as zero when counting thrusters \[N\].
 pub const ZERO_THRUST: f64 = 1e-9;
 
 /// Performance measures of one wrench.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct WrenchMetrics {
-    /// Sum of |force error| over x, y, z after assignment [N].
+    /// Sum of |force error| over x, y, z after assignment \[N\].
     pub force_error_assigned: f64,
     /// Sum of |torque error| after assignment [N m].
     pub torque_error_assigned: f64,
-    /// Sum of |force error| after modulation [N].
+    /// Sum of |force error| after modulation \[N\].
     pub force_error_modulated: f64,
     /// Sum of |torque error| after modulation [N m].
     pub torque_error_modulated: f64,
@@ -38,19 +38,19 @@ pub struct WrenchMetrics {
     pub relative_torque_error_sum: f64,
     /// Number of torque components in `relative_torque_error_sum`.
     pub relative_torque_count: u32,
-    /// Thrust changed by the dead-zone handling [N].
+    /// Thrust changed by the dead-zone handling \[N\].
     pub corrected_thrust: f64,
-    /// Overactuated force after modulation, summed over x, y, z [N].
+    /// Overactuated force after modulation, summed over x, y, z \[N\].
     pub overactuated_force: f64,
     /// Overactuated torque after modulation [N m].
     pub overactuated_torque: f64,
-    /// Sum of delivered mean thrusts [N] (Table 2.9's fuel per interval).
+    /// Sum of delivered mean thrusts \[N\] (Table 2.9's fuel per interval).
     pub fuel: f64,
     /// Thrusters with a non-zero assignment from the method (before the final cut).
     pub assigned_thrusters: u32,
     /// Thrusters that fire during the interval.
     pub actuated_thrusters: u32,
-    /// Mean delivered thrust of the actuated thrusters [N] (0 when none fires).
+    /// Mean delivered thrust of the actuated thrusters \[N\] (0 when none fires).
     pub mean_actuated_thrust: f64,
 }
 
@@ -64,7 +64,7 @@ pub fn overactuation(command: f64, applied: f64) -> f64 {
     }
 }
 
-/// Measures one wrench. `ubar` is the delivered mean thrust per thruster [N].
+/// Measures one wrench. `ubar` is the delivered mean thrust per thruster \[N\].
 pub fn evaluate(
     geometry: &Geometry,
     command: &Wrench,

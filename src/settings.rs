@@ -78,7 +78,7 @@ pub struct AllocSettings {
     pub qp_k: f64,
     /// Diagonal of the QP wrench weight W (eq. 2.39), forces then torques. Default all ones.
     pub qp_weights: [f64; 6],
-    /// MILP3 tolerated force deviation toward smaller magnitude [N] (eq. 2.19). Default 0.1.
+    /// MILP3 tolerated force deviation toward smaller magnitude \[N\] (eq. 2.19). Default 0.1.
     pub milp_tol_force: f64,
     /// MILP3 tolerated torque deviation toward smaller magnitude [N m] (eq. 2.19). Default 0.1.
     pub milp_tol_torque: f64,
@@ -277,7 +277,7 @@ fn norm3(a: &[f64; 3]) -> f64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ModSettings {
-    /// Bang-bang cut-off u_cut [N] (eq. 2.49). Default 0: fire every positive assignment.
+    /// Bang-bang cut-off u_cut \[N\] (eq. 2.49). Default 0: fire every positive assignment.
     pub u_cut: f64,
     /// PWPF minimal input r_min as a fraction of u_max (section 2.4.3, eq. 2.64). Default 0.1.
     pub r_min: f64,
@@ -297,13 +297,13 @@ impl Default for ModSettings {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TmfSettings {
-    /// Nominal thrust of every thruster [N]. Default 10.
+    /// Nominal thrust of every thruster \[N\]. Default 10.
     pub u_max: f64,
-    /// Minimal valve-open time [s]. Default 0.015.
+    /// Minimal valve-open time \[s\]. Default 0.015.
     pub t_mib: f64,
-    /// Control (allocation) frequency [Hz]. Default 10/3.
+    /// Control (allocation) frequency \[Hz\]. Default 10/3.
     pub f_ctrl: f64,
-    /// PWM slot frequency [Hz], a whole multiple of `f_ctrl`. Default 1000/3.
+    /// PWM slot frequency \[Hz\], a whole multiple of `f_ctrl`. Default 1000/3.
     pub f_pwm: f64,
     /// Allocation method. Default `milp`.
     pub method: Method,
@@ -425,9 +425,9 @@ impl std::fmt::Display for Range {
 /// Thrusts, cut-offs and tolerances [N, N m]: from a nano-newton thruster to far beyond any
 /// spacecraft. Outside, the squares and products the solvers form leave the range of doubles.
 pub const FORCE_RANGE: Range = Range::closed(1e-9, 1e9);
-/// Durations [s].
+/// Durations \[s\].
 pub const DURATION_RANGE: Range = Range::closed(1e-9, 1e6);
-/// Frequencies [Hz]: one tick per 11.6 days up to 1 THz (`n_disc` is limited separately, by
+/// Frequencies \[Hz\]: one tick per 11.6 days up to 1 THz (`n_disc` is limited separately, by
 /// [`MAX_PLAN_CELLS`]).
 pub const FREQUENCY_RANGE: Range = Range::closed(1e-6, 1e12);
 /// Cost weights and tolerances that may be zero.
@@ -571,7 +571,7 @@ impl TmfSettings {
         self.u_max / self.n_disc() as f64
     }
 
-    /// Length of one control interval [s].
+    /// Length of one control interval \[s\].
     pub fn t_ctrl(&self) -> f64 {
         1.0 / self.f_ctrl
     }

@@ -244,7 +244,7 @@ pub struct CellResult {
     pub fuel: Stat,
     pub assigned_thrusters: Stat,
     pub actuated_thrusters: Stat,
-    /// Mean delivered thrust of the actuated thrusters [N] (Tables B.15, B.29, B.43), averaged
+    /// Mean delivered thrust of the actuated thrusters \[N\] (Tables B.15, B.29, B.43), averaged
     /// over **all** samples with 0 for a sample in which nothing fires, as the thesis' tables do
     /// (scenario 2, LP1 at 13.33 Hz: 0.00 with 0.00 thrusters; LP2: 0.14 = its fuel with 0.07
     /// thrusters, i.e. one thruster of 2 N in 7 % of the samples).
@@ -253,7 +253,7 @@ pub struct CellResult {
     /// issue 9, item 13; kept for the comparison in docs/static_comparison.md).
     #[serde(default)]
     pub mean_actuated_thrust_firing_only: Stat,
-    /// Allocation time [ms]: median and 99th percentile.
+    /// Allocation time \[ms\]: median and 99th percentile.
     pub solve_ms_median: f64,
     pub solve_ms_p99: f64,
     /// Samples per status (ok, dead-zone corrected, outside envelope, invalid, fallback).

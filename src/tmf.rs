@@ -67,7 +67,7 @@ pub const TIME_ROUNDING_ULPS: f64 = 4.0;
 /// (`s_step`), so that a master whose summed clock drifted far cannot pull the clock a slot.
 pub const MAX_SLOT_SNAP: f64 = 0.01;
 
-/// The floating-point resolution of times of magnitude up to `scale` [s]: how far apart two
+/// The floating-point resolution of times of magnitude up to `scale` \[s\]: how far apart two
 /// communication points may lie and still be the same instant ([`TIME_ROUNDING_ULPS`] ulps).
 pub fn time_rounding(scale: f64) -> f64 {
     TIME_ROUNDING_ULPS * f64::EPSILON * scale.abs()
@@ -77,7 +77,7 @@ pub fn time_rounding(scale: f64) -> f64 {
 /// fractions of a slot.
 const MAX_SLOTS: f64 = 4_503_599_627_370_496.0;
 
-/// Largest distance of the centre of mass from the body origin per component [m].
+/// Largest distance of the centre of mass from the body origin per component \[m\].
 pub const MAX_CENTER_OF_MASS: f64 = 1e6;
 
 /// Names of the centre-of-mass components (the FMU's input names).
@@ -122,9 +122,9 @@ pub enum TmfError {
 pub struct Outputs {
     /// Valve open (level > 0) in the last slot segment traversed.
     pub on: Vec<bool>,
-    /// Thrust in the last slot segment traversed, `level x u_max` [N].
+    /// Thrust in the last slot segment traversed, `level x u_max` \[N\].
     pub thrust: Vec<f64>,
-    /// Assignment of the current interval after dead-zone handling [N].
+    /// Assignment of the current interval after dead-zone handling \[N\].
     pub assigned: Vec<f64>,
     /// Cumulative impulse per thruster [N s].
     pub impulse: Vec<f64>,
@@ -140,7 +140,7 @@ pub struct Outputs {
     pub valve_openings: u64,
     /// Status of the current interval's allocation.
     pub status: AllocStatus,
-    /// Wall-clock time of the current interval's allocation [us] (not deterministic).
+    /// Wall-clock time of the current interval's allocation \[us\] (not deterministic).
     pub solve_time_us: f64,
 }
 
@@ -151,7 +151,7 @@ pub struct StepReport {
     pub ticks: u64,
     /// Of those, ticks whose command was NaN or infinite.
     pub invalid_input_ticks: u64,
-    /// Time of the first such tick [s].
+    /// Time of the first such tick \[s\].
     pub first_invalid_tick_time: Option<f64>,
 }
 
@@ -379,7 +379,7 @@ impl Tmf {
         self.geometry.center_of_mass()
     }
 
-    /// Simulation time [s], derived from the slot counters.
+    /// Simulation time \[s\], derived from the slot counters.
     pub fn time(&self) -> f64 {
         (self.position.slots as f64 + self.position.fraction) / self.f_pwm
     }

@@ -77,11 +77,11 @@ pub struct AllocContext {
     pub axes: Vec<usize>,
     /// Layout name (for error messages).
     pub layout: String,
-    /// Nominal thrust [N].
+    /// Nominal thrust \[N\].
     pub u_max: f64,
-    /// Dead-zone limit u_dead (eq. 2.50) [N].
+    /// Dead-zone limit u_dead (eq. 2.50) \[N\].
     pub u_dead: f64,
-    /// PWM resolution u_disc (eq. 2.53) [N].
+    /// PWM resolution u_disc (eq. 2.53) \[N\].
     pub u_disc: f64,
     pub settings: AllocSettings,
 }
@@ -125,9 +125,9 @@ impl AllocContext {
 /// Result of one allocation, written in place (buffers sized once, reused every tick).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Allocation {
-    /// Final assignment after dead-zone handling: what the modulator receives [N].
+    /// Final assignment after dead-zone handling: what the modulator receives \[N\].
     pub u: Vec<f64>,
-    /// The method's own assignment before the final cut below `u_dead` [N]: the continuous
+    /// The method's own assignment before the final cut below `u_dead` \[N\]: the continuous
     /// solution clipped to `[0, u_max]`, including the method's own dead-zone logic where it has
     /// one (LP2 rounding, eq. 2.13; LP3 counter-thrust, eq. 2.36). Table 2.10 counts its non-zeros.
     pub u_raw: Vec<f64>,
@@ -137,7 +137,7 @@ pub struct Allocation {
     #[serde(default)]
     pub signed_raw: Vec<f64>,
     pub status: AllocStatus,
-    /// Thrust removed or added by dead-zone handling, sum over thrusters (Table 2.6) [N].
+    /// Thrust removed or added by dead-zone handling, sum over thrusters (Table 2.6) \[N\].
     pub corrected: f64,
 }
 

@@ -63,7 +63,7 @@ pub enum AnalysisError {
 /// per sampled index, seed 1, fuel radius u_max, unit weights, simplex backend.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AnalysisOptions {
-    /// Thrust bound of every thruster [N].
+    /// Thrust bound of every thruster \[N\].
     pub u_max: f64,
     /// Sampled directions N per sampled index (eqs. 3.11, 3.16).
     pub samples: usize,

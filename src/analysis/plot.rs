@@ -110,7 +110,7 @@ fn colormap(t: f64) -> Rgb {
 
 /// Minimum fuel on an azimuth/elevation grid of a clean-force or clean-torque sphere.
 pub struct FuelMap {
-    /// Grid step [deg].
+    /// Grid step \[deg\].
     pub step_deg: f64,
     /// Columns (azimuth -180..180) and rows (elevation 90..-90).
     pub columns: usize,

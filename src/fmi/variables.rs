@@ -245,7 +245,7 @@ pub enum Setting {
     RMin,
     /// `milp_node_limit` (Integer, 0 = unlimited).
     MilpNodeLimit,
-    /// Entry `(axis j, body component k)` of the `thr_force_mapping` control axes [C] (memo
+    /// Entry `(axis j, body component k)` of the `thr_force_mapping` control axes \[C\] (memo
     /// eq. 1), both 0..3.
     ControlAxis(usize, usize),
     ThrForceSign,

@@ -6,7 +6,7 @@
 //!    eq. 2.52), so the delivered mean thrust is `n_on u_disc` (eq. 2.53);
 //! 3. when `t_mib f_pwm` is not an integer, `u_dead` can give `0 < n_on < n_mib`; such pulses
 //!    are lengthened to `n_mib = ceil(t_mib f_pwm)` slots so that none is shorter than `t_mib`;
-//! 4. the pulse is centred in the interval (recommended by the thesis' ref. [34]): slots
+//! 4. the pulse is centred in the interval (recommended by the thesis' ref. \[34\]): slots
 //!    `[floor((n_disc - n_on) / 2), floor((n_disc - n_on) / 2) + n_on)`.
 //!
 //! Intervals are independent, so the modulator has no state.
@@ -46,7 +46,7 @@ impl Pwm {
         })
     }
 
-    /// Number of on-slots for the assignment `u` [N] (eqs. 2.50 and 2.54, lengthened to `n_mib`).
+    /// Number of on-slots for the assignment `u` \[N\] (eqs. 2.50 and 2.54, lengthened to `n_mib`).
     pub fn on_slots(&self, u: f64) -> usize {
         let below_dead_zone = u.is_nan() || u < self.u_dead * (1.0 - RELATIVE_GUARD);
         if below_dead_zone || u <= 0.0 {

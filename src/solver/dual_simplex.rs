@@ -27,10 +27,10 @@
 //! - primal infeasibility is proven by a Farkas row: when every nonbasic variable pushed to the
 //!   helpful bound still leaves `x_p` outside its bounds, no feasible point exists;
 //! - the m x m basis inverse is kept explicitly, updated by one eta row operation per pivot and
-//!   refactorised (Gauss-Jordan with partial pivoting) every [`REFACTOR_INTERVAL`] pivots and
+//!   refactorised (Gauss-Jordan with partial pivoting) every `REFACTOR_INTERVAL` pivots and
 //!   whenever the updated reduced costs or the final residual look doubtful, which also
 //!   recomputes `x_B`, `y` and the reduced costs;
-//! - after [`DEGENERATE_STREAK_FOR_BLAND`] dual-degenerate pivots in a row, Bland's rule (smallest
+//! - after `DEGENERATE_STREAK_FOR_BLAND` dual-degenerate pivots in a row, Bland's rule (smallest
 //!   index leaves, smallest index among the ratio ties enters, no flips) until a step makes
 //!   progress, which rules out cycling.
 //!

@@ -78,7 +78,7 @@ pub struct LpOutcome {
 /// problem's columns, `n..n + m` the row logicals a kernel may use (column `e_i`, fixed at 0).
 /// An empty basis means "no start information" (a cold start).
 ///
-/// A kernel may also leave its factorisation of the basis in it ([`Basis::factor`]), so that a
+/// A kernel may also leave its factorisation of the basis in it (`Basis::factor`), so that a
 /// later warm start from this basis (a branch-and-bound child starting from its parent's basis)
 /// needs no refactorisation; it is only taken over for the very matrix it was computed for.
 #[derive(Debug, Clone, Default)]

@@ -12,10 +12,10 @@
 //!   (feasible) or proves infeasibility. Phase II fixes the artificials at zero and minimises `c^T x`.
 //! - Bounded variables: nonbasic variables sit at a bound, the ratio test includes the entering
 //!   variable's own bound flip.
-//! - Dantzig pricing; after [`DEGENERATE_STREAK_FOR_BLAND`] degenerate pivots in a row, Bland's rule
+//! - Dantzig pricing; after `DEGENERATE_STREAK_FOR_BLAND` degenerate pivots in a row, Bland's rule
 //!   (smallest index enters and leaves) until a step makes progress, which prevents cycling.
 //! - The basis inverse is updated by an elementary (eta) row operation per pivot and refactorised
-//!   from the original columns every [`REFACTOR_INTERVAL`] pivots, which also recomputes `x_B`.
+//!   from the original columns every `REFACTOR_INTERVAL` pivots, which also recomputes `x_B`.
 //!
 //! All workspace is sized in [`Simplex::new`]; `solve` allocates only for problems larger than that.
 

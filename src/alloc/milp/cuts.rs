@@ -5,7 +5,7 @@
 //! combination `a^T` of the wrench rows (eq. 2.20, or the tolerated intervals of eq. 2.19): with
 //! `g = B^T a`, every assignment without dead-zone thrust meets `sum_i g_i u_i = tau` for some
 //! `tau` in the combined interval, every firing thruster contributes at least `u_dead |g_i|` to
-//! its side, so `sum_i |g_i| u_i >= psi` with `psi` of [`super::bounds::row_cut_positive`].
+//! its side, so `sum_i |g_i| u_i >= psi` with `psi` of `bounds::row_cut_positive`.
 //! A combination in which many thrusters cancel (`g_i = 0`) isolates a few of them, and its cut
 //! is much stronger than the single rows' on layouts with symmetric thrusters: on `ref24` with
 //! uniform +-1 N / N m wrenches the root bound rises from about 64 % to about 84 % of the optimum.

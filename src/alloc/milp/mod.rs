@@ -60,8 +60,14 @@
 //!   `L = lambda^T b + sum_i min_{p allowed} min_{u in p} (cost_p(u) - lambda^T B_i u)` (plus the
 //!   MILP3 slack terms), which removes every piece whose bound reaches the incumbent
 //!   (reduced-cost fixing, valid for any `lambda` by weak duality) and bounds each child;
-//! - the thruster with the largest envelope gap is branched on, one child per allowed piece, the
-//!   child closest to the LP thrust first.
+//! - the dual simplex penalties of the node ([`crate::solver::LpSolver::bound_change_penalty`]:
+//!   the long-step dual ray of a basic column, the reduced cost of a nonbasic one) bound the
+//!   rise of the LP optimum when a thruster is restricted to one piece; they remove the pieces of
+//!   basic thrusters (whose Lagrangian piece bounds say nothing) that reach the incumbent, and
+//!   bound every child before it is pushed ([`bounds`]; one LP column per thruster);
+//! - the thruster with the largest envelope gap is branched on (on the plain LP: the one whose
+//!   child penalties have the largest product), one child per allowed piece, the child closest
+//!   to the LP thrust first.
 //!
 //! Nodes are pruned when their bound is within a relative 1e-9 of the incumbent. The node stack
 //! is preallocated ([`MilpAllocator::new`]): 4,096 open nodes for the best-first selection plus

@@ -3,7 +3,7 @@
 //! The big-M rows of eqs. 2.25 (flag `z_i = u_dead > u_i`, `M = u_max + c_num` of eq. 2.24),
 //! 2.28 (flag `y_i = u_i > 0`) and 2.31 (`w_i = z_i & y_i`) leave each thruster a few *pieces*,
 //! one per consistent flag pair ([`thrust_pieces`]); the node relaxations price a thruster with the
-//! lower convex envelope of its cost over the pieces it may still take ([`Envelope`]).
+//! lower convex envelope of its cost over the pieces it may still take (`Envelope`).
 
 use super::super::{AllocContext, Method};
 
