@@ -55,6 +55,7 @@ from milp_reference import (  # noqa: E402
     flags_of,
     highs_optimum,
     objective_of,
+    run_highs,
     thesis_formulation,
     wrench_tolerances,
 )
@@ -460,27 +461,14 @@ def tight_formulation_optimum(method: str, b: np.ndarray, t6: np.ndarray, s: Mil
     them by 7e-8 N: seen on pyth12 with T ~ 1e-4, 8.50 instead of the exact 10.20). Returns
     (status, objective, thrusts); status "optimal", "infeasible" or HiGHS' status text."""
     import highspy
-    import scipy.sparse as sparse
 
     f, a, rhs, lb, ub, integrality = thesis_formulation(method, b, t6, s)
-    highs = highspy.Highs()
-    highs.setOptionValue("output_flag", False)
-    highs.setOptionValue("mip_rel_gap", 1e-10)
-    highs.setOptionValue("mip_feasibility_tolerance", 1e-10)
-    highs.setOptionValue("primal_feasibility_tolerance", 1e-9)
-    highs.setOptionValue("time_limit", 2 * HIGHS_TIME_LIMIT)
-    lp = highspy.HighsLp()
-    lp.num_col_, lp.num_row_ = len(f), a.shape[0]
-    lp.col_cost_, lp.col_lower_, lp.col_upper_ = f, lb, ub
-    lp.row_lower_ = np.full(a.shape[0], -highspy.kHighsInf)
-    lp.row_upper_ = rhs
-    csc = sparse.csc_matrix(a)
-    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-    lp.a_matrix_.start_, lp.a_matrix_.index_, lp.a_matrix_.value_ = csc.indptr, csc.indices, csc.data
-    kinds = highspy.HighsVarType
-    lp.integrality_ = [kinds.kInteger if v else kinds.kContinuous for v in integrality]
-    highs.passModel(lp)
-    highs.run()
+    options = {
+        "mip_feasibility_tolerance": 1e-10,
+        "primal_feasibility_tolerance": 1e-9,
+        "time_limit": 2 * HIGHS_TIME_LIMIT,
+    }
+    highs = run_highs(f, a, rhs, lb, ub, integrality, options)
     status = highs.getModelStatus()
     if status == highspy.HighsModelStatus.kInfeasible:
         return "infeasible", None, None

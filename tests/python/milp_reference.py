@@ -142,12 +142,24 @@ def highs_optimum(
 def _highs_tight(f, a, rhs, lb, ub, integrality) -> float | None:
     """The same MILP through highspy with mip_feasibility_tolerance 1e-10."""
     import highspy
+
+    highs = run_highs(f, a, rhs, lb, ub, integrality, {"mip_feasibility_tolerance": 1e-10})
+    if highs.getModelStatus() == highspy.HighsModelStatus.kInfeasible:
+        return None
+    return float(highs.getInfo().objective_function_value)
+
+
+def run_highs(f, a, rhs, lb, ub, integrality, options: dict):
+    """Solves `min f^T x, a x <= rhs, lb <= x <= ub` (x_j integer where integrality[j]) with
+    highspy (MIP gap 1e-10 and `options`); returns the solved `highspy.Highs`."""
+    import highspy
     import scipy.sparse as sparse
 
     highs = highspy.Highs()
     highs.setOptionValue("output_flag", False)
     highs.setOptionValue("mip_rel_gap", 1e-10)
-    highs.setOptionValue("mip_feasibility_tolerance", 1e-10)
+    for name, value in options.items():
+        highs.setOptionValue(name, value)
     lp = highspy.HighsLp()
     lp.num_col_, lp.num_row_ = len(f), a.shape[0]
     lp.col_cost_, lp.col_lower_, lp.col_upper_ = f, lb, ub
@@ -160,9 +172,7 @@ def _highs_tight(f, a, rhs, lb, ub, integrality) -> float | None:
     lp.integrality_ = [kinds.kInteger if v else kinds.kContinuous for v in integrality]
     highs.passModel(lp)
     highs.run()
-    if highs.getModelStatus() == highspy.HighsModelStatus.kInfeasible:
-        return None
-    return float(highs.getInfo().objective_function_value)
+    return highs
 
 
 def flags_of(method: str, u: np.ndarray, s: MilpSettings):

@@ -12,6 +12,7 @@ constraints.
 from __future__ import annotations
 
 import csv
+import multiprocessing
 import subprocess
 from concurrent.futures import ProcessPoolExecutor
 
@@ -94,7 +95,10 @@ def _highs_case(args):
 
 def highs_optima(method, b, wrenches, settings):
     jobs = [(method, b, t, settings) for t in wrenches]
-    with ProcessPoolExecutor(max_workers=2) as pool:
+    # Spawned, not forked: a worker forked after HiGHS ran in the parent (another test module
+    # of the same session) spins forever.
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=2, mp_context=context) as pool:
         return list(pool.map(_highs_case, jobs, chunksize=10))
 
 
