@@ -18,7 +18,7 @@
 //! every stage-1 assignment of the node's wrench and availability, so the search stays exact.
 
 use super::bounds::row_cut_positive;
-use super::{LpKind, MilpAllocator};
+use super::MilpAllocator;
 use crate::solver::Basis;
 use nalgebra::DMatrix;
 
@@ -259,7 +259,7 @@ impl MilpAllocator {
         let mut chosen = [(0.0f64, 0usize, 0.0f64); MAX_PER_ROUND];
         let mut count = 0;
         for &(c, psi) in &self.cut_candidates {
-            if self.cut_rows.contains(&CutRow::Combination(c)) {
+            if self.lp.cut_kinds.contains(&CutRow::Combination(c)) {
                 continue;
             }
             let violation = self.violation(c, psi, &self.node_u);
@@ -358,22 +358,17 @@ impl MilpAllocator {
         self.lp.b[m + r] = psi;
         let slack = self.lp.cut_slack_start + r;
         self.lp.hi[slack] = (reach - psi).max(0.0);
-        self.cut_rows[r] = CutRow::Combination(c);
+        self.lp.cut_kinds[r] = CutRow::Combination(c);
         self.cut_written_round[r] = self.cut_round;
     }
 
-    /// Puts the single-row cuts back into every cut row that holds a combination. `cut_rows`
-    /// describes the rows of the stage-1 LP with cuts (the only one the separation writes), so
-    /// this acts only while that LP is the active one: restoring another LP's rows and marking
-    /// them single would leave the parked LP's combinations unrestored, and the next search
-    /// would put single-row right-hand sides under combination coefficients (invalid cuts).
+    /// Puts the single-row cuts back into every cut row of the active LP that holds a
+    /// combination (each LP keeps what its rows hold, so a parked LP's combinations are restored
+    /// when it is active again).
     pub(super) fn restore_single_cut_rows(&mut self) {
-        if self.active_lp != LpKind::Cuts {
-            return;
-        }
         let (m, k) = (self.lp.wrench_rows, self.lp.columns_per_thruster);
         for r in 0..self.lp.cut_rows {
-            if self.cut_rows[r] == CutRow::Single {
+            if self.lp.cut_kinds[r] == CutRow::Single {
                 continue;
             }
             for i in 0..self.n {
@@ -382,7 +377,7 @@ impl MilpAllocator {
                     self.lp.a[(m + r, column)] = value;
                 }
             }
-            self.cut_rows[r] = CutRow::Single;
+            self.lp.cut_kinds[r] = CutRow::Single;
         }
     }
 

@@ -188,6 +188,9 @@ struct NodeLp {
     wrench_rows: usize,
     /// Number of cut rows (0 or m).
     cut_rows: usize,
+    /// What each cut row holds (kept with the LP: the separation writes combinations into the
+    /// active LP only, and a parked LP keeps them until it is restored).
+    cut_kinds: Vec<CutRow>,
     /// First column of the cut slacks.
     cut_slack_start: usize,
 }
@@ -279,7 +282,6 @@ pub struct MilpAllocator {
     cut_family: CutFamily,
     /// Candidates with a useful cut for this search's wrench, and their `psi`.
     cut_candidates: Vec<(usize, f64)>,
-    cut_rows: Vec<CutRow>,
     /// Separation round in which each cut row was last written, and the current round.
     cut_written_round: Vec<usize>,
     cut_round: usize,
@@ -412,7 +414,6 @@ impl MilpAllocator {
             stack_reserve,
             cut_family: CutFamily::new(&ctx.b),
             cut_candidates: Vec::with_capacity(cuts::family_size(ctx.m())),
-            cut_rows: vec![CutRow::Single; cut_rows],
             cut_written_round: vec![0; cut_rows],
             cut_round: 0,
             cuts_enabled: false,
@@ -535,7 +536,6 @@ impl Allocator for MilpAllocator {
         for lp in self.parked_lps.iter_mut().flatten() {
             write_thruster_columns(lp, &geometry.b);
         }
-        self.cut_rows.fill(CutRow::Single);
         self.cut_family.set_matrix(&geometry.b);
         self.solver.matrix_changed();
         self.domains.set_matrix(&geometry.b);
@@ -669,13 +669,15 @@ fn node_lp(ctx: &AllocContext, columns_per_thruster: usize, slack: bool, cuts: b
         columns_per_thruster,
         wrench_rows: m,
         cut_rows,
+        cut_kinds: vec![CutRow::Single; cut_rows],
         cut_slack_start,
     }
 }
 
-/// Copies `b` into every thruster column of `lp` (wrench rows and single-row cuts; further cut
-/// rows empty).
+/// Copies `b` into every thruster column of `lp` (wrench rows and single-row cuts, which every
+/// cut row then holds).
 fn write_thruster_columns(lp: &mut NodeLp, b: &DMatrix<f64>) {
+    lp.cut_kinds.fill(CutRow::Single);
     let (m, k) = (lp.wrench_rows, lp.columns_per_thruster);
     for i in 0..b.ncols() {
         for column in i * k..(i + 1) * k {
