@@ -44,7 +44,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import Bounds, LinearConstraint, linprog, milp
+from scipy.optimize import linprog
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
@@ -413,23 +413,12 @@ HIGHS_TIME_LIMIT = 30.0
 
 
 def _highs_job(args):
-    """`highs_optimum` with a time limit (same formulation, same tolerances)."""
+    """`highs_optimum` with a time limit; a HiGHS failure is returned, not raised."""
     method, b, t, s = args
-    f, a, rhs, lb, ub, integrality = thesis_formulation(method, b, t, s)
-    result = milp(f, constraints=LinearConstraint(a, -np.inf, rhs), bounds=Bounds(lb, ub),
-                  integrality=integrality,
-                  options={"mip_rel_gap": 1e-10, "presolve": True, "time_limit": HIGHS_TIME_LIMIT})
-    if result.status == 2:
-        return None
-    if result.status != 0:
-        return RuntimeError(f"HiGHS: {result.message}")
-    n = b.shape[1]
-    if objective_of(method, result.x[:n], s) is None:
-        # A flag of 2.5e-7 opened a thrust outside its pieces (milp_reference.highs_optimum):
-        # the tight re-solve, with a time limit.
-        status, objective, _ = tight_formulation_optimum(method, b, t, s)
-        return {"optimal": objective, "infeasible": None}.get(status, RuntimeError(status))
-    return float(result.fun)
+    try:
+        return highs_optimum(method, b, t, s, time_limit=HIGHS_TIME_LIMIT)
+    except RuntimeError as error:
+        return error
 
 
 _POOL: ProcessPoolExecutor | None = None

@@ -115,16 +115,23 @@ def thesis_formulation(method: str, b: np.ndarray, t: np.ndarray, s: MilpSetting
 
 
 def highs_optimum(
-    method: str, b: np.ndarray, t: np.ndarray, s: MilpSettings, available=None
+    method: str,
+    b: np.ndarray,
+    t: np.ndarray,
+    s: MilpSettings,
+    available=None,
+    time_limit: float | None = None,
 ) -> float | None:
-    """Optimal f^T x of the thesis formulation (HiGHS, MIP gap 1e-10); None if infeasible."""
+    """Optimal f^T x of the thesis formulation (HiGHS, MIP gap 1e-10); None if infeasible.
+    RuntimeError when HiGHS ends without a proof (e.g. at `time_limit` seconds, if given)."""
     f, a, rhs, lb, ub, integrality = thesis_formulation(method, b, t, s, available)
+    limit = {} if time_limit is None else {"time_limit": time_limit}
     result = milp(
         f,
         constraints=LinearConstraint(a, -np.inf, rhs),
         bounds=Bounds(lb, ub),
         integrality=integrality,
-        options={"mip_rel_gap": 1e-10, "presolve": True},
+        options={"mip_rel_gap": 1e-10, "presolve": True, **limit},
     )
     if result.status == 2:
         return None
@@ -135,17 +142,21 @@ def highs_optimum(
         # HiGHS' default integrality/feasibility tolerance (1e-6) lets a flag of 2.5e-7 open a
         # thrust of M * 2.5e-7 = 2.5e-6 N outside its pieces (seen on ref24_uniform1 case 1680:
         # 4.670 instead of 4.693): re-solve with the flags held to 1e-10.
-        return _highs_tight(f, a, rhs, lb, ub, integrality)
+        return _highs_tight(f, a, rhs, lb, ub, integrality, limit)
     return float(result.fun)
 
 
-def _highs_tight(f, a, rhs, lb, ub, integrality) -> float | None:
+def _highs_tight(f, a, rhs, lb, ub, integrality, limit: dict) -> float | None:
     """The same MILP through highspy with mip_feasibility_tolerance 1e-10."""
     import highspy
 
-    highs = run_highs(f, a, rhs, lb, ub, integrality, {"mip_feasibility_tolerance": 1e-10})
-    if highs.getModelStatus() == highspy.HighsModelStatus.kInfeasible:
+    options = {"mip_feasibility_tolerance": 1e-10, **limit}
+    highs = run_highs(f, a, rhs, lb, ub, integrality, options)
+    status = highs.getModelStatus()
+    if status == highspy.HighsModelStatus.kInfeasible:
         return None
+    if status != highspy.HighsModelStatus.kOptimal:
+        raise RuntimeError(f"HiGHS: {highs.modelStatusToString(status)}")
     return float(highs.getInfo().objective_function_value)
 
 
