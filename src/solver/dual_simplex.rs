@@ -665,8 +665,8 @@ impl DualSimplex {
     /// Largest rise of the dual objective along the dual simplex ray for a leaving row with
     /// infeasibility `delta` and its `alpha_row` (see [`LpSolver::bound_change_penalty`]):
     /// `+inf` when the slope stays above the primal tolerance past every breakpoint (dual
-    /// unbounded, so the child is infeasible). Every eligible column counts, however small its `alpha`, so the
-    /// bound is never too high.
+    /// unbounded, so the child is infeasible). Every eligible column counts, however small its
+    /// `alpha`, so the bound is never too high.
     fn long_step_dual_rise(&mut self, delta: f64) -> f64 {
         let s = if delta < 0.0 { 1.0 } else { -1.0 };
         let n = self.n;
