@@ -618,3 +618,53 @@ fn thr_force_mapping_takes_a_moved_centre_of_mass_without_allocating() {
         assert!((delivered[axis] - t[axis]).abs() < 1e-9, "{delivered}");
     }
 }
+
+/// Wrenches produced by thrusts of exactly 0, u_dead or u_max (degenerate LP1 vertices, where a
+/// basic thruster at zero computes as round-off such as 1e-17 N, one at u_dead as u_dead -
+/// 1e-16, which the cut would zero): solved in sequence (warm starts) on every built-in layout,
+/// LP1 never returns round-off of 0 or u_dead, and the status is
+/// dead-zone corrected exactly when some LP thrust lies inside `(0, u_dead)` (Table 2.6).
+#[test]
+fn lp1_reports_no_round_off_thrust_as_a_dead_zone_correction() {
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let mut degenerate = 0;
+    for name in [
+        "ref24", "cube8", "cube8b", "pyth12", "cube16", "cube16b", "cube24", "cube24b",
+    ] {
+        let geometry = Geometry::load(name).unwrap();
+        let ctx = AllocContext::new(&geometry, &settings(10.0 / 3.0));
+        let n = ctx.n();
+        let mut allocator = build(Method::Lp, &ctx).unwrap();
+        let mut out = Allocation::new(n);
+        let available = vec![true; n];
+        for _ in 0..200 {
+            let levels = [0.0, ctx.u_dead, ctx.u_max];
+            let u: Vec<f64> = (0..n).map(|_| levels[rng.gen_range(0..3)]).collect();
+            let t = b_times(&ctx.b, &u);
+            allocator.allocate(&t, &available, &mut out);
+            assert!(matches!(
+                out.status,
+                AllocStatus::Ok | AllocStatus::DeadZoneCorrected
+            ));
+            let limit = 1e-9 * (1.0 + t.amax());
+            let round_off = |v: f64| {
+                (v != 0.0 && v.abs() <= limit)
+                    || (v != ctx.u_dead && (v - ctx.u_dead).abs() <= limit)
+            };
+            assert!(
+                !out.u_raw.iter().any(|&v| round_off(v)),
+                "{name}: round-off of 0 or u_dead in {:?}",
+                out.u_raw
+            );
+            let inside = out.u_raw.iter().any(|&v| v > 0.0 && v < ctx.u_dead);
+            let expected = if inside {
+                AllocStatus::DeadZoneCorrected
+            } else {
+                AllocStatus::Ok
+            };
+            assert_eq!(out.status, expected, "{name}: T = {t}, raw {:?}", out.u_raw);
+            degenerate += out.u_raw.iter().filter(|&&v| v == 0.0).count();
+        }
+    }
+    assert!(degenerate > 0);
+}

@@ -106,10 +106,13 @@ impl LpAllocator {
             lo: &self.lower,
             hi: &self.upper,
         };
-        let status = self.simplex.solve_warm(&problem, &mut self.basis, u).status;
+        let mut status = self.simplex.solve_warm(&problem, &mut self.basis, u).status;
         if status == LpStatus::Failed {
             self.basis.clear();
-            return self.backup.solve(&problem, u).status;
+            status = self.backup.solve(&problem, u).status;
+        }
+        if status == LpStatus::Optimal {
+            snap_round_off(u, t.amax(), self.u_dead);
         }
         status
     }
@@ -136,6 +139,26 @@ impl LpAllocator {
         // and the counter-thrust (eq. 2.36) are part of it (Table 2.10 counts them).
         out.u_raw.copy_from_slice(&self.handled);
         changed
+    }
+}
+
+/// Distance from zero or `u_dead`, relative to `1 + max |T|` (the dual simplex' primal
+/// tolerance), within which an LP1 thrust is round-off of that value: a basic thruster at zero
+/// computes as 1e-17 N, one at the dead-zone limit (a wrench made of `u_dead` thrusts) as
+/// `u_dead - 1e-16`.
+const ROUND_OFF: f64 = 1e-9;
+
+/// Snaps LP1 round-off onto zero and onto `u_dead`: a thrust of `1e-17` N is no assignment
+/// inside the dead zone, and one of `u_dead - 1e-16` is `u_dead`, so neither is cut (Table 2.6),
+/// rounded (eq. 2.13) or given counter-thrust (eq. 2.36).
+fn snap_round_off(u: &mut [f64], largest_target: f64, u_dead: f64) {
+    let limit = ROUND_OFF * (1.0 + largest_target);
+    for ui in u.iter_mut() {
+        if ui.abs() <= limit {
+            *ui = 0.0;
+        } else if (*ui - u_dead).abs() <= limit {
+            *ui = u_dead;
+        }
     }
 }
 
