@@ -64,6 +64,12 @@ pub enum SettingsError {
         layout: String,
         thruster: String,
     },
+    #[error("{method} needs a symmetric layout (all-ones in the null space of B, eq. 2.10), but firing all thrusters of layout '{layout}' gives a wrench of max |B 1| = {}", Shown(*imbalance))]
+    NotSymmetric {
+        method: &'static str,
+        layout: String,
+        imbalance: f64,
+    },
 }
 
 /// Weights and tolerances of the allocation methods (thesis section 2.5.1 defaults).

@@ -545,10 +545,16 @@ fn lopsided_layout() -> Geometry {
 fn layouts_without_symmetry_or_antagonists_are_rejected_by_name() {
     let geometry = lopsided_layout();
     let ctx = AllocContext::new(&geometry, &settings(10.0 / 3.0));
-    let shift = build(Method::PinvShift, &ctx)
-        .err()
-        .expect("PI1 needs symmetry");
-    assert!(shift.to_string().contains("lopsided"), "{shift}");
+    match build(Method::PinvShift, &ctx).err() {
+        Some(error @ SettingsError::NotSymmetric { .. }) => {
+            let text = error.to_string();
+            assert!(
+                text.contains("lopsided") && text.starts_with("pinv_shift"),
+                "{text}"
+            );
+        }
+        other => panic!("pinv_shift: expected NotSymmetric, got {other:?}"),
+    }
     for method in [Method::PinvDouble, Method::LpCounter] {
         match build(method, &ctx).err() {
             Some(SettingsError::NoAntagonist {

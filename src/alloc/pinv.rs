@@ -201,14 +201,10 @@ fn check_symmetric(ctx: &AllocContext) -> Result<(), SettingsError> {
     if imbalance <= SYMMETRY_TOLERANCE * ctx.b.amax() {
         return Ok(());
     }
-    Err(SettingsError::Invalid {
-        name: "method",
-        value: imbalance,
-        reason: format!(
-            "pinv_shift (PI1, eq. 2.10) needs a symmetric layout, but for layout '{}' firing all \
-             thrusters gives a wrench of max |B 1| = {imbalance:.3e}",
-            ctx.layout
-        ),
+    Err(SettingsError::NotSymmetric {
+        method: "pinv_shift",
+        layout: ctx.layout.clone(),
+        imbalance,
     })
 }
 

@@ -19,7 +19,12 @@ HiGHS (scipy's `linprog`) on LP1 built here from the layout file:
 - LP1 infeasible (HiGHS proves it): status outside_envelope, and the final thrusts keep the
   sign constraints of eq. 2.42 (each commanded axis between 0 and its command);
 - every method, every wrench: final thrusts finite, in {0} u [u_dead, u_max];
-- `qp`: the final thrusts keep eq. 2.42 on every wrench.
+- `qp`: the final thrusts keep eq. 2.42 on every wrench;
+- the pseudoinverse family (`pinv`, `pinv_shift`, `pinv_double`, `ipi`) and Basilisk's
+  `thr_force_mapping`: a clean run with a known status (`pinv_double` refuses layouts without
+  antagonists like `lp_counter`, `pinv_shift` asymmetric layouts, each with a message naming
+  the method and the layout; `thr_force_mapping`, which maps torques, layouts without torque
+  axes).
 """
 
 from __future__ import annotations
@@ -40,8 +45,11 @@ from milp_fuzz import (
     run_tmf,
 )
 
-METHODS = ["lp", "lp_round", "lp_counter", "qp"]
-SEED, CASES, WRENCHES = 3131, 96, 12
+METHODS = ["lp", "lp_round", "lp_counter", "qp", "pinv", "pinv_shift", "pinv_double", "ipi",
+           "thr_force_mapping"]
+#: Methods that need an antagonist for every thruster (PI2 eq. 2.11, LP3 eq. 2.34).
+NEED_ANTAGONISTS = {"lp_counter", "pinv_double"}
+SEED, CASES, WRENCHES = 3131, 144, 12
 #: Absolute slack of thrust bounds and of the dead-zone limit (the CLI prints 9 decimals).
 THRUST_SLACK = 1e-7
 RELATIVE_TOLERANCE = 1e-6
@@ -110,6 +118,13 @@ def wrench_failures(case: Case, b: np.ndarray, t: np.ndarray, row) -> list[str]:
         if not keeps_signs(b @ u, t, wrench_slack):
             failures.append(f"{label}: qp B u = {(b @ u).tolist()} breaks eq. 2.42")
         return failures
+    if case.method == "thr_force_mapping":
+        # Basilisk's module has no dead-zone cut (the modulators handle short pulses).
+        return [f for f in failures if "not in {0}" not in f] + thr_force_mapping_failures(label, u, s)
+    if case.method not in ("lp", "lp_round", "lp_counter"):
+        if status not in ("ok", "dead_zone_corrected", "outside_envelope"):
+            failures.append(f"{label}: status {status}")
+        return failures
     optimum = lp1_optimum(b, t, s.k1, s.u_max)
     if optimum is None:
         if status != "outside_envelope":
@@ -126,6 +141,18 @@ def wrench_failures(case: Case, b: np.ndarray, t: np.ndarray, row) -> list[str]:
         if not rounded.all():
             failures.append(f"{label}: lp_round raw {raw[~rounded].tolist()} not rounded (eq. 2.13)")
     return failures
+
+
+def thr_force_mapping_failures(label, u, s) -> list[str]:
+    slack = THRUST_SLACK * max(1.0, s.u_max)
+    if np.any(u < 0.0) or np.any(u > s.u_max + slack):
+        return [f"{label}: thr_force_mapping u {u.tolist()} outside [0, u_max]"]
+    return []
+
+
+def is_symmetric(b: np.ndarray) -> bool:
+    """All-ones in the null space of B (what PI1, eq. 2.10, needs)."""
+    return bool(np.abs(b.sum(axis=1)).max() <= 1e-9 * max(1.0, np.abs(b).max()))
 
 
 def lp1_vertex_failures(label, b, t, row, optimum, s) -> list[str]:
@@ -157,9 +184,17 @@ def test_random_case_matches_highs(tmf_binary, tmp_path, index):
     b = body_matrix(case.layout)[controlled_axes(case.layout)]
     returncode, stderr, rows, command = run_tmf(tmf_binary, case, tmp_path)
     assert "panick" not in stderr, stderr
-    if case.method == "lp_counter" and not has_antagonists(b):
-        assert returncode != 0, f"lp_counter accepted a layout without antagonists: {command}"
-        assert "lp_counter" in stderr and "antagonist" in stderr, stderr
+    if case.method in NEED_ANTAGONISTS and not has_antagonists(b):
+        assert returncode != 0, f"{case.method} accepted a layout without antagonists: {command}"
+        assert case.method in stderr and "antagonist" in stderr, stderr
+        return
+    if case.method == "thr_force_mapping" and not set(controlled_axes(case.layout)) & {3, 4, 5}:
+        assert returncode != 0 and "torque" in stderr and case.layout["name"] in stderr, stderr
+        return
+    if case.method == "pinv_shift" and not is_symmetric(b):
+        assert returncode != 0, f"pinv_shift accepted an asymmetric layout: {command}"
+        assert stderr.count("pinv_shift") and "symmetric" in stderr, stderr
+        assert case.layout["name"] in stderr, stderr
         return
     assert returncode == 0, f"{' '.join(command)}\n{stderr}"
     assert len(rows) == len(case.wrenches)
@@ -190,7 +225,7 @@ def test_lp_counter_refusal_names_the_setting(tmf_binary, tmp_path):
     """A layout with a thruster without antagonist is refused for lp_counter with exit != 0."""
     case = next(
         lp_case(i) for i in range(CASES)
-        if lp_case(i).method == "lp_counter"
+        if lp_case(i).method in NEED_ANTAGONISTS
         and not has_antagonists(body_matrix(lp_case(i).layout)[controlled_axes(lp_case(i).layout)])
     )
     returncode, stderr, _, _ = run_tmf(tmf_binary, case, tmp_path)
