@@ -15,6 +15,10 @@
 //! ([`Allocator::save_state`]); [`Allocator::reset`] forgets it. Should the dual simplex fail
 //! numerically, the primal kernel [`Simplex`] solves the LP from scratch.
 //!
+//! LP1's round-off of 0 and of `u_dead` is snapped onto those values before the dead-zone
+//! handling (a degenerate vertex computes a basic thruster at zero as 1e-17 N, one at the
+//! dead-zone limit as `u_dead - 1e-16`, which the cut would zero).
+//!
 //! Unavailable thrusters get the upper bound 0. Outside the controllability envelope (LP1
 //! infeasible) the sign-preserving QP of eqs. 2.41-2.42 takes over ([`AllocStatus::OutsideEnvelope`]);
 //! if both simplex kernels fail numerically the QP is used too ([`AllocStatus::SolverFallback`]).
