@@ -147,6 +147,13 @@ pub struct DualSimplex {
     alpha_row: Vec<f64>,
     /// `B^-1 a_q`.
     alpha_col: Vec<f64>,
+    /// Per structural column during [`DualSimplex::run`]: `+1` at its lower bound, `-1` at its
+    /// upper bound, `0` when basic or fixed (`hi <= lo`). The ratio test's eligibility is then
+    /// one sign test of `alpha_rj * direction_j`, and its reduced cost toward the bound is
+    /// `d_j * direction_j` (exactly `d_j` or `-d_j`).
+    direction: Vec<f64>,
+    /// `direction` matches the states (set up at the first ratio test of a run).
+    directions_valid: bool,
     residual: Vec<f64>,
     candidates: Vec<Candidate>,
     /// `sum_j |hi_j - lo_j|` over the structural columns of the loaded problem.
@@ -214,6 +221,117 @@ fn dot(row: &[f64], v: &[f64]) -> f64 {
     value
 }
 
+/// The `direction` entry of a structural column: `+1` at its lower bound, `-1` at its upper, `0`
+/// when basic or fixed (`range <= 0`: the ratio test never picks it).
+#[inline(always)]
+fn direction_of(state: u8, range: f64) -> f64 {
+    match state {
+        _ if range <= 0.0 => 0.0,
+        AT_LOWER => 1.0,
+        AT_UPPER => -1.0,
+        _ => 0.0,
+    }
+}
+
+/// The nested `zip` pattern `((value, &a0), &a1), ...` of [`row_group_kernels`].
+macro_rules! zip_pattern {
+    ($acc:tt ;) => { $acc };
+    ($acc:tt ; $a:ident $($rest:ident)*) => { zip_pattern!(($acc, &$a) ; $($rest)*) };
+}
+
+/// Kernels for a group of rows: `$assign` sets `out[j] = rows[0][j] c[0] + rows[1][j] c[1] +
+/// ...`, `$add` sets `out[j] = out[j] + rows[0][j] c[0] + ...` (both summed left to right).
+/// One pass over `out` per group of rows, each column's sum kept in a register.
+macro_rules! row_group_kernels {
+    ($assign:ident, $add:ident, $first:ident $(, $a:ident: $k:tt)*) => {
+        fn $assign(out: &mut [f64], rows: &[&[f64]], c: &[f64]) {
+            let columns = out.iter_mut().zip(rows[0]);
+            $(let columns = columns.zip(rows[$k]);)*
+            for zip_pattern!((value, &$first) ; $($a)*) in columns {
+                *value = $first * c[0] $(+ $a * c[$k])*;
+            }
+        }
+
+        // `out[j] = out[j] + t0 + t1`, not `out[j] += t0 + t1`: the sum runs left to right.
+        #[allow(clippy::assign_op_pattern)]
+        fn $add(out: &mut [f64], rows: &[&[f64]], c: &[f64]) {
+            let columns = out.iter_mut().zip(rows[0]);
+            $(let columns = columns.zip(rows[$k]);)*
+            for zip_pattern!((value, &$first) ; $($a)*) in columns {
+                *value = *value + $first * c[0] $(+ $a * c[$k])*;
+            }
+        }
+    };
+}
+
+row_group_kernels!(assign_1_row, add_1_row, a0);
+row_group_kernels!(assign_2_rows, add_2_rows, a0, a1: 1);
+row_group_kernels!(assign_3_rows, add_3_rows, a0, a1: 1, a2: 2);
+row_group_kernels!(assign_4_rows, add_4_rows, a0, a1: 1, a2: 2, a3: 3);
+row_group_kernels!(assign_5_rows, add_5_rows, a0, a1: 1, a2: 2, a3: 3, a4: 4);
+row_group_kernels!(assign_6_rows, add_6_rows, a0, a1: 1, a2: 2, a3: 3, a4: 4, a5: 5);
+
+/// Rows combined per pass of [`combine_rows`].
+const ROW_GROUP: usize = 6;
+
+/// One group of at most [`ROW_GROUP`] rows: assigned (the first group) or added to `out`.
+fn combine_row_group(out: &mut [f64], rows: &[&[f64]], c: &[f64], first: bool) {
+    match (rows.len(), first) {
+        (1, true) => assign_1_row(out, rows, c),
+        (2, true) => assign_2_rows(out, rows, c),
+        (3, true) => assign_3_rows(out, rows, c),
+        (4, true) => assign_4_rows(out, rows, c),
+        (5, true) => assign_5_rows(out, rows, c),
+        (6, true) => assign_6_rows(out, rows, c),
+        (1, false) => add_1_row(out, rows, c),
+        (2, false) => add_2_rows(out, rows, c),
+        (3, false) => add_3_rows(out, rows, c),
+        (4, false) => add_4_rows(out, rows, c),
+        (5, false) => add_5_rows(out, rows, c),
+        (6, false) => add_6_rows(out, rows, c),
+        _ => {}
+    }
+}
+
+/// `out[j] = sum_i rho_i rows_i[j]` over the rows `i` with `rho_i != 0`, in row order and from
+/// the first term on, for the row-major `matrix_rows` (`rho.len()` rows of `out.len()`
+/// columns); `-0.0` when every `rho_i` is zero: exactly the sums of `out.fill(-0.0)` followed
+/// by `out[j] += rows_i[j] * rho_i` row by row (`-0.0 + t == t`).
+fn combine_rows_any(matrix_rows: &[f64], rho: &[f64], out: &mut [f64]) {
+    let n = out.len();
+    out.fill(-0.0);
+    for (&rho_i, row) in rho.iter().zip(matrix_rows.chunks_exact(n.max(1))) {
+        if rho_i != 0.0 {
+            for (value, &aij) in out.iter_mut().zip(row) {
+                *value += aij * rho_i;
+            }
+        }
+    }
+}
+
+/// [`combine_rows_any`] for the rows `active` (ascending, exactly those with `rho_i != 0`), in
+/// groups of [`ROW_GROUP`] rows per pass over `out`.
+fn combine_rows(matrix_rows: &[f64], active: &[usize], rho: &[f64], out: &mut [f64]) {
+    let n = out.len();
+    if active.is_empty() {
+        out.fill(-0.0);
+    }
+    for (g, group) in active.chunks(ROW_GROUP).enumerate() {
+        let mut rows: [&[f64]; ROW_GROUP] = [&[]; ROW_GROUP];
+        let mut coefficients = [0.0; ROW_GROUP];
+        for (k, &i) in group.iter().enumerate() {
+            rows[k] = &matrix_rows[i * n..(i + 1) * n];
+            coefficients[k] = rho[i];
+        }
+        combine_row_group(
+            out,
+            &rows[..group.len()],
+            &coefficients[..group.len()],
+            g == 0,
+        );
+    }
+}
+
 impl DualSimplex {
     /// A solver whose workspace fits problems up to `max_m` rows and `max_n` variables.
     pub fn new(max_m: usize, max_n: usize) -> DualSimplex {
@@ -239,6 +357,8 @@ impl DualSimplex {
             rho: Vec::new(),
             alpha_row: Vec::new(),
             alpha_col: Vec::new(),
+            direction: Vec::with_capacity(max_n),
+            directions_valid: false,
             residual: Vec::new(),
             candidates: Vec::with_capacity(max_n + max_m),
             range_sum: 0.0,
@@ -597,15 +717,19 @@ impl DualSimplex {
         let rho = &mut self.rho[..m];
         rho.copy_from_slice(&self.binv[r * m..(r + 1) * m]);
         let (structural, logical) = self.alpha_row[..n + m].split_at_mut(n);
-        // Row by row: each column's sum still runs over i = 0..m; zero terms are skipped.
-        structural.fill(-0.0);
-        for (i, &rho_i) in rho.iter().enumerate() {
-            if rho_i != 0.0 {
-                let row = &self.matrix_rows[i * n..(i + 1) * n];
-                for (alpha, &aij) in structural.iter_mut().zip(row) {
-                    *alpha += aij * rho_i;
+        let matrix_rows = &self.matrix_rows[..m * n];
+        if M == 0 {
+            combine_rows_any(matrix_rows, rho, structural);
+        } else {
+            let mut active = [0usize; M];
+            let mut count = 0;
+            for (i, &rho_i) in rho.iter().enumerate() {
+                if rho_i != 0.0 {
+                    active[count] = i;
+                    count += 1;
                 }
             }
+            combine_rows(matrix_rows, &active[..count], rho, structural);
         }
         logical.copy_from_slice(rho);
         for &p in &self.head[..m] {
@@ -616,50 +740,97 @@ impl DualSimplex {
     /// Bound-flipping dual ratio test for leaving row `r` with infeasibility `delta`; the columns
     /// to flip are left in `self.flips`.
     fn ratio_test(&mut self, delta: f64, bland: bool) -> Ratio {
-        let s = if delta < 0.0 { 1.0 } else { -1.0 };
         self.candidates.clear();
         self.flips.clear();
-        // Only structural columns: the logicals are fixed at 0 and never enter.
-        let n = self.n;
-        let (states, ranges) = (&self.state[..n], &self.range[..n]);
-        let (d, alpha_row) = (&self.d[..n], &self.alpha_row[..n]);
-        let mut reach = 0.0;
-        for j in 0..n {
-            let state = states[j];
-            if state == BASIC {
-                continue;
-            }
-            let alpha = s * alpha_row[j];
-            let reduced = match state {
-                AT_LOWER if alpha < 0.0 => d[j],
-                AT_UPPER if alpha > 0.0 => -d[j],
-                _ => continue,
-            };
-            let range = ranges[j];
-            if range <= 0.0 {
-                continue;
-            }
-            let magnitude = alpha.abs();
-            reach += magnitude * range;
-            if magnitude > PIVOT_TOLERANCE {
-                let inverse = 1.0 / magnitude;
-                let reduced = reduced.max(0.0);
-                self.candidates.push(Candidate {
-                    j,
-                    ratio: reduced * inverse,
-                    magnitude,
-                    range,
-                    relaxed: (reduced + self.tol_dual) * inverse,
-                });
-            }
-        }
+        let (reach, bound) = if delta < 0.0 {
+            self.collect_candidates::<true>()
+        } else {
+            self.collect_candidates::<false>()
+        };
         if delta.abs() > reach + self.tol_primal {
             return Ratio::Infeasible;
         }
         if bland {
             return self.bland_entering();
         }
-        self.harris_with_flips(delta.abs())
+        self.harris_with_flips(delta.abs(), bound)
+    }
+
+    /// The ratio test's candidates for a leaving row below its lower bound (`BELOW`, dual step
+    /// sign `s = 1`) or above its upper bound (`s = -1`): the nonbasic boxed columns whose
+    /// reduced cost moves toward zero along the step (`s alpha_rj < 0` at the lower bound,
+    /// `> 0` at the upper), those with `|alpha_rj|` above the pivot tolerance pushed onto
+    /// `self.candidates` in column order. Returns `reach = sum |alpha_rj| range_j` over every
+    /// such column (in column order) and the smallest relaxed ratio of the candidates (Harris'
+    /// first bound). Only structural columns: the logicals are fixed at 0 and never enter.
+    fn collect_candidates<const BELOW: bool>(&mut self) -> (f64, f64) {
+        let n = self.n;
+        let tol_dual = self.tol_dual;
+        let (direction, ranges) = (&self.direction[..n], &self.range[..n]);
+        let (d, alpha_row) = (&self.d[..n], &self.alpha_row[..n]);
+        let candidates = &mut self.candidates;
+        let (mut reach, mut bound) = (0.0, f64::INFINITY);
+        let mut consider = |j: usize, alpha: f64, toward: f64| {
+            let magnitude = alpha.abs();
+            let range = ranges[j];
+            reach += magnitude * range;
+            if magnitude > PIVOT_TOLERANCE {
+                let inverse = 1.0 / magnitude;
+                let reduced = (d[j] * toward).max(0.0);
+                let relaxed = (reduced + tol_dual) * inverse;
+                // The smallest relaxed ratio (all are positive, none NaN: as `f64::min`).
+                if relaxed < bound {
+                    bound = relaxed;
+                }
+                candidates.push(Candidate {
+                    j,
+                    ratio: reduced * inverse,
+                    magnitude,
+                    range,
+                    relaxed,
+                });
+            }
+        };
+        // `alpha * toward` is `alpha_rj` at the lower bound, `-alpha_rj` at the upper and zero
+        // for basic and fixed columns; four columns are tested at a time (vectorised), the
+        // eligible ones then taken in column order.
+        let eligible = |alpha: f64, toward: f64| {
+            let signed = alpha * toward;
+            if BELOW {
+                signed < 0.0
+            } else {
+                signed > 0.0
+            }
+        };
+        let blocks = alpha_row.chunks_exact(4).zip(direction.chunks_exact(4));
+        for (block, (alphas, towards)) in blocks.enumerate() {
+            let mut mask = 0u32;
+            for k in 0..4 {
+                mask |= u32::from(eligible(alphas[k], towards[k])) << k;
+            }
+            while mask != 0 {
+                let k = mask.trailing_zeros() as usize & 3;
+                mask &= mask - 1;
+                consider(4 * block + k, alphas[k], towards[k]);
+            }
+        }
+        let tail = n - n % 4;
+        for j in tail..n {
+            if eligible(alpha_row[j], direction[j]) {
+                consider(j, alpha_row[j], direction[j]);
+            }
+        }
+        (reach, bound)
+    }
+
+    /// `direction` from the states and ranges (see its doc).
+    fn set_directions(&mut self) {
+        let n = self.n;
+        self.direction.clear();
+        let columns = self.state[..n].iter().zip(&self.range[..n]);
+        self.direction
+            .extend(columns.map(|(&state, &range)| direction_of(state, range)));
+        self.directions_valid = true;
     }
 
     /// Largest rise of the dual objective along the dual simplex ray for a leaving row with
@@ -720,18 +891,19 @@ impl DualSimplex {
 
     /// Harris' two passes over the candidates, flipping every breakpoint the dual step passes
     /// while the leaving row's infeasibility `slope` stays positive.
-    fn harris_with_flips(&mut self, mut slope: f64) -> Ratio {
+    fn harris_with_flips(&mut self, mut slope: f64, first_bound: f64) -> Ratio {
         let mut remaining = self.candidates.len();
+        // Harris' bound: the smallest relaxed ratio of the live candidates.
+        let mut bound = first_bound;
         while remaining > 0 {
             let live = &self.candidates[..remaining];
-            let bound = live.iter().map(|c| c.relaxed).fold(f64::INFINITY, f64::min);
             let mut passed_slope = 0.0;
-            let mut entering: Option<Candidate> = None;
+            let mut entering: Option<&Candidate> = None;
             for c in live {
                 if c.ratio <= bound {
                     passed_slope += c.magnitude * c.range;
                     if entering.map_or(true, |e| c.magnitude > e.magnitude) {
-                        entering = Some(*c);
+                        entering = Some(c);
                     }
                 }
             }
@@ -747,16 +919,19 @@ impl DualSimplex {
             // Every breakpoint up to `bound` is passed: those columns flip, the rest stay.
             slope -= passed_slope;
             let mut kept = 0;
+            let mut next_bound = f64::INFINITY;
             for k in 0..remaining {
                 let c = self.candidates[k];
                 if c.ratio <= bound {
                     self.flips.push(c.j);
                 } else {
+                    next_bound = next_bound.min(c.relaxed);
                     self.candidates[kept] = c;
                     kept += 1;
                 }
             }
             remaining = kept;
+            bound = next_bound;
         }
         if self.flips.is_empty() {
             Ratio::Stalled
@@ -801,6 +976,7 @@ impl DualSimplex {
             self.state[j] = state;
             self.x[j] = value;
             if j < n {
+                self.direction[j] = -self.direction[j];
                 for (r, aij) in residual.iter_mut().zip(&a[j * m..(j + 1) * m]) {
                     *r += aij * change;
                 }
@@ -881,6 +1057,12 @@ impl DualSimplex {
         };
         self.state[q] = BASIC;
         self.head[r] = q;
+        if q < n {
+            self.direction[q] = 0.0;
+        }
+        if leaving < n {
+            self.direction[leaving] = direction_of(self.state[leaving], self.range[leaving]);
+        }
         // Basis inverse: eta row operation (the scaled pivot row is kept in `residual`).
         let inverse = 1.0 / pivot;
         let pivot_row = &mut self.residual[..m];
@@ -910,8 +1092,10 @@ impl DualSimplex {
         let mut degenerate_streak = 0;
         let mut cleanups = 0;
         let mut retried = false;
+        // `direction` is set up at the first pivot (a warm solve often needs none).
+        self.directions_valid = false;
         loop {
-            if self.pivots_since_refactor >= REFACTOR_INTERVAL && !self.refresh::<M>(a, b) {
+            if self.pivots_since_refactor >= REFACTOR_INTERVAL && !self.refresh_in_run::<M>(a, b) {
                 return LpStatus::Failed;
             }
             let bland = degenerate_streak >= DEGENERATE_STREAK_FOR_BLAND;
@@ -922,7 +1106,7 @@ impl DualSimplex {
                     return LpStatus::Optimal;
                 }
                 cleanups += 1;
-                if cleanups > MAX_CLEANUPS || !self.refresh::<M>(a, b) {
+                if cleanups > MAX_CLEANUPS || !self.refresh_in_run::<M>(a, b) {
                     return LpStatus::Failed;
                 }
                 continue;
@@ -932,6 +1116,9 @@ impl DualSimplex {
             }
             self.iterations += 1;
             self.compute_alpha_row::<M>(r);
+            if !self.directions_valid {
+                self.set_directions();
+            }
             match self.ratio_test(delta, bland) {
                 Ratio::Infeasible => return LpStatus::Infeasible,
                 Ratio::Stalled => return LpStatus::Failed,
@@ -942,7 +1129,7 @@ impl DualSimplex {
                 Ratio::Enter { q, step } => {
                     self.apply_flips::<M>(a);
                     if !self.pivot::<M>(a, r, delta, q, step) {
-                        if retried || !self.refresh::<M>(a, b) {
+                        if retried || !self.refresh_in_run::<M>(a, b) {
                             return LpStatus::Failed;
                         }
                         retried = true;
@@ -960,6 +1147,13 @@ impl DualSimplex {
                 }
             }
         }
+    }
+
+    /// [`DualSimplex::refresh`] during [`DualSimplex::run`]: the placement may move nonbasic
+    /// columns, so `direction` is set up again before the next ratio test.
+    fn refresh_in_run<const M: usize>(&mut self, a: &[f64], b: &[f64]) -> bool {
+        self.directions_valid = false;
+        self.refresh::<M>(a, b)
     }
 
     /// True when the objective of the current basic solution, which after a dual simplex
