@@ -138,12 +138,12 @@ pub struct DualSimplex {
     /// `hi - lo` of the structural columns.
     range: Vec<f64>,
     cost: Vec<f64>,
-    /// Reduced costs `c_j - y^T a_j` (zero for basic variables).
+    /// Reduced costs `c_j - y^T a_j` (zero for basic variables). The pivots update only the
+    /// structural columns' (the logicals' are never read).
     d: Vec<f64>,
     y: Vec<f64>,
-    /// Row `r` of `B^-1`.
-    rho: Vec<f64>,
-    /// `rho^T a_j` for every nonbasic `j` (zero for basic ones).
+    /// `rho^T a_j` (`rho` = row `r` of `B^-1`) for every nonbasic structural `j` (zero for basic ones; the logicals'
+    /// entries are not kept).
     alpha_row: Vec<f64>,
     /// `B^-1 a_q`.
     alpha_col: Vec<f64>,
@@ -225,11 +225,17 @@ fn dot(row: &[f64], v: &[f64]) -> f64 {
 /// when basic or fixed (`range <= 0`: the ratio test never picks it).
 #[inline(always)]
 fn direction_of(state: u8, range: f64) -> f64 {
-    match state {
-        _ if range <= 0.0 => 0.0,
-        AT_LOWER => 1.0,
-        AT_UPPER => -1.0,
-        _ => 0.0,
+    let toward = if state == AT_LOWER {
+        1.0
+    } else if state == AT_UPPER {
+        -1.0
+    } else {
+        0.0
+    };
+    if range > 0.0 {
+        toward
+    } else {
+        0.0
     }
 }
 
@@ -354,7 +360,6 @@ impl DualSimplex {
             cost: Vec::new(),
             d: Vec::new(),
             y: Vec::new(),
-            rho: Vec::new(),
             alpha_row: Vec::new(),
             alpha_col: Vec::new(),
             direction: Vec::with_capacity(max_n),
@@ -426,12 +431,7 @@ impl DualSimplex {
         ] {
             v.resize(n + m, 0.0);
         }
-        for v in [
-            &mut self.y,
-            &mut self.rho,
-            &mut self.alpha_col,
-            &mut self.residual,
-        ] {
+        for v in [&mut self.y, &mut self.alpha_col, &mut self.residual] {
             v.resize(m, 0.0);
         }
     }
@@ -684,15 +684,18 @@ impl DualSimplex {
     /// None when the basis is primal feasible.
     fn choose_leaving<const M: usize>(&self, bland: bool) -> Option<(usize, f64)> {
         let m = self.rows::<M>();
+        let total = self.n + m;
         let binv = &self.binv[..m * m];
         let head = &self.head[..m];
+        // One length for the three: one bounds check per row.
+        let (x, lo, hi) = (&self.x[..total], &self.lo[..total], &self.hi[..total]);
         let mut best: Option<(usize, f64, f64)> = None;
         for (i, &p) in head.iter().enumerate() {
-            let value = self.x[p];
-            let delta = if value < self.lo[p] - self.tol_primal {
-                value - self.lo[p]
-            } else if value > self.hi[p] + self.tol_primal {
-                value - self.hi[p]
+            let value = x[p];
+            let delta = if value < lo[p] - self.tol_primal {
+                value - lo[p]
+            } else if value > hi[p] + self.tol_primal {
+                value - hi[p]
             } else {
                 continue;
             };
@@ -711,12 +714,11 @@ impl DualSimplex {
         best.map(|(r, delta, _)| (r, delta))
     }
 
-    /// `alpha_row[j] = (e_r^T B^-1) a_j` for every nonbasic `j` (zero for basic ones).
+    /// `alpha_row[j] = (e_r^T B^-1) a_j` for every nonbasic structural `j` (zero for basic ones).
     fn compute_alpha_row<const M: usize>(&mut self, r: usize) {
         let (m, n) = (self.rows::<M>(), self.n);
-        let rho = &mut self.rho[..m];
-        rho.copy_from_slice(&self.binv[r * m..(r + 1) * m]);
-        let (structural, logical) = self.alpha_row[..n + m].split_at_mut(n);
+        let rho = &self.binv[r * m..(r + 1) * m];
+        let structural = &mut self.alpha_row[..n];
         let matrix_rows = &self.matrix_rows[..m * n];
         if M == 0 {
             combine_rows_any(matrix_rows, rho, structural);
@@ -731,9 +733,12 @@ impl DualSimplex {
             }
             combine_rows(matrix_rows, &active[..count], rho, structural);
         }
-        logical.copy_from_slice(rho);
+        // The logicals' entries are not needed: they never enter, and their reduced costs are
+        // not kept up to date (see `pivot`).
         for &p in &self.head[..m] {
-            self.alpha_row[p] = 0.0;
+            if p < n {
+                structural[p] = 0.0;
+            }
         }
     }
 
@@ -826,10 +831,11 @@ impl DualSimplex {
     /// `direction` from the states and ranges (see its doc).
     fn set_directions(&mut self) {
         let n = self.n;
-        self.direction.clear();
+        self.direction.resize(n, 0.0);
         let columns = self.state[..n].iter().zip(&self.range[..n]);
-        self.direction
-            .extend(columns.map(|(&state, &range)| direction_of(state, range)));
+        for (toward, (&state, &range)) in self.direction.iter_mut().zip(columns) {
+            *toward = direction_of(state, range);
+        }
         self.directions_valid = true;
     }
 
@@ -956,6 +962,7 @@ impl DualSimplex {
     }
 
     /// Moves the columns in `self.flips` to their other bound and updates `x_B`.
+    #[inline(never)]
     fn apply_flips<const M: usize>(&mut self, a: &[f64]) {
         if self.flips.is_empty() {
             return;
@@ -1027,10 +1034,11 @@ impl DualSimplex {
         }
         let s = if delta < 0.0 { 1.0 } else { -1.0 };
         // Dual update: d_j += step * s * alpha_rj (alpha_rj = 0 for basic j, whose d_j = 0 stay);
-        // the leaving variable gets s * step.
+        // the leaving variable gets s * step. Only the structural columns: the logicals' reduced
+        // costs are never read (they are fixed at 0 and never enter).
         let leaving = self.head[r];
         let dual_step = step * s;
-        for (dj, &alpha) in self.d[..n + m].iter_mut().zip(&self.alpha_row[..n + m]) {
+        for (dj, &alpha) in self.d[..n].iter_mut().zip(&self.alpha_row[..n]) {
             *dj += dual_step * alpha;
         }
         self.d[q] = 0.0;
@@ -1043,10 +1051,10 @@ impl DualSimplex {
         };
         let theta = (self.x[leaving] - bound) / pivot;
         let alpha_col = &self.alpha_col[..m];
-        for (i, &p) in self.head[..m].iter().enumerate() {
-            if i != r {
-                self.x[p] -= theta * alpha_col[i];
-            }
+        // Row r too: its variable leaves and is set to its bound below.
+        let x = &mut self.x[..n + m];
+        for (&p, &alpha) in self.head[..m].iter().zip(alpha_col) {
+            x[p] -= theta * alpha;
         }
         self.x[q] += theta;
         self.x[leaving] = bound;
@@ -1123,11 +1131,15 @@ impl DualSimplex {
                 Ratio::Infeasible => return LpStatus::Infeasible,
                 Ratio::Stalled => return LpStatus::Failed,
                 Ratio::FlipsOnly => {
-                    self.apply_flips::<M>(a);
+                    if !self.flips.is_empty() {
+                        self.apply_flips::<M>(a);
+                    }
                     self.pivots_since_refactor += 1;
                 }
                 Ratio::Enter { q, step } => {
-                    self.apply_flips::<M>(a);
+                    if !self.flips.is_empty() {
+                        self.apply_flips::<M>(a);
+                    }
                     if !self.pivot::<M>(a, r, delta, q, step) {
                         if retried || !self.refresh_in_run::<M>(a, b) {
                             return LpStatus::Failed;
@@ -1136,7 +1148,7 @@ impl DualSimplex {
                         continue;
                     }
                     retried = false;
-                    if self.dual_objective_exceeds_limit() {
+                    if self.objective_limit.is_finite() && self.dual_objective_exceeds_limit() {
                         return LpStatus::Failed;
                     }
                     degenerate_streak = if step <= DEGENERATE_STEP {
@@ -1182,18 +1194,18 @@ impl DualSimplex {
 
     /// Some nonbasic structural column sits at the wrong bound for its reduced cost (the
     /// logicals are fixed and cannot be dual infeasible).
-    fn has_dual_infeasibility(&self) -> bool {
+    fn has_dual_infeasibility(&mut self) -> bool {
+        if !self.directions_valid {
+            self.set_directions();
+        }
         let n = self.n;
         let tol = self.tol_dual;
-        let (lo, hi, d) = (&self.lo[..n], &self.hi[..n], &self.d[..n]);
-        self.state[..n].iter().enumerate().any(|(j, &state)| {
-            hi[j] > lo[j]
-                && match state {
-                    AT_LOWER => d[j] < -tol,
-                    AT_UPPER => d[j] > tol,
-                    _ => false,
-                }
-        })
+        // `d_j * direction_j` is `d_j` at the lower bound, `-d_j` at the upper and zero for basic
+        // and fixed columns (`hi <= lo`); no early exit (vectorisable).
+        self.d[..n]
+            .iter()
+            .zip(&self.direction[..n])
+            .fold(false, |wrong, (&d, &toward)| wrong | (d * toward < -tol))
     }
 
     /// Copies bounds and costs and sets the tolerances (after [`DualSimplex::resize`] to the
