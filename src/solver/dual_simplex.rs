@@ -138,12 +138,12 @@ pub struct DualSimplex {
     /// `hi - lo` of the structural columns.
     range: Vec<f64>,
     cost: Vec<f64>,
-    /// Reduced costs `c_j - y^T a_j` (zero for basic variables). The pivots update only the
-    /// structural columns' (the logicals' are never read).
+    /// Reduced costs `c_j - y^T a_j` (zero for basic variables when computed; the pivots move
+    /// only the structural columns', and those of basic ones are never read).
     d: Vec<f64>,
     y: Vec<f64>,
-    /// `rho^T a_j` (`rho` = row `r` of `B^-1`) for every nonbasic structural `j` (zero for basic ones; the logicals'
-    /// entries are not kept).
+    /// `rho^T a_j` (`rho` = row `r` of `B^-1`) for every structural `j` (the logicals' entries
+    /// are not kept).
     alpha_row: Vec<f64>,
     /// `B^-1 a_q`.
     alpha_col: Vec<f64>,
@@ -225,19 +225,22 @@ fn dot(row: &[f64], v: &[f64]) -> f64 {
 /// when basic or fixed (`range <= 0`: the ratio test never picks it).
 #[inline(always)]
 fn direction_of(state: u8, range: f64) -> f64 {
-    let toward = if state == AT_LOWER {
-        1.0
-    } else if state == AT_UPPER {
-        -1.0
-    } else {
-        0.0
-    };
+    // A table lookup and a mask: no branch, so `set_directions` runs straight through.
+    let toward = DIRECTION_OF_STATE[usize::from(state & 3)];
     if range > 0.0 {
         toward
     } else {
         0.0
     }
 }
+
+/// [`direction_of`] a boxed column by its state (`BASIC` and the unused value 3: zero).
+const DIRECTION_OF_STATE: [f64; 4] = {
+    let mut table = [0.0; 4];
+    table[AT_LOWER as usize] = 1.0;
+    table[AT_UPPER as usize] = -1.0;
+    table
+};
 
 /// The nested `zip` pattern `((value, &a0), &a1), ...` of [`row_group_kernels`].
 macro_rules! zip_pattern {
@@ -714,7 +717,7 @@ impl DualSimplex {
         best.map(|(r, delta, _)| (r, delta))
     }
 
-    /// `alpha_row[j] = (e_r^T B^-1) a_j` for every nonbasic structural `j` (zero for basic ones).
+    /// `alpha_row[j] = (e_r^T B^-1) a_j` for every structural `j`.
     fn compute_alpha_row<const M: usize>(&mut self, r: usize) {
         let (m, n) = (self.rows::<M>(), self.n);
         let rho = &self.binv[r * m..(r + 1) * m];
@@ -733,13 +736,10 @@ impl DualSimplex {
             }
             combine_rows(matrix_rows, &active[..count], rho, structural);
         }
-        // The logicals' entries are not needed: they never enter, and their reduced costs are
-        // not kept up to date (see `pivot`).
-        for &p in &self.head[..m] {
-            if p < n {
-                structural[p] = 0.0;
-            }
-        }
+        // Basic columns keep their (nonzero) entries: the ratio test skips them by their zero
+        // `direction`, and their reduced costs, which the pivots then move too, are never read
+        // while they are basic (a column entering gets 0, one leaving `s * step`). The
+        // logicals' entries are not computed: they never enter.
     }
 
     /// Bound-flipping dual ratio test for leaving row `r` with infeasibility `delta`; the columns
@@ -1002,7 +1002,20 @@ impl DualSimplex {
         let (m, n) = (self.rows::<M>(), self.n);
         let binv = &self.binv[..m * m];
         let alpha_col = &mut self.alpha_col[..m];
-        if q < n {
+        if q < n && M != 0 && M % 2 == 0 {
+            // Two rows at a time (one vector lane each), each row's sum in order as in `dot`.
+            let column = &a[q * M..(q + 1) * M];
+            for (pair, values) in alpha_col.chunks_exact_mut(2).enumerate() {
+                let upper = &binv[2 * pair * M..(2 * pair + 1) * M];
+                let lower = &binv[(2 * pair + 1) * M..(2 * pair + 2) * M];
+                let mut sums = [0.0; 2];
+                for k in 0..M {
+                    sums[0] += upper[k] * column[k];
+                    sums[1] += lower[k] * column[k];
+                }
+                values.copy_from_slice(&sums);
+            }
+        } else if q < n {
             let column = &a[q * m..(q + 1) * m];
             for (i, value) in alpha_col.iter_mut().enumerate() {
                 *value = dot(&binv[i * m..(i + 1) * m], column);
@@ -1033,8 +1046,8 @@ impl DualSimplex {
             return false;
         }
         let s = if delta < 0.0 { 1.0 } else { -1.0 };
-        // Dual update: d_j += step * s * alpha_rj (alpha_rj = 0 for basic j, whose d_j = 0 stay);
-        // the leaving variable gets s * step. Only the structural columns: the logicals' reduced
+        // Dual update: d_j += step * s * alpha_rj (basic j included: their d_j are not read);
+        // the entering variable gets 0, the leaving one s * step. Only the structural columns: the logicals' reduced
         // costs are never read (they are fixed at 0 and never enter).
         let leaving = self.head[r];
         let dual_step = step * s;
@@ -1071,8 +1084,45 @@ impl DualSimplex {
         if leaving < n {
             self.direction[leaving] = direction_of(self.state[leaving], self.range[leaving]);
         }
-        // Basis inverse: eta row operation (the scaled pivot row is kept in `residual`).
+        // Basis inverse: eta row operation.
         let inverse = 1.0 / pivot;
+        if M != 0 {
+            self.update_inverse::<M>(r, inverse);
+        } else {
+            self.update_inverse_any(r, inverse);
+        }
+        self.pivots_since_refactor += 1;
+        self.duals_fresh = false;
+        self.placed_by_fresh_duals = false;
+        true
+    }
+
+    /// The eta row operation on `B^-1` for `M` rows: row `r` scaled by `inverse` (`1 /` the
+    /// pivot), every other row `i` with `alpha_col[i] != 0` minus `alpha_col[i]` times it. The
+    /// scaled row is a local array, so the row operations run vectorised.
+    fn update_inverse<const M: usize>(&mut self, r: usize, inverse: f64) {
+        let binv = &mut self.binv[..M * M];
+        let mut pivot_row = [0.0; M];
+        for (scaled, &value) in pivot_row.iter_mut().zip(&binv[r * M..(r + 1) * M]) {
+            *scaled = value * inverse;
+        }
+        let alpha_col = &self.alpha_col[..M];
+        for (i, &f) in alpha_col.iter().enumerate() {
+            let row = &mut binv[i * M..(i + 1) * M];
+            if i == r {
+                row.copy_from_slice(&pivot_row);
+            } else if f != 0.0 {
+                for (value, &p) in row.iter_mut().zip(&pivot_row) {
+                    *value -= f * p;
+                }
+            }
+        }
+    }
+
+    /// [`DualSimplex::update_inverse`] for any row count (the scaled row kept in `residual`).
+    fn update_inverse_any(&mut self, r: usize, inverse: f64) {
+        let m = self.m;
+        let alpha_col = &self.alpha_col[..m];
         let pivot_row = &mut self.residual[..m];
         for (scaled, &value) in pivot_row.iter_mut().zip(&self.binv[r * m..(r + 1) * m]) {
             *scaled = value * inverse;
@@ -1089,10 +1139,6 @@ impl DualSimplex {
                 }
             }
         }
-        self.pivots_since_refactor += 1;
-        self.duals_fresh = false;
-        self.placed_by_fresh_duals = false;
-        true
     }
 
     /// Dual simplex iterations from a dual feasible basis with current `x_B`.
