@@ -46,6 +46,14 @@
 //! with it the vertex chosen among the many optima of a degenerate LP1, does not depend on these
 //! measures. A changed matrix is recognised by comparing the copy with the problem's matrix.
 //!
+//! Per pivot: the pivot row is summed over groups of up to six rows with `rho_i != 0` in one pass
+//! over the columns (each column's sum kept in a register, the rows in order); the ratio test
+//! reads a per-column `direction` (+1 at the lower bound, -1 at the upper, 0 basic or fixed), so
+//! that a column is eligible by the sign of `alpha_rj * direction_j`, tested four columns at a
+//! time; the logicals' reduced costs and pivot-row entries, never read, are not updated, nor are
+//! the basic columns' entries zeroed; the eta update of `B^-1` and the pivot column `B^-1 a_q`
+//! run vectorised for the specialised row counts. None of this changes a rounding.
+//!
 //! All workspace is sized in [`DualSimplex::new`]; a solve allocates only for problems larger than
 //! that. [`crate::solver::simplex::Simplex`] (the previous primal kernel) is its test oracle.
 
