@@ -46,6 +46,14 @@
 //! with it the vertex chosen among the many optima of a degenerate LP1, does not depend on these
 //! measures. A changed matrix is recognised by comparing the copy with the problem's matrix.
 //!
+//! Per pivot: the pivot row is summed over groups of up to six rows with `rho_i != 0` in one pass
+//! over the columns (each column's sum kept in a register, the rows in order); the ratio test
+//! reads a per-column `direction` (+1 at the lower bound, -1 at the upper, 0 basic or fixed), so
+//! that a column is eligible by the sign of `alpha_rj * direction_j`, tested four columns at a
+//! time; the logicals' reduced costs and pivot-row entries, never read, are not updated, nor are
+//! the basic columns' entries zeroed; the eta update of `B^-1` and the pivot column `B^-1 a_q`
+//! run vectorised for the specialised row counts. None of this changes a rounding.
+//!
 //! All workspace is sized in [`DualSimplex::new`]; a solve allocates only for problems larger than
 //! that. [`crate::solver::simplex::Simplex`] (the previous primal kernel) is its test oracle.
 
@@ -138,15 +146,22 @@ pub struct DualSimplex {
     /// `hi - lo` of the structural columns.
     range: Vec<f64>,
     cost: Vec<f64>,
-    /// Reduced costs `c_j - y^T a_j` (zero for basic variables).
+    /// Reduced costs `c_j - y^T a_j` (zero for basic variables when computed; the pivots move
+    /// only the structural columns', and those of basic ones are never read).
     d: Vec<f64>,
     y: Vec<f64>,
-    /// Row `r` of `B^-1`.
-    rho: Vec<f64>,
-    /// `rho^T a_j` for every nonbasic `j` (zero for basic ones).
+    /// `rho^T a_j` (`rho` = row `r` of `B^-1`) for every structural `j` (the logicals' entries
+    /// are not kept).
     alpha_row: Vec<f64>,
     /// `B^-1 a_q`.
     alpha_col: Vec<f64>,
+    /// Per structural column during [`DualSimplex::run`]: `+1` at its lower bound, `-1` at its
+    /// upper bound, `0` when basic or fixed (`hi <= lo`). The ratio test's eligibility is then
+    /// one sign test of `alpha_rj * direction_j`, and its reduced cost toward the bound is
+    /// `d_j * direction_j` (exactly `d_j` or `-d_j`).
+    direction: Vec<f64>,
+    /// `direction` matches the states (set up at the first ratio test of a run).
+    directions_valid: bool,
     residual: Vec<f64>,
     candidates: Vec<Candidate>,
     /// `sum_j |hi_j - lo_j|` over the structural columns of the loaded problem.
@@ -214,6 +229,126 @@ fn dot(row: &[f64], v: &[f64]) -> f64 {
     value
 }
 
+/// The `direction` entry of a structural column: `+1` at its lower bound, `-1` at its upper, `0`
+/// when basic or fixed (`range <= 0`: the ratio test never picks it).
+#[inline(always)]
+fn direction_of(state: u8, range: f64) -> f64 {
+    // A table lookup and a mask: no branch, so `set_directions` runs straight through.
+    let toward = DIRECTION_OF_STATE[usize::from(state & 3)];
+    if range > 0.0 {
+        toward
+    } else {
+        0.0
+    }
+}
+
+/// [`direction_of`] a boxed column by its state (`BASIC` and the unused value 3: zero).
+const DIRECTION_OF_STATE: [f64; 4] = {
+    let mut table = [0.0; 4];
+    table[AT_LOWER as usize] = 1.0;
+    table[AT_UPPER as usize] = -1.0;
+    table
+};
+
+/// The nested `zip` pattern `((value, &a0), &a1), ...` of [`row_group_kernels`].
+macro_rules! zip_pattern {
+    ($acc:tt ;) => { $acc };
+    ($acc:tt ; $a:ident $($rest:ident)*) => { zip_pattern!(($acc, &$a) ; $($rest)*) };
+}
+
+/// Kernels for a group of rows: `$assign` sets `out[j] = rows[0][j] c[0] + rows[1][j] c[1] +
+/// ...`, `$add` sets `out[j] = out[j] + rows[0][j] c[0] + ...` (both summed left to right).
+/// One pass over `out` per group of rows, each column's sum kept in a register.
+macro_rules! row_group_kernels {
+    ($assign:ident, $add:ident, $first:ident $(, $a:ident: $k:tt)*) => {
+        fn $assign(out: &mut [f64], rows: &[&[f64]], c: &[f64]) {
+            let columns = out.iter_mut().zip(rows[0]);
+            $(let columns = columns.zip(rows[$k]);)*
+            for zip_pattern!((value, &$first) ; $($a)*) in columns {
+                *value = $first * c[0] $(+ $a * c[$k])*;
+            }
+        }
+
+        // `out[j] = out[j] + t0 + t1`, not `out[j] += t0 + t1`: the sum runs left to right.
+        #[allow(clippy::assign_op_pattern)]
+        fn $add(out: &mut [f64], rows: &[&[f64]], c: &[f64]) {
+            let columns = out.iter_mut().zip(rows[0]);
+            $(let columns = columns.zip(rows[$k]);)*
+            for zip_pattern!((value, &$first) ; $($a)*) in columns {
+                *value = *value + $first * c[0] $(+ $a * c[$k])*;
+            }
+        }
+    };
+}
+
+row_group_kernels!(assign_1_row, add_1_row, a0);
+row_group_kernels!(assign_2_rows, add_2_rows, a0, a1: 1);
+row_group_kernels!(assign_3_rows, add_3_rows, a0, a1: 1, a2: 2);
+row_group_kernels!(assign_4_rows, add_4_rows, a0, a1: 1, a2: 2, a3: 3);
+row_group_kernels!(assign_5_rows, add_5_rows, a0, a1: 1, a2: 2, a3: 3, a4: 4);
+row_group_kernels!(assign_6_rows, add_6_rows, a0, a1: 1, a2: 2, a3: 3, a4: 4, a5: 5);
+
+/// Rows combined per pass of [`combine_rows`].
+const ROW_GROUP: usize = 6;
+
+/// One group of at most [`ROW_GROUP`] rows: assigned (the first group) or added to `out`.
+fn combine_row_group(out: &mut [f64], rows: &[&[f64]], c: &[f64], first: bool) {
+    match (rows.len(), first) {
+        (1, true) => assign_1_row(out, rows, c),
+        (2, true) => assign_2_rows(out, rows, c),
+        (3, true) => assign_3_rows(out, rows, c),
+        (4, true) => assign_4_rows(out, rows, c),
+        (5, true) => assign_5_rows(out, rows, c),
+        (6, true) => assign_6_rows(out, rows, c),
+        (1, false) => add_1_row(out, rows, c),
+        (2, false) => add_2_rows(out, rows, c),
+        (3, false) => add_3_rows(out, rows, c),
+        (4, false) => add_4_rows(out, rows, c),
+        (5, false) => add_5_rows(out, rows, c),
+        (6, false) => add_6_rows(out, rows, c),
+        _ => {}
+    }
+}
+
+/// `out[j] = sum_i rho_i rows_i[j]` over the rows `i` with `rho_i != 0`, in row order and from
+/// the first term on, for the row-major `matrix_rows` (`rho.len()` rows of `out.len()`
+/// columns); `-0.0` when every `rho_i` is zero: exactly the sums of `out.fill(-0.0)` followed
+/// by `out[j] += rows_i[j] * rho_i` row by row (`-0.0 + t == t`).
+fn combine_rows_any(matrix_rows: &[f64], rho: &[f64], out: &mut [f64]) {
+    let n = out.len();
+    out.fill(-0.0);
+    for (&rho_i, row) in rho.iter().zip(matrix_rows.chunks_exact(n.max(1))) {
+        if rho_i != 0.0 {
+            for (value, &aij) in out.iter_mut().zip(row) {
+                *value += aij * rho_i;
+            }
+        }
+    }
+}
+
+/// [`combine_rows_any`] for the rows `active` (ascending, exactly those with `rho_i != 0`), in
+/// groups of [`ROW_GROUP`] rows per pass over `out`.
+fn combine_rows(matrix_rows: &[f64], active: &[usize], rho: &[f64], out: &mut [f64]) {
+    let n = out.len();
+    if active.is_empty() {
+        out.fill(-0.0);
+    }
+    for (g, group) in active.chunks(ROW_GROUP).enumerate() {
+        let mut rows: [&[f64]; ROW_GROUP] = [&[]; ROW_GROUP];
+        let mut coefficients = [0.0; ROW_GROUP];
+        for (k, &i) in group.iter().enumerate() {
+            rows[k] = &matrix_rows[i * n..(i + 1) * n];
+            coefficients[k] = rho[i];
+        }
+        combine_row_group(
+            out,
+            &rows[..group.len()],
+            &coefficients[..group.len()],
+            g == 0,
+        );
+    }
+}
+
 impl DualSimplex {
     /// A solver whose workspace fits problems up to `max_m` rows and `max_n` variables.
     pub fn new(max_m: usize, max_n: usize) -> DualSimplex {
@@ -236,9 +371,10 @@ impl DualSimplex {
             cost: Vec::new(),
             d: Vec::new(),
             y: Vec::new(),
-            rho: Vec::new(),
             alpha_row: Vec::new(),
             alpha_col: Vec::new(),
+            direction: Vec::with_capacity(max_n),
+            directions_valid: false,
             residual: Vec::new(),
             candidates: Vec::with_capacity(max_n + max_m),
             range_sum: 0.0,
@@ -306,12 +442,7 @@ impl DualSimplex {
         ] {
             v.resize(n + m, 0.0);
         }
-        for v in [
-            &mut self.y,
-            &mut self.rho,
-            &mut self.alpha_col,
-            &mut self.residual,
-        ] {
+        for v in [&mut self.y, &mut self.alpha_col, &mut self.residual] {
             v.resize(m, 0.0);
         }
     }
@@ -564,15 +695,18 @@ impl DualSimplex {
     /// None when the basis is primal feasible.
     fn choose_leaving<const M: usize>(&self, bland: bool) -> Option<(usize, f64)> {
         let m = self.rows::<M>();
+        let total = self.n + m;
         let binv = &self.binv[..m * m];
         let head = &self.head[..m];
+        // One length for the three: one bounds check per row.
+        let (x, lo, hi) = (&self.x[..total], &self.lo[..total], &self.hi[..total]);
         let mut best: Option<(usize, f64, f64)> = None;
         for (i, &p) in head.iter().enumerate() {
-            let value = self.x[p];
-            let delta = if value < self.lo[p] - self.tol_primal {
-                value - self.lo[p]
-            } else if value > self.hi[p] + self.tol_primal {
-                value - self.hi[p]
+            let value = x[p];
+            let delta = if value < lo[p] - self.tol_primal {
+                value - lo[p]
+            } else if value > hi[p] + self.tol_primal {
+                value - hi[p]
             } else {
                 continue;
             };
@@ -591,75 +725,126 @@ impl DualSimplex {
         best.map(|(r, delta, _)| (r, delta))
     }
 
-    /// `alpha_row[j] = (e_r^T B^-1) a_j` for every nonbasic `j` (zero for basic ones).
+    /// `alpha_row[j] = (e_r^T B^-1) a_j` for every structural `j`.
     fn compute_alpha_row<const M: usize>(&mut self, r: usize) {
         let (m, n) = (self.rows::<M>(), self.n);
-        let rho = &mut self.rho[..m];
-        rho.copy_from_slice(&self.binv[r * m..(r + 1) * m]);
-        let (structural, logical) = self.alpha_row[..n + m].split_at_mut(n);
-        // Row by row: each column's sum still runs over i = 0..m; zero terms are skipped.
-        structural.fill(-0.0);
-        for (i, &rho_i) in rho.iter().enumerate() {
-            if rho_i != 0.0 {
-                let row = &self.matrix_rows[i * n..(i + 1) * n];
-                for (alpha, &aij) in structural.iter_mut().zip(row) {
-                    *alpha += aij * rho_i;
+        let rho = &self.binv[r * m..(r + 1) * m];
+        let structural = &mut self.alpha_row[..n];
+        let matrix_rows = &self.matrix_rows[..m * n];
+        if M == 0 {
+            combine_rows_any(matrix_rows, rho, structural);
+        } else {
+            let mut active = [0usize; M];
+            let mut count = 0;
+            for (i, &rho_i) in rho.iter().enumerate() {
+                if rho_i != 0.0 {
+                    active[count] = i;
+                    count += 1;
                 }
             }
+            combine_rows(matrix_rows, &active[..count], rho, structural);
         }
-        logical.copy_from_slice(rho);
-        for &p in &self.head[..m] {
-            self.alpha_row[p] = 0.0;
-        }
+        // Basic columns keep their (nonzero) entries: the ratio test skips them by their zero
+        // `direction`, and their reduced costs, which the pivots then move too, are never read
+        // while they are basic (a column entering gets 0, one leaving `s * step`). The
+        // logicals' entries are not computed: they never enter.
     }
 
     /// Bound-flipping dual ratio test for leaving row `r` with infeasibility `delta`; the columns
     /// to flip are left in `self.flips`.
     fn ratio_test(&mut self, delta: f64, bland: bool) -> Ratio {
-        let s = if delta < 0.0 { 1.0 } else { -1.0 };
         self.candidates.clear();
         self.flips.clear();
-        // Only structural columns: the logicals are fixed at 0 and never enter.
-        let n = self.n;
-        let (states, ranges) = (&self.state[..n], &self.range[..n]);
-        let (d, alpha_row) = (&self.d[..n], &self.alpha_row[..n]);
-        let mut reach = 0.0;
-        for j in 0..n {
-            let state = states[j];
-            if state == BASIC {
-                continue;
-            }
-            let alpha = s * alpha_row[j];
-            let reduced = match state {
-                AT_LOWER if alpha < 0.0 => d[j],
-                AT_UPPER if alpha > 0.0 => -d[j],
-                _ => continue,
-            };
-            let range = ranges[j];
-            if range <= 0.0 {
-                continue;
-            }
-            let magnitude = alpha.abs();
-            reach += magnitude * range;
-            if magnitude > PIVOT_TOLERANCE {
-                let inverse = 1.0 / magnitude;
-                let reduced = reduced.max(0.0);
-                self.candidates.push(Candidate {
-                    j,
-                    ratio: reduced * inverse,
-                    magnitude,
-                    range,
-                    relaxed: (reduced + self.tol_dual) * inverse,
-                });
-            }
-        }
+        let (reach, bound) = if delta < 0.0 {
+            self.collect_candidates::<true>()
+        } else {
+            self.collect_candidates::<false>()
+        };
         if delta.abs() > reach + self.tol_primal {
             return Ratio::Infeasible;
         }
         if bland {
             return self.bland_entering();
         }
-        self.harris_with_flips(delta.abs())
+        self.harris_with_flips(delta.abs(), bound)
+    }
+
+    /// The ratio test's candidates for a leaving row below its lower bound (`BELOW`, dual step
+    /// sign `s = 1`) or above its upper bound (`s = -1`): the nonbasic boxed columns whose
+    /// reduced cost moves toward zero along the step (`s alpha_rj < 0` at the lower bound,
+    /// `> 0` at the upper), those with `|alpha_rj|` above the pivot tolerance pushed onto
+    /// `self.candidates` in column order. Returns `reach = sum |alpha_rj| range_j` over every
+    /// such column (in column order) and the smallest relaxed ratio of the candidates (Harris'
+    /// first bound). Only structural columns: the logicals are fixed at 0 and never enter.
+    fn collect_candidates<const BELOW: bool>(&mut self) -> (f64, f64) {
+        let n = self.n;
+        let tol_dual = self.tol_dual;
+        let (direction, ranges) = (&self.direction[..n], &self.range[..n]);
+        let (d, alpha_row) = (&self.d[..n], &self.alpha_row[..n]);
+        let candidates = &mut self.candidates;
+        let (mut reach, mut bound) = (0.0, f64::INFINITY);
+        let mut consider = |j: usize, alpha: f64, toward: f64| {
+            let magnitude = alpha.abs();
+            let range = ranges[j];
+            reach += magnitude * range;
+            if magnitude > PIVOT_TOLERANCE {
+                let inverse = 1.0 / magnitude;
+                let reduced = (d[j] * toward).max(0.0);
+                let relaxed = (reduced + tol_dual) * inverse;
+                // The smallest relaxed ratio (all are positive, none NaN: as `f64::min`).
+                if relaxed < bound {
+                    bound = relaxed;
+                }
+                candidates.push(Candidate {
+                    j,
+                    ratio: reduced * inverse,
+                    magnitude,
+                    range,
+                    relaxed,
+                });
+            }
+        };
+        // `alpha * toward` is `alpha_rj` at the lower bound, `-alpha_rj` at the upper and zero
+        // for basic and fixed columns; four columns are tested at a time (vectorised), the
+        // eligible ones then taken in column order.
+        let eligible = |alpha: f64, toward: f64| {
+            let signed = alpha * toward;
+            if BELOW {
+                signed < 0.0
+            } else {
+                signed > 0.0
+            }
+        };
+        let blocks = alpha_row.chunks_exact(4).zip(direction.chunks_exact(4));
+        for (block, (alphas, towards)) in blocks.enumerate() {
+            let mut mask = 0u32;
+            for k in 0..4 {
+                mask |= u32::from(eligible(alphas[k], towards[k])) << k;
+            }
+            while mask != 0 {
+                let k = mask.trailing_zeros() as usize & 3;
+                mask &= mask - 1;
+                consider(4 * block + k, alphas[k], towards[k]);
+            }
+        }
+        let tail = n - n % 4;
+        for j in tail..n {
+            if eligible(alpha_row[j], direction[j]) {
+                consider(j, alpha_row[j], direction[j]);
+            }
+        }
+        (reach, bound)
+    }
+
+    /// `direction` from the states and ranges (see its doc).
+    fn set_directions(&mut self) {
+        let n = self.n;
+        self.direction.resize(n, 0.0);
+        let columns = self.state[..n].iter().zip(&self.range[..n]);
+        for (toward, (&state, &range)) in self.direction.iter_mut().zip(columns) {
+            *toward = direction_of(state, range);
+        }
+        self.directions_valid = true;
     }
 
     /// Largest rise of the dual objective along the dual simplex ray for a leaving row with
@@ -720,18 +905,19 @@ impl DualSimplex {
 
     /// Harris' two passes over the candidates, flipping every breakpoint the dual step passes
     /// while the leaving row's infeasibility `slope` stays positive.
-    fn harris_with_flips(&mut self, mut slope: f64) -> Ratio {
+    fn harris_with_flips(&mut self, mut slope: f64, first_bound: f64) -> Ratio {
         let mut remaining = self.candidates.len();
+        // Harris' bound: the smallest relaxed ratio of the live candidates.
+        let mut bound = first_bound;
         while remaining > 0 {
             let live = &self.candidates[..remaining];
-            let bound = live.iter().map(|c| c.relaxed).fold(f64::INFINITY, f64::min);
             let mut passed_slope = 0.0;
-            let mut entering: Option<Candidate> = None;
+            let mut entering: Option<&Candidate> = None;
             for c in live {
                 if c.ratio <= bound {
                     passed_slope += c.magnitude * c.range;
                     if entering.map_or(true, |e| c.magnitude > e.magnitude) {
-                        entering = Some(*c);
+                        entering = Some(c);
                     }
                 }
             }
@@ -747,16 +933,19 @@ impl DualSimplex {
             // Every breakpoint up to `bound` is passed: those columns flip, the rest stay.
             slope -= passed_slope;
             let mut kept = 0;
+            let mut next_bound = f64::INFINITY;
             for k in 0..remaining {
                 let c = self.candidates[k];
                 if c.ratio <= bound {
                     self.flips.push(c.j);
                 } else {
+                    next_bound = next_bound.min(c.relaxed);
                     self.candidates[kept] = c;
                     kept += 1;
                 }
             }
             remaining = kept;
+            bound = next_bound;
         }
         if self.flips.is_empty() {
             Ratio::Stalled
@@ -781,6 +970,7 @@ impl DualSimplex {
     }
 
     /// Moves the columns in `self.flips` to their other bound and updates `x_B`.
+    #[inline(never)]
     fn apply_flips<const M: usize>(&mut self, a: &[f64]) {
         if self.flips.is_empty() {
             return;
@@ -801,6 +991,7 @@ impl DualSimplex {
             self.state[j] = state;
             self.x[j] = value;
             if j < n {
+                self.direction[j] = -self.direction[j];
                 for (r, aij) in residual.iter_mut().zip(&a[j * m..(j + 1) * m]) {
                     *r += aij * change;
                 }
@@ -819,7 +1010,20 @@ impl DualSimplex {
         let (m, n) = (self.rows::<M>(), self.n);
         let binv = &self.binv[..m * m];
         let alpha_col = &mut self.alpha_col[..m];
-        if q < n {
+        if q < n && M != 0 && M % 2 == 0 {
+            // Two rows at a time (one vector lane each), each row's sum in order as in `dot`.
+            let column = &a[q * M..(q + 1) * M];
+            for (pair, values) in alpha_col.chunks_exact_mut(2).enumerate() {
+                let upper = &binv[2 * pair * M..(2 * pair + 1) * M];
+                let lower = &binv[(2 * pair + 1) * M..(2 * pair + 2) * M];
+                let mut sums = [0.0; 2];
+                for k in 0..M {
+                    sums[0] += upper[k] * column[k];
+                    sums[1] += lower[k] * column[k];
+                }
+                values.copy_from_slice(&sums);
+            }
+        } else if q < n {
             let column = &a[q * m..(q + 1) * m];
             for (i, value) in alpha_col.iter_mut().enumerate() {
                 *value = dot(&binv[i * m..(i + 1) * m], column);
@@ -850,11 +1054,12 @@ impl DualSimplex {
             return false;
         }
         let s = if delta < 0.0 { 1.0 } else { -1.0 };
-        // Dual update: d_j += step * s * alpha_rj (alpha_rj = 0 for basic j, whose d_j = 0 stay);
-        // the leaving variable gets s * step.
+        // Dual update: d_j += step * s * alpha_rj (basic j included: their d_j are not read);
+        // the entering variable gets 0, the leaving one s * step. Only the structural columns: the logicals' reduced
+        // costs are never read (they are fixed at 0 and never enter).
         let leaving = self.head[r];
         let dual_step = step * s;
-        for (dj, &alpha) in self.d[..n + m].iter_mut().zip(&self.alpha_row[..n + m]) {
+        for (dj, &alpha) in self.d[..n].iter_mut().zip(&self.alpha_row[..n]) {
             *dj += dual_step * alpha;
         }
         self.d[q] = 0.0;
@@ -867,10 +1072,10 @@ impl DualSimplex {
         };
         let theta = (self.x[leaving] - bound) / pivot;
         let alpha_col = &self.alpha_col[..m];
-        for (i, &p) in self.head[..m].iter().enumerate() {
-            if i != r {
-                self.x[p] -= theta * alpha_col[i];
-            }
+        // Row r too: its variable leaves and is set to its bound below.
+        let x = &mut self.x[..n + m];
+        for (&p, &alpha) in self.head[..m].iter().zip(alpha_col) {
+            x[p] -= theta * alpha;
         }
         self.x[q] += theta;
         self.x[leaving] = bound;
@@ -881,8 +1086,51 @@ impl DualSimplex {
         };
         self.state[q] = BASIC;
         self.head[r] = q;
-        // Basis inverse: eta row operation (the scaled pivot row is kept in `residual`).
+        if q < n {
+            self.direction[q] = 0.0;
+        }
+        if leaving < n {
+            self.direction[leaving] = direction_of(self.state[leaving], self.range[leaving]);
+        }
+        // Basis inverse: eta row operation.
         let inverse = 1.0 / pivot;
+        if M != 0 {
+            self.update_inverse::<M>(r, inverse);
+        } else {
+            self.update_inverse_any(r, inverse);
+        }
+        self.pivots_since_refactor += 1;
+        self.duals_fresh = false;
+        self.placed_by_fresh_duals = false;
+        true
+    }
+
+    /// The eta row operation on `B^-1` for `M` rows: row `r` scaled by `inverse` (`1 /` the
+    /// pivot), every other row `i` with `alpha_col[i] != 0` minus `alpha_col[i]` times it. The
+    /// scaled row is a local array, so the row operations run vectorised.
+    fn update_inverse<const M: usize>(&mut self, r: usize, inverse: f64) {
+        let binv = &mut self.binv[..M * M];
+        let mut pivot_row = [0.0; M];
+        for (scaled, &value) in pivot_row.iter_mut().zip(&binv[r * M..(r + 1) * M]) {
+            *scaled = value * inverse;
+        }
+        let alpha_col = &self.alpha_col[..M];
+        for (i, &f) in alpha_col.iter().enumerate() {
+            let row = &mut binv[i * M..(i + 1) * M];
+            if i == r {
+                row.copy_from_slice(&pivot_row);
+            } else if f != 0.0 {
+                for (value, &p) in row.iter_mut().zip(&pivot_row) {
+                    *value -= f * p;
+                }
+            }
+        }
+    }
+
+    /// [`DualSimplex::update_inverse`] for any row count (the scaled row kept in `residual`).
+    fn update_inverse_any(&mut self, r: usize, inverse: f64) {
+        let m = self.m;
+        let alpha_col = &self.alpha_col[..m];
         let pivot_row = &mut self.residual[..m];
         for (scaled, &value) in pivot_row.iter_mut().zip(&self.binv[r * m..(r + 1) * m]) {
             *scaled = value * inverse;
@@ -899,10 +1147,6 @@ impl DualSimplex {
                 }
             }
         }
-        self.pivots_since_refactor += 1;
-        self.duals_fresh = false;
-        self.placed_by_fresh_duals = false;
-        true
     }
 
     /// Dual simplex iterations from a dual feasible basis with current `x_B`.
@@ -910,8 +1154,10 @@ impl DualSimplex {
         let mut degenerate_streak = 0;
         let mut cleanups = 0;
         let mut retried = false;
+        // `direction` is set up at the first pivot (a warm solve often needs none).
+        self.directions_valid = false;
         loop {
-            if self.pivots_since_refactor >= REFACTOR_INTERVAL && !self.refresh::<M>(a, b) {
+            if self.pivots_since_refactor >= REFACTOR_INTERVAL && !self.refresh_in_run::<M>(a, b) {
                 return LpStatus::Failed;
             }
             let bland = degenerate_streak >= DEGENERATE_STREAK_FOR_BLAND;
@@ -922,7 +1168,7 @@ impl DualSimplex {
                     return LpStatus::Optimal;
                 }
                 cleanups += 1;
-                if cleanups > MAX_CLEANUPS || !self.refresh::<M>(a, b) {
+                if cleanups > MAX_CLEANUPS || !self.refresh_in_run::<M>(a, b) {
                     return LpStatus::Failed;
                 }
                 continue;
@@ -932,24 +1178,31 @@ impl DualSimplex {
             }
             self.iterations += 1;
             self.compute_alpha_row::<M>(r);
+            if !self.directions_valid {
+                self.set_directions();
+            }
             match self.ratio_test(delta, bland) {
                 Ratio::Infeasible => return LpStatus::Infeasible,
                 Ratio::Stalled => return LpStatus::Failed,
                 Ratio::FlipsOnly => {
-                    self.apply_flips::<M>(a);
+                    if !self.flips.is_empty() {
+                        self.apply_flips::<M>(a);
+                    }
                     self.pivots_since_refactor += 1;
                 }
                 Ratio::Enter { q, step } => {
-                    self.apply_flips::<M>(a);
+                    if !self.flips.is_empty() {
+                        self.apply_flips::<M>(a);
+                    }
                     if !self.pivot::<M>(a, r, delta, q, step) {
-                        if retried || !self.refresh::<M>(a, b) {
+                        if retried || !self.refresh_in_run::<M>(a, b) {
                             return LpStatus::Failed;
                         }
                         retried = true;
                         continue;
                     }
                     retried = false;
-                    if self.dual_objective_exceeds_limit() {
+                    if self.objective_limit.is_finite() && self.dual_objective_exceeds_limit() {
                         return LpStatus::Failed;
                     }
                     degenerate_streak = if step <= DEGENERATE_STEP {
@@ -960,6 +1213,13 @@ impl DualSimplex {
                 }
             }
         }
+    }
+
+    /// [`DualSimplex::refresh`] during [`DualSimplex::run`]: the placement may move nonbasic
+    /// columns, so `direction` is set up again before the next ratio test.
+    fn refresh_in_run<const M: usize>(&mut self, a: &[f64], b: &[f64]) -> bool {
+        self.directions_valid = false;
+        self.refresh::<M>(a, b)
     }
 
     /// True when the objective of the current basic solution, which after a dual simplex
@@ -988,18 +1248,18 @@ impl DualSimplex {
 
     /// Some nonbasic structural column sits at the wrong bound for its reduced cost (the
     /// logicals are fixed and cannot be dual infeasible).
-    fn has_dual_infeasibility(&self) -> bool {
+    fn has_dual_infeasibility(&mut self) -> bool {
+        if !self.directions_valid {
+            self.set_directions();
+        }
         let n = self.n;
         let tol = self.tol_dual;
-        let (lo, hi, d) = (&self.lo[..n], &self.hi[..n], &self.d[..n]);
-        self.state[..n].iter().enumerate().any(|(j, &state)| {
-            hi[j] > lo[j]
-                && match state {
-                    AT_LOWER => d[j] < -tol,
-                    AT_UPPER => d[j] > tol,
-                    _ => false,
-                }
-        })
+        // `d_j * direction_j` is `d_j` at the lower bound, `-d_j` at the upper and zero for basic
+        // and fixed columns (`hi <= lo`); no early exit (vectorisable).
+        self.d[..n]
+            .iter()
+            .zip(&self.direction[..n])
+            .fold(false, |wrong, (&d, &toward)| wrong | (d * toward < -tol))
     }
 
     /// Copies bounds and costs and sets the tolerances (after [`DualSimplex::resize`] to the
