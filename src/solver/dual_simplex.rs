@@ -173,6 +173,10 @@ pub struct DualSimplex {
     /// The dual objective that proved the optimum above the limit (NaN: the last solve did
     /// not stop at the limit).
     bound_above_limit: f64,
+    /// The basis row whose `alpha_row` a penalty of the last solve's basis computed (None:
+    /// `alpha_row` belongs to no penalty row): the penalties of one basic column for several
+    /// pieces share it.
+    penalty_row: Option<usize>,
 }
 
 /// Entry `row` of column `j` of `[A | I]` (`a` column-major with m rows and n columns).
@@ -254,6 +258,7 @@ impl DualSimplex {
             basis_usable: false,
             objective_limit: f64::INFINITY,
             bound_above_limit: f64::NAN,
+            penalty_row: None,
         };
         solver.resize(max_m, max_n);
         solver
@@ -1047,6 +1052,7 @@ impl DualSimplex {
         };
         self.has_duals = false;
         self.basis_usable = false;
+        self.penalty_row = None;
         self.iterations = 0;
         // The limit applies to this solve only, and only once the input is accepted.
         let limit = std::mem::replace(&mut self.objective_limit, f64::INFINITY);
@@ -1200,6 +1206,7 @@ impl LpSolver for DualSimplex {
     }
 
     fn matrix_changed(&mut self) {
+        self.penalty_row = None;
         self.factor_valid = false;
         self.matrix_shape = None;
         self.matrix_id = 0;
@@ -1248,6 +1255,17 @@ impl LpSolver for DualSimplex {
             return Some(0.0);
         };
         let row = self.head[..self.m].iter().position(|&p| p == j)?;
+        if self.penalty_row != Some(row) {
+            self.compute_penalty_alpha_row(row);
+        }
+        Some(self.long_step_dual_rise(delta))
+    }
+}
+
+impl DualSimplex {
+    /// `alpha_row` of basis row `row` for the penalties of the last solve's basis.
+    fn compute_penalty_alpha_row(&mut self, row: usize) {
+        self.penalty_row = Some(row);
         if self.m == SPECIALISED_ROWS {
             self.compute_alpha_row::<SPECIALISED_ROWS>(row);
         } else if self.m == SPECIALISED_ROWS_WITH_CUTS {
@@ -1255,7 +1273,6 @@ impl LpSolver for DualSimplex {
         } else {
             self.compute_alpha_row::<0>(row);
         }
-        Some(self.long_step_dual_rise(delta))
     }
 }
 
