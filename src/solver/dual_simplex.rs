@@ -676,14 +676,17 @@ impl DualSimplex {
         let s = if delta < 0.0 { 1.0 } else { -1.0 };
         let n = self.n;
         self.candidates.clear();
-        for j in 0..n {
-            let alpha = s * self.alpha_row[j];
-            let reduced = match self.state[j] {
-                AT_LOWER if alpha < 0.0 => self.d[j],
-                AT_UPPER if alpha > 0.0 => -self.d[j],
+        let (states, ranges) = (&self.state[..n], &self.range[..n]);
+        let (d, alpha_row) = (&self.d[..n], &self.alpha_row[..n]);
+        for (j, (((&state, &range), &dj), &alpha_j)) in
+            states.iter().zip(ranges).zip(d).zip(alpha_row).enumerate()
+        {
+            let alpha = s * alpha_j;
+            let reduced = match state {
+                AT_LOWER if alpha < 0.0 => dj,
+                AT_UPPER if alpha > 0.0 => -dj,
                 _ => continue,
             };
-            let range = self.range[j];
             if range <= 0.0 {
                 continue;
             }
@@ -1141,10 +1144,13 @@ impl DualSimplex {
         {
             *xj = value.clamp(lo, hi);
         }
-        // Zero entries of x subtract nothing (their terms are kept: no branch in the loop).
+        // Zero entries of x (most thrusters of a node) are skipped: they could only change the
+        // sign of a zero residual, which the test below does not see.
         for (column, &xj) in p.a.as_slice().chunks_exact(m.max(1)).zip(x.iter()) {
-            for (r, aij) in residual.iter_mut().zip(column) {
-                *r -= aij * xj;
+            if xj != 0.0 {
+                for (r, aij) in residual.iter_mut().zip(column) {
+                    *r -= aij * xj;
+                }
             }
         }
         let tolerance = 10.0 * self.tol_primal;
