@@ -8,7 +8,7 @@
 //! node LP's optimal duals, `L` equals the LP bound, so a piece whose restricted bound reaches the
 //! incumbent can be removed without losing the optimum.
 
-use super::{LpKind, MilpAllocator, FORCED_OFF};
+use super::{LpKind, MilpAllocator, FORCED_OFF, MAX_PIECES};
 use crate::solver::Basis;
 
 /// What the penalty test of a node decided ([`MilpAllocator::penalty_fixing`]).
@@ -73,7 +73,11 @@ impl MilpAllocator {
         }
         for i in 0..self.n {
             let start = i * self.lp.columns_per_thruster * m;
-            let priced: f64 = (0..m).map(|r| lg.lambda[r] * a[start + r]).sum();
+            let priced: f64 = a[start..start + m]
+                .iter()
+                .zip(&lg.lambda[..m])
+                .map(|(x, l)| l * x)
+                .sum();
             let reduced = self.k1 - priced;
             let mask = self.node_masks[i];
             let mut best = if mask == FORCED_OFF {
@@ -180,8 +184,7 @@ impl MilpAllocator {
                 if mask & (1 << p) == 0 {
                     continue;
                 }
-                let (lo, hi) = (self.pieces[p].lo, self.pieces[p].hi);
-                let penalty = self.piece_penalty(i, lo, hi);
+                let penalty = self.piece_penalty(i, p);
                 if bound + penalty >= cutoff {
                     kept &= !(1 << p);
                 }
@@ -219,10 +222,18 @@ impl MilpAllocator {
         }
     }
 
-    /// Penalty of restricting thruster `i`'s (single) LP column to `[lo, hi]`; 0 when the
-    /// solver cannot tell.
-    fn piece_penalty(&mut self, i: usize, lo: f64, hi: f64) -> f64 {
-        self.solver.bound_change_penalty(i, lo, hi).unwrap_or(0.0)
+    /// Penalty of restricting thruster `i`'s (single) LP column to piece `p`; 0 when the
+    /// solver cannot tell. Computed once per node LP and piece.
+    fn piece_penalty(&mut self, i: usize, p: usize) -> f64 {
+        let slot = i * MAX_PIECES + p;
+        if self.penalty_memo_generation[slot] == self.lp_generation {
+            return self.penalty_memo[slot];
+        }
+        let (lo, hi) = (self.pieces[p].lo, self.pieces[p].hi);
+        let penalty = self.solver.bound_change_penalty(i, lo, hi).unwrap_or(0.0);
+        self.penalty_memo[slot] = penalty;
+        self.penalty_memo_generation[slot] = self.lp_generation;
+        penalty
     }
 
     /// Fills `penalties[slot][p]` with the penalty of restricting thruster `i` to piece `p` (a
@@ -236,8 +247,7 @@ impl MilpAllocator {
         let mask = self.node_masks[i];
         for p in 0..self.pieces.len() {
             if mask & (1 << p) != 0 {
-                let (lo, hi) = (self.pieces[p].lo, self.pieces[p].hi);
-                self.penalties[slot][p] = self.piece_penalty(i, lo, hi);
+                self.penalties[slot][p] = self.piece_penalty(i, p);
             }
         }
     }

@@ -290,6 +290,14 @@ pub struct MilpAllocator {
     /// Child bound penalties of the branched thruster (slot 0) and its antagonist (slot 1), per
     /// piece ([`search`]).
     penalties: [[f64; MAX_PIECES]; 2],
+    /// Node LP solves of this allocator's lifetime: identifies the LP point the penalties in
+    /// `penalty_memo` belong to.
+    lp_generation: u64,
+    /// Penalty of thruster `i` and piece `p` at `i * MAX_PIECES + p`, valid where
+    /// `penalty_memo_generation` equals `lp_generation` (the branching penalties of a node
+    /// repeat the penalty test's).
+    penalty_memo: Vec<f64>,
+    penalty_memo_generation: Vec<u64>,
 }
 
 impl MilpAllocator {
@@ -418,6 +426,9 @@ impl MilpAllocator {
             cut_round: 0,
             cuts_enabled: false,
             penalties: [[0.0; MAX_PIECES]; 2],
+            lp_generation: 1,
+            penalty_memo: vec![0.0; n * MAX_PIECES],
+            penalty_memo_generation: vec![0; n * MAX_PIECES],
         })
     }
 

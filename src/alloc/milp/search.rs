@@ -529,6 +529,7 @@ impl MilpAllocator {
             lo: &self.lp.lo,
             hi: &self.lp.hi,
         };
+        self.lp_generation += 1;
         let mut outcome = self
             .solver
             .solve_warm(&problem, &mut self.basis, &mut self.lp.x);
