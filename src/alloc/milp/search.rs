@@ -142,7 +142,8 @@ impl NodeStack {
         let bound = std::mem::replace(&mut self.lower_bounds[self.len], f64::INFINITY);
         self.refresh_block(self.len / BLOCK);
         masks.copy_from_slice(&self.masks[self.len * self.n..(self.len + 1) * self.n]);
-        basis.copy_from(&self.bases[self.len]);
+        // The slot is free now: its buffers take the caller's old basis (same capacity).
+        std::mem::swap(basis, &mut self.bases[self.len]);
         Some(bound)
     }
 
@@ -478,21 +479,27 @@ impl MilpAllocator {
     fn write_thruster_columns(&mut self, i: usize, mask: u8) -> f64 {
         let k = self.lp.columns_per_thruster;
         let columns = i * k..(i + 1) * k;
-        self.lp.lo[columns.clone()].fill(0.0);
-        self.lp.hi[columns.clone()].fill(0.0);
-        self.lp.c[columns].fill(0.0);
+        let lo = &mut self.lp.lo[columns.clone()];
+        let hi = &mut self.lp.hi[columns.clone()];
+        let c = &mut self.lp.c[columns];
         if mask == FORCED_OFF {
+            lo.fill(0.0);
+            hi.fill(0.0);
+            c.fill(0.0);
             return 0.0;
         }
         let envelope = &self.envelopes[mask as usize];
-        // The first column carries the envelope's start point as its lower bound.
-        self.lp.lo[i * k] = envelope.start_u;
-        self.lp.hi[i * k] = envelope.start_u;
-        let mut constant = envelope.start_cost;
-        for (s, segment) in envelope.segments.iter().enumerate() {
-            self.lp.hi[i * k + s] += segment.width;
-            self.lp.c[i * k + s] = segment.slope;
+        // The first column carries the envelope's start point as its lower bound; column `s`
+        // spans segment `s` (columns beyond the envelope's segments are fixed at zero).
+        for (s, ((lo, hi), c)) in lo.iter_mut().zip(hi).zip(c).enumerate() {
+            let start = if s == 0 { envelope.start_u } else { 0.0 };
+            *lo = start;
+            (*hi, *c) = match envelope.segments.get(s) {
+                Some(segment) => (start + segment.width, segment.slope),
+                None => (start, 0.0),
+            };
         }
+        let mut constant = envelope.start_cost;
         if let Some(first) = envelope.segments.first() {
             constant -= first.slope * envelope.start_u;
         }
