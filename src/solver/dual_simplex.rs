@@ -1014,24 +1014,16 @@ impl DualSimplex {
     /// problem's dimensions). Returns (every value finite, some lower bound above its upper).
     fn load_problem(&mut self, p: &LpProblem<'_>) -> (bool, bool) {
         let (m, n) = (self.m, self.n);
-        let mut finite = all_finite(p.b) & all_finite(p.c);
+        let finite = all_finite(p.b) & all_finite(p.c) & all_finite(p.lo) & all_finite(p.hi);
+        self.lo[..n].copy_from_slice(p.lo);
+        self.hi[..n].copy_from_slice(p.hi);
+        // Separate passes (each vectorisable); the range sum keeps its order.
         let mut crossed = false;
-        let mut range_sum = 0.0;
-        for ((((lo, hi), range), &l), &h) in self.lo[..n]
-            .iter_mut()
-            .zip(&mut self.hi[..n])
-            .zip(&mut self.range[..n])
-            .zip(p.lo)
-            .zip(p.hi)
-        {
-            finite &= l.is_finite() & h.is_finite();
+        for ((range, &l), &h) in self.range[..n].iter_mut().zip(p.lo).zip(p.hi) {
             crossed |= l > h;
-            *lo = l;
-            *hi = h;
             *range = h - l;
-            range_sum += (h - l).abs();
         }
-        self.range_sum = range_sum;
+        self.range_sum = self.range[..n].iter().fold(0.0, |sum, r| sum + r.abs());
         if !same_bits(&self.cost[..n], p.c) {
             self.cost[..n].copy_from_slice(p.c);
             self.duals_fresh = false;
