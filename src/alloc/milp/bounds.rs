@@ -8,7 +8,7 @@
 //! node LP's optimal duals, `L` equals the LP bound, so a piece whose restricted bound reaches the
 //! incumbent can be removed without losing the optimum.
 
-use super::{LpKind, MilpAllocator, FORCED_OFF, MAX_PIECES};
+use super::{pieces_of, LpKind, MilpAllocator, FORCED_OFF, MAX_PIECES};
 use crate::solver::Basis;
 
 /// What the penalty test of a node decided ([`MilpAllocator::penalty_fixing`]).
@@ -85,12 +85,12 @@ impl MilpAllocator {
             } else {
                 f64::INFINITY
             };
-            for (p, piece) in self.pieces.iter().enumerate() {
+            // Only the allowed pieces: later masks of this node are subsets.
+            for p in pieces_of(mask) {
+                let piece = &self.pieces[p];
                 let value = piece.fixed_cost + (reduced * piece.lo).min(reduced * piece.hi);
                 lg.piece_bound[i * p_count + p] = value;
-                if mask & (1 << p) != 0 {
-                    best = best.min(value);
-                }
+                best = best.min(value);
             }
             lg.thruster_bound[i] = best;
             total += best;
@@ -121,8 +121,8 @@ impl MilpAllocator {
                 continue;
             }
             let mut kept = mask;
-            for p in 0..self.pieces.len() {
-                if mask & (1 << p) != 0 && self.piece_lower_bound(i, p) >= cutoff {
+            for p in pieces_of(mask) {
+                if self.piece_lower_bound(i, p) >= cutoff {
                     kept &= !(1 << p);
                 }
             }

@@ -470,8 +470,9 @@ impl MilpAllocator {
     fn cheapest_piece(&self, u: f64, mask: u8) -> Option<(u8, f64, f64)> {
         let snap = SNAP_TOLERANCE * self.u_max;
         let mut best: Option<(u8, f64, f64)> = None;
-        for (index, piece) in self.pieces.iter().enumerate() {
-            if mask & (1 << index) != 0 && piece.distance(u) <= snap {
+        for index in pieces_of(mask) {
+            let piece = &self.pieces[index];
+            if piece.distance(u) <= snap {
                 let snapped = u.clamp(piece.lo, piece.hi);
                 let cost = piece.cost(self.k1, snapped);
                 if best.map_or(true, |(_, c, _)| cost < c) {
@@ -644,6 +645,18 @@ impl Allocator for MilpAllocator {
 /// The constant constraint matrix: the wrench rows `[B .. B | -I]` (`K` copies of each thruster
 /// column, then the MILP3 slacks) and, with `cuts`, one row cut per wrench row,
 /// `sum_i |B_ri| u_i - s_r = psi_r` with its slack `s_r` ([`bounds`]).
+/// The piece indices of `mask`, in increasing order.
+fn pieces_of(mask: u8) -> impl Iterator<Item = usize> {
+    let mut rest = mask;
+    std::iter::from_fn(move || {
+        (rest != 0).then(|| {
+            let p = rest.trailing_zeros() as usize;
+            rest &= rest - 1;
+            p
+        })
+    })
+}
+
 fn node_lp(ctx: &AllocContext, columns_per_thruster: usize, slack: bool, cuts: bool) -> NodeLp {
     let (n, m) = (ctx.n(), ctx.m());
     let k = columns_per_thruster;
