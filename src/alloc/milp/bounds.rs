@@ -180,10 +180,7 @@ impl MilpAllocator {
             }
             let (mut smallest, mut largest) = (f64::INFINITY, 0.0f64);
             let mut kept = mask;
-            for p in 0..self.pieces.len() {
-                if mask & (1 << p) == 0 {
-                    continue;
-                }
+            for p in pieces_of(mask) {
                 let penalty = self.piece_penalty(i, p);
                 if bound + penalty >= cutoff {
                     kept &= !(1 << p);
@@ -245,10 +242,8 @@ impl MilpAllocator {
             return;
         }
         let mask = self.node_masks[i];
-        for p in 0..self.pieces.len() {
-            if mask & (1 << p) != 0 {
-                self.penalties[slot][p] = self.piece_penalty(i, p);
-            }
+        for p in pieces_of(mask) {
+            self.penalties[slot][p] = self.piece_penalty(i, p);
         }
     }
 }

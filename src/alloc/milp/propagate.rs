@@ -196,8 +196,9 @@ impl MilpAllocator {
             }
             let (lo, hi) = (self.domains.lo[i], self.domains.hi[i]);
             let mut kept = mask;
-            for (p, piece) in self.pieces.iter().enumerate() {
-                if mask & (1 << p) != 0 && (piece.hi < lo || piece.lo > hi) {
+            for p in super::pieces_of(mask) {
+                let piece = &self.pieces[p];
+                if piece.hi < lo || piece.lo > hi {
                     kept &= !(1 << p);
                 }
             }

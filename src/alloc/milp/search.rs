@@ -723,14 +723,9 @@ impl MilpAllocator {
         }
         let cutoff = self.cutoff();
         self.child_order.clear();
-        for (p, piece_i) in self.pieces.iter().enumerate() {
-            if mask_i & (1 << p) == 0 {
-                continue;
-            }
-            for q in 0..self.pieces.len() {
-                if mask_j & (1 << q) == 0 {
-                    continue;
-                }
+        for p in super::pieces_of(mask_i) {
+            let piece_i = &self.pieces[p];
+            for q in super::pieces_of(mask_j) {
                 let (mut lower_bound, mut distance) =
                     (self.piece_lower_bound(i, p), piece_i.distance(ui));
                 if partner.is_some() {
