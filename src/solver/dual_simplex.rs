@@ -127,6 +127,10 @@ pub struct DualSimplex {
     matrix_rows: Vec<f64>,
     /// `matrix` and `matrix_rows` hold the matrix of an m x n problem.
     matrix_shape: Option<(usize, usize)>,
+    /// [`LpSolver::matrix_unchanged`] was promised for the next solve.
+    matrix_promised_unchanged: bool,
+    /// The last solve reached [`DualSimplex::sync_matrix`] and its matrix is in `matrix`.
+    matrix_synced: bool,
     /// Process-wide unique identity of the matrix in `matrix` (0: none), stamped on the
     /// factorisations saved into bases so that only the same matrix takes them back.
     matrix_id: u64,
@@ -231,6 +235,8 @@ impl DualSimplex {
             matrix_rows: Vec::with_capacity(max_m * max_n),
             matrix_shape: None,
             matrix_id: 0,
+            matrix_promised_unchanged: false,
+            matrix_synced: false,
             head: Vec::new(),
             state: Vec::new(),
             x: Vec::new(),
@@ -323,10 +329,11 @@ impl DualSimplex {
 
     /// Makes `matrix` / `matrix_rows` the problem's matrix. False when a new matrix has a
     /// non-finite entry. A new matrix (other entries or shape) invalidates the factorisation.
-    fn sync_matrix(&mut self, p: &LpProblem<'_>) -> bool {
+    fn sync_matrix(&mut self, p: &LpProblem<'_>, promised_unchanged: bool) -> bool {
         let (m, n) = (p.m(), p.n());
         let a = p.a.as_slice();
-        if self.matrix_shape == Some((m, n)) && same_bits(&self.matrix, a) {
+        if self.matrix_shape == Some((m, n)) && (promised_unchanged || same_bits(&self.matrix, a)) {
+            self.matrix_synced = true;
             return true;
         }
         self.matrix_shape = None;
@@ -346,6 +353,7 @@ impl DualSimplex {
         }
         self.matrix_shape = Some((m, n));
         self.matrix_id = next_matrix_id();
+        self.matrix_synced = true;
         true
     }
 
@@ -1052,12 +1060,16 @@ impl DualSimplex {
         // The limit applies to this solve only, and only once the input is accepted.
         let limit = std::mem::replace(&mut self.objective_limit, f64::INFINITY);
         self.bound_above_limit = f64::NAN;
+        // The promise holds only against the matrix the last solve actually took over.
+        let promised_unchanged =
+            std::mem::take(&mut self.matrix_promised_unchanged) && self.matrix_synced;
+        self.matrix_synced = false;
         if !has_dimensions(p, x.len()) {
             return outcome;
         }
         self.resize(p.m(), p.n());
         let (finite, crossed) = self.load_problem(p);
-        if !finite || !self.sync_matrix(p) {
+        if !finite || !self.sync_matrix(p, promised_unchanged) {
             return outcome;
         }
         if crossed {
@@ -1203,7 +1215,12 @@ impl LpSolver for DualSimplex {
         self.has_duals.then_some(&self.y[..])
     }
 
+    fn matrix_unchanged(&mut self) {
+        self.matrix_promised_unchanged = true;
+    }
+
     fn matrix_changed(&mut self) {
+        self.matrix_promised_unchanged = false;
         self.penalty_row = None;
         self.factor_valid = false;
         self.matrix_shape = None;
@@ -1802,6 +1819,33 @@ mod tests {
         assert!((out.objective - 1.25).abs() < 1e-12, "{x:?}");
         let cold = solver.solve(&two_row_problem(&a), &mut x);
         assert!((cold.objective - 1.25).abs() < 1e-12, "{x:?}");
+    }
+
+    #[test]
+    fn a_promised_unchanged_matrix_counts_only_against_the_matrix_last_taken_over() {
+        let mut a = two_row_matrix();
+        let mut solver = DualSimplex::new(2, 3);
+        let mut basis = Basis::default();
+        let mut x = [0.0; 3];
+        solver.solve_warm(&two_row_problem(&a), &mut basis, &mut x);
+        // A true promise: the same LP again, same optimum (x2 = 1 realises both rows).
+        solver.matrix_unchanged();
+        let out = solver.solve_warm(&two_row_problem(&a), &mut basis, &mut x);
+        assert!((out.objective - 1.5).abs() < 1e-12, "{x:?}");
+        // The matrix changes, but the solve that sees it is rejected before taking it over
+        // (non-finite b): a promise then refers to a matrix the solver never copied.
+        a[(0, 2)] = 2.0;
+        let bad_b = [f64::NAN, 1.0];
+        let rejected = LpProblem {
+            b: &bad_b,
+            ..two_row_problem(&a)
+        };
+        assert_eq!(solver.solve(&rejected, &mut x).status, LpStatus::Failed);
+        solver.matrix_unchanged();
+        let out = solver.solve_warm(&two_row_problem(&a), &mut basis, &mut x);
+        assert_eq!(out.status, LpStatus::Optimal);
+        // x = (0, 0.5, 0.5) costs 1.25 on the changed matrix.
+        assert!((out.objective - 1.25).abs() < 1e-12, "{x:?}");
     }
 
     #[test]

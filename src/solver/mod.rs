@@ -212,6 +212,11 @@ pub trait LpSolver: Send {
     /// (cached factorisations become invalid).
     fn matrix_changed(&mut self) {}
 
+    /// For the next solve only: its matrix holds the same entries, in the same shape, as the
+    /// matrix of the last solve (the caller wrote none since), so the solver need not compare
+    /// it with its copy. A false promise gives wrong results.
+    fn matrix_unchanged(&mut self) {}
+
     /// For the next solve only: the caller has no use for an optimum above `limit` (a
     /// branch-and-bound cut-off), so the solver may stop once it has proven that, with status
     /// [`LpStatus::Failed`], [`LpSolver::stopped_above_limit`] true and as objective a lower

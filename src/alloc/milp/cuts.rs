@@ -355,6 +355,7 @@ impl MilpAllocator {
                 self.lp.a[(m + r, column)] = value;
             }
         }
+        self.solver_has_matrix = false;
         self.lp.b[m + r] = psi;
         let slack = self.lp.cut_slack_start + r;
         self.lp.hi[slack] = (reach - psi).max(0.0);
@@ -377,6 +378,7 @@ impl MilpAllocator {
                     self.lp.a[(m + r, column)] = value;
                 }
             }
+            self.solver_has_matrix = false;
             self.lp.cut_kinds[r] = CutRow::Single;
         }
     }

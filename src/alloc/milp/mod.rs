@@ -293,6 +293,9 @@ pub struct MilpAllocator {
     /// Node LP solves of this allocator's lifetime: identifies the LP point the penalties in
     /// `penalty_memo` belong to.
     lp_generation: u64,
+    /// The solver's last solve had the active node LP's matrix as it is now (no entry written
+    /// and no other LP made active since), so the next one can tell it so.
+    solver_has_matrix: bool,
     /// Penalty of thruster `i` and piece `p` at `i * MAX_PIECES + p`, valid where
     /// `penalty_memo_generation` equals `lp_generation` (the branching penalties of a node
     /// repeat the penalty test's).
@@ -427,6 +430,7 @@ impl MilpAllocator {
             cuts_enabled: false,
             penalties: [[0.0; MAX_PIECES]; 2],
             lp_generation: 1,
+            solver_has_matrix: false,
             penalty_memo: vec![0.0; n * MAX_PIECES],
             penalty_memo_generation: vec![0; n * MAX_PIECES],
         })
@@ -550,6 +554,7 @@ impl Allocator for MilpAllocator {
         }
         self.cut_family.set_matrix(&geometry.b);
         self.solver.matrix_changed();
+        self.solver_has_matrix = false;
         self.domains.set_matrix(&geometry.b);
         self.qp.set_matrix(&geometry.b);
     }

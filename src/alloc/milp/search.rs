@@ -232,6 +232,7 @@ impl MilpAllocator {
             let previous = std::mem::replace(&mut self.lp, next);
             self.parked_lps[self.active_lp as usize] = Some(previous);
             self.active_lp = kind;
+            self.solver_has_matrix = false;
         }
         self.written_masks.fill(super::UNWRITTEN);
     }
@@ -537,6 +538,10 @@ impl MilpAllocator {
             hi: &self.lp.hi,
         };
         self.lp_generation += 1;
+        if self.solver_has_matrix {
+            self.solver.matrix_unchanged();
+        }
+        self.solver_has_matrix = true;
         let mut outcome = self
             .solver
             .solve_warm(&problem, &mut self.basis, &mut self.lp.x);
