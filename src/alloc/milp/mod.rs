@@ -471,6 +471,7 @@ impl MilpAllocator {
 
     /// Cheapest piece of `mask` containing `u` (within the snap tolerance): (index, cost,
     /// snapped thrust).
+    #[inline]
     fn cheapest_piece(&self, u: f64, mask: u8) -> Option<(u8, f64, f64)> {
         let snap = SNAP_TOLERANCE * self.u_max;
         let mut best: Option<(u8, f64, f64)> = None;
@@ -651,15 +652,25 @@ impl Allocator for MilpAllocator {
 /// column, then the MILP3 slacks) and, with `cuts`, one row cut per wrench row,
 /// `sum_i |B_ri| u_i - s_r = psi_r` with its slack `s_r` ([`bounds`]).
 /// The piece indices of `mask`, in increasing order.
-fn pieces_of(mask: u8) -> impl Iterator<Item = usize> {
-    let mut rest = mask;
-    std::iter::from_fn(move || {
-        (rest != 0).then(|| {
-            let p = rest.trailing_zeros() as usize;
-            rest &= rest - 1;
-            p
-        })
-    })
+fn pieces_of(mask: u8) -> PieceIndices {
+    PieceIndices(mask)
+}
+
+/// Iterator over the set bits of a node mask ([`pieces_of`]).
+struct PieceIndices(u8);
+
+impl Iterator for PieceIndices {
+    type Item = usize;
+
+    #[inline]
+    fn next(&mut self) -> Option<usize> {
+        if self.0 == 0 {
+            return None;
+        }
+        let p = self.0.trailing_zeros() as usize;
+        self.0 &= self.0 - 1;
+        Some(p)
+    }
 }
 
 fn node_lp(ctx: &AllocContext, columns_per_thruster: usize, slack: bool, cuts: bool) -> NodeLp {
