@@ -44,6 +44,8 @@ pub struct LpAllocator {
     method: Method,
     b: DMatrix<f64>,
     simplex: DualSimplex,
+    /// The simplex's last solve had `b` as it is now (see [`LpSolver::matrix_unchanged`]).
+    simplex_has_matrix: bool,
     /// Optimal basis of the last solve: the warm start of the next one.
     basis: Basis,
     /// Cold primal simplex for the rare case the dual simplex fails numerically.
@@ -78,6 +80,7 @@ impl LpAllocator {
             method,
             b: ctx.b.clone(),
             simplex: DualSimplex::new(m, n),
+            simplex_has_matrix: false,
             basis: Basis::with_capacity(m, n),
             backup: Simplex::new(m, n),
             cost: vec![ctx.settings.k1; n],
@@ -106,6 +109,10 @@ impl LpAllocator {
             lo: &self.lower,
             hi: &self.upper,
         };
+        if self.simplex_has_matrix {
+            self.simplex.matrix_unchanged();
+        }
+        self.simplex_has_matrix = true;
         let status = self.simplex.solve_warm(&problem, &mut self.basis, u).status;
         if status == LpStatus::Failed {
             self.basis.clear();
@@ -181,6 +188,7 @@ impl Allocator for LpAllocator {
             // The warm-start basis is one of the old matrix: refactorise from it next time (it is
             // still a basis of the new one unless singular, in which case the solve starts cold).
             self.simplex.matrix_changed();
+            self.simplex_has_matrix = false;
         }
     }
 
