@@ -212,6 +212,53 @@ fn all_finite(values: &[f64]) -> bool {
         .fold(true, |ok, v| ok & (v.to_bits() & EXPONENT != EXPONENT))
 }
 
+/// `out[j] = sum_i rows[i][j] * weights[i]` over the rows with a nonzero weight, each column's
+/// sum taken in row order from `-0.0` (the additive identity, so the first term is taken as
+/// it is), exactly as `out.fill(-0.0)` followed by one pass per row would give; `rows` holds
+/// the rows one after another, each `out.len()` long. Two rows per pass over `out`: each
+/// column's additions stay in the same order, only the loads and stores of `out` halve.
+#[inline(always)]
+fn combine_rows(out: &mut [f64], rows: &[f64], weights: &[f64]) {
+    let n = out.len();
+    let mut terms = weights
+        .iter()
+        .zip(rows.chunks_exact(n.max(1)))
+        .filter(|(&w, _)| w != 0.0)
+        .map(|(&w, row)| (row, w));
+    let mut started = false;
+    while let Some((row_a, wa)) = terms.next() {
+        let a = &row_a[..n];
+        match (terms.next(), started) {
+            (Some((row_b, wb)), false) => {
+                let b = &row_b[..n];
+                for j in 0..n {
+                    out[j] = a[j] * wa + b[j] * wb;
+                }
+            }
+            (Some((row_b, wb)), true) => {
+                let b = &row_b[..n];
+                for j in 0..n {
+                    out[j] = (out[j] + a[j] * wa) + b[j] * wb;
+                }
+            }
+            (None, false) => {
+                for j in 0..n {
+                    out[j] = a[j] * wa;
+                }
+            }
+            (None, true) => {
+                for j in 0..n {
+                    out[j] += a[j] * wa;
+                }
+            }
+        }
+        started = true;
+    }
+    if !started {
+        out.fill(-0.0);
+    }
+}
+
 /// `sum_k row[k] * v[k]`, summed from the first term on (starting at 0).
 #[inline(always)]
 fn dot(row: &[f64], v: &[f64]) -> f64 {
@@ -496,16 +543,8 @@ impl DualSimplex {
         self.compute_dual_vector::<M>();
         let (m, n) = (self.rows::<M>(), self.n);
         let (structural, logical) = self.d[..n + m].split_at_mut(n);
-        // `y^T a_j` for all columns at once, row by row (each sum still runs over i = 0..m).
-        structural.fill(-0.0);
-        for (i, &yi) in self.y[..m].iter().enumerate() {
-            if yi != 0.0 {
-                let row = &self.matrix_rows[i * n..(i + 1) * n];
-                for (dj, &aij) in structural.iter_mut().zip(row) {
-                    *dj += aij * yi;
-                }
-            }
-        }
+        // `y^T a_j` for all columns at once.
+        combine_rows(structural, &self.matrix_rows[..m * n], &self.y[..m]);
         let states = &self.state[..n + m];
         let costs = &self.cost[..n + m];
         for ((d, &state), &cost) in structural.iter_mut().zip(states).zip(costs) {
@@ -610,16 +649,7 @@ impl DualSimplex {
         let rho = &mut self.rho[..m];
         rho.copy_from_slice(&self.binv[r * m..(r + 1) * m]);
         let (structural, logical) = self.alpha_row[..n + m].split_at_mut(n);
-        // Row by row: each column's sum still runs over i = 0..m; zero terms are skipped.
-        structural.fill(-0.0);
-        for (i, &rho_i) in rho.iter().enumerate() {
-            if rho_i != 0.0 {
-                let row = &self.matrix_rows[i * n..(i + 1) * n];
-                for (alpha, &aij) in structural.iter_mut().zip(row) {
-                    *alpha += aij * rho_i;
-                }
-            }
-        }
+        combine_rows(structural, &self.matrix_rows[..m * n], rho);
         logical.copy_from_slice(rho);
         for &p in &self.head[..m] {
             self.alpha_row[p] = 0.0;
