@@ -204,12 +204,21 @@ fn same_bits(a: &[f64], b: &[f64]) -> bool {
             == 0
 }
 
-/// True when every value is finite (no early exit: vectorisable).
+/// True when every value is finite: `v * 0` is NaN exactly for an infinite or NaN `v`, and a
+/// NaN term makes its sum NaN (four independent sums, no early exit: vectorisable).
 fn all_finite(values: &[f64]) -> bool {
-    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-    values
-        .iter()
-        .fold(true, |ok, v| ok & (v.to_bits() & EXPONENT != EXPONENT))
+    let mut lanes = [0.0f64; 4];
+    let chunks = values.chunks_exact(4);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (lane, &v) in lanes.iter_mut().zip(chunk) {
+            *lane += v * 0.0;
+        }
+    }
+    for &v in rest {
+        lanes[0] += v * 0.0;
+    }
+    !(lanes[0] + lanes[1] + lanes[2] + lanes[3]).is_nan()
 }
 
 /// `out[j] = sum_i rows[i][j] * weights[i]` over the rows with a nonzero weight, each column's
@@ -716,15 +725,14 @@ impl DualSimplex {
         self.candidates.clear();
         let (states, ranges) = (&self.state[..n], &self.range[..n]);
         let (d, alpha_row) = (&self.d[..n], &self.alpha_row[..n]);
-        for (j, (((&state, &range), &dj), &alpha_j)) in
-            states.iter().zip(ranges).zip(d).zip(alpha_row).enumerate()
-        {
-            let alpha = s * alpha_j;
-            let reduced = match state {
-                AT_LOWER if alpha < 0.0 => dj,
-                AT_UPPER if alpha > 0.0 => -dj,
+        for j in 0..n {
+            let alpha = s * alpha_row[j];
+            let reduced = match states[j] {
+                AT_LOWER if alpha < 0.0 => d[j],
+                AT_UPPER if alpha > 0.0 => -d[j],
                 _ => continue,
             };
+            let range = ranges[j];
             if range <= 0.0 {
                 continue;
             }
@@ -900,8 +908,9 @@ impl DualSimplex {
         // the leaving variable gets s * step.
         let leaving = self.head[r];
         let dual_step = step * s;
-        for (dj, &alpha) in self.d[..n + m].iter_mut().zip(&self.alpha_row[..n + m]) {
-            *dj += dual_step * alpha;
+        let (d, alpha_row) = (&mut self.d[..n + m], &self.alpha_row[..n + m]);
+        for j in 0..n + m {
+            d[j] += dual_step * alpha_row[j];
         }
         self.d[q] = 0.0;
         self.d[leaving] = s * step;
