@@ -135,6 +135,10 @@ pub struct DualSimplex {
     matrix_rows: Vec<f64>,
     /// `matrix` and `matrix_rows` hold the matrix of an m x n problem.
     matrix_shape: Option<(usize, usize)>,
+    /// [`LpSolver::matrix_unchanged`] was promised for the next solve.
+    matrix_promised_unchanged: bool,
+    /// The last solve reached [`DualSimplex::sync_matrix`] and its matrix is in `matrix`.
+    matrix_synced: bool,
     /// Process-wide unique identity of the matrix in `matrix` (0: none), stamped on the
     /// factorisations saved into bases so that only the same matrix takes them back.
     matrix_id: u64,
@@ -188,6 +192,10 @@ pub struct DualSimplex {
     /// The dual objective that proved the optimum above the limit (NaN: the last solve did
     /// not stop at the limit).
     bound_above_limit: f64,
+    /// The basis row whose `alpha_row` a penalty of the last solve's basis computed (None:
+    /// `alpha_row` belongs to no penalty row): the penalties of one basic column for several
+    /// pieces share it.
+    penalty_row: Option<usize>,
 }
 
 /// Entry `row` of column `j` of `[A | I]` (`a` column-major with m rows and n columns).
@@ -211,12 +219,68 @@ fn same_bits(a: &[f64], b: &[f64]) -> bool {
             == 0
 }
 
-/// True when every value is finite (no early exit: vectorisable).
+/// True when every value is finite: `v * 0` is NaN exactly for an infinite or NaN `v`, and a
+/// NaN term makes its sum NaN (four independent sums, no early exit: vectorisable).
 fn all_finite(values: &[f64]) -> bool {
-    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-    values
+    let mut lanes = [0.0f64; 4];
+    let chunks = values.chunks_exact(4);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (lane, &v) in lanes.iter_mut().zip(chunk) {
+            *lane += v * 0.0;
+        }
+    }
+    for &v in rest {
+        lanes[0] += v * 0.0;
+    }
+    !(lanes[0] + lanes[1] + lanes[2] + lanes[3]).is_nan()
+}
+
+/// `out[j] = sum_i rows[i][j] * weights[i]` over the rows with a nonzero weight, each column's
+/// sum taken in row order from `-0.0` (the additive identity, so the first term is taken as
+/// it is), exactly as `out.fill(-0.0)` followed by one pass per row would give; `rows` holds
+/// the rows one after another, each `out.len()` long. Two rows per pass over `out`: each
+/// column's additions stay in the same order, only the loads and stores of `out` halve.
+#[inline(always)]
+fn combine_rows_pairwise(out: &mut [f64], rows: &[f64], weights: &[f64]) {
+    let n = out.len();
+    let mut terms = weights
         .iter()
-        .fold(true, |ok, v| ok & (v.to_bits() & EXPONENT != EXPONENT))
+        .zip(rows.chunks_exact(n.max(1)))
+        .filter(|(&w, _)| w != 0.0)
+        .map(|(&w, row)| (row, w));
+    let mut started = false;
+    while let Some((row_a, wa)) = terms.next() {
+        let a = &row_a[..n];
+        match (terms.next(), started) {
+            (Some((row_b, wb)), false) => {
+                let b = &row_b[..n];
+                for j in 0..n {
+                    out[j] = a[j] * wa + b[j] * wb;
+                }
+            }
+            (Some((row_b, wb)), true) => {
+                let b = &row_b[..n];
+                for j in 0..n {
+                    out[j] = (out[j] + a[j] * wa) + b[j] * wb;
+                }
+            }
+            (None, false) => {
+                for j in 0..n {
+                    out[j] = a[j] * wa;
+                }
+            }
+            (None, true) => {
+                for j in 0..n {
+                    out[j] += a[j] * wa;
+                }
+            }
+        }
+        started = true;
+    }
+    if !started {
+        out.fill(-0.0);
+    }
 }
 
 /// `sum_k row[k] * v[k]`, summed from the first term on (starting at 0).
@@ -362,6 +426,8 @@ impl DualSimplex {
             matrix_rows: Vec::with_capacity(max_m * max_n),
             matrix_shape: None,
             matrix_id: 0,
+            matrix_promised_unchanged: false,
+            matrix_synced: false,
             head: Vec::new(),
             state: Vec::new(),
             x: Vec::new(),
@@ -390,6 +456,7 @@ impl DualSimplex {
             basis_usable: false,
             objective_limit: f64::INFINITY,
             bound_above_limit: f64::NAN,
+            penalty_row: None,
         };
         solver.resize(max_m, max_n);
         solver
@@ -449,10 +516,11 @@ impl DualSimplex {
 
     /// Makes `matrix` / `matrix_rows` the problem's matrix. False when a new matrix has a
     /// non-finite entry. A new matrix (other entries or shape) invalidates the factorisation.
-    fn sync_matrix(&mut self, p: &LpProblem<'_>) -> bool {
+    fn sync_matrix(&mut self, p: &LpProblem<'_>, promised_unchanged: bool) -> bool {
         let (m, n) = (p.m(), p.n());
         let a = p.a.as_slice();
-        if self.matrix_shape == Some((m, n)) && same_bits(&self.matrix, a) {
+        if self.matrix_shape == Some((m, n)) && (promised_unchanged || same_bits(&self.matrix, a)) {
+            self.matrix_synced = true;
             return true;
         }
         self.matrix_shape = None;
@@ -472,6 +540,7 @@ impl DualSimplex {
         }
         self.matrix_shape = Some((m, n));
         self.matrix_id = next_matrix_id();
+        self.matrix_synced = true;
         true
     }
 
@@ -614,16 +683,8 @@ impl DualSimplex {
         self.compute_dual_vector::<M>();
         let (m, n) = (self.rows::<M>(), self.n);
         let (structural, logical) = self.d[..n + m].split_at_mut(n);
-        // `y^T a_j` for all columns at once, row by row (each sum still runs over i = 0..m).
-        structural.fill(-0.0);
-        for (i, &yi) in self.y[..m].iter().enumerate() {
-            if yi != 0.0 {
-                let row = &self.matrix_rows[i * n..(i + 1) * n];
-                for (dj, &aij) in structural.iter_mut().zip(row) {
-                    *dj += aij * yi;
-                }
-            }
-        }
+        // `y^T a_j` for all columns at once.
+        combine_rows_pairwise(structural, &self.matrix_rows[..m * n], &self.y[..m]);
         let states = &self.state[..n + m];
         let costs = &self.cost[..n + m];
         for ((d, &state), &cost) in structural.iter_mut().zip(states).zip(costs) {
@@ -856,14 +917,16 @@ impl DualSimplex {
         let s = if delta < 0.0 { 1.0 } else { -1.0 };
         let n = self.n;
         self.candidates.clear();
+        let (states, ranges) = (&self.state[..n], &self.range[..n]);
+        let (d, alpha_row) = (&self.d[..n], &self.alpha_row[..n]);
         for j in 0..n {
-            let alpha = s * self.alpha_row[j];
-            let reduced = match self.state[j] {
-                AT_LOWER if alpha < 0.0 => self.d[j],
-                AT_UPPER if alpha > 0.0 => -self.d[j],
+            let alpha = s * alpha_row[j];
+            let reduced = match states[j] {
+                AT_LOWER if alpha < 0.0 => d[j],
+                AT_UPPER if alpha > 0.0 => -d[j],
                 _ => continue,
             };
-            let range = self.range[j];
+            let range = ranges[j];
             if range <= 0.0 {
                 continue;
             }
@@ -1059,8 +1122,9 @@ impl DualSimplex {
         // costs are never read (they are fixed at 0 and never enter).
         let leaving = self.head[r];
         let dual_step = step * s;
-        for (dj, &alpha) in self.d[..n].iter_mut().zip(&self.alpha_row[..n]) {
-            *dj += dual_step * alpha;
+        let (d, alpha_row) = (&mut self.d[..n], &self.alpha_row[..n]);
+        for j in 0..n {
+            d[j] += dual_step * alpha_row[j];
         }
         self.d[q] = 0.0;
         self.d[leaving] = s * step;
@@ -1266,24 +1330,16 @@ impl DualSimplex {
     /// problem's dimensions). Returns (every value finite, some lower bound above its upper).
     fn load_problem(&mut self, p: &LpProblem<'_>) -> (bool, bool) {
         let (m, n) = (self.m, self.n);
-        let mut finite = all_finite(p.b) & all_finite(p.c);
+        let finite = all_finite(p.b) & all_finite(p.c) & all_finite(p.lo) & all_finite(p.hi);
+        self.lo[..n].copy_from_slice(p.lo);
+        self.hi[..n].copy_from_slice(p.hi);
+        // Separate passes (each vectorisable); the range sum keeps its order.
         let mut crossed = false;
-        let mut range_sum = 0.0;
-        for ((((lo, hi), range), &l), &h) in self.lo[..n]
-            .iter_mut()
-            .zip(&mut self.hi[..n])
-            .zip(&mut self.range[..n])
-            .zip(p.lo)
-            .zip(p.hi)
-        {
-            finite &= l.is_finite() & h.is_finite();
+        for ((range, &l), &h) in self.range[..n].iter_mut().zip(p.lo).zip(p.hi) {
             crossed |= l > h;
-            *lo = l;
-            *hi = h;
             *range = h - l;
-            range_sum += (h - l).abs();
         }
-        self.range_sum = range_sum;
+        self.range_sum = self.range[..n].iter().fold(0.0, |sum, r| sum + r.abs());
         if !same_bits(&self.cost[..n], p.c) {
             self.cost[..n].copy_from_slice(p.c);
             self.duals_fresh = false;
@@ -1307,16 +1363,21 @@ impl DualSimplex {
         };
         self.has_duals = false;
         self.basis_usable = false;
+        self.penalty_row = None;
         self.iterations = 0;
         // The limit applies to this solve only, and only once the input is accepted.
         let limit = std::mem::replace(&mut self.objective_limit, f64::INFINITY);
         self.bound_above_limit = f64::NAN;
+        // The promise holds only against the matrix the last solve actually took over.
+        let promised_unchanged =
+            std::mem::take(&mut self.matrix_promised_unchanged) && self.matrix_synced;
+        self.matrix_synced = false;
         if !has_dimensions(p, x.len()) {
             return outcome;
         }
         self.resize(p.m(), p.n());
         let (finite, crossed) = self.load_problem(p);
-        if !finite || !self.sync_matrix(p) {
+        if !finite || !self.sync_matrix(p, promised_unchanged) {
             return outcome;
         }
         if crossed {
@@ -1395,10 +1456,13 @@ impl DualSimplex {
         {
             *xj = value.clamp(lo, hi);
         }
-        // Zero entries of x subtract nothing (their terms are kept: no branch in the loop).
+        // Zero entries of x (most thrusters of a node) are skipped: they could only change the
+        // sign of a zero residual, which the test below does not see.
         for (column, &xj) in p.a.as_slice().chunks_exact(m.max(1)).zip(x.iter()) {
-            for (r, aij) in residual.iter_mut().zip(column) {
-                *r -= aij * xj;
+            if xj != 0.0 {
+                for (r, aij) in residual.iter_mut().zip(column) {
+                    *r -= aij * xj;
+                }
             }
         }
         let tolerance = 10.0 * self.tol_primal;
@@ -1459,7 +1523,13 @@ impl LpSolver for DualSimplex {
         self.has_duals.then_some(&self.y[..])
     }
 
+    fn matrix_unchanged(&mut self) {
+        self.matrix_promised_unchanged = true;
+    }
+
     fn matrix_changed(&mut self) {
+        self.matrix_promised_unchanged = false;
+        self.penalty_row = None;
         self.factor_valid = false;
         self.matrix_shape = None;
         self.matrix_id = 0;
@@ -1508,6 +1578,17 @@ impl LpSolver for DualSimplex {
             return Some(0.0);
         };
         let row = self.head[..self.m].iter().position(|&p| p == j)?;
+        if self.penalty_row != Some(row) {
+            self.compute_penalty_alpha_row(row);
+        }
+        Some(self.long_step_dual_rise(delta))
+    }
+}
+
+impl DualSimplex {
+    /// `alpha_row` of basis row `row` for the penalties of the last solve's basis.
+    fn compute_penalty_alpha_row(&mut self, row: usize) {
+        self.penalty_row = Some(row);
         if self.m == SPECIALISED_ROWS {
             self.compute_alpha_row::<SPECIALISED_ROWS>(row);
         } else if self.m == SPECIALISED_ROWS_WITH_CUTS {
@@ -1515,7 +1596,6 @@ impl LpSolver for DualSimplex {
         } else {
             self.compute_alpha_row::<0>(row);
         }
-        Some(self.long_step_dual_rise(delta))
     }
 }
 
@@ -2047,6 +2127,33 @@ mod tests {
         assert!((out.objective - 1.25).abs() < 1e-12, "{x:?}");
         let cold = solver.solve(&two_row_problem(&a), &mut x);
         assert!((cold.objective - 1.25).abs() < 1e-12, "{x:?}");
+    }
+
+    #[test]
+    fn a_promised_unchanged_matrix_counts_only_against_the_matrix_last_taken_over() {
+        let mut a = two_row_matrix();
+        let mut solver = DualSimplex::new(2, 3);
+        let mut basis = Basis::default();
+        let mut x = [0.0; 3];
+        solver.solve_warm(&two_row_problem(&a), &mut basis, &mut x);
+        // A true promise: the same LP again, same optimum (x2 = 1 realises both rows).
+        solver.matrix_unchanged();
+        let out = solver.solve_warm(&two_row_problem(&a), &mut basis, &mut x);
+        assert!((out.objective - 1.5).abs() < 1e-12, "{x:?}");
+        // The matrix changes, but the solve that sees it is rejected before taking it over
+        // (non-finite b): a promise then refers to a matrix the solver never copied.
+        a[(0, 2)] = 2.0;
+        let bad_b = [f64::NAN, 1.0];
+        let rejected = LpProblem {
+            b: &bad_b,
+            ..two_row_problem(&a)
+        };
+        assert_eq!(solver.solve(&rejected, &mut x).status, LpStatus::Failed);
+        solver.matrix_unchanged();
+        let out = solver.solve_warm(&two_row_problem(&a), &mut basis, &mut x);
+        assert_eq!(out.status, LpStatus::Optimal);
+        // x = (0, 0.5, 0.5) costs 1.25 on the changed matrix.
+        assert!((out.objective - 1.25).abs() < 1e-12, "{x:?}");
     }
 
     #[test]

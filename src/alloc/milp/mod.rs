@@ -290,6 +290,17 @@ pub struct MilpAllocator {
     /// Child bound penalties of the branched thruster (slot 0) and its antagonist (slot 1), per
     /// piece ([`search`]).
     penalties: [[f64; MAX_PIECES]; 2],
+    /// Node LP solves of this allocator's lifetime: identifies the LP point the penalties in
+    /// `penalty_memo` belong to.
+    lp_generation: u64,
+    /// The solver's last solve had the active node LP's matrix as it is now (no entry written
+    /// and no other LP made active since), so the next one can tell it so.
+    solver_has_matrix: bool,
+    /// Penalty of thruster `i` and piece `p` at `i * MAX_PIECES + p`, valid where
+    /// `penalty_memo_generation` equals `lp_generation` (the branching penalties of a node
+    /// repeat the penalty test's).
+    penalty_memo: Vec<f64>,
+    penalty_memo_generation: Vec<u64>,
 }
 
 impl MilpAllocator {
@@ -418,6 +429,10 @@ impl MilpAllocator {
             cut_round: 0,
             cuts_enabled: false,
             penalties: [[0.0; MAX_PIECES]; 2],
+            lp_generation: 1,
+            solver_has_matrix: false,
+            penalty_memo: vec![0.0; n * MAX_PIECES],
+            penalty_memo_generation: vec![0; n * MAX_PIECES],
         })
     }
 
@@ -456,11 +471,13 @@ impl MilpAllocator {
 
     /// Cheapest piece of `mask` containing `u` (within the snap tolerance): (index, cost,
     /// snapped thrust).
+    #[inline]
     fn cheapest_piece(&self, u: f64, mask: u8) -> Option<(u8, f64, f64)> {
         let snap = SNAP_TOLERANCE * self.u_max;
         let mut best: Option<(u8, f64, f64)> = None;
-        for (index, piece) in self.pieces.iter().enumerate() {
-            if mask & (1 << index) != 0 && piece.distance(u) <= snap {
+        for index in pieces_of(mask) {
+            let piece = &self.pieces[index];
+            if piece.distance(u) <= snap {
                 let snapped = u.clamp(piece.lo, piece.hi);
                 let cost = piece.cost(self.k1, snapped);
                 if best.map_or(true, |(_, c, _)| cost < c) {
@@ -538,6 +555,7 @@ impl Allocator for MilpAllocator {
         }
         self.cut_family.set_matrix(&geometry.b);
         self.solver.matrix_changed();
+        self.solver_has_matrix = false;
         self.domains.set_matrix(&geometry.b);
         self.qp.set_matrix(&geometry.b);
     }
@@ -633,6 +651,28 @@ impl Allocator for MilpAllocator {
 /// The constant constraint matrix: the wrench rows `[B .. B | -I]` (`K` copies of each thruster
 /// column, then the MILP3 slacks) and, with `cuts`, one row cut per wrench row,
 /// `sum_i |B_ri| u_i - s_r = psi_r` with its slack `s_r` ([`bounds`]).
+/// The piece indices of `mask`, in increasing order.
+fn pieces_of(mask: u8) -> PieceIndices {
+    PieceIndices(mask)
+}
+
+/// Iterator over the set bits of a node mask ([`pieces_of`]).
+struct PieceIndices(u8);
+
+impl Iterator for PieceIndices {
+    type Item = usize;
+
+    #[inline]
+    fn next(&mut self) -> Option<usize> {
+        if self.0 == 0 {
+            return None;
+        }
+        let p = self.0.trailing_zeros() as usize;
+        self.0 &= self.0 - 1;
+        Some(p)
+    }
+}
+
 fn node_lp(ctx: &AllocContext, columns_per_thruster: usize, slack: bool, cuts: bool) -> NodeLp {
     let (n, m) = (ctx.n(), ctx.m());
     let k = columns_per_thruster;
