@@ -236,53 +236,6 @@ fn all_finite(values: &[f64]) -> bool {
     !(lanes[0] + lanes[1] + lanes[2] + lanes[3]).is_nan()
 }
 
-/// `out[j] = sum_i rows[i][j] * weights[i]` over the rows with a nonzero weight, each column's
-/// sum taken in row order from `-0.0` (the additive identity, so the first term is taken as
-/// it is), exactly as `out.fill(-0.0)` followed by one pass per row would give; `rows` holds
-/// the rows one after another, each `out.len()` long. Two rows per pass over `out`: each
-/// column's additions stay in the same order, only the loads and stores of `out` halve.
-#[inline(always)]
-fn combine_rows_pairwise(out: &mut [f64], rows: &[f64], weights: &[f64]) {
-    let n = out.len();
-    let mut terms = weights
-        .iter()
-        .zip(rows.chunks_exact(n.max(1)))
-        .filter(|(&w, _)| w != 0.0)
-        .map(|(&w, row)| (row, w));
-    let mut started = false;
-    while let Some((row_a, wa)) = terms.next() {
-        let a = &row_a[..n];
-        match (terms.next(), started) {
-            (Some((row_b, wb)), false) => {
-                let b = &row_b[..n];
-                for j in 0..n {
-                    out[j] = a[j] * wa + b[j] * wb;
-                }
-            }
-            (Some((row_b, wb)), true) => {
-                let b = &row_b[..n];
-                for j in 0..n {
-                    out[j] = (out[j] + a[j] * wa) + b[j] * wb;
-                }
-            }
-            (None, false) => {
-                for j in 0..n {
-                    out[j] = a[j] * wa;
-                }
-            }
-            (None, true) => {
-                for j in 0..n {
-                    out[j] += a[j] * wa;
-                }
-            }
-        }
-        started = true;
-    }
-    if !started {
-        out.fill(-0.0);
-    }
-}
-
 /// `sum_k row[k] * v[k]`, summed from the first term on (starting at 0).
 #[inline(always)]
 fn dot(row: &[f64], v: &[f64]) -> f64 {
@@ -388,6 +341,25 @@ fn combine_rows_any(matrix_rows: &[f64], rho: &[f64], out: &mut [f64]) {
             }
         }
     }
+}
+
+/// [`combine_rows_any`] for `M` rows (0: any count): the rows with `weights_i != 0` in groups
+/// of [`ROW_GROUP`] per pass over `out`.
+#[inline(always)]
+fn combine_nonzero_rows<const M: usize>(matrix_rows: &[f64], weights: &[f64], out: &mut [f64]) {
+    if M == 0 {
+        combine_rows_any(matrix_rows, weights, out);
+        return;
+    }
+    let mut active = [0usize; M];
+    let mut count = 0;
+    for (i, &weight) in weights.iter().enumerate().take(M) {
+        if weight != 0.0 {
+            active[count] = i;
+            count += 1;
+        }
+    }
+    combine_rows(matrix_rows, &active[..count], weights, out);
 }
 
 /// [`combine_rows_any`] for the rows `active` (ascending, exactly those with `rho_i != 0`), in
@@ -684,7 +656,7 @@ impl DualSimplex {
         let (m, n) = (self.rows::<M>(), self.n);
         let (structural, logical) = self.d[..n + m].split_at_mut(n);
         // `y^T a_j` for all columns at once.
-        combine_rows_pairwise(structural, &self.matrix_rows[..m * n], &self.y[..m]);
+        combine_nonzero_rows::<M>(&self.matrix_rows[..m * n], &self.y[..m], structural);
         let states = &self.state[..n + m];
         let costs = &self.cost[..n + m];
         for ((d, &state), &cost) in structural.iter_mut().zip(states).zip(costs) {
@@ -789,22 +761,11 @@ impl DualSimplex {
     /// `alpha_row[j] = (e_r^T B^-1) a_j` for every structural `j`.
     fn compute_alpha_row<const M: usize>(&mut self, r: usize) {
         let (m, n) = (self.rows::<M>(), self.n);
-        let rho = &self.binv[r * m..(r + 1) * m];
-        let structural = &mut self.alpha_row[..n];
-        let matrix_rows = &self.matrix_rows[..m * n];
-        if M == 0 {
-            combine_rows_any(matrix_rows, rho, structural);
-        } else {
-            let mut active = [0usize; M];
-            let mut count = 0;
-            for (i, &rho_i) in rho.iter().enumerate() {
-                if rho_i != 0.0 {
-                    active[count] = i;
-                    count += 1;
-                }
-            }
-            combine_rows(matrix_rows, &active[..count], rho, structural);
-        }
+        combine_nonzero_rows::<M>(
+            &self.matrix_rows[..m * n],
+            &self.binv[r * m..(r + 1) * m],
+            &mut self.alpha_row[..n],
+        );
         // Basic columns keep their (nonzero) entries: the ratio test skips them by their zero
         // `direction`, and their reduced costs, which the pivots then move too, are never read
         // while they are basic (a column entering gets 0, one leaving `s * step`). The
