@@ -39,8 +39,8 @@
 //! and six row cuts), loops over rows unrolled and no bounds checks in the m x m algebra, and
 //! once for any row count; the basis inverse is saved with the basis it belongs to (stamped with
 //! the identity of the matrix), so that a branch-and-bound child started from its parent's basis
-//! after other nodes were solved needs no refactorisation; the matrix is kept as a copy in both column and row
-//! order, so that the pivot row `rho^T A` is a sum of the rows `rho_i A_i` with `rho_i != 0`
+//! after other nodes were solved needs no refactorisation; the matrix is kept as a copy in both
+//! column and row order, so that the pivot row `rho^T A` is a sum of the rows `rho_i A_i` with `rho_i != 0`
 //! (vectorised over the columns, and only one row at the start of a cold solve). Every sum is
 //! taken in the same order as in a straightforward implementation, so the pivot sequence, and
 //! with it the vertex chosen among the many optima of a degenerate LP1, does not depend on these
@@ -1078,9 +1078,9 @@ impl DualSimplex {
             return false;
         }
         let s = if delta < 0.0 { 1.0 } else { -1.0 };
-        // Dual update: d_j += step * s * alpha_rj (basic j included: their d_j are not read);
-        // the entering variable gets 0, the leaving one s * step. Only the structural columns: the logicals' reduced
-        // costs are never read (they are fixed at 0 and never enter).
+        // Dual update: d_j += step * s * alpha_rj over the structural columns (basic ones
+        // included: their d_j are not read; the logicals' are never read either, they are fixed
+        // at 0 and never enter); the entering variable gets 0, the leaving one s * step.
         let leaving = self.head[r];
         let dual_step = step * s;
         let (d, alpha_row) = (&mut self.d[..n], &self.alpha_row[..n]);
