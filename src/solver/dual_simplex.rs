@@ -40,11 +40,12 @@
 //! once for any row count; the basis inverse is saved with the basis it belongs to (stamped with
 //! the identity of the matrix), so that a branch-and-bound child started from its parent's basis
 //! after other nodes were solved needs no refactorisation; the matrix is kept as a copy in both
-//! column and row order, so that the pivot row `rho^T A` is a sum of the rows `rho_i A_i` with `rho_i != 0`
-//! (vectorised over the columns, and only one row at the start of a cold solve). Every sum is
-//! taken in the same order as in a straightforward implementation, so the pivot sequence, and
-//! with it the vertex chosen among the many optima of a degenerate LP1, does not depend on these
-//! measures. A changed matrix is recognised by comparing the copy with the problem's matrix.
+//! column and row order, so that the pivot row `rho^T A` is a sum of the rows `rho_i A_i` with
+//! `rho_i != 0` (vectorised over the columns, and only one row at the start of a cold solve).
+//! Every sum is taken in the same order as in a straightforward implementation, so the pivot
+//! sequence, and with it the vertex chosen among the many optima of a degenerate LP1, does not
+//! depend on these measures. A changed matrix is recognised by comparing the copy with the
+//! problem's matrix, unless the caller promised it unchanged ([`LpSolver::matrix_unchanged`]).
 //!
 //! Per pivot: the pivot row is summed over groups of up to six rows with `rho_i != 0` in one pass
 //! over the columns (each column's sum kept in a register, the rows in order); the ratio test
