@@ -70,6 +70,12 @@ pub enum SettingsError {
         layout: String,
         imbalance: f64,
     },
+    #[error("{method} maps torques, but layout '{layout}' controls none of Tx, Ty, Tz (its axes: {axes})")]
+    NoTorqueAxis {
+        method: &'static str,
+        layout: String,
+        axes: String,
+    },
 }
 
 /// Weights and tolerances of the allocation methods (thesis section 2.5.1 defaults).

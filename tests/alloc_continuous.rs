@@ -572,6 +572,25 @@ fn layouts_without_symmetry_or_antagonists_are_rejected_by_name() {
 }
 
 #[test]
+fn thr_force_mapping_refuses_a_layout_without_torque_axes_by_name() {
+    let json = r#"{"name":"line_x","axes":["Fx"],"thrusters":[
+        {"name":"A","position":[0,0,0],"direction":[1,0,0]},
+        {"name":"B","position":[0,0,0],"direction":[-1,0,0]}]}"#;
+    let geometry = Geometry::from_layout(&Layout::from_json(json).unwrap()).unwrap();
+    let ctx = AllocContext::new(&geometry, &settings(10.0 / 3.0));
+    match build(Method::ThrForceMapping, &ctx).err() {
+        Some(error @ SettingsError::NoTorqueAxis { .. }) => {
+            let text = error.to_string();
+            assert!(
+                text.contains("line_x") && text.contains("(its axes: Fx)"),
+                "{text}"
+            );
+        }
+        other => panic!("expected NoTorqueAxis, got {other:?}"),
+    }
+}
+
+#[test]
 fn hot_path_does_not_allocate() {
     // In-envelope wrenches, so the LP methods never reach the (allocating) Clarabel QP fallback.
     let ctx = context(10.0 / 3.0);

@@ -71,6 +71,7 @@
 //! control axes, which matters only for control axes with a component along such an axis.
 
 use super::{AllocContext, AllocStatus, Allocation, Allocator, Method};
+use crate::config::WRENCH_AXES;
 use crate::geometry::Geometry;
 use crate::settings::{SettingsError, ThrForceMappingSettings};
 use nalgebra::{DMatrix, DVector};
@@ -358,13 +359,15 @@ impl ThrForceMappingAllocator {
             }
         }
         if torque_rows.iter().all(Option::is_none) {
-            return Err(SettingsError::Invalid {
-                name: "axes",
-                value: ctx.axes.len() as f64,
-                reason: format!(
-                    "thr_force_mapping maps torques and layout '{}' controls none of Tx, Ty, Tz",
-                    ctx.layout
-                ),
+            let axes: Vec<&str> = ctx
+                .axes
+                .iter()
+                .filter_map(|&a| WRENCH_AXES.get(a).copied())
+                .collect();
+            return Err(SettingsError::NoTorqueAxis {
+                method: "thr_force_mapping",
+                layout: ctx.layout.clone(),
+                axes: axes.join(", "),
             });
         }
         Ok(ThrForceMappingAllocator {
