@@ -648,9 +648,6 @@ impl Allocator for MilpAllocator {
     }
 }
 
-/// The constant constraint matrix: the wrench rows `[B .. B | -I]` (`K` copies of each thruster
-/// column, then the MILP3 slacks) and, with `cuts`, one row cut per wrench row,
-/// `sum_i |B_ri| u_i - s_r = psi_r` with its slack `s_r` ([`bounds`]).
 /// The piece indices of `mask`, in increasing order.
 fn pieces_of(mask: u8) -> PieceIndices {
     PieceIndices(mask)
@@ -673,6 +670,9 @@ impl Iterator for PieceIndices {
     }
 }
 
+/// The constant constraint matrix: the wrench rows `[B .. B | -I]` (`K` copies of each thruster
+/// column, then the MILP3 slacks) and, with `cuts`, one row cut per wrench row,
+/// `sum_i |B_ri| u_i - s_r = psi_r` with its slack `s_r` ([`bounds`]).
 fn node_lp(ctx: &AllocContext, columns_per_thruster: usize, slack: bool, cuts: bool) -> NodeLp {
     let (n, m) = (ctx.n(), ctx.m());
     let k = columns_per_thruster;
