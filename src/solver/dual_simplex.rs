@@ -492,6 +492,11 @@ impl DualSimplex {
     fn sync_matrix(&mut self, p: &LpProblem<'_>, promised_unchanged: bool) -> bool {
         let (m, n) = (p.m(), p.n());
         let a = p.a.as_slice();
+        // Debug builds (the test suites) check every promise: a false one gives wrong results.
+        debug_assert!(
+            !promised_unchanged || self.matrix_shape != Some((m, n)) || same_bits(&self.matrix, a),
+            "LpSolver::matrix_unchanged was promised, but the matrix changed"
+        );
         if self.matrix_shape == Some((m, n)) && (promised_unchanged || same_bits(&self.matrix, a)) {
             self.matrix_synced = true;
             return true;
@@ -2116,6 +2121,19 @@ mod tests {
         assert_eq!(out.status, LpStatus::Optimal);
         // x = (0, 0.5, 0.5) costs 1.25 on the changed matrix.
         assert!((out.objective - 1.25).abs() < 1e-12, "{x:?}");
+    }
+
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "matrix_unchanged was promised, but the matrix changed")]
+    fn debug_builds_catch_a_false_unchanged_matrix_promise() {
+        let mut a = two_row_matrix();
+        let mut solver = DualSimplex::new(2, 3);
+        let mut x = [0.0; 3];
+        solver.solve(&two_row_problem(&a), &mut x);
+        a[(0, 2)] = 2.0;
+        solver.matrix_unchanged();
+        solver.solve(&two_row_problem(&a), &mut x);
     }
 
     #[test]
