@@ -24,7 +24,7 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// Configuration quality measures of thesis chapter 3 for one or more layouts.
     Analyze(analyze::AnalyzeArgs),
-    /// Build an FMI 2.0 co-simulation FMU for a layout.
+    /// Build an FMI 2.0 (default) or FMI 3.0 co-simulation FMU for a layout.
     Fmu(fmu::FmuArgs),
 }
 
