@@ -90,11 +90,35 @@ pub fn has_form_closure(b: &DMatrix<f64>, backend: LpBackend) -> bool {
         && matches!(lp::form_closure_index(b, backend), LpResult::Value(d) if d > CLOSURE_TOLERANCE)
 }
 
-/// I_r of section 3.3.5; `None` when the intact layout has no form-closure. `on_level` is told
-/// the number of combinations of each failure count before it is checked (for progress).
+/// Most failure combinations [`redundancy`] checks for one failure count (one LP each, all held
+/// in memory): ref24 needs 10,626 (4 failures), cube24 42,504; a layout of 72 thrusters would
+/// need 1.5e13 at 12 failures.
+pub const REDUNDANCY_COMBINATION_LIMIT: usize = 1_000_000;
+
+/// I_r of section 3.3.5; `None` when the intact layout has no form-closure, or when a failure
+/// count it has to check has more than [`REDUNDANCY_COMBINATION_LIMIT`] combinations (the
+/// enumeration would take unbounded time and memory). `on_level` is told the number of
+/// combinations of each failure count before it is checked (for progress).
 pub fn redundancy(
     b: &DMatrix<f64>,
     backend: LpBackend,
+    on_level: &(dyn Fn(usize) + Sync),
+    on_combination: &(dyn Fn() + Sync),
+) -> Option<Redundancy> {
+    redundancy_within(
+        b,
+        backend,
+        REDUNDANCY_COMBINATION_LIMIT,
+        on_level,
+        on_combination,
+    )
+}
+
+/// [`redundancy`] with the combination limit `limit` per failure count.
+fn redundancy_within(
+    b: &DMatrix<f64>,
+    backend: LpBackend,
+    limit: usize,
     on_level: &(dyn Fn(usize) + Sync),
     on_combination: &(dyn Fn() + Sync),
 ) -> Option<Redundancy> {
@@ -103,6 +127,9 @@ pub fn redundancy(
         return None;
     }
     for failures in 1..=n {
+        if combination_count_exceeds(n, failures, limit) {
+            return None;
+        }
         let combinations = combinations_of(n, failures);
         on_level(combinations.len());
         let failing = combinations
@@ -123,6 +150,24 @@ pub fn redundancy(
         }
     }
     unreachable!("removing all n thrusters always loses form-closure")
+}
+
+/// True when there are more than `limit` k-subsets of n elements. Computes `C(n, j)` for
+/// growing `j <= min(k, n - k)` (increasing in `j`) and stops as soon as one exceeds `limit`, so
+/// nothing overflows for any n and k.
+fn combination_count_exceeds(n: usize, k: usize, limit: usize) -> bool {
+    if k > n {
+        return false;
+    }
+    let limit = limit as u128;
+    let mut count: u128 = 1;
+    for j in 0..k.min(n - k) {
+        count = count * (n - j) as u128 / (j + 1) as u128;
+        if count > limit {
+            return true;
+        }
+    }
+    false
 }
 
 /// All k-subsets of 0..n in lexicographic order.
@@ -201,6 +246,26 @@ mod tests {
             );
             assert!((r2.level - 1.57).abs() < 0.005);
         }
+    }
+
+    #[test]
+    fn redundancy_gives_up_beyond_the_combination_limit() {
+        // B_2 tolerates one failure; I_r needs the 28 double failures. With a limit of 27
+        // combinations per failure count it is not computed instead of enumerating them.
+        let within = redundancy_within(&b2(), LpBackend::Simplex, 28, &|_| {}, &|| {}).unwrap();
+        assert_eq!((within.tolerated_failures, within.combinations), (1, 28));
+        assert!(redundancy_within(&b2(), LpBackend::Simplex, 27, &|_| {}, &|| {}).is_none());
+        // The count test stays exact and never overflows, whatever the layout size.
+        assert!(!combination_count_exceeds(24, 4, 10_626));
+        assert!(combination_count_exceeds(24, 4, 10_625));
+        assert!(combination_count_exceeds(
+            72,
+            12,
+            REDUNDANCY_COMBINATION_LIMIT
+        ));
+        assert!(combination_count_exceeds(10_000, 5_000, usize::MAX));
+        assert!(!combination_count_exceeds(10_000, 10_000, 1));
+        assert!(!combination_count_exceeds(3, 4, 0));
     }
 
     #[test]

@@ -28,7 +28,7 @@ pub mod thesis;
 mod zonotope;
 
 pub use capability::{unit_ball_volume, Capability, WrenchBounds};
-pub use closure::{Closure, Redundancy, CLOSURE_TOLERANCE};
+pub use closure::{Closure, Redundancy, CLOSURE_TOLERANCE, REDUNDANCY_COMBINATION_LIMIT};
 pub use fuel::{FuelIndex, FuelSurface};
 pub use lp::LpBackend;
 pub use manipulability::Manipulability;
@@ -176,7 +176,9 @@ pub struct LayoutReport {
     pub fuel_sphere: Option<FuelIndex>,
     pub fuel_forces: Option<FuelIndex>,
     pub fuel_torques: Option<FuelIndex>,
-    /// None when the intact layout has no form-closure or redundancy was not requested.
+    /// None when the intact layout has no form-closure, when a failure count has more than
+    /// [`REDUNDANCY_COMBINATION_LIMIT`] combinations, or when redundancy was not
+    /// requested.
     pub redundancy: Option<Redundancy>,
     /// Exact envelope references in the weighted norm (empty when not requested).
     pub exact: ExactEnvelope,
