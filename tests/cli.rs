@@ -112,6 +112,39 @@ fn csv_problems_name_the_file_and_the_line() {
 }
 
 #[test]
+fn blank_leading_lines_bare_cr_line_ends_and_invisible_bytes_are_named() {
+    let out = scratch("out_blank.csv");
+    // Blank lines before the header are skipped like blank data lines (was: "line 1: empty
+    // file" for a file that is not empty).
+    let leading = write(
+        "leading.csv",
+        b"\n\r\nFx,Fy,Fz,Tx,Ty,Tz\n6,-5,4,-2,1.5,-1\n",
+    );
+    let output = allocate(&leading, &out, &[]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(read_rows(&out).len(), 1);
+    let leading_bad = write("leading_bad.csv", b"\n\nFx,Fy,Fz,Tx,Ty\n");
+    assert_error(
+        &allocate(&leading_bad, &out, &[]),
+        &["leading_bad.csv", "line 3", "missing Tz"],
+    );
+    let blank = write("blank.csv", b"\n \r\n\n");
+    assert_error(&allocate(&blank, &out, &[]), &["blank.csv", "empty file"]);
+    // Classic Mac OS line ends (was: "column '0' appears twice in the header").
+    let bare_cr = write(
+        "bare_cr.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\r1,0,0,0,0,0\r2,0,0,0,0,0\r",
+    );
+    assert_error(
+        &allocate(&bare_cr, &out, &[]),
+        &["bare_cr.csv", "line 1", "carriage return", "LF or CRLF"],
+    );
+    // A NUL byte after a number is shown, not printed invisibly as '0'.
+    let nul = write("nul.csv", b"Fx,Fy,Fz,Tx,Ty,Tz\n1,0,0,0,0,0\x00\n");
+    assert_error(&allocate(&nul, &out, &[]), &["line 2", "Tz = '0\\0'"]);
+}
+
+#[test]
 fn a_byte_order_mark_and_crlf_line_ends_are_accepted() {
     let plain = write("plain.csv", b"Fx,Fy,Fz,Tx,Ty,Tz\n6,-5,4,-2,1.5,-1\n");
     let bom = write(

@@ -5,7 +5,8 @@
 //! `Fx,Fy,Fz,Tx,Ty,Tz` (body frame, N and N m, any order, other columns ignored) and optionally
 //! `com_x,com_y,com_z`: the centre of mass (body frame, m) that row's torques are about, from
 //! that row on (default: the layout's `center_of_mass`). A UTF-8 byte-order mark before the
-//! header is accepted; every error names the file and the line.
+//! header, blank lines (also before the header) and CRLF line ends are accepted; every error
+//! names the file and the line, and shows a bad field with its control characters escaped.
 //!
 //! The output has one row per wrench: `status`, `u1..un` (assignment after dead-zone handling),
 //! `ubar1..ubarn` (mean thrust delivered over the interval after modulation, eq. 2.46), `fuel`
@@ -66,15 +67,29 @@ pub fn read_wrenches(path: &Path) -> Result<Vec<WrenchRow>, String> {
                 )
             })
     });
-    let (_, header) = lines
-        .next()
-        .transpose()?
-        .filter(|(_, h)| !h.trim().is_empty())
-        .ok_or_else(|| {
-            format!("{shown}: line 1: empty file, expected the header Fx,Fy,Fz,Tx,Ty,Tz")
-        })?;
-    let columns = Columns::parse(header.strip_prefix('\u{feff}').unwrap_or(header))
-        .map_err(|e| format!("{shown}: line 1: {e}"))?;
+    // The header is the first line that is not blank (blank lines are skipped everywhere).
+    let (header_line, header) = loop {
+        match lines.next().transpose()? {
+            None => {
+                return Err(format!(
+                    "{shown}: empty file (no header), expected the header Fx,Fy,Fz,Tx,Ty,Tz"
+                ))
+            }
+            Some((number, text)) => {
+                let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+                if !text.trim().is_empty() {
+                    break (number, text);
+                }
+            }
+        }
+    };
+    if header.contains('\r') {
+        return Err(format!(
+            "{shown}: line {header_line}: the lines end with a bare carriage return (CR, classic Mac OS); save the file with LF or CRLF line ends"
+        ));
+    }
+    let columns =
+        Columns::parse(header).map_err(|e| format!("{shown}: line {header_line}: {e}"))?;
     let mut rows = Vec::new();
     for line in lines {
         let (number, text) = line?;
@@ -143,7 +158,7 @@ impl Columns {
                 .get(column)
                 .ok_or_else(|| format!("missing column {name}"))?;
             text.parse::<f64>()
-                .map_err(|e| format!("{name} = '{text}': {e}"))
+                .map_err(|e| format!("{name} = '{}': {e}", text.escape_debug()))
         };
         let mut wrench = Wrench::zeros();
         for (axis, (&column, name)) in self.wrench.iter().zip(WRENCH_AXES).enumerate() {
