@@ -20,6 +20,12 @@ pub const WRENCH_AXES: [&str; 6] = ["Fx", "Fy", "Fz", "Tx", "Ty", "Tz"];
 /// Tolerance on the norm of a direction vector and on the orthonormality of a rotation.
 const UNIT_TOLERANCE: f64 = 1e-6;
 
+/// Largest magnitude of a coordinate of a thruster position, the body origin and the centre of
+/// mass \[m\] (the same bound as the run-time centre of mass of the CLI and the FMU). Beyond it,
+/// torque arms dwarf the unit forces and the rank test of the allocation matrix fails with a
+/// misleading message, or the adjoint overflows.
+pub const MAX_LENGTH: f64 = 1e6;
+
 /// Errors found while reading or validating a layout. Each names the thruster and the field.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ConfigError {
@@ -46,6 +52,12 @@ pub enum ConfigError {
     NotFinite {
         thruster: String,
         field: &'static str,
+    },
+    #[error("thruster '{thruster}': {field} = {value:e} m is out of range: positions must be within {max:e} m of the geometry origin per coordinate", max = MAX_LENGTH)]
+    PositionOutOfRange {
+        thruster: String,
+        field: &'static str,
+        value: f64,
     },
     #[error("thruster '{thruster}': direction has norm {norm}, it must be a unit vector")]
     NonUnitDirection { thruster: String, norm: f64 },
@@ -241,19 +253,9 @@ impl Layout {
     pub fn frame_or_default(&self) -> Result<FrameSpec, ConfigError> {
         let frame = self.frame.clone().unwrap_or_default();
         validate_rotation(&frame.rotation)?;
-        if frame.body_origin.iter().any(|v| !v.is_finite()) {
-            return Err(ConfigError::BadFrame {
-                field: "body_origin",
-                message: "is not finite".into(),
-            });
-        }
+        check_length("body_origin", &frame.body_origin)?;
         if let Some(com) = self.center_of_mass {
-            if com.iter().any(|v| !v.is_finite()) {
-                return Err(ConfigError::BadFrame {
-                    field: "center_of_mass",
-                    message: "is not finite".into(),
-                });
-            }
+            check_length("center_of_mass", &com)?;
         }
         Ok(frame)
     }
@@ -310,6 +312,13 @@ impl ThrusterSpec {
             hint: "give position with direction or azimuth_deg/elevation_deg, or a raw column",
         })?;
         check_finite(&position, &self.name, "position")?;
+        if let Some(&value) = position.iter().find(|v| v.abs() > MAX_LENGTH) {
+            return Err(ConfigError::PositionOutOfRange {
+                thruster: name(),
+                field: "position",
+                value,
+            });
+        }
         let direction = match (self.direction, has_angles) {
             (Some(_), true) => {
                 return Err(ConfigError::ConflictingFields {
@@ -401,6 +410,26 @@ fn check_text(what: &'static str, text: &str, free_text: bool) -> Result<(), Con
             reason: format!("contains the control character U+{:04X}", u32::from(c)),
         }),
     }
+}
+
+/// A point of the frame or the centre of mass: finite and within [`MAX_LENGTH`] per coordinate
+/// (`frame.` is added to the message by [`ConfigError::BadFrame`]).
+fn check_length(field: &'static str, point: &[f64; 3]) -> Result<(), ConfigError> {
+    if point.iter().any(|v| !v.is_finite()) {
+        return Err(ConfigError::BadFrame {
+            field,
+            message: "is not finite".into(),
+        });
+    }
+    if let Some(value) = point.iter().find(|v| v.abs() > MAX_LENGTH) {
+        return Err(ConfigError::BadFrame {
+            field,
+            message: format!(
+                "coordinate {value:e} m is out of range: it must be within {MAX_LENGTH:e} m of the origin"
+            ),
+        });
+    }
+    Ok(())
 }
 
 fn check_finite(values: &[f64], thruster: &str, field: &'static str) -> Result<(), ConfigError> {
@@ -568,6 +597,42 @@ mod tests {
                 ..
             })
         ));
+    }
+
+    #[test]
+    fn far_positions_origins_and_centres_of_mass_are_refused_by_field() {
+        // Found by an outside audit: these used to pass validation and fail later as a
+        // "rank 4, cannot produce every wrench" layout, naming no field.
+        let mut far_com = Layout::builtin("ref24").unwrap();
+        far_com.center_of_mass = Some([0.0, -2e6, 0.0]);
+        let e = far_com.frame_or_default().unwrap_err().to_string();
+        assert!(
+            e.contains("center_of_mass") && e.contains("-2e6") && e.contains("1e6"),
+            "{e}"
+        );
+        let mut far_origin = Layout::builtin("ref24").unwrap();
+        far_origin.frame = Some(FrameSpec {
+            body_origin: [1e150, 0.0, 0.0],
+            ..FrameSpec::default()
+        });
+        let e = far_origin.frame_or_default().unwrap_err().to_string();
+        assert!(
+            e.contains("frame.body_origin") && e.contains("1e150"),
+            "{e}"
+        );
+        let far_thruster = thruster(r#"{"name":"T3","position":[0,0,1.5e6],"direction":[1,0,0]}"#);
+        let e = far_thruster.column().unwrap_err().to_string();
+        assert!(
+            e.contains("'T3'") && e.contains("position") && e.contains("1.5e6"),
+            "{e}"
+        );
+        // The bound itself is fine.
+        let mut at_bound = Layout::builtin("ref24").unwrap();
+        at_bound.center_of_mass = Some([1e6, -1e6, 0.0]);
+        at_bound.frame_or_default().unwrap();
+        thruster(r#"{"name":"T3","position":[1e6,-1e6,0],"direction":[1,0,0]}"#)
+            .column()
+            .unwrap();
     }
 
     #[test]

@@ -78,7 +78,7 @@ pub fn time_rounding(scale: f64) -> f64 {
 const MAX_SLOTS: f64 = 4_503_599_627_370_496.0;
 
 /// Largest distance of the centre of mass from the body origin per component \[m\].
-pub const MAX_CENTER_OF_MASS: f64 = 1e6;
+pub const MAX_CENTER_OF_MASS: f64 = crate::config::MAX_LENGTH;
 
 /// Names of the centre-of-mass components (the FMU's input names).
 pub const CENTER_OF_MASS_NAMES: [&str; 3] = ["com_x", "com_y", "com_z"];
