@@ -30,7 +30,7 @@
 
 use super::ideal::thrust_fraction;
 use super::{Modulator, ModulatorKind, SlotPlan};
-use crate::settings::{SettingsError, TmfSettings};
+use crate::settings::{SettingsError, Shown, TmfSettings};
 
 /// Pre-filter gain `K_m` (our choice, see module doc).
 pub const FILTER_GAIN: f64 = 1.0;
@@ -77,13 +77,27 @@ impl Pwpf {
         let tau_m = Self::time_constant(settings.t_mib, hysteresis);
         let t_act = 1.0 / settings.f_pwm;
         let c = 2.0 * tau_m / t_act;
-        if !(c.is_finite() && c >= 1.0) {
+        if !c.is_finite() {
             return Err(SettingsError::Invalid {
                 name: "r_min",
                 value: r_min,
                 reason: format!(
-                    "gives tau_m = {tau_m} s (eq. 2.62), below half the slot period 1/f_pwm = {t_act} s: \
-                     lower r_min or raise f_pwm"
+                    "gives tau_m = {} s (eq. 2.62), too long to discretise at the slot period \
+                     1/f_pwm = {} s: raise r_min",
+                    Shown(tau_m),
+                    Shown(t_act)
+                ),
+            });
+        }
+        if c < 1.0 {
+            return Err(SettingsError::Invalid {
+                name: "r_min",
+                value: r_min,
+                reason: format!(
+                    "gives tau_m = {} s (eq. 2.62), below half the slot period 1/f_pwm = {} s: \
+                     lower r_min or raise f_pwm",
+                    Shown(tau_m),
+                    Shown(t_act)
                 ),
             });
         }
@@ -99,9 +113,19 @@ impl Pwpf {
         })
     }
 
-    /// `tau_m = -t_mib / ln(1 - h / (K_m U_m))` (eq. 2.62).
+    /// `tau_m = -t_mib / ln(1 - h / (K_m U_m))` (eq. 2.62). Below `x = h / (K_m U_m) = 1e-3`,
+    /// `ln(1 - x)` is taken as `ln_1p(-x)`: `1 - x` rounds to 1 for tiny `x`, which gave
+    /// `ln = 0` and `tau_m = -inf` at `r_min = 1e-300` (and a relative error of 1e-4 at
+    /// `r_min = 1e-12`); above, the plain formula is accurate to 2e-13 and keeps the results of
+    /// ordinary settings bit for bit.
     pub fn time_constant(t_mib: f64, hysteresis: f64) -> f64 {
-        -t_mib / (1.0 - hysteresis / (FILTER_GAIN * OUTPUT_ON)).ln()
+        let x = hysteresis / (FILTER_GAIN * OUTPUT_ON);
+        let ln_one_minus_x = if x < 1e-3 {
+            (-x).ln_1p()
+        } else {
+            (1.0 - x).ln()
+        };
+        -t_mib / ln_one_minus_x
     }
 }
 
@@ -194,5 +218,65 @@ impl Modulator for Pwpf {
             }
             None => false,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn settings(r_min: f64, t_mib: f64, f_pwm: f64) -> TmfSettings {
+        let mut s = TmfSettings {
+            t_mib,
+            f_pwm,
+            modulator: ModulatorKind::Pwpf,
+            ..TmfSettings::default()
+        };
+        s.modulation.r_min = r_min;
+        s
+    }
+
+    #[test]
+    fn the_time_constant_is_accurate_for_tiny_r_min() {
+        // -ln(1 - h) = h + h^2/2 + h^3/3 + ..., so tau_m = t_mib / (h (1 + h/2 + ...)).
+        for h in [1e-300, 1e-100, 1e-12, 1e-8] {
+            let series = 0.015 / (h * (1.0 + h / 2.0 + h * h / 3.0));
+            let tau = Pwpf::time_constant(0.015, h);
+            assert!(
+                ((tau - series) / series).abs() < 1e-12,
+                "h = {h}: {tau} vs {series}"
+            );
+        }
+        // and the plain formula where it is exact enough
+        for h in [1e-3_f64, 0.1, 0.5] {
+            let exact = -0.015 / (-h).ln_1p();
+            let tau = Pwpf::time_constant(0.015, h);
+            assert!(
+                ((tau - exact) / exact).abs() < 1e-12,
+                "h = {h}: {tau} vs {exact}"
+            );
+        }
+    }
+
+    #[test]
+    fn tiny_r_min_is_accepted_or_refused_with_the_right_advice() {
+        // r_min = 1e-300 used to be refused with "tau_m = -inf s ... lower r_min".
+        let mut pwpf = Pwpf::new(&settings(1e-300, 0.015, 1000.0), 1).unwrap();
+        let mut plan = SlotPlan::new(1, 1);
+        for _ in 0..10 {
+            pwpf.plan(&[5.0], &mut plan);
+            assert!(plan.slot(0).iter().all(|v| v.is_finite()));
+        }
+        // A time constant beyond the doubles: refused, naming r_min, advising to raise it.
+        let e = Pwpf::new(&settings(1e-320, 1e6, 1e12), 1)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("r_min") && e.contains("raise r_min"), "{e}");
+        assert!(!e.contains("lower r_min"), "{e}");
+        // A time constant below half a slot: refused, advising to lower r_min.
+        let e = Pwpf::new(&settings(0.9999, 0.015, 100.0), 1)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("lower r_min or raise f_pwm"), "{e}");
     }
 }
