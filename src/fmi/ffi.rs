@@ -1,7 +1,10 @@
 //! What the two C ABIs ([`super::fmi2`], [`super::fmi3`]) share: the instance behind a C
 //! handle, the panic barrier, and checked conversions of C pointers and arrays into slices and
 //! strings. Every entry point of both ABIs
-//! - rejects a null or foreign instance handle (the instance carries a magic number),
+//! - rejects a null, foreign, freed or garbage instance handle: handles are looked up in the
+//!   process-wide set of live instances before anything is dereferenced (a double
+//!   FreeInstance, or a call after it, is an Error without touching freed memory), and the
+//!   instance also carries a magic number,
 //! - checks every pointer and array length before building a slice from it,
 //! - runs its body inside `catch_unwind`, so no panic crosses the ABI: a panic becomes an Error
 //!   status with a logged message and the instance goes to the Error phase.
@@ -19,8 +22,23 @@
 use super::instance::{Instance, Model, Phase, Status};
 use super::model::TmfModel;
 use super::variables::Access;
+use std::collections::BTreeSet;
 use std::ffi::{c_char, c_int, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::{Mutex, MutexGuard};
+
+/// Addresses of the instances handed out by Instantiate and not freed yet (both versions).
+/// Looking a handle up here before dereferencing it makes a stale or garbage handle an Error
+/// instead of a read of freed or unmapped memory. A lookup allocates nothing.
+static LIVE_INSTANCES: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
+
+/// The live-instance set; a panic while it was held cannot leave it inconsistent (every
+/// operation is one insert, remove or lookup), so a poisoned lock is used as it is.
+fn live_instances() -> MutexGuard<'static, BTreeSet<usize>> {
+    LIVE_INSTANCES
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
 
 /// The instance type behind both ABIs.
 pub type TmfInstance = Instance<TmfModel>;
@@ -45,30 +63,35 @@ pub fn with_instance(
     }
 }
 
-/// The live instance behind `handle`, or `None` for a null or foreign pointer.
+/// The live instance behind `handle`, or `None` for a null, foreign, freed or garbage pointer.
 pub fn instance_ref<'a>(handle: *mut c_void) -> Option<&'a mut TmfInstance> {
-    if handle.is_null() {
+    if handle.is_null() || !live_instances().contains(&(handle as usize)) {
         return None;
     }
-    // SAFETY: a non-null instance handle is, by the FMI calling rules, a pointer returned by
-    // fmi2Instantiate / fmi3InstantiateCoSimulation (a leaked `Box<TmfInstance>`) that has not
-    // been passed to FreeInstance; the importer never calls into one instance from two threads
-    // at once, so this exclusive borrow is the only one. The magic number catches stale
-    // pointers.
+    // SAFETY: `handle` is in LIVE_INSTANCES, so it is a pointer returned by fmi2Instantiate /
+    // fmi3InstantiateCoSimulation (a leaked `Box<TmfInstance>`) that has not been passed to
+    // FreeInstance; the importer never calls into one instance from two threads at once, so
+    // this exclusive borrow is the only one.
     let instance = unsafe { &mut *(handle as *mut TmfInstance) };
     instance.is_valid().then_some(instance)
 }
 
-/// A new instance as the handle the importer holds.
+/// A new instance as the handle the importer holds (registered as live).
 pub fn into_handle(instance: Box<TmfInstance>) -> *mut c_void {
-    Box::into_raw(instance) as *mut c_void
+    let handle = Box::into_raw(instance) as *mut c_void;
+    live_instances().insert(handle as usize);
+    handle
 }
 
-/// FreeInstance: drops the instance behind `handle` (with every FMU state it still holds).
+/// FreeInstance: drops the instance behind `handle` (with every FMU state it still holds); a
+/// handle that is not live (null, already freed, foreign) is left alone.
 pub fn free_instance(handle: *mut c_void) {
     let Some(instance) = instance_ref(handle) else {
         return;
     };
+    if !live_instances().remove(&(handle as usize)) {
+        return;
+    }
     instance.invalidate();
     let _ = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: `handle` is the live `Box<TmfInstance>` leaked by Instantiate (checked by

@@ -668,6 +668,29 @@ mod tests {
     }
 
     #[test]
+    fn freed_and_garbage_components_are_errors_without_touching_memory() {
+        // Found by an outside audit: a handle that is not a live instance was dereferenced to
+        // read its magic number; an unmapped address (here 0x10) crashed the host.
+        let garbage = 0x10 as fmi2Component;
+        assert_eq!(fmi2DoStep(garbage, 0.0, 1.0, 1), FMI2_ERROR);
+        assert_eq!(fmi2Terminate(garbage), FMI2_ERROR);
+        fmi2FreeInstance(garbage);
+        // A freed instance: every later call, and a second free, leave its memory alone.
+        let c = leaked_instance();
+        assert_eq!(fmi2EnterInitializationMode(c), 0);
+        fmi2FreeInstance(c);
+        assert!(instance_ref(c).is_none());
+        assert_eq!(fmi2ExitInitializationMode(c), FMI2_ERROR);
+        assert_eq!(fmi2Reset(c), FMI2_ERROR);
+        fmi2FreeInstance(c);
+        // Other instances are unaffected.
+        let d = leaked_instance();
+        assert_eq!(fmi2EnterInitializationMode(d), 0);
+        assert_eq!(fmi2ExitInitializationMode(d), 0);
+        fmi2FreeInstance(d);
+    }
+
+    #[test]
     fn null_components_and_arrays_are_rejected() {
         assert_eq!(fmi2DoStep(null_mut(), 0.0, 1.0, 1), FMI2_ERROR);
         assert_eq!(
