@@ -247,6 +247,32 @@ fn extreme_settings_are_refused_by_name_without_a_panic() {
 }
 
 #[test]
+fn sweep_takes_a_long_t_mib_with_the_grid_scaled_to_it() {
+    // Found by an outside audit: the base settings were checked at f_ctrl = 10/3 Hz, so every
+    // t_mib above 0.3 s was refused ("f_ctrl = 3.33 Hz exceeds 1/t_mib") although the default
+    // grid (1/(60 t_mib) ... 1/(5 t_mib), 5/t_mib and 500/t_mib) and the given one are valid.
+    let base = [
+        "sweep",
+        "--samples",
+        "2",
+        "--methods",
+        "LP1",
+        "--t-mib",
+        "1",
+    ];
+    let output = tmf(&base);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let mut given = base.to_vec();
+    given.extend(["--f-ctrl", "0.5", "--f-pwm", "50"]);
+    let output = tmf(&given);
+    assert!(output.status.success(), "{}", stderr(&output));
+    // A grid cell that breaks eq. 2.48 is still refused, naming the frequency given.
+    let mut too_fast = base.to_vec();
+    too_fast.extend(["--f-ctrl", "0.5", "2", "--f-pwm", "50"]);
+    assert_error(&tmf(&too_fast), &["f_ctrl = 2 Hz", "1/t_mib = 1 Hz"]);
+}
+
+#[test]
 fn sweep_and_analyze_check_arguments_and_output_paths_first() {
     let output = tmf(&["sweep", "--samples", "0"]);
     assert_error(&output, &["--samples", "0"]);

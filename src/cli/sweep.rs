@@ -55,9 +55,25 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
         check_output_path(path)?;
     }
     let geometry = args.layout.geometry()?;
-    let base = args
-        .physical
-        .to_settings(Method::Lp, 10.0 / 3.0, 1000.0 / 3.0)?;
+    let t_mib = args.physical.t_mib;
+    let f_ctrl = if args.f_ctrl.is_empty() {
+        sweep::thesis_control_frequencies(t_mib)
+    } else {
+        args.f_ctrl.clone()
+    };
+    let f_pwm = if args.f_pwm.is_empty() {
+        sweep::thesis_pwm_frequencies(t_mib)
+    } else {
+        args.f_pwm.clone()
+    };
+    // The base settings are checked at the first cell of the grid (sweep::run checks every
+    // cell): at the FMU's default 10/3 Hz, any t_mib above 0.3 s was refused for a frequency
+    // the user never chose.
+    let base = args.physical.to_settings(
+        Method::Lp,
+        f_ctrl.first().copied().unwrap_or(10.0 / 3.0),
+        f_pwm.first().copied().unwrap_or(1000.0 / 3.0),
+    )?;
     let variants = if args.methods.is_empty() {
         sweep::thesis_variants()
     } else {
@@ -65,16 +81,6 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
             .iter()
             .map(|m| Variant::parse(m))
             .collect::<Result<_, _>>()?
-    };
-    let f_ctrl = if args.f_ctrl.is_empty() {
-        sweep::thesis_control_frequencies(base.t_mib)
-    } else {
-        args.f_ctrl.clone()
-    };
-    let f_pwm = if args.f_pwm.is_empty() {
-        sweep::thesis_pwm_frequencies(base.t_mib)
-    } else {
-        args.f_pwm.clone()
     };
     let config = SweepConfig {
         scenario: Scenario::from_number(args.scenario).expect("clap restricts the range"),
