@@ -87,6 +87,8 @@ pub enum ConfigError {
     },
     #[error("axes: unknown or repeated wrench axis '{0}' (use Fx, Fy, Fz, Tx, Ty, Tz)")]
     BadAxis(String),
+    #[error("axes is an empty list: give at least one of Fx, Fy, Fz, Tx, Ty, Tz, or leave 'axes' out to control all six")]
+    NoAxes,
     #[error("B matrix has rank {rank} over the controlled axes {axes:?}, it needs rank {needed}; the layout cannot produce every wrench")]
     RankDeficient {
         rank: usize,
@@ -243,7 +245,7 @@ impl Layout {
             axes.push(index);
         }
         if axes.is_empty() {
-            return Err(ConfigError::BadAxis(String::new()));
+            return Err(ConfigError::NoAxes);
         }
         axes.sort_unstable();
         Ok(axes)
@@ -359,7 +361,8 @@ impl ThrusterSpec {
         ])
     }
 
-    /// Eq. 2.1: force direction from azimuth chi in ]-180, 180] and elevation gamma in [-90, 90].
+    /// Eq. 2.1: force direction from azimuth chi in [-360, 360] (the thesis' ]-180, 180] and its
+    /// turns) and elevation gamma in [-90, 90].
     fn direction_from_angles(&self) -> Result<[f64; 3], ConfigError> {
         let missing = |field| ConfigError::MissingField {
             thruster: self.name.clone(),
@@ -633,6 +636,21 @@ mod tests {
         thruster(r#"{"name":"T3","position":[1e6,-1e6,0],"direction":[1,0,0]}"#)
             .column()
             .unwrap();
+    }
+
+    #[test]
+    fn an_empty_axes_list_is_named_as_such() {
+        // was "unknown or repeated wrench axis ''"
+        let mut layout = Layout::builtin("ref24").unwrap();
+        layout.axes = Some(Vec::new());
+        let e = layout.controlled_axes().unwrap_err();
+        assert_eq!(e, ConfigError::NoAxes);
+        assert!(e.to_string().contains("empty list"), "{e}");
+        layout.axes = Some(vec!["Fx".into(), "Qz".into()]);
+        assert_eq!(
+            layout.controlled_axes().unwrap_err(),
+            ConfigError::BadAxis("Qz".into())
+        );
     }
 
     #[test]
