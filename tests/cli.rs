@@ -112,6 +112,39 @@ fn csv_problems_name_the_file_and_the_line() {
 }
 
 #[test]
+fn blank_leading_lines_bare_cr_line_ends_and_invisible_bytes_are_named() {
+    let out = scratch("out_blank.csv");
+    // Blank lines before the header are skipped like blank data lines (was: "line 1: empty
+    // file" for a file that is not empty).
+    let leading = write(
+        "leading.csv",
+        b"\n\r\nFx,Fy,Fz,Tx,Ty,Tz\n6,-5,4,-2,1.5,-1\n",
+    );
+    let output = allocate(&leading, &out, &[]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(read_rows(&out).len(), 1);
+    let leading_bad = write("leading_bad.csv", b"\n\nFx,Fy,Fz,Tx,Ty\n");
+    assert_error(
+        &allocate(&leading_bad, &out, &[]),
+        &["leading_bad.csv", "line 3", "missing Tz"],
+    );
+    let blank = write("blank.csv", b"\n \r\n\n");
+    assert_error(&allocate(&blank, &out, &[]), &["blank.csv", "empty file"]);
+    // Classic Mac OS line ends (was: "column '0' appears twice in the header").
+    let bare_cr = write(
+        "bare_cr.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\r1,0,0,0,0,0\r2,0,0,0,0,0\r",
+    );
+    assert_error(
+        &allocate(&bare_cr, &out, &[]),
+        &["bare_cr.csv", "line 1", "carriage return", "LF or CRLF"],
+    );
+    // A NUL byte after a number is shown, not printed invisibly as '0'.
+    let nul = write("nul.csv", b"Fx,Fy,Fz,Tx,Ty,Tz\n1,0,0,0,0,0\x00\n");
+    assert_error(&allocate(&nul, &out, &[]), &["line 2", "Tz = '0\\0'"]);
+}
+
+#[test]
 fn a_byte_order_mark_and_crlf_line_ends_are_accepted() {
     let plain = write("plain.csv", b"Fx,Fy,Fz,Tx,Ty,Tz\n6,-5,4,-2,1.5,-1\n");
     let bom = write(
@@ -211,6 +244,32 @@ fn extreme_settings_are_refused_by_name_without_a_panic() {
     assert_error(&output, &["f_pwm", "f_ctrl", "4194304"]);
     let output = tmf(&["sweep", "--f-ctrl", "1", "--f-pwm", "1e9", "--samples", "3"]);
     assert_error(&output, &["f_pwm", "f_ctrl"]);
+}
+
+#[test]
+fn sweep_takes_a_long_t_mib_with_the_grid_scaled_to_it() {
+    // Found by an outside audit: the base settings were checked at f_ctrl = 10/3 Hz, so every
+    // t_mib above 0.3 s was refused ("f_ctrl = 3.33 Hz exceeds 1/t_mib") although the default
+    // grid (1/(60 t_mib) ... 1/(5 t_mib), 5/t_mib and 500/t_mib) and the given one are valid.
+    let base = [
+        "sweep",
+        "--samples",
+        "2",
+        "--methods",
+        "LP1",
+        "--t-mib",
+        "1",
+    ];
+    let output = tmf(&base);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let mut given = base.to_vec();
+    given.extend(["--f-ctrl", "0.5", "--f-pwm", "50"]);
+    let output = tmf(&given);
+    assert!(output.status.success(), "{}", stderr(&output));
+    // A grid cell that breaks eq. 2.48 is still refused, naming the frequency given.
+    let mut too_fast = base.to_vec();
+    too_fast.extend(["--f-ctrl", "0.5", "2", "--f-pwm", "50"]);
+    assert_error(&tmf(&too_fast), &["f_ctrl = 2 Hz", "1/t_mib = 1 Hz"]);
 }
 
 #[test]
