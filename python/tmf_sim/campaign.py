@@ -240,6 +240,35 @@ def package_zip() -> Path:
     return target
 
 
+def probe_scheduler(address: str, timeout: float) -> None:
+    """Opens and closes one Dask connection to ``address`` within ``timeout`` seconds.
+
+    ``distributed.Client`` bounds only the TCP connect by its timeout, not the handshake that
+    follows: a server that accepts connections and never answers (a firewall, a stopped
+    process' port reused by another program) would hang the campaign for ever, and one that
+    answers something else than the Dask protocol fails deep inside ``distributed``. The probe
+    bounds the whole exchange and turns every failure into a :class:`CampaignError`."""
+    import asyncio
+
+    from distributed.comm import connect as dask_connect
+
+    async def handshake():
+        comm = await dask_connect(address, timeout=timeout)
+        await comm.close()
+
+    try:
+        asyncio.run(asyncio.wait_for(handshake(), timeout))
+    except (TimeoutError, asyncio.TimeoutError):
+        raise CampaignError(f"--scheduler: no Dask scheduler answered at '{address}' within "
+                            f"{timeout:g} s (--connect-timeout)") from None
+    except (OSError, ValueError) as error:  # refused, unresolvable, malformed
+        raise CampaignError(f"--scheduler: cannot reach the Dask scheduler at '{address}' "
+                            f"within {timeout:g} s ({type(error).__name__}: {error})") from None
+    except Exception as error:  # noqa: BLE001 - what answered does not speak the Dask protocol
+        raise CampaignError(f"--scheduler: '{address}' answered, but not as a Dask scheduler "
+                            f"({type(error).__name__}: {error})") from None
+
+
 def connect(scheduler: str | None, workers: int, timeout: float):
     """A client of a new ``LocalCluster`` (``scheduler`` None) or of a running scheduler."""
     import logging
@@ -250,9 +279,10 @@ def connect(scheduler: str | None, workers: int, timeout: float):
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                dashboard_address=":0", silence_logs=logging.ERROR)
         return Client(cluster), cluster
+    probe_scheduler(scheduler, timeout)
     try:
         client = Client(scheduler, timeout=f"{timeout}s")
-    except (OSError, TimeoutError, ValueError) as error:
+    except Exception as error:  # noqa: BLE001 - whatever fails here, the address is the cause
         raise CampaignError(f"--scheduler: cannot reach the Dask scheduler at '{scheduler}' "
                             f"within {timeout:g} s ({type(error).__name__}: {error})") from None
     try:
@@ -399,6 +429,9 @@ def _settings(args) -> Settings:
     check_settings(settings)
     if args.workers is not None and args.workers < 1:
         raise CampaignError(f"--workers = {args.workers} must be at least 1")
+    if not (args.connect_timeout > 0.0 and math.isfinite(args.connect_timeout)):
+        raise CampaignError(f"--connect-timeout = {args.connect_timeout} must be a finite "
+                            "number of seconds > 0")
     return settings
 
 

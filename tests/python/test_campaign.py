@@ -12,7 +12,8 @@
   distributions of the table in ``docs/campaign.md`` (means and standard deviations within
   4.5 standard errors on thousands of draws, without the plant), and the valve model keeps
   the impulse of long pulses and delivers ``u T^2 / t_tr`` for short ones;
-- a bad FMU, an unknown or arm-only scenario and an unreachable scheduler fail with a clear
+- a bad FMU, an unknown or arm-only scenario and an unreachable, silent or non-Dask scheduler
+  address fail with a clear
   message (exit status 2) before any work starts.
 """
 
@@ -360,6 +361,64 @@ def test_unreachable_scheduler(ref24_fmu, tmp_path, capsys):  # noqa: F811
     _fails(capsys, ["--fmu", str(ref24_fmu), "--out", str(tmp_path / "o"), "--scheduler",
                     address, "--connect-timeout", "1"], "cannot reach", address)
     assert not (tmp_path / "o" / "runs.parquet").exists()
+
+
+@pytest.fixture
+def fake_server():
+    """A TCP server on 127.0.0.1 that accepts connections and then either never answers
+    (``"silent"``: a firewall, a port reused by a stopped program) or answers HTTP
+    (``"http"``: some other service); yields a function starting one, returns its address."""
+    import threading
+
+    sockets = []
+
+    def start(mode: str) -> str:
+        server = socket.socket()
+        server.bind(("127.0.0.1", 0))
+        server.listen(8)
+        sockets.append(server)
+
+        def serve():
+            while True:
+                try:
+                    conn, _ = server.accept()
+                except OSError:
+                    return
+                sockets.append(conn)
+                if mode == "http":
+                    conn.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n")
+
+        threading.Thread(target=serve, daemon=True).start()
+        return f"tcp://127.0.0.1:{server.getsockname()[1]}"
+
+    yield start
+    for sock in sockets:
+        sock.close()
+
+
+def test_a_silent_scheduler_address_fails_within_the_timeout(ref24_fmu, tmp_path, capsys,  # noqa: F811
+                                                             fake_server):
+    """distributed.Client bounds only the TCP connect, not the handshake: this hung for ever."""
+    address = fake_server("silent")
+    started = time.monotonic()
+    _fails(capsys, ["--fmu", str(ref24_fmu), "--out", str(tmp_path / "o"), "--scheduler",
+                    address, "--connect-timeout", "1"], "no Dask scheduler answered", address)
+    assert time.monotonic() - started < 60.0  # 1 s asked; generous for a loaded machine
+
+
+def test_a_scheduler_address_of_another_service_is_a_clean_error(ref24_fmu, tmp_path,  # noqa: F811
+                                                                  capsys, fake_server):
+    """An HTTP answer used to end in a MemoryError traceback from distributed's reader."""
+    address = fake_server("http")
+    message = _fails(capsys, ["--fmu", str(ref24_fmu), "--out", str(tmp_path / "o"),
+                              "--scheduler", address, "--connect-timeout", "2"], address)
+    assert "Traceback" not in message
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "0", "-1"])
+def test_connect_timeout_must_be_positive_and_finite(ref24_fmu, tmp_path, capsys, value):  # noqa: F811
+    _fails(capsys, ["--fmu", str(ref24_fmu), "--out", str(tmp_path / "o"), "--scheduler",
+                    "tcp://127.0.0.1:1", "--connect-timeout", value], "--connect-timeout")
 
 
 def test_help_lists_the_options(capsys):
