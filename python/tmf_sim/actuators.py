@@ -15,6 +15,7 @@ import atexit
 import re
 import shutil
 import tempfile
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -99,8 +100,22 @@ def _extracted(fmu_path: Path):
     if key not in _EXTRACTED:
         directory = tempfile.mkdtemp(prefix="tmf_sim_")
         atexit.register(shutil.rmtree, directory, True)
-        unzip_dir = extract(str(fmu_path), unzipdir=directory)
-        _EXTRACTED[key] = (unzip_dir, read_model_description(unzip_dir))
+        try:
+            unzip_dir = extract(str(fmu_path), unzipdir=directory)
+        except (zipfile.BadZipFile, OSError) as error:
+            raise FmuError(f"FMU '{fmu_path}' cannot be unpacked (not a zip archive?): "
+                           f"{error}") from None
+        try:
+            model_description = read_model_description(unzip_dir)
+        except Exception as error:  # noqa: BLE001 - fmpy raises plain Exception, lxml its own
+            raise FmuError(f"FMU '{fmu_path}': its modelDescription.xml cannot be read: "
+                           f"{error}") from None
+        if not str(model_description.fmiVersion).startswith("2."):
+            raise FmuError(
+                f"FMU '{fmu_path}' is an FMI {model_description.fmiVersion} FMU; tmf_sim drives "
+                "FMI 2.0 co-simulation FMUs: build one with `tmf fmu --layout NAME --output "
+                "FILE` (without --fmi-version 3)")
+        _EXTRACTED[key] = (unzip_dir, model_description)
     return _EXTRACTED[key]
 
 
@@ -121,6 +136,7 @@ class FmuActuator:
             raise FmuError(f"FMU has {self.n} thrusters, layout '{self.layout.name}' has {self.layout.n}")
         self._resolve_value_references()
         self._fmu = None
+        self._initialized = False  # between exitInitializationMode and terminate
 
     # -- model description ---------------------------------------------------------------------
 
@@ -179,7 +195,9 @@ class FmuActuator:
         if self._fmu is None:
             self._instantiate()
         else:
-            self._fmu.terminate()
+            if self._initialized:
+                self._initialized = False
+                self._fmu.terminate()
             self._fmu.reset()
         self._fmu.setupExperiment(startTime=t_start)
         for name, value in self.config.parameters().items():
@@ -187,6 +205,7 @@ class FmuActuator:
         self._fmu.enterInitializationMode()
         self._fmu.setReal(self._input_refs, [0.0] * 6)
         self._fmu.exitInitializationMode()
+        self._initialized = True
 
     def _set_parameter(self, name: str, value) -> None:
         variable = self._variable(name)
@@ -239,19 +258,27 @@ class FmuActuator:
         from fmpy.fmi2 import FMU2Slave
 
         md = self.model_description
-        self._fmu = FMU2Slave(
-            guid=md.guid,
-            unzipDirectory=self.unzip_dir,
-            modelIdentifier=md.coSimulation.modelIdentifier,
-            instanceName="tmf_sim",
-        )
-        self._fmu.instantiate()
+        if md.coSimulation is None:
+            raise FmuError(f"FMU '{self.fmu_path}' offers no co-simulation interface")
+        try:
+            fmu = FMU2Slave(
+                guid=md.guid,
+                unzipDirectory=self.unzip_dir,
+                modelIdentifier=md.coSimulation.modelIdentifier,
+                instanceName="tmf_sim",
+            )
+        except Exception as error:  # noqa: BLE001 - fmpy raises plain Exception
+            raise FmuError(f"FMU '{self.fmu_path}': its binary cannot be loaded: {error}") from None
+        fmu.instantiate()
+        self._fmu = fmu
 
     def close_instance(self) -> None:
         """Terminates and frees the current instance, if any."""
         if self._fmu is not None:
             try:
-                self._fmu.terminate()
+                if self._initialized:
+                    self._initialized = False
+                    self._fmu.terminate()
             finally:
                 self._fmu.freeInstance()
                 self._fmu = None

@@ -1,0 +1,84 @@
+"""The harness' FMU adapter (:class:`tmf_sim.actuators.FmuActuator`) on FMUs and settings it
+cannot use: the error is an :class:`FmuError` that names the file or the parameter, raised
+before any step, and never hidden behind a follow-up failure of the cleanup.
+
+- a parameter the FMU refuses (an unknown modulator) is reported as such; the cleanup used to
+  call ``fmi2Terminate`` on the instance that never left the instantiated state, and fmpy's
+  "fmi2Terminate failed with status 3" replaced the message;
+- an FMI 3.0 FMU (``tmf fmu --fmi-version 3``) is named as such, with the command that builds
+  the FMI 2.0 one (it was "FMU has no 'thruster[i].<field>' variables");
+- a truncated ``modelDescription.xml``, a missing or corrupt binary and a file that is no zip
+  archive each give an ``FmuError`` naming the FMU (they were lxml, fmpy and zipfile
+  tracebacks).
+"""
+
+from __future__ import annotations
+
+import zipfile
+from pathlib import Path
+
+import pytest
+from closed_loop_fixtures import ref24_fmu  # noqa: F401
+from tmf_sim import build
+from tmf_sim.actuators import FmuActuator, FmuError
+from tmf_sim.scenarios import HoldCase, fmu_factory, run_pose_hold
+
+
+def rewritten(source: Path, target: Path, change) -> Path:
+    """A copy of the FMU ``source`` with ``change(name, data)`` applied to each member
+    (returning None drops the member)."""
+    with zipfile.ZipFile(source) as original, zipfile.ZipFile(target, "w") as copy:
+        for info in original.infolist():
+            data = change(info.filename, original.read(info))
+            if data is not None:
+                copy.writestr(info, data)
+    return target
+
+
+def test_a_refused_parameter_is_reported_not_the_cleanup(ref24_fmu):  # noqa: F811
+    with pytest.raises(FmuError) as error:
+        run_pose_hold(fmu_factory(ref24_fmu), HoldCase(modulator="sine", duration=1.0))
+    assert "modulator" in str(error.value) and "sine" in str(error.value)
+
+
+def test_a_refused_parameter_leaves_the_actuator_reusable(ref24_fmu):  # noqa: F811
+    actuator = FmuActuator(ref24_fmu, HoldCase(modulator="sine").config())
+    with pytest.raises(FmuError):
+        actuator.start()
+    actuator.config = HoldCase().config()
+    actuator.start()  # fmi2Reset of the instance that never initialised
+    out = actuator.step(0.0, 0.003)
+    assert out.fuel == 0.0 and out.status == 0
+    actuator.close()
+
+
+def test_an_fmi3_fmu_is_named_as_such(tmp_path):
+    fmu3 = tmp_path / "tmf3.fmu"
+    build.run_command([str(build.TMF_CLI), "fmu", "--fmi-version", "3", "--layout", "ref24",
+                       "--output", str(fmu3)])
+    with pytest.raises(FmuError) as error:
+        FmuActuator(fmu3, HoldCase().config())
+    assert "FMI 3.0" in str(error.value) and str(fmu3) in str(error.value)
+    assert "--fmi-version 3" in str(error.value)
+
+
+@pytest.mark.parametrize("damage,expected", [
+    (lambda name, data: data[: len(data) // 2] if name == "modelDescription.xml" else data,
+     "modelDescription.xml"),
+    (lambda name, data: None if name.startswith("binaries/") else data, "binary"),
+    (lambda name, data: b"\x7fELF broken" if name.endswith(".so") else data, "binary"),
+], ids=["truncated model description", "no binary", "corrupt binary"])
+def test_a_damaged_fmu_is_an_fmu_error_naming_it(ref24_fmu, tmp_path, damage, expected):  # noqa: F811
+    broken = rewritten(ref24_fmu, tmp_path / "broken.fmu", damage)
+    with pytest.raises(FmuError) as error:
+        actuator = FmuActuator(broken, HoldCase().config())
+        actuator.start()
+    assert str(broken) in str(error.value) and expected in str(error.value)
+
+
+def test_a_file_that_is_no_zip_archive(tmp_path):
+    not_zip = tmp_path / "tmf.fmu"
+    not_zip.write_bytes(b"PK not really")
+    with pytest.raises(FmuError) as error:
+        FmuActuator(not_zip, HoldCase().config())
+    assert str(not_zip) in str(error.value)
