@@ -39,6 +39,8 @@ import zipfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from fmpy.fmi1 import FMICallException
+
 from .actuators import FmuActuator, FmuError, _enumeration_values
 from .layout import LayoutError
 from .scenarios import HoldCase
@@ -146,9 +148,20 @@ def check_fmu(path: str | Path, settings: Settings) -> bytes:
         if actuator.layout_data is None:
             raise CampaignError(f"--fmu: '{path}' ships no layout JSON to perturb")
         _check_layout_perturbable(actuator, settings)
-    except (FmuError, LayoutError, OSError, ValueError, KeyError) as error:
+        _check_instantiation(actuator)
+    except (FmuError, LayoutError, FMICallException, OSError, ValueError, KeyError) as error:
         raise CampaignError(f"--fmu: '{path}' cannot be used: {error}") from None
     return path.read_bytes()
+
+
+def _check_instantiation(actuator) -> None:
+    """Loads the binary, instantiates and initialises the FMU with the campaign's parameters
+    once, so that a missing or broken binary or a refused parameter stops the campaign here
+    instead of failing every sample on the cluster."""
+    try:
+        actuator.start()
+    finally:
+        actuator.close()
 
 
 def _check_layout_perturbable(actuator, settings: Settings) -> None:

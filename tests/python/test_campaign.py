@@ -345,6 +345,31 @@ def test_bad_fmu_path(tmp_path, capsys):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.parametrize("damage,expected", [
+    (lambda name, data: None if name.startswith("binaries/") else data, "binary"),
+    (lambda name, data: b"\x7fELF broken" if name.endswith(".so") else data, "binary"),
+    (lambda name, data: data[: len(data) // 2] if name == "modelDescription.xml" else data,
+     "modelDescription.xml"),
+], ids=["no binary", "corrupt binary", "truncated model description"])
+def test_a_damaged_fmu_stops_the_campaign_before_any_work(ref24_fmu, tmp_path, capsys,  # noqa: F811
+                                                          damage, expected):
+    """A missing or corrupt binary used to pass the checks: the cluster started and every
+    sample failed (exit 1); a broken model description was an lxml traceback."""
+    import zipfile
+
+    broken = tmp_path / "broken.fmu"
+    with zipfile.ZipFile(ref24_fmu) as original, zipfile.ZipFile(broken, "w") as copy:
+        for info in original.infolist():
+            data = damage(info.filename, original.read(info))
+            if data is not None:
+                copy.writestr(info, data)
+    message = _fails(capsys, ["--fmu", str(broken), "--out", str(tmp_path / "o"), "--samples",
+                              "1", "--t-end", "1", "--workers", "1"], "--fmu", str(broken),
+                     expected)
+    assert "Traceback" not in message
+    assert not (tmp_path / "o").exists()
+
+
 def test_unknown_and_arm_only_scenarios(ref24_fmu, tmp_path, capsys):  # noqa: F811
     base = ["--fmu", str(ref24_fmu), "--out", str(tmp_path / "o")]
     _fails(capsys, base + ["--scenarios", "0,42"], "unknown scenario 42")
