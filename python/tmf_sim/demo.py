@@ -21,8 +21,12 @@ import sys
 import time
 from pathlib import Path
 
+from fmpy.fmi1 import FMICallException
+
 from . import figures
-from .build import ensure_fmu
+from .actuators import FmuActuator, FmuError
+from .build import BuildError, ensure_fmu
+from .layout import LayoutError
 from .scenarios import (
     HoldCase,
     fmu_factory,
@@ -34,6 +38,12 @@ from .scenarios import (
 
 ALLOCATORS = ("pinv", "pinv_shift", "pinv_double", "ipi", "lp", "lp_round", "lp_counter",
               "milp", "milp_band", "milp_tol", "qp")
+MODULATORS = ("ideal", "bang_bang", "pwm", "pwpf", "sigma_delta")
+LAYOUT = "ref24"  # the hold's bounds (hold_bounds) are derived for this layout
+
+
+class DemoError(Exception):
+    """A problem with the arguments or the FMU; the message says what to fix."""
 
 
 def _arguments(argv):
@@ -41,7 +51,7 @@ def _arguments(argv):
     parser.add_argument("--fmu", default="out/tmf_ref24.fmu", help="ref24 FMU (built if missing)")
     parser.add_argument("--out", default="out/demo", help="directory for figures and data")
     parser.add_argument("--allocator", default="milp_band", choices=ALLOCATORS)
-    parser.add_argument("--modulator", default="pwm")
+    parser.add_argument("--modulator", default="pwm", choices=MODULATORS)
     parser.add_argument("--duration", type=float, default=40.0, help="simulated time [s]")
     parser.add_argument("--master-step", type=float, default=None,
                         help="communication step [s] (default 1/f_pwm)")
@@ -107,12 +117,47 @@ def table_markdown(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def _check_times(args) -> None:
+    if not (args.duration > 0.0 and math.isfinite(args.duration)):
+        raise DemoError(f"--duration = {args.duration} must be a finite time > 0 s")
+    step = args.master_step
+    if step is not None and not (step > 0.0 and math.isfinite(step)):
+        raise DemoError(f"--master-step = {step} must be a finite time > 0 s")
+
+
+def _prepare(args, case: HoldCase) -> tuple[Path, Path]:
+    """Checks the arguments, builds the FMU if it is missing, checks that it is a ``ref24``
+    FMI 2.0 FMU and creates the output directory."""
+    _check_times(args)
+    try:
+        fmu = ensure_fmu(args.fmu, layout=LAYOUT)
+        if not fmu.is_file():
+            raise DemoError(f"--fmu: '{fmu}' is not a file")
+        with FmuActuator(fmu, case.config()) as actuator:
+            layout = actuator.layout
+            actuator.start()  # loads the binary and applies the parameters once
+    except (FmuError, FMICallException, BuildError, LayoutError, OSError) as error:
+        raise DemoError(f"--fmu: '{args.fmu}' cannot be used: {error}") from None
+    if layout.name != LAYOUT:
+        raise DemoError(f"--fmu: '{fmu}' is an FMU of layout '{layout.name}'; the demo is the "
+                        f"section 5.3 hold of '{LAYOUT}', whose bounds it checks (build it with "
+                        f"`tmf fmu --layout {LAYOUT} --output FILE`)")
+    out = Path(args.out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise DemoError(f"--out: cannot create '{out}': {error}") from None
+    return fmu, out
+
+
 def main(argv=None) -> int:
     args = _arguments(argv)
-    fmu = ensure_fmu(args.fmu, layout="ref24")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     case = HoldCase(allocator=args.allocator, modulator=args.modulator, duration=args.duration)
+    try:
+        fmu, out = _prepare(args, case)
+    except DemoError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
     started = time.perf_counter()
     record = run_pose_hold(fmu_factory(fmu), case, args.master_step)
     elapsed = time.perf_counter() - started
