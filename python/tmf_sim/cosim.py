@@ -216,7 +216,9 @@ def run_closed_loop(
     meta: dict | None = None,
     thrusters=None,
 ) -> Record:
-    """Runs ``ceil(duration f_ctrl)`` control intervals and returns the :class:`Record`.
+    """Runs ``ceil(duration f_ctrl)`` control intervals (at least one: a run shorter than an
+    interval still covers it) and returns the :class:`Record`; ``duration`` must be a finite
+    time > 0 s.
 
     ``master_step``: communication step [s] (default ``1 / f_pwm``) or a :class:`RandomStep`.
     The actuator is started at ``t_start``; the plant starts from its current state.
@@ -225,9 +227,12 @@ def run_closed_loop(
     step from the TMF's per-thruster impulse increment and step outputs (see
     :mod:`tmf_sim.uncertainty`); default: ideal thrusters of the actuator's own layout.
     """
+    if not (duration > 0.0 and math.isfinite(duration)):
+        raise ValueError(f"duration = {duration} must be a finite time > 0 s")
     cfg = actuator.config
     schedule = _Schedule(master_step if master_step is not None else 1.0 / cfg.f_pwm, t_start)
-    intervals = math.ceil(duration * cfg.f_ctrl - 1e-9)
+    # The tolerance keeps a duration of whole intervals from gaining one by rounding.
+    intervals = max(1, math.ceil(duration * cfg.f_ctrl - 1e-9))
     layout = actuator.layout
     actuator.start(t_start)
     recorder = _Recorder(plant)

@@ -222,3 +222,26 @@ def test_reference_impulse_does_not_depend_on_the_master_step():
     for v, fuel in finals[1:]:
         assert v == pytest.approx(finals[0][0], abs=1e-12)
         assert fuel == pytest.approx(finals[0][1], rel=1e-12)
+
+
+@pytest.mark.parametrize("duration", [1e-12, 1e-3])
+def test_a_run_shorter_than_an_interval_covers_one_interval(duration):
+    """A positive duration below one control interval used to give ``ceil(d f - 1e-9) = 0``
+    intervals for d f < 1e-9: an empty record that the metrics then failed on (AxisError)."""
+    layout = load_layout("line2")
+    config = TmfConfig(f_ctrl=10.0 / 3.0, allocator="lp")
+    plant = PointMass1D(170.0, v0=2.0 / 30.0)
+    controller = DController(k_d=bounds.k_d_from_c_samp(config.f_ctrl, 170.0, 5.0))
+    record = run_closed_loop(ReferenceTmf(layout, config), plant, controller, duration)
+    assert list(record.tick_t) == [0.0]
+    assert record.t[-1] == pytest.approx(1.0 / config.f_ctrl, abs=1e-12)
+    assert len(record.h) == config.n_disc  # one PWM slot per default step
+
+
+@pytest.mark.parametrize("duration", [0.0, -1.0, float("nan"), float("inf")])
+def test_a_duration_that_is_no_positive_time_is_refused(duration):
+    layout = load_layout("line2")
+    config = TmfConfig(allocator="lp")
+    with pytest.raises(ValueError, match="duration"):
+        run_closed_loop(ReferenceTmf(layout, config), PointMass1D(170.0), DController(k_d=1.0),
+                        duration)
