@@ -82,10 +82,20 @@ class FmuError(RuntimeError):
     """The FMU does not offer what the harness needs; the message names the variable."""
 
 
+ITEM_IN_DESCRIPTION = re.compile(r"(?<![\w.])(\d+) = (\w+)")
+
+
 def _enumeration_values(variable) -> dict[str, int]:
+    """Item names and values of an Enumeration variable, or of an Integer one that lists its
+    items in its description (``tmf fmu --enumerations integer``: "1 = pinv, 2 = ...")."""
     declared = getattr(variable, "declaredType", None)
     items = getattr(declared, "items", None) or []
-    return {item.name: int(item.value) for item in items}
+    if items:
+        return {item.name: int(item.value) for item in items}
+    if getattr(variable, "type", None) == "Integer":
+        pairs = ITEM_IN_DESCRIPTION.findall(getattr(variable, "description", None) or "")
+        return {name: int(value) for value, name in pairs}
+    return {}
 
 
 _EXTRACTED: dict = {}
@@ -218,6 +228,12 @@ class FmuActuator:
                 value = items[value]
             self._fmu.setInteger(vr, [int(value)])
         elif variable.type == "Integer":
+            if isinstance(value, str):
+                items = _enumeration_values(variable)
+                if value not in items:
+                    raise FmuError(f"parameter '{name}' = '{value}' is not one of "
+                                   f"{sorted(items) or 'its integer values'}")
+                value = items[value]
             self._fmu.setInteger(vr, [int(value)])
         elif variable.type == "Boolean":
             self._fmu.setBoolean(vr, [bool(value)])

@@ -9,7 +9,9 @@ before any step, and never hidden behind a follow-up failure of the cleanup.
   the FMI 2.0 one (it was "FMU has no 'thruster[i].<field>' variables");
 - a truncated ``modelDescription.xml``, a missing or corrupt binary and a file that is no zip
   archive each give an ``FmuError`` naming the FMU (they were lxml, fmpy and zipfile
-  tracebacks).
+  tracebacks);
+- an FMU built with ``--enumerations integer`` takes allocator and modulator names (the items
+  its description lists), as the Enumeration FMU does.
 """
 
 from __future__ import annotations
@@ -82,3 +84,20 @@ def test_a_file_that_is_no_zip_archive(tmp_path):
     with pytest.raises(FmuError) as error:
         FmuActuator(not_zip, HoldCase().config())
     assert str(not_zip) in str(error.value)
+
+
+def test_integer_enumerations_take_the_item_names(ref24_fmu, tmp_path):  # noqa: F811
+    """``tmf fmu --enumerations integer`` declares allocator and modulator as Integer with the
+    items in the description (README, "The FMU"). Names used to end in "invalid literal for
+    int()"; now they map to the listed numbers, so the run equals the Enumeration FMU's."""
+    integer_fmu = tmp_path / "tmf_int.fmu"
+    build.run_command([str(build.TMF_CLI), "fmu", "--enumerations", "integer", "--layout",
+                       "ref24", "--output", str(integer_fmu)])
+    case = HoldCase(allocator="lp_counter", modulator="pwpf", duration=1.5)
+    runs = [run_pose_hold(fmu_factory(path), case) for path in (ref24_fmu, integer_fmu)]
+    assert runs[0].total_fuel() > 0.0
+    assert (runs[0].impulse_increment == runs[1].impulse_increment).all()
+    with pytest.raises(FmuError) as error:
+        run_pose_hold(fmu_factory(integer_fmu), HoldCase(allocator="simplex", duration=1.0))
+    assert "allocator" in str(error.value) and "simplex" in str(error.value)
+    assert "lp_counter" in str(error.value)
