@@ -1,8 +1,10 @@
 """The TMF as seen by the co-simulation master: settings, one step's outputs and the FMU adapter.
 
-:class:`FmuActuator` drives the ``tmf`` FMI 2.0 co-simulation FMU through fmpy's ``FMU2Slave``.
+:class:`FmuActuator` drives the ``tmf`` FMI 2.0 co-simulation FMU through fmpy's ``FMU2Slave``,
+and an FMI 3.0 one (``tmf fmu --fmi-version 3``) as :class:`Fmu3Actuator` through ``FMU3Slave``.
 Every value reference is looked up by name in the FMU's ``modelDescription.xml``; per-thruster
-variables follow the ``thruster[i].<field>`` pattern (i = 1..n). The body-frame mapping matrix
+variables follow the ``thruster[i].<field>`` pattern (i = 1..n) in FMI 2 and are arrays of
+``n_thrusters`` elements in FMI 3. The body-frame mapping matrix
 used to turn impulses into wrenches comes from the layout JSON the FMU ships in ``resources/``.
 
 :class:`tmf_sim.reference.ReferenceTmf` implements the same small interface in pure Python, so
@@ -92,7 +94,7 @@ def _enumeration_values(variable) -> dict[str, int]:
     items = getattr(declared, "items", None) or []
     if items:
         return {item.name: int(item.value) for item in items}
-    if getattr(variable, "type", None) == "Integer":
+    if getattr(variable, "type", None) in ("Integer", "Int32"):
         pairs = ITEM_IN_DESCRIPTION.findall(getattr(variable, "description", None) or "")
         return {name: int(value) for value, name in pairs}
     return {}
@@ -120,17 +122,27 @@ def _extracted(fmu_path: Path):
         except Exception as error:  # noqa: BLE001 - fmpy raises plain Exception, lxml its own
             raise FmuError(f"FMU '{fmu_path}': its modelDescription.xml cannot be read: "
                            f"{error}") from None
-        if not str(model_description.fmiVersion).startswith("2."):
+        if not str(model_description.fmiVersion).startswith(("2.", "3.")):
             raise FmuError(
                 f"FMU '{fmu_path}' is an FMI {model_description.fmiVersion} FMU; tmf_sim drives "
-                "FMI 2.0 co-simulation FMUs: build one with `tmf fmu --layout NAME --output "
-                "FILE` (without --fmi-version 3)")
+                "FMI 2.0 and 3.0 co-simulation FMUs (`tmf fmu [--fmi-version 3]`)")
         _EXTRACTED[key] = (unzip_dir, model_description)
     return _EXTRACTED[key]
 
 
 class FmuActuator:
-    """The ``tmf`` FMU behind the actuator interface (instantiate, parameters, doStep)."""
+    """The ``tmf`` FMU behind the actuator interface (instantiate, parameters, doStep).
+
+    ``FmuActuator(path, config)`` of an FMI 3.0 FMU (``tmf fmu --fmi-version 3``) gives an
+    :class:`Fmu3Actuator`, which drives the same pipeline through fmpy's ``FMU3Slave``."""
+
+    def __new__(cls, fmu_path: str | Path, config: TmfConfig, layout: Layout | None = None):
+        path = Path(fmu_path)
+        if cls is FmuActuator and path.is_file():
+            _, model_description = _extracted(path)
+            if str(model_description.fmiVersion).startswith("3."):
+                cls = Fmu3Actuator
+        return super().__new__(cls)
 
     def __init__(self, fmu_path: str | Path, config: TmfConfig, layout: Layout | None = None):
         self.fmu_path = Path(fmu_path)
@@ -308,3 +320,96 @@ class FmuActuator:
 
     def __exit__(self, *exc):
         self.close()
+
+
+class Fmu3Actuator(FmuActuator):
+    """The FMI 3.0 ``tmf`` FMU behind the same interface: per-thruster quantities are the
+    arrays ``available``, ``on`` and ``impulse`` of ``n_thrusters`` elements, every scalar
+    keeps its FMI 2 name (README, "FMI 3.0"); no early return, so each ``fmi3DoStep`` ends
+    at the requested point as ``fmi2DoStep`` does."""
+
+    _SETTERS = {"Float64": "setFloat64", "Boolean": "setBoolean", "Enumeration": "setInt64",
+                "Int32": "setInt32", "Int64": "setInt64", "UInt64": "setUInt64"}
+
+    def _thruster_count(self) -> int:
+        return int(self._variable("n_thrusters").start)
+
+    def _resolve_value_references(self) -> None:
+        vr = lambda name: self._variable(name).valueReference  # noqa: E731
+        self._input_refs = [vr(axis) for axis in WRENCH_AXES]
+        self._available_ref, self._impulse_ref, self._on_ref = (
+            vr("available"), vr("impulse"), vr("on"))
+        self._applied_refs = [vr(f"applied_{a}") for a in WRENCH_AXES]
+        self._planned_refs = [vr(f"planned_{a}") for a in WRENCH_AXES]
+        self._real_refs = self._applied_refs + self._planned_refs + [vr("fuel"),
+                                                                     vr("solve_time_us")]
+        self._int_refs = [vr(name) for name in ("n_on", "valve_openings", "status")]
+
+    def start(self, t_start: float = 0.0) -> None:
+        """As :meth:`FmuActuator.start`: instantiate once, later ``fmi3Reset``."""
+        if self._fmu is None:
+            self._instantiate()
+        else:
+            if self._initialized:
+                self._initialized = False
+                self._fmu.terminate()
+            self._fmu.reset()
+        self._fmu.enterInitializationMode(startTime=t_start)
+        for name, value in self.config.parameters().items():
+            self._set_parameter(name, value)
+        self._fmu.setFloat64(self._input_refs, [0.0] * 6)
+        self._fmu.exitInitializationMode()
+        self._initialized = True
+
+    def _set_parameter(self, name: str, value) -> None:
+        variable = self._variable(name)
+        if isinstance(value, str):
+            items = _enumeration_values(variable)
+            if value not in items:
+                raise FmuError(f"parameter '{name}' = '{value}' is not one of "
+                               f"{sorted(items) or 'its values'}")
+            value = items[value]
+        setter = self._SETTERS.get(variable.type)
+        if setter is None:
+            raise FmuError(f"parameter '{name}' has the unsupported type {variable.type}")
+        convert = {"Float64": float, "Boolean": bool}.get(variable.type, int)
+        getattr(self._fmu, setter)([variable.valueReference], [convert(value)])
+
+    def set_command(self, wrench: np.ndarray) -> None:
+        self._fmu.setFloat64(self._input_refs, [float(w) for w in wrench])
+
+    def set_available(self, available: np.ndarray) -> None:
+        self._fmu.setBoolean([self._available_ref], [bool(a) for a in available])
+
+    def step(self, t: float, h: float) -> StepOutputs:
+        """``fmi3DoStep(t, h)`` and the outputs at ``t + h``."""
+        fmu, n = self._fmu, self.n
+        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        reals = fmu.getFloat64(self._real_refs)
+        n_on, openings, status = fmu.getInt32(self._int_refs)
+        return StepOutputs(
+            impulse=np.array(fmu.getFloat64([self._impulse_ref], n)),
+            on=np.array(fmu.getBoolean([self._on_ref], n), dtype=bool),
+            applied=np.array(reals[0:6]),
+            planned=np.array(reals[6:12]),
+            fuel=float(reals[12]),
+            n_on=int(n_on),
+            valve_openings=int(openings),
+            status=int(status),
+            solve_time_us=float(reals[13]),
+        )
+
+    def _instantiate(self) -> None:
+        from fmpy.fmi3 import FMU3Slave
+
+        md = self.model_description
+        if md.coSimulation is None:
+            raise FmuError(f"FMU '{self.fmu_path}' offers no co-simulation interface")
+        try:
+            fmu = FMU3Slave(guid=md.guid, unzipDirectory=self.unzip_dir,
+                            modelIdentifier=md.coSimulation.modelIdentifier,
+                            instanceName="tmf_sim")
+        except Exception as error:  # noqa: BLE001 - fmpy raises plain Exception
+            raise FmuError(f"FMU '{self.fmu_path}': its binary cannot be loaded: {error}") from None
+        fmu.instantiate()
+        self._fmu = fmu

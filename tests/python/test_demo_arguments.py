@@ -4,9 +4,8 @@ argument or the file and exit status 2, before any simulation, never a traceback
 Before: ``--duration 0`` (or negative) ended in an IndexError in ``Record.pulses``, ``nan`` in
 a ValueError of ``math.ceil``, ``--master-step 0`` in a ValueError traceback, an unknown
 ``--modulator`` in fmpy's "fmi2Terminate failed", ``--out`` naming a file in
-FileExistsError, a file that is no FMU in BadZipFile, an FMI 3.0 FMU in "no
-'thruster[i].<field>' variables"; and an FMU of another layout (cube8) ran and was reported
-as "layout ref24", checked against ref24's bounds.
+FileExistsError, a file that is no FMU in BadZipFile; and an FMU of another layout (cube8)
+ran and was reported as "layout ref24", checked against ref24's bounds.
 """
 
 from __future__ import annotations

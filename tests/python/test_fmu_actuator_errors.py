@@ -5,8 +5,8 @@ before any step, and never hidden behind a follow-up failure of the cleanup.
 - a parameter the FMU refuses (an unknown modulator) is reported as such; the cleanup used to
   call ``fmi2Terminate`` on the instance that never left the instantiated state, and fmpy's
   "fmi2Terminate failed with status 3" replaced the message;
-- an FMI 3.0 FMU (``tmf fmu --fmi-version 3``) is named as such, with the command that builds
-  the FMI 2.0 one (it was "FMU has no 'thruster[i].<field>' variables");
+- an FMI 3.0 FMU (``tmf fmu --fmi-version 3``) runs through fmpy's ``FMU3Slave`` and gives the
+  FMI 2.0 run bit for bit (it was refused: "FMU has no 'thruster[i].<field>' variables");
 - a truncated ``modelDescription.xml``, a missing or corrupt binary and a file that is no zip
   archive each give an ``FmuError`` naming the FMU (they were lxml, fmpy and zipfile
   tracebacks);
@@ -19,6 +19,7 @@ from __future__ import annotations
 import zipfile
 from pathlib import Path
 
+import numpy as np
 import pytest
 from closed_loop_fixtures import ref24_fmu  # noqa: F401
 from tmf_sim import build
@@ -54,14 +55,46 @@ def test_a_refused_parameter_leaves_the_actuator_reusable(ref24_fmu):  # noqa: F
     actuator.close()
 
 
-def test_an_fmi3_fmu_is_named_as_such(tmp_path):
+def _fmi3_fmu(tmp_path) -> Path:
     fmu3 = tmp_path / "tmf3.fmu"
     build.run_command([str(build.TMF_CLI), "fmu", "--fmi-version", "3", "--layout", "ref24",
                        "--output", str(fmu3)])
-    with pytest.raises(FmuError) as error:
-        FmuActuator(fmu3, HoldCase().config())
-    assert "FMI 3.0" in str(error.value) and str(fmu3) in str(error.value)
-    assert "--fmi-version 3" in str(error.value)
+    return fmu3
+
+
+@pytest.mark.parametrize("allocator,modulator", [("milp_band", "pwm"), ("lp_counter", "pwpf"),
+                                                 ("qp", "sigma_delta")])
+def test_an_fmi3_fmu_runs_the_same_hold_as_the_fmi2_one(ref24_fmu, tmp_path,  # noqa: F811
+                                                        allocator, modulator):
+    """README, "FMI 3.0": the FMI 3 FMU packs the same pipeline and binary and differs only
+    where FMI 3 does, so the closed loop through it is the FMI 2 one bit for bit. It used to
+    be refused with "FMU has no 'thruster[i].<field>' variables"."""
+    fmu3 = _fmi3_fmu(tmp_path)
+    assert type(FmuActuator(fmu3, HoldCase().config())).__name__ == "Fmu3Actuator"
+    case = HoldCase(allocator=allocator, modulator=modulator, duration=2.0)
+    fmi2, fmi3 = (run_pose_hold(fmu_factory(path), case) for path in (ref24_fmu, fmu3))
+    assert fmi2.total_fuel() > 0.0
+    for name in ("impulse_increment", "states", "applied", "status", "valve_openings",
+                 "tick_planned", "fuel_reported"):
+        assert (getattr(fmi2, name) == getattr(fmi3, name)).all(), name
+
+
+def test_an_fmi3_fmu_takes_failed_thrusters(tmp_path):
+    """``available`` is a Boolean array in FMI 3: thrusters marked failed deliver nothing."""
+    actuator = FmuActuator(_fmi3_fmu(tmp_path), HoldCase(allocator="lp").config())
+    actuator.start()
+    available = np.ones(actuator.n, dtype=bool)
+    available[[0, 5, 17]] = False
+    actuator.set_available(available)
+    actuator.set_command(np.array([4.0, -3.0, 2.0, 0.5, -0.5, 1.0]))
+    t, h = 0.0, 0.003
+    for _ in range(200):
+        out = actuator.step(t, h)
+        t += h
+    actuator.close()
+    assert out.fuel > 0.0
+    assert (out.impulse[[0, 5, 17]] == 0.0).all()
+    assert out.impulse.sum() == pytest.approx(out.fuel, rel=1e-12)
 
 
 @pytest.mark.parametrize("damage,expected", [
