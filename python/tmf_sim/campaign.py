@@ -219,9 +219,12 @@ def run_task(fmu: bytes, settings: Settings, items: list[tuple[int, int]]) -> li
     results = []
     try:
         for number, sample in items:
+            scenario = settings.scenario(number)
+            # A deterministic scenario's one run stands for every sample, --trace-sample too.
+            with_trace = sample == settings.trace_sample or scenario.deterministic
             try:
-                result = run_sample(actuator, case, settings.scenario(number), settings.seed,
-                                    sample, settings.t_conv, sample == settings.trace_sample)
+                result = run_sample(actuator, case, scenario, settings.seed, sample,
+                                    settings.t_conv, with_trace)
                 result.row["error"] = ""
             except Exception as error:  # noqa: BLE001 - the row records it, the campaign goes on
                 result = _failed(number, sample, error)

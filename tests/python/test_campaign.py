@@ -183,6 +183,22 @@ def test_zero_deviations_give_the_baseline_bit_for_bit(layout):
             assert np.array_equal(result.trace[key], values), key
 
 
+def test_every_scenario_keeps_the_trace_of_the_trace_sample(ref24_fmu):  # noqa: F811
+    """``traces.parquet`` holds sample ``--trace-sample`` of *each* scenario (module doc). The
+    baseline runs once, as sample 0; with ``--trace-sample 1`` its trace used to be dropped,
+    so the baseline was missing from traces.parquet and the time-history figures."""
+    settings = campaign.Settings(scenarios=(0, 1), samples=2, t_end=1.0, t_conv=0.5,
+                                 trace_sample=1)
+    fmu = Path(ref24_fmu).read_bytes()
+    results = [r for items in campaign.plan_tasks(settings)
+               for r in campaign.run_task(fmu, settings, items)]
+    expanded = campaign.expand_deterministic(results, settings)
+    traced = [(r.row["scenario"], r.row["sample"]) for r in expanded if r.trace is not None]
+    assert traced == [(0, 1), (1, 1)]
+    traces = campaign.traces_frame(expanded)
+    assert set(traces["scenario"]) == {0, 1} and set(traces["sample"]) == {1}
+
+
 def test_a_failing_sample_becomes_an_error_row(ref24_fmu):  # noqa: F811
     # t_conv after t_end leaves eq. 5.7 without samples: both rows fail, the task goes on
     settings = campaign.Settings(scenarios=(1,), samples=2, t_end=0.6, t_conv=5.0)
