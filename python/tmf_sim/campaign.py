@@ -275,8 +275,9 @@ def probe_scheduler(address: str, timeout: float) -> None:
     try:
         asyncio.run(asyncio.wait_for(handshake(), timeout))
     except (TimeoutError, asyncio.TimeoutError):
-        raise CampaignError(f"--scheduler: no Dask scheduler answered at '{address}' within "
-                            f"{timeout:g} s (--connect-timeout)") from None
+        raise CampaignError(f"--scheduler: cannot reach the Dask scheduler at '{address}' "
+                            f"within {timeout:g} s (--connect-timeout): no connection or no "
+                            "answer to the Dask handshake") from None
     except (OSError, ValueError) as error:  # refused, unresolvable, malformed
         raise CampaignError(f"--scheduler: cannot reach the Dask scheduler at '{address}' "
                             f"within {timeout:g} s ({type(error).__name__}: {error})") from None

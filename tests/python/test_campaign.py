@@ -443,7 +443,7 @@ def test_a_silent_scheduler_address_fails_within_the_timeout(ref24_fmu, tmp_path
     address = fake_server("silent")
     started = time.monotonic()
     _fails(capsys, ["--fmu", str(ref24_fmu), "--out", str(tmp_path / "o"), "--scheduler",
-                    address, "--connect-timeout", "1"], "no Dask scheduler answered", address)
+                    address, "--connect-timeout", "1"], "cannot reach", "no answer", address)
     assert time.monotonic() - started < 60.0  # 1 s asked; generous for a loaded machine
 
 
