@@ -199,6 +199,19 @@ def test_every_scenario_keeps_the_trace_of_the_trace_sample(ref24_fmu):  # noqa:
     assert set(traces["scenario"]) == {0, 1} and set(traces["sample"]) == {1}
 
 
+def test_rows_do_not_depend_on_the_chunk_size(ref24_fmu):  # noqa: F811
+    """Module doc: rows are bit-identical for any task split. Three samples of scenario 13
+    (every random stream: misalignment-free thruster errors, misfires, jitter, noise) in one
+    task (one instance, fmi2Reset between samples) equal three tasks of one sample each."""
+    settings = campaign.Settings(scenarios=(13,), samples=3, t_end=1.0, t_conv=0.5, chunk=3)
+    fmu = Path(ref24_fmu).read_bytes()
+    items = [(13, k) for k in range(3)]
+    together = campaign.run_task(fmu, settings, items)
+    apart = [campaign.run_task(fmu, settings, [item])[0] for item in items]
+    for one, other in zip(together, apart):
+        assert one.row == other.row
+
+
 def test_a_failing_sample_becomes_an_error_row(ref24_fmu):  # noqa: F811
     # t_conv after t_end leaves eq. 5.7 without samples: both rows fail, the task goes on
     settings = campaign.Settings(scenarios=(1,), samples=2, t_end=0.6, t_conv=5.0)
