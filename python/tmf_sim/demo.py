@@ -96,16 +96,19 @@ def allocator_table(fmu: Path, duration: float, master_step=None) -> list[dict]:
         case = HoldCase(allocator=allocator, duration=duration)
         record = run_pose_hold(fmu_factory(fmu), case, master_step)
         row = hold_summary(record, case)
-        row["checks passed"] = sum(hold_verdicts(record, case).values())
+        verdicts = hold_verdicts(record, case)
+        row["checks passed"] = sum(verdicts.values())
+        row["checks"] = len(verdicts)  # 4 in a run shorter than the 30 s of the hold checks
         rows.append(row)
     return rows
 
 
 def table_markdown(rows: list[dict]) -> str:
     """Markdown table of :func:`allocator_table` rows."""
+    checks = max((r.get("checks", 6) for r in rows), default=6)
     lines = [
         "| allocator | fuel [N s] | final pos. error [mm] | max pos. error [mm] | final att. error [deg] "
-        "| final speed [mm/s] | final rate [deg/s] | valve openings | checks passed (of 6) |",
+        f"| final speed [mm/s] | final rate [deg/s] | valve openings | checks passed (of {checks}) |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:

@@ -69,3 +69,13 @@ def test_an_fmu_of_another_layout_is_refused(tmp_path, capsys):
     cube8 = _fmu_or_fail("cube8")
     _fails(capsys, ["--fmu", str(cube8), "--out", str(tmp_path / "o"), "--duration", "1"],
            "cube8", "ref24")
+
+
+def test_the_allocator_table_counts_the_checks_a_short_run_has(ref24_fmu, monkeypatch):  # noqa: F811
+    """A run shorter than the 30 s settle time evaluates 4 of the 6 hold checks
+    (``hold_verdicts``); the table said "checks passed (of 6)" all the same."""
+    monkeypatch.setattr(demo, "ALLOCATORS", ("lp",))
+    rows = demo.allocator_table(ref24_fmu, duration=1.0)
+    assert rows[0]["checks passed"] <= 4
+    header = demo.table_markdown(rows).splitlines()[0]
+    assert header.endswith("checks passed (of 4) |"), header
