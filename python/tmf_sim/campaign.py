@@ -39,6 +39,8 @@ import zipfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from fmpy.fmi1 import FMICallException
+
 from .actuators import FmuActuator, FmuError, _enumeration_values
 from .layout import LayoutError
 from .scenarios import HoldCase
@@ -146,9 +148,20 @@ def check_fmu(path: str | Path, settings: Settings) -> bytes:
         if actuator.layout_data is None:
             raise CampaignError(f"--fmu: '{path}' ships no layout JSON to perturb")
         _check_layout_perturbable(actuator, settings)
-    except (FmuError, LayoutError, OSError, ValueError, KeyError) as error:
+        _check_instantiation(actuator)
+    except (FmuError, LayoutError, FMICallException, OSError, ValueError, KeyError) as error:
         raise CampaignError(f"--fmu: '{path}' cannot be used: {error}") from None
     return path.read_bytes()
+
+
+def _check_instantiation(actuator) -> None:
+    """Loads the binary, instantiates and initialises the FMU with the campaign's parameters
+    once, so that a missing or broken binary or a refused parameter stops the campaign here
+    instead of failing every sample on the cluster."""
+    try:
+        actuator.start()
+    finally:
+        actuator.close()
 
 
 def _check_layout_perturbable(actuator, settings: Settings) -> None:
@@ -206,9 +219,12 @@ def run_task(fmu: bytes, settings: Settings, items: list[tuple[int, int]]) -> li
     results = []
     try:
         for number, sample in items:
+            scenario = settings.scenario(number)
+            # A deterministic scenario's one run stands for every sample, --trace-sample too.
+            with_trace = sample == settings.trace_sample or scenario.deterministic
             try:
-                result = run_sample(actuator, case, settings.scenario(number), settings.seed,
-                                    sample, settings.t_conv, sample == settings.trace_sample)
+                result = run_sample(actuator, case, scenario, settings.seed, sample,
+                                    settings.t_conv, with_trace)
                 result.row["error"] = ""
             except Exception as error:  # noqa: BLE001 - the row records it, the campaign goes on
                 result = _failed(number, sample, error)
@@ -240,6 +256,36 @@ def package_zip() -> Path:
     return target
 
 
+def probe_scheduler(address: str, timeout: float) -> None:
+    """Opens and closes one Dask connection to ``address`` within ``timeout`` seconds.
+
+    ``distributed.Client`` bounds only the TCP connect by its timeout, not the handshake that
+    follows: a server that accepts connections and never answers (a firewall, a stopped
+    process' port reused by another program) would hang the campaign for ever, and one that
+    answers something else than the Dask protocol fails deep inside ``distributed``. The probe
+    bounds the whole exchange and turns every failure into a :class:`CampaignError`."""
+    import asyncio
+
+    from distributed.comm import connect as dask_connect
+
+    async def handshake():
+        comm = await dask_connect(address, timeout=timeout)
+        await comm.close()
+
+    try:
+        asyncio.run(asyncio.wait_for(handshake(), timeout))
+    except (TimeoutError, asyncio.TimeoutError):
+        raise CampaignError(f"--scheduler: cannot reach the Dask scheduler at '{address}' "
+                            f"within {timeout:g} s (--connect-timeout): no connection or no "
+                            "answer to the Dask handshake") from None
+    except (OSError, ValueError) as error:  # refused, unresolvable, malformed
+        raise CampaignError(f"--scheduler: cannot reach the Dask scheduler at '{address}' "
+                            f"within {timeout:g} s ({type(error).__name__}: {error})") from None
+    except Exception as error:  # noqa: BLE001 - what answered does not speak the Dask protocol
+        raise CampaignError(f"--scheduler: '{address}' answered, but not as a Dask scheduler "
+                            f"({type(error).__name__}: {error})") from None
+
+
 def connect(scheduler: str | None, workers: int, timeout: float):
     """A client of a new ``LocalCluster`` (``scheduler`` None) or of a running scheduler."""
     import logging
@@ -250,9 +296,10 @@ def connect(scheduler: str | None, workers: int, timeout: float):
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                dashboard_address=":0", silence_logs=logging.ERROR)
         return Client(cluster), cluster
+    probe_scheduler(scheduler, timeout)
     try:
         client = Client(scheduler, timeout=f"{timeout}s")
-    except (OSError, TimeoutError, ValueError) as error:
+    except Exception as error:  # noqa: BLE001 - whatever fails here, the address is the cause
         raise CampaignError(f"--scheduler: cannot reach the Dask scheduler at '{scheduler}' "
                             f"within {timeout:g} s ({type(error).__name__}: {error})") from None
     try:
@@ -399,6 +446,9 @@ def _settings(args) -> Settings:
     check_settings(settings)
     if args.workers is not None and args.workers < 1:
         raise CampaignError(f"--workers = {args.workers} must be at least 1")
+    if not (args.connect_timeout > 0.0 and math.isfinite(args.connect_timeout)):
+        raise CampaignError(f"--connect-timeout = {args.connect_timeout} must be a finite "
+                            "number of seconds > 0")
     return settings
 
 

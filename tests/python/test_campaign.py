@@ -12,7 +12,8 @@
   distributions of the table in ``docs/campaign.md`` (means and standard deviations within
   4.5 standard errors on thousands of draws, without the plant), and the valve model keeps
   the impulse of long pulses and delivers ``u T^2 / t_tr`` for short ones;
-- a bad FMU, an unknown or arm-only scenario and an unreachable scheduler fail with a clear
+- a bad FMU, an unknown or arm-only scenario and an unreachable, silent or non-Dask scheduler
+  address fail with a clear
   message (exit status 2) before any work starts.
 """
 
@@ -182,6 +183,35 @@ def test_zero_deviations_give_the_baseline_bit_for_bit(layout):
             assert np.array_equal(result.trace[key], values), key
 
 
+def test_every_scenario_keeps_the_trace_of_the_trace_sample(ref24_fmu):  # noqa: F811
+    """``traces.parquet`` holds sample ``--trace-sample`` of *each* scenario (module doc). The
+    baseline runs once, as sample 0; with ``--trace-sample 1`` its trace used to be dropped,
+    so the baseline was missing from traces.parquet and the time-history figures."""
+    settings = campaign.Settings(scenarios=(0, 1), samples=2, t_end=1.0, t_conv=0.5,
+                                 trace_sample=1)
+    fmu = Path(ref24_fmu).read_bytes()
+    results = [r for items in campaign.plan_tasks(settings)
+               for r in campaign.run_task(fmu, settings, items)]
+    expanded = campaign.expand_deterministic(results, settings)
+    traced = [(r.row["scenario"], r.row["sample"]) for r in expanded if r.trace is not None]
+    assert traced == [(0, 1), (1, 1)]
+    traces = campaign.traces_frame(expanded)
+    assert set(traces["scenario"]) == {0, 1} and set(traces["sample"]) == {1}
+
+
+def test_rows_do_not_depend_on_the_chunk_size(ref24_fmu):  # noqa: F811
+    """Module doc: rows are bit-identical for any task split. Three samples of scenario 13
+    (every random stream: misalignment-free thruster errors, misfires, jitter, noise) in one
+    task (one instance, fmi2Reset between samples) equal three tasks of one sample each."""
+    settings = campaign.Settings(scenarios=(13,), samples=3, t_end=1.0, t_conv=0.5, chunk=3)
+    fmu = Path(ref24_fmu).read_bytes()
+    items = [(13, k) for k in range(3)]
+    together = campaign.run_task(fmu, settings, items)
+    apart = [campaign.run_task(fmu, settings, [item])[0] for item in items]
+    for one, other in zip(together, apart):
+        assert one.row == other.row
+
+
 def test_a_failing_sample_becomes_an_error_row(ref24_fmu):  # noqa: F811
     # t_conv after t_end leaves eq. 5.7 without samples: both rows fail, the task goes on
     settings = campaign.Settings(scenarios=(1,), samples=2, t_end=0.6, t_conv=5.0)
@@ -344,6 +374,31 @@ def test_bad_fmu_path(tmp_path, capsys):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.parametrize("damage,expected", [
+    (lambda name, data: None if name.startswith("binaries/") else data, "binary"),
+    (lambda name, data: b"\x7fELF broken" if name.endswith(".so") else data, "binary"),
+    (lambda name, data: data[: len(data) // 2] if name == "modelDescription.xml" else data,
+     "modelDescription.xml"),
+], ids=["no binary", "corrupt binary", "truncated model description"])
+def test_a_damaged_fmu_stops_the_campaign_before_any_work(ref24_fmu, tmp_path, capsys,  # noqa: F811
+                                                          damage, expected):
+    """A missing or corrupt binary used to pass the checks: the cluster started and every
+    sample failed (exit 1); a broken model description was an lxml traceback."""
+    import zipfile
+
+    broken = tmp_path / "broken.fmu"
+    with zipfile.ZipFile(ref24_fmu) as original, zipfile.ZipFile(broken, "w") as copy:
+        for info in original.infolist():
+            data = damage(info.filename, original.read(info))
+            if data is not None:
+                copy.writestr(info, data)
+    message = _fails(capsys, ["--fmu", str(broken), "--out", str(tmp_path / "o"), "--samples",
+                              "1", "--t-end", "1", "--workers", "1"], "--fmu", str(broken),
+                     expected)
+    assert "Traceback" not in message
+    assert not (tmp_path / "o").exists()
+
+
 def test_unknown_and_arm_only_scenarios(ref24_fmu, tmp_path, capsys):  # noqa: F811
     base = ["--fmu", str(ref24_fmu), "--out", str(tmp_path / "o")]
     _fails(capsys, base + ["--scenarios", "0,42"], "unknown scenario 42")
@@ -360,6 +415,64 @@ def test_unreachable_scheduler(ref24_fmu, tmp_path, capsys):  # noqa: F811
     _fails(capsys, ["--fmu", str(ref24_fmu), "--out", str(tmp_path / "o"), "--scheduler",
                     address, "--connect-timeout", "1"], "cannot reach", address)
     assert not (tmp_path / "o" / "runs.parquet").exists()
+
+
+@pytest.fixture
+def fake_server():
+    """A TCP server on 127.0.0.1 that accepts connections and then either never answers
+    (``"silent"``: a firewall, a port reused by a stopped program) or answers HTTP
+    (``"http"``: some other service); yields a function starting one, returns its address."""
+    import threading
+
+    sockets = []
+
+    def start(mode: str) -> str:
+        server = socket.socket()
+        server.bind(("127.0.0.1", 0))
+        server.listen(8)
+        sockets.append(server)
+
+        def serve():
+            while True:
+                try:
+                    conn, _ = server.accept()
+                except OSError:
+                    return
+                sockets.append(conn)
+                if mode == "http":
+                    conn.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n")
+
+        threading.Thread(target=serve, daemon=True).start()
+        return f"tcp://127.0.0.1:{server.getsockname()[1]}"
+
+    yield start
+    for sock in sockets:
+        sock.close()
+
+
+def test_a_silent_scheduler_address_fails_within_the_timeout(ref24_fmu, tmp_path, capsys,  # noqa: F811
+                                                             fake_server):
+    """distributed.Client bounds only the TCP connect, not the handshake: this hung for ever."""
+    address = fake_server("silent")
+    started = time.monotonic()
+    _fails(capsys, ["--fmu", str(ref24_fmu), "--out", str(tmp_path / "o"), "--scheduler",
+                    address, "--connect-timeout", "1"], "cannot reach", "no answer", address)
+    assert time.monotonic() - started < 60.0  # 1 s asked; generous for a loaded machine
+
+
+def test_a_scheduler_address_of_another_service_is_a_clean_error(ref24_fmu, tmp_path,  # noqa: F811
+                                                                  capsys, fake_server):
+    """An HTTP answer used to end in a MemoryError traceback from distributed's reader."""
+    address = fake_server("http")
+    message = _fails(capsys, ["--fmu", str(ref24_fmu), "--out", str(tmp_path / "o"),
+                              "--scheduler", address, "--connect-timeout", "2"], address)
+    assert "Traceback" not in message
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "0", "-1"])
+def test_connect_timeout_must_be_positive_and_finite(ref24_fmu, tmp_path, capsys, value):  # noqa: F811
+    _fails(capsys, ["--fmu", str(ref24_fmu), "--out", str(tmp_path / "o"), "--scheduler",
+                    "tcp://127.0.0.1:1", "--connect-timeout", value], "--connect-timeout")
 
 
 def test_help_lists_the_options(capsys):
