@@ -167,6 +167,8 @@ pub struct DualSimplex {
     direction: Vec<f64>,
     /// `direction` matches the states (set up at the first ratio test of a run).
     directions_valid: bool,
+    /// The cold start set up `direction` for the run that follows it.
+    directions_preset: bool,
     residual: Vec<f64>,
     candidates: Vec<Candidate>,
     /// `sum_j |hi_j - lo_j|` over the structural columns of the loaded problem.
@@ -185,7 +187,11 @@ pub struct DualSimplex {
     iterations: usize,
     tol_primal: f64,
     tol_dual: f64,
+    /// The column count of the costs `tol_dual` was computed from (None: not yet computed).
+    tol_dual_columns: Option<usize>,
     has_duals: bool,
+    /// `y` is not yet computed for the last optimal solve's basis ([`LpSolver::duals`] does).
+    duals_pending: bool,
     /// The last solve ended on a factorised basis worth handing back (optimal or infeasible).
     basis_usable: bool,
     /// [`LpSolver::set_objective_limit`] for the next solve (+inf: none).
@@ -414,6 +420,7 @@ impl DualSimplex {
             alpha_col: Vec::new(),
             direction: Vec::with_capacity(max_n),
             directions_valid: false,
+            directions_preset: false,
             residual: Vec::new(),
             candidates: Vec::with_capacity(max_n + max_m),
             range_sum: 0.0,
@@ -425,7 +432,9 @@ impl DualSimplex {
             iterations: 0,
             tol_primal: PRIMAL_TOLERANCE,
             tol_dual: DUAL_TOLERANCE,
+            tol_dual_columns: None,
             has_duals: false,
+            duals_pending: false,
             basis_usable: false,
             objective_limit: f64::INFINITY,
             bound_above_limit: f64::NAN,
@@ -536,6 +545,74 @@ impl DualSimplex {
             binv[i * m + i] = 1.0;
         }
         self.mark_factored();
+    }
+
+    /// [`DualSimplex::compute_duals`] followed by [`DualSimplex::place_nonbasics_and_solve_basics`]
+    /// for the all-logical basis of [`DualSimplex::set_logical_basis`] (a cold start), with the
+    /// same results bit for bit, plus `direction`: `y = 0` (the logicals cost nothing), so
+    /// `d_j = c_j - y^T a_j` is `c_j - (-0.0)` (the empty sum is `-0.0`) for every structural
+    /// column, all of them nonbasic at their lower bound until placed; every logical is basic.
+    /// Passes without per-column branches, and none at all for what a cold start of the usual
+    /// problem (no reduced cost below `-tol`, every lower bound 0) leaves unchanged.
+    #[inline(never)]
+    fn start_at_logical_basis<const M: usize>(&mut self, a: &[f64], b: &[f64]) {
+        let (m, n) = (self.rows::<M>(), self.n);
+        let tol = self.tol_dual;
+        self.y[..m].fill(0.0);
+        let (structural, logical) = self.d[..n + m].split_at_mut(n);
+        for (d, &cost) in structural.iter_mut().zip(&self.cost[..n]) {
+            *d = cost - (-0.0);
+        }
+        logical.fill(0.0);
+        self.duals_fresh = true;
+        self.direction.resize(n, 0.0);
+        let (lo, hi, range) = (&self.lo[..n], &self.hi[..n], &self.range[..n]);
+        let d = &self.d[..n];
+        let (state, x) = (&mut self.state[..n], &mut self.x[..n]);
+        let direction = &mut self.direction[..n];
+        // No early exit: vectorisable.
+        let some_below = d.iter().fold(false, |any, &dj| any | (dj < -tol));
+        if some_below {
+            // As the placement: at the upper bound exactly when the column is not fixed and
+            // its reduced cost is below `-tol` (within the tolerance the current lower bound
+            // is kept).
+            for j in 0..n {
+                let upper = !(hi[j] <= lo[j] || d[j] > tol) && d[j] < -tol;
+                state[j] = if upper { AT_UPPER } else { AT_LOWER };
+                x[j] = if upper { hi[j] } else { lo[j] };
+            }
+            for ((toward, &column_state), &column_range) in
+                direction.iter_mut().zip(&*state).zip(range)
+            {
+                *toward = direction_of(column_state, column_range);
+            }
+        } else {
+            // Every column stays at its lower bound (`set_logical_basis` put it there).
+            x.copy_from_slice(lo);
+            for (toward, &column_range) in direction.iter_mut().zip(range) {
+                *toward = if column_range > 0.0 { 1.0 } else { 0.0 };
+            }
+        }
+        self.directions_preset = true;
+        let residual = &mut self.residual[..m];
+        residual.copy_from_slice(&b[..m]);
+        // Columns at zero subtract nothing (skipped as by the placement).
+        if x.iter().fold(false, |any, &value| any | (value != 0.0)) {
+            for (column, &value) in a.chunks_exact(m.max(1)).zip(&*x) {
+                if value != 0.0 {
+                    for (r, aij) in residual.iter_mut().zip(column) {
+                        *r -= aij * value;
+                    }
+                }
+            }
+        }
+        let binv = &self.binv[..m * m];
+        let x = &mut self.x[..n + m];
+        for (i, &p) in self.head[..m].iter().enumerate() {
+            x[p] = dot(&binv[i * m..(i + 1) * m], residual);
+        }
+        // The logicals are basic: nothing to place among them.
+        self.placed_by_fresh_duals = true;
     }
 
     fn mark_factored(&mut self) {
@@ -1185,8 +1262,9 @@ impl DualSimplex {
         let mut degenerate_streak = 0;
         let mut cleanups = 0;
         let mut retried = false;
-        // `direction` is set up at the first pivot (a warm solve often needs none).
-        self.directions_valid = false;
+        // `direction` is set up at the first pivot (a warm solve often needs none), unless the
+        // cold start just did.
+        self.directions_valid = std::mem::take(&mut self.directions_preset);
         loop {
             if self.pivots_since_refactor >= REFACTOR_INTERVAL && !self.refresh_in_run::<M>(a, b) {
                 return LpStatus::Failed;
@@ -1307,17 +1385,22 @@ impl DualSimplex {
             *range = h - l;
         }
         self.range_sum = self.range[..n].iter().fold(0.0, |sum, r| sum + r.abs());
-        if !same_bits(&self.cost[..n], p.c) {
+        let cost_changed = !same_bits(&self.cost[..n], p.c);
+        if cost_changed {
             self.cost[..n].copy_from_slice(p.c);
             self.duals_fresh = false;
+        }
+        // The dual tolerance is a function of the costs: kept while they are.
+        if cost_changed || self.tol_dual_columns != Some(n) {
+            let c_scale = 1.0 + p.c.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+            self.tol_dual = DUAL_TOLERANCE * c_scale;
+            self.tol_dual_columns = Some(n);
         }
         self.lo[n..n + m].fill(0.0);
         self.hi[n..n + m].fill(0.0);
         self.cost[n..n + m].fill(0.0);
         let b_scale = 1.0 + p.b.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
-        let c_scale = 1.0 + p.c.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
         self.tol_primal = PRIMAL_TOLERANCE * b_scale;
-        self.tol_dual = DUAL_TOLERANCE * c_scale;
         (finite, crossed)
     }
 
@@ -1372,13 +1455,15 @@ impl DualSimplex {
         let a = p.a.as_slice();
         let warm = start.is_some_and(|basis| self.load_basis(basis));
         let factored = warm && (self.factor_valid || self.refactor::<M>(a));
-        if !factored {
+        if factored {
+            if !self.duals_fresh {
+                self.compute_duals::<M>();
+            }
+            self.place_nonbasics_and_solve_basics::<M>(a, p.b);
+        } else {
             self.set_logical_basis::<M>();
+            self.start_at_logical_basis::<M>(a, p.b);
         }
-        if !self.duals_fresh {
-            self.compute_duals::<M>();
-        }
-        self.place_nonbasics_and_solve_basics::<M>(a, p.b);
         let limit = self
             .max_iterations
             .unwrap_or_else(|| (20 * (self.n + self.m)).max(500));
@@ -1403,9 +1488,9 @@ impl DualSimplex {
             outcome.status = LpStatus::Failed;
         }
         if outcome.status == LpStatus::Optimal {
-            if !self.duals_fresh {
-                self.compute_dual_vector::<M>();
-            }
+            // `y` of the final basis is computed when asked for ([`LpSolver::duals`]): the LP
+            // allocator never does.
+            self.duals_pending = !self.duals_fresh;
             self.has_duals = true;
             outcome.objective = p.c.iter().zip(x.iter()).map(|(c, v)| c * v).sum();
         }
@@ -1486,8 +1571,21 @@ impl LpSolver for DualSimplex {
         outcome
     }
 
-    fn duals(&self) -> Option<&[f64]> {
-        self.has_duals.then_some(&self.y[..])
+    fn duals(&mut self) -> Option<&[f64]> {
+        if !self.has_duals {
+            return None;
+        }
+        if std::mem::take(&mut self.duals_pending) {
+            // `binv`, `head` and the costs are still those of the last solve.
+            if self.m == SPECIALISED_ROWS {
+                self.compute_dual_vector::<SPECIALISED_ROWS>();
+            } else if self.m == SPECIALISED_ROWS_WITH_CUTS {
+                self.compute_dual_vector::<SPECIALISED_ROWS_WITH_CUTS>();
+            } else {
+                self.compute_dual_vector::<0>();
+            }
+        }
+        Some(&self.y[..])
     }
 
     fn matrix_unchanged(&mut self) {

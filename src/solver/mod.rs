@@ -203,8 +203,8 @@ pub trait LpSolver: Send {
 
     /// The duals `y` (length m, `c_B^T B^-1`) of the last optimal solve, for which every reduced
     /// cost `c_j - y^T a_j` is >= 0 at a lower and <= 0 at an upper bound; None when the backend
-    /// does not provide them.
-    fn duals(&self) -> Option<&[f64]> {
+    /// does not provide them. (`&mut`: a backend may compute them only when asked.)
+    fn duals(&mut self) -> Option<&[f64]> {
         None
     }
 
