@@ -102,8 +102,11 @@ impl LpAllocator {
 
     /// Solves LP1 (eq. 2.12) into `u`.
     fn solve_lp1(&mut self, t: &DVector<f64>, available: &[bool], u: &mut [f64]) -> LpStatus {
+        let mut upper_changed = false;
         for (upper, &on) in self.upper.iter_mut().zip(available) {
-            *upper = if on { self.u_max } else { 0.0 };
+            let value = if on { self.u_max } else { 0.0 };
+            upper_changed |= upper.to_bits() != value.to_bits();
+            *upper = value;
         }
         self.rhs.copy_from_slice(t.as_slice());
         let problem = LpProblem {
@@ -117,13 +120,20 @@ impl LpAllocator {
             self.simplex.matrix_unchanged();
         }
         self.simplex_has_matrix = true;
+        // The costs and lower bounds never change, the upper bounds with the availability.
+        if !upper_changed {
+            self.simplex.bounds_and_costs_unchanged();
+        }
         let mut status = self.simplex.solve_warm(&problem, &mut self.basis, u).status;
         if status == LpStatus::Failed {
             self.basis.clear();
             status = self.backup.solve(&problem, u).status;
         }
         if status == LpStatus::Optimal {
-            snap_round_off(u, t.amax(), self.u_dead);
+            // `max |T_i|` (finite: LP1 was solved) by a plain fold; nalgebra's `amax` costs more
+            // than the whole snap.
+            let largest_target = t.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+            snap_round_off(u, largest_target, self.u_dead);
         }
         status
     }

@@ -189,6 +189,18 @@ pub struct DualSimplex {
     tol_dual: f64,
     /// The column count of the costs `tol_dual` was computed from (None: not yet computed).
     tol_dual_columns: Option<usize>,
+    /// Every cost is finite.
+    costs_finite: bool,
+    /// The column count of the bounds in `lo`, `hi`, `range` and `range_sum` (None: none yet).
+    bounds_columns: Option<usize>,
+    /// [`LpSolver::bounds_and_costs_unchanged`] was promised for the next solve.
+    bounds_promised_unchanged: bool,
+    /// The last solve reached [`DualSimplex::load_problem`]: its bounds and costs are loaded.
+    bounds_loaded: bool,
+    /// Every bound is finite (with `bounds_columns`).
+    bounds_finite: bool,
+    /// Some lower bound lies above its upper bound (with `bounds_columns`).
+    bounds_crossed: bool,
     has_duals: bool,
     /// `y` is not yet computed for the last optimal solve's basis ([`LpSolver::duals`] does).
     duals_pending: bool,
@@ -433,6 +445,12 @@ impl DualSimplex {
             tol_primal: PRIMAL_TOLERANCE,
             tol_dual: DUAL_TOLERANCE,
             tol_dual_columns: None,
+            costs_finite: false,
+            bounds_columns: None,
+            bounds_promised_unchanged: false,
+            bounds_loaded: false,
+            bounds_finite: false,
+            bounds_crossed: false,
             has_duals: false,
             duals_pending: false,
             basis_usable: false,
@@ -1373,35 +1391,53 @@ impl DualSimplex {
 
     /// Copies bounds and costs and sets the tolerances (after [`DualSimplex::resize`] to the
     /// problem's dimensions). Returns (every value finite, some lower bound above its upper).
-    fn load_problem(&mut self, p: &LpProblem<'_>) -> (bool, bool) {
+    fn load_problem(&mut self, p: &LpProblem<'_>, promised_unchanged: bool) -> (bool, bool) {
         let (m, n) = (self.m, self.n);
-        let finite = all_finite(p.b) & all_finite(p.c) & all_finite(p.lo) & all_finite(p.hi);
-        self.lo[..n].copy_from_slice(p.lo);
-        self.hi[..n].copy_from_slice(p.hi);
-        // Separate passes (each vectorisable); the range sum keeps its order.
-        let mut crossed = false;
-        for ((range, &l), &h) in self.range[..n].iter_mut().zip(p.lo).zip(p.hi) {
-            crossed |= l > h;
-            *range = h - l;
+        let promised_unchanged = promised_unchanged && self.bounds_columns == Some(n);
+        // Debug builds (the test suites) check every promise: a false one gives wrong results.
+        debug_assert!(
+            !promised_unchanged
+                || (same_bits(&self.lo[..n], p.lo)
+                    && same_bits(&self.hi[..n], p.hi)
+                    && same_bits(&self.cost[..n], p.c)),
+            "LpSolver::bounds_and_costs_unchanged was promised, but they changed"
+        );
+        // Kept from the last solve when promised: the copies, ranges, range sum, checks and
+        // the dual tolerance.
+        if !promised_unchanged {
+            self.bounds_finite = all_finite(p.lo) & all_finite(p.hi);
+            self.lo[..n].copy_from_slice(p.lo);
+            self.hi[..n].copy_from_slice(p.hi);
+            // Separate passes (each vectorisable); the range sum keeps its order.
+            let mut crossed = false;
+            for ((range, &l), &h) in self.range[..n].iter_mut().zip(p.lo).zip(p.hi) {
+                crossed |= l > h;
+                *range = h - l;
+            }
+            self.bounds_crossed = crossed;
+            self.range_sum = self.range[..n].iter().fold(0.0, |sum, r| sum + r.abs());
+            self.bounds_columns = Some(n);
+            let cost_changed = !same_bits(&self.cost[..n], p.c);
+            if cost_changed {
+                self.cost[..n].copy_from_slice(p.c);
+                self.duals_fresh = false;
+            }
+            // The dual tolerance and the finiteness of the costs are kept while the costs are.
+            if cost_changed || self.tol_dual_columns != Some(n) {
+                let c_scale = 1.0 + p.c.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+                self.tol_dual = DUAL_TOLERANCE * c_scale;
+                self.tol_dual_columns = Some(n);
+            }
+            self.costs_finite = all_finite(p.c);
         }
-        self.range_sum = self.range[..n].iter().fold(0.0, |sum, r| sum + r.abs());
-        let cost_changed = !same_bits(&self.cost[..n], p.c);
-        if cost_changed {
-            self.cost[..n].copy_from_slice(p.c);
-            self.duals_fresh = false;
-        }
-        // The dual tolerance is a function of the costs: kept while they are.
-        if cost_changed || self.tol_dual_columns != Some(n) {
-            let c_scale = 1.0 + p.c.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
-            self.tol_dual = DUAL_TOLERANCE * c_scale;
-            self.tol_dual_columns = Some(n);
-        }
+        self.bounds_loaded = true;
         self.lo[n..n + m].fill(0.0);
         self.hi[n..n + m].fill(0.0);
         self.cost[n..n + m].fill(0.0);
         let b_scale = 1.0 + p.b.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
         self.tol_primal = PRIMAL_TOLERANCE * b_scale;
-        (finite, crossed)
+        let finite = all_finite(p.b) & self.costs_finite & self.bounds_finite;
+        (finite, self.bounds_crossed)
     }
 
     /// Shared solve: validated input, basis loaded (or cold), then the dual simplex.
@@ -1422,11 +1458,14 @@ impl DualSimplex {
         let promised_unchanged =
             std::mem::take(&mut self.matrix_promised_unchanged) && self.matrix_synced;
         self.matrix_synced = false;
+        let bounds_promised_unchanged =
+            std::mem::take(&mut self.bounds_promised_unchanged) && self.bounds_loaded;
+        self.bounds_loaded = false;
         if !has_dimensions(p, x.len()) {
             return outcome;
         }
         self.resize(p.m(), p.n());
-        let (finite, crossed) = self.load_problem(p);
+        let (finite, crossed) = self.load_problem(p, bounds_promised_unchanged);
         if !finite || !self.sync_matrix(p, promised_unchanged) {
             return outcome;
         }
@@ -1590,6 +1629,10 @@ impl LpSolver for DualSimplex {
 
     fn matrix_unchanged(&mut self) {
         self.matrix_promised_unchanged = true;
+    }
+
+    fn bounds_and_costs_unchanged(&mut self) {
+        self.bounds_promised_unchanged = true;
     }
 
     fn matrix_changed(&mut self) {
@@ -2232,6 +2275,47 @@ mod tests {
         a[(0, 2)] = 2.0;
         solver.matrix_unchanged();
         solver.solve(&two_row_problem(&a), &mut x);
+    }
+
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "bounds_and_costs_unchanged was promised, but they changed")]
+    fn debug_builds_catch_a_false_unchanged_bounds_promise() {
+        let a = two_row_matrix();
+        let mut solver = DualSimplex::new(2, 3);
+        let mut x = [0.0; 3];
+        solver.solve(&two_row_problem(&a), &mut x);
+        let hi = [10.0, 10.0, 0.5];
+        solver.bounds_and_costs_unchanged();
+        solver.solve(
+            &LpProblem {
+                hi: &hi,
+                ..two_row_problem(&a)
+            },
+            &mut x,
+        );
+    }
+
+    #[test]
+    fn kept_bounds_and_costs_give_the_same_solve_and_changed_ones_are_taken_over() {
+        // A true promise: the same optimum; then new bounds without a promise are used (x2 is
+        // capped at 0.5, so x0 = x1 = 0.5 make up the rest: 0.5 + 0.5 + 0.75 = 1.75).
+        let a = two_row_matrix();
+        let mut solver = DualSimplex::new(2, 3);
+        let mut x = [0.0; 3];
+        let first = solver.solve(&two_row_problem(&a), &mut x);
+        solver.bounds_and_costs_unchanged();
+        let again = solver.solve(&two_row_problem(&a), &mut x);
+        assert_eq!(first, again);
+        let hi = [10.0, 10.0, 0.5];
+        let capped = solver.solve(
+            &LpProblem {
+                hi: &hi,
+                ..two_row_problem(&a)
+            },
+            &mut x,
+        );
+        assert!((capped.objective - 1.75).abs() < 1e-12, "{x:?}");
     }
 
     #[test]

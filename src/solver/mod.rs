@@ -217,6 +217,11 @@ pub trait LpSolver: Send {
     /// it with its copy. A false promise gives wrong results.
     fn matrix_unchanged(&mut self) {}
 
+    /// For the next solve only: its bounds `lo`, `hi` and costs `c` hold the same values, bit
+    /// for bit, as those of the last solve (LP1 while the availability stays), so the solver
+    /// may keep what it derived from them. A false promise gives wrong results.
+    fn bounds_and_costs_unchanged(&mut self) {}
+
     /// For the next solve only: the caller has no use for an optimum above `limit` (a
     /// branch-and-bound cut-off), so the solver may stop once it has proven that, with status
     /// [`LpStatus::Failed`], [`LpSolver::stopped_above_limit`] true and as objective a lower
