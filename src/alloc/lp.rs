@@ -59,6 +59,8 @@ pub struct LpAllocator {
     lower: Vec<f64>,
     /// `u_max`, or 0 for unavailable thrusters.
     upper: Vec<f64>,
+    /// The availability `upper` was set for.
+    upper_availability: Vec<bool>,
     rhs: Vec<f64>,
     /// Antagonist of each thruster (LP3 only).
     antagonist: Vec<usize>,
@@ -90,6 +92,7 @@ impl LpAllocator {
             cost: vec![ctx.settings.k1; n],
             lower: vec![0.0; n],
             upper: vec![ctx.u_max; n],
+            upper_availability: vec![true; n],
             rhs: vec![0.0; m],
             antagonist,
             handled: vec![0.0; n],
@@ -102,11 +105,12 @@ impl LpAllocator {
 
     /// Solves LP1 (eq. 2.12) into `u`.
     fn solve_lp1(&mut self, t: &DVector<f64>, available: &[bool], u: &mut [f64]) -> LpStatus {
-        let mut upper_changed = false;
-        for (upper, &on) in self.upper.iter_mut().zip(available) {
-            let value = if on { self.u_max } else { 0.0 };
-            upper_changed |= upper.to_bits() != value.to_bits();
-            *upper = value;
+        let upper_changed = self.upper_availability[..] != *available;
+        if upper_changed {
+            for (upper, &on) in self.upper.iter_mut().zip(available) {
+                *upper = if on { self.u_max } else { 0.0 };
+            }
+            self.upper_availability.copy_from_slice(available);
         }
         self.rhs.copy_from_slice(t.as_slice());
         let problem = LpProblem {

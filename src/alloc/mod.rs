@@ -226,13 +226,14 @@ pub fn build(method: Method, ctx: &AllocContext) -> Result<Box<dyn Allocator>, S
 /// and sets assignments below `u_dead` to zero. Returns the corrected thrust (cut part only).
 pub fn clip_and_cut(u_raw: &[f64], u: &mut [f64], u_max: f64, u_dead: f64) -> f64 {
     let mut corrected = 0.0;
-    // Without branches (selects): `corrected + 0.0` is `corrected`, which starts at `+0.0` and
-    // only grows.
     for (out, &raw) in u.iter_mut().zip(u_raw) {
         let clipped = raw.clamp(0.0, u_max);
-        let cut = clipped > 0.0 && clipped < u_dead;
-        corrected += if cut { clipped } else { 0.0 };
-        *out = if cut { 0.0 } else { clipped };
+        if clipped > 0.0 && clipped < u_dead {
+            corrected += clipped;
+            *out = 0.0;
+        } else {
+            *out = clipped;
+        }
     }
     corrected
 }
