@@ -59,6 +59,8 @@ pub struct LpAllocator {
     lower: Vec<f64>,
     /// `u_max`, or 0 for unavailable thrusters.
     upper: Vec<f64>,
+    /// The availability `upper` was set for.
+    upper_availability: Vec<bool>,
     rhs: Vec<f64>,
     /// Antagonist of each thruster (LP3 only).
     antagonist: Vec<usize>,
@@ -90,6 +92,7 @@ impl LpAllocator {
             cost: vec![ctx.settings.k1; n],
             lower: vec![0.0; n],
             upper: vec![ctx.u_max; n],
+            upper_availability: vec![true; n],
             rhs: vec![0.0; m],
             antagonist,
             handled: vec![0.0; n],
@@ -102,8 +105,12 @@ impl LpAllocator {
 
     /// Solves LP1 (eq. 2.12) into `u`.
     fn solve_lp1(&mut self, t: &DVector<f64>, available: &[bool], u: &mut [f64]) -> LpStatus {
-        for (upper, &on) in self.upper.iter_mut().zip(available) {
-            *upper = if on { self.u_max } else { 0.0 };
+        let upper_changed = self.upper_availability[..] != *available;
+        if upper_changed {
+            for (upper, &on) in self.upper.iter_mut().zip(available) {
+                *upper = if on { self.u_max } else { 0.0 };
+            }
+            self.upper_availability.copy_from_slice(available);
         }
         self.rhs.copy_from_slice(t.as_slice());
         let problem = LpProblem {
@@ -117,13 +124,20 @@ impl LpAllocator {
             self.simplex.matrix_unchanged();
         }
         self.simplex_has_matrix = true;
+        // The costs and lower bounds never change, the upper bounds with the availability.
+        if !upper_changed {
+            self.simplex.bounds_and_costs_unchanged();
+        }
         let mut status = self.simplex.solve_warm(&problem, &mut self.basis, u).status;
         if status == LpStatus::Failed {
             self.basis.clear();
             status = self.backup.solve(&problem, u).status;
         }
         if status == LpStatus::Optimal {
-            snap_round_off(u, t.amax(), self.u_dead);
+            // `max |T_i|` (finite: LP1 was solved) by a plain fold; nalgebra's `amax` costs more
+            // than the whole snap.
+            let largest_target = t.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+            snap_round_off(u, largest_target, self.u_dead);
         }
         status
     }

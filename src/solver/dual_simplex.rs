@@ -167,6 +167,8 @@ pub struct DualSimplex {
     direction: Vec<f64>,
     /// `direction` matches the states (set up at the first ratio test of a run).
     directions_valid: bool,
+    /// The cold start set up `direction` for the run that follows it.
+    directions_preset: bool,
     residual: Vec<f64>,
     candidates: Vec<Candidate>,
     /// `sum_j |hi_j - lo_j|` over the structural columns of the loaded problem.
@@ -185,7 +187,23 @@ pub struct DualSimplex {
     iterations: usize,
     tol_primal: f64,
     tol_dual: f64,
+    /// The column count of the costs `tol_dual` was computed from (None: not yet computed).
+    tol_dual_columns: Option<usize>,
+    /// Every cost is finite.
+    costs_finite: bool,
+    /// The column count of the bounds in `lo`, `hi`, `range` and `range_sum` (None: none yet).
+    bounds_columns: Option<usize>,
+    /// [`LpSolver::bounds_and_costs_unchanged`] was promised for the next solve.
+    bounds_promised_unchanged: bool,
+    /// The last solve reached [`DualSimplex::load_problem`]: its bounds and costs are loaded.
+    bounds_loaded: bool,
+    /// Every bound is finite (with `bounds_columns`).
+    bounds_finite: bool,
+    /// Some lower bound lies above its upper bound (with `bounds_columns`).
+    bounds_crossed: bool,
     has_duals: bool,
+    /// `y` is not yet computed for the last optimal solve's basis ([`LpSolver::duals`] does).
+    duals_pending: bool,
     /// The last solve ended on a factorised basis worth handing back (optimal or infeasible).
     basis_usable: bool,
     /// [`LpSolver::set_objective_limit`] for the next solve (+inf: none).
@@ -414,6 +432,7 @@ impl DualSimplex {
             alpha_col: Vec::new(),
             direction: Vec::with_capacity(max_n),
             directions_valid: false,
+            directions_preset: false,
             residual: Vec::new(),
             candidates: Vec::with_capacity(max_n + max_m),
             range_sum: 0.0,
@@ -425,7 +444,15 @@ impl DualSimplex {
             iterations: 0,
             tol_primal: PRIMAL_TOLERANCE,
             tol_dual: DUAL_TOLERANCE,
+            tol_dual_columns: None,
+            costs_finite: false,
+            bounds_columns: None,
+            bounds_promised_unchanged: false,
+            bounds_loaded: false,
+            bounds_finite: false,
+            bounds_crossed: false,
             has_duals: false,
+            duals_pending: false,
             basis_usable: false,
             objective_limit: f64::INFINITY,
             bound_above_limit: f64::NAN,
@@ -536,6 +563,74 @@ impl DualSimplex {
             binv[i * m + i] = 1.0;
         }
         self.mark_factored();
+    }
+
+    /// [`DualSimplex::compute_duals`] followed by [`DualSimplex::place_nonbasics_and_solve_basics`]
+    /// for the all-logical basis of [`DualSimplex::set_logical_basis`] (a cold start), with the
+    /// same results bit for bit, plus `direction`: `y = 0` (the logicals cost nothing), so
+    /// `d_j = c_j - y^T a_j` is `c_j - (-0.0)` (the empty sum is `-0.0`) for every structural
+    /// column, all of them nonbasic at their lower bound until placed; every logical is basic.
+    /// Passes without per-column branches, and none at all for what a cold start of the usual
+    /// problem (no reduced cost below `-tol`, every lower bound 0) leaves unchanged.
+    #[inline(never)]
+    fn start_at_logical_basis<const M: usize>(&mut self, a: &[f64], b: &[f64]) {
+        let (m, n) = (self.rows::<M>(), self.n);
+        let tol = self.tol_dual;
+        self.y[..m].fill(0.0);
+        let (structural, logical) = self.d[..n + m].split_at_mut(n);
+        for (d, &cost) in structural.iter_mut().zip(&self.cost[..n]) {
+            *d = cost - (-0.0);
+        }
+        logical.fill(0.0);
+        self.duals_fresh = true;
+        self.direction.resize(n, 0.0);
+        let (lo, hi, range) = (&self.lo[..n], &self.hi[..n], &self.range[..n]);
+        let d = &self.d[..n];
+        let (state, x) = (&mut self.state[..n], &mut self.x[..n]);
+        let direction = &mut self.direction[..n];
+        // No early exit: vectorisable.
+        let some_below = d.iter().fold(false, |any, &dj| any | (dj < -tol));
+        if some_below {
+            // As the placement: at the upper bound exactly when the column is not fixed and
+            // its reduced cost is below `-tol` (within the tolerance the current lower bound
+            // is kept).
+            for j in 0..n {
+                let upper = !(hi[j] <= lo[j] || d[j] > tol) && d[j] < -tol;
+                state[j] = if upper { AT_UPPER } else { AT_LOWER };
+                x[j] = if upper { hi[j] } else { lo[j] };
+            }
+            for ((toward, &column_state), &column_range) in
+                direction.iter_mut().zip(&*state).zip(range)
+            {
+                *toward = direction_of(column_state, column_range);
+            }
+        } else {
+            // Every column stays at its lower bound (`set_logical_basis` put it there).
+            x.copy_from_slice(lo);
+            for (toward, &column_range) in direction.iter_mut().zip(range) {
+                *toward = if column_range > 0.0 { 1.0 } else { 0.0 };
+            }
+        }
+        self.directions_preset = true;
+        let residual = &mut self.residual[..m];
+        residual.copy_from_slice(&b[..m]);
+        // Columns at zero subtract nothing (skipped as by the placement).
+        if x.iter().fold(false, |any, &value| any | (value != 0.0)) {
+            for (column, &value) in a.chunks_exact(m.max(1)).zip(&*x) {
+                if value != 0.0 {
+                    for (r, aij) in residual.iter_mut().zip(column) {
+                        *r -= aij * value;
+                    }
+                }
+            }
+        }
+        let binv = &self.binv[..m * m];
+        let x = &mut self.x[..n + m];
+        for (i, &p) in self.head[..m].iter().enumerate() {
+            x[p] = dot(&binv[i * m..(i + 1) * m], residual);
+        }
+        // The logicals are basic: nothing to place among them.
+        self.placed_by_fresh_duals = true;
     }
 
     fn mark_factored(&mut self) {
@@ -1185,8 +1280,9 @@ impl DualSimplex {
         let mut degenerate_streak = 0;
         let mut cleanups = 0;
         let mut retried = false;
-        // `direction` is set up at the first pivot (a warm solve often needs none).
-        self.directions_valid = false;
+        // `direction` is set up at the first pivot (a warm solve often needs none), unless the
+        // cold start just did.
+        self.directions_valid = std::mem::take(&mut self.directions_preset);
         loop {
             if self.pivots_since_refactor >= REFACTOR_INTERVAL && !self.refresh_in_run::<M>(a, b) {
                 return LpStatus::Failed;
@@ -1295,30 +1391,53 @@ impl DualSimplex {
 
     /// Copies bounds and costs and sets the tolerances (after [`DualSimplex::resize`] to the
     /// problem's dimensions). Returns (every value finite, some lower bound above its upper).
-    fn load_problem(&mut self, p: &LpProblem<'_>) -> (bool, bool) {
+    fn load_problem(&mut self, p: &LpProblem<'_>, promised_unchanged: bool) -> (bool, bool) {
         let (m, n) = (self.m, self.n);
-        let finite = all_finite(p.b) & all_finite(p.c) & all_finite(p.lo) & all_finite(p.hi);
-        self.lo[..n].copy_from_slice(p.lo);
-        self.hi[..n].copy_from_slice(p.hi);
-        // Separate passes (each vectorisable); the range sum keeps its order.
-        let mut crossed = false;
-        for ((range, &l), &h) in self.range[..n].iter_mut().zip(p.lo).zip(p.hi) {
-            crossed |= l > h;
-            *range = h - l;
+        let promised_unchanged = promised_unchanged && self.bounds_columns == Some(n);
+        // Debug builds (the test suites) check every promise: a false one gives wrong results.
+        debug_assert!(
+            !promised_unchanged
+                || (same_bits(&self.lo[..n], p.lo)
+                    && same_bits(&self.hi[..n], p.hi)
+                    && same_bits(&self.cost[..n], p.c)),
+            "LpSolver::bounds_and_costs_unchanged was promised, but they changed"
+        );
+        // Kept from the last solve when promised: the copies, ranges, range sum, checks and
+        // the dual tolerance.
+        if !promised_unchanged {
+            self.bounds_finite = all_finite(p.lo) & all_finite(p.hi);
+            self.lo[..n].copy_from_slice(p.lo);
+            self.hi[..n].copy_from_slice(p.hi);
+            // Separate passes (each vectorisable); the range sum keeps its order.
+            let mut crossed = false;
+            for ((range, &l), &h) in self.range[..n].iter_mut().zip(p.lo).zip(p.hi) {
+                crossed |= l > h;
+                *range = h - l;
+            }
+            self.bounds_crossed = crossed;
+            self.range_sum = self.range[..n].iter().fold(0.0, |sum, r| sum + r.abs());
+            self.bounds_columns = Some(n);
+            let cost_changed = !same_bits(&self.cost[..n], p.c);
+            if cost_changed {
+                self.cost[..n].copy_from_slice(p.c);
+                self.duals_fresh = false;
+            }
+            // The dual tolerance and the finiteness of the costs are kept while the costs are.
+            if cost_changed || self.tol_dual_columns != Some(n) {
+                let c_scale = 1.0 + p.c.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+                self.tol_dual = DUAL_TOLERANCE * c_scale;
+                self.tol_dual_columns = Some(n);
+            }
+            self.costs_finite = all_finite(p.c);
         }
-        self.range_sum = self.range[..n].iter().fold(0.0, |sum, r| sum + r.abs());
-        if !same_bits(&self.cost[..n], p.c) {
-            self.cost[..n].copy_from_slice(p.c);
-            self.duals_fresh = false;
-        }
+        self.bounds_loaded = true;
         self.lo[n..n + m].fill(0.0);
         self.hi[n..n + m].fill(0.0);
         self.cost[n..n + m].fill(0.0);
         let b_scale = 1.0 + p.b.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
-        let c_scale = 1.0 + p.c.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
         self.tol_primal = PRIMAL_TOLERANCE * b_scale;
-        self.tol_dual = DUAL_TOLERANCE * c_scale;
-        (finite, crossed)
+        let finite = all_finite(p.b) & self.costs_finite & self.bounds_finite;
+        (finite, self.bounds_crossed)
     }
 
     /// Shared solve: validated input, basis loaded (or cold), then the dual simplex.
@@ -1339,11 +1458,14 @@ impl DualSimplex {
         let promised_unchanged =
             std::mem::take(&mut self.matrix_promised_unchanged) && self.matrix_synced;
         self.matrix_synced = false;
+        let bounds_promised_unchanged =
+            std::mem::take(&mut self.bounds_promised_unchanged) && self.bounds_loaded;
+        self.bounds_loaded = false;
         if !has_dimensions(p, x.len()) {
             return outcome;
         }
         self.resize(p.m(), p.n());
-        let (finite, crossed) = self.load_problem(p);
+        let (finite, crossed) = self.load_problem(p, bounds_promised_unchanged);
         if !finite || !self.sync_matrix(p, promised_unchanged) {
             return outcome;
         }
@@ -1372,13 +1494,15 @@ impl DualSimplex {
         let a = p.a.as_slice();
         let warm = start.is_some_and(|basis| self.load_basis(basis));
         let factored = warm && (self.factor_valid || self.refactor::<M>(a));
-        if !factored {
+        if factored {
+            if !self.duals_fresh {
+                self.compute_duals::<M>();
+            }
+            self.place_nonbasics_and_solve_basics::<M>(a, p.b);
+        } else {
             self.set_logical_basis::<M>();
+            self.start_at_logical_basis::<M>(a, p.b);
         }
-        if !self.duals_fresh {
-            self.compute_duals::<M>();
-        }
-        self.place_nonbasics_and_solve_basics::<M>(a, p.b);
         let limit = self
             .max_iterations
             .unwrap_or_else(|| (20 * (self.n + self.m)).max(500));
@@ -1403,9 +1527,9 @@ impl DualSimplex {
             outcome.status = LpStatus::Failed;
         }
         if outcome.status == LpStatus::Optimal {
-            if !self.duals_fresh {
-                self.compute_dual_vector::<M>();
-            }
+            // `y` of the final basis is computed when asked for ([`LpSolver::duals`]): the LP
+            // allocator never does.
+            self.duals_pending = !self.duals_fresh;
             self.has_duals = true;
             outcome.objective = p.c.iter().zip(x.iter()).map(|(c, v)| c * v).sum();
         }
@@ -1486,12 +1610,29 @@ impl LpSolver for DualSimplex {
         outcome
     }
 
-    fn duals(&self) -> Option<&[f64]> {
-        self.has_duals.then_some(&self.y[..])
+    fn duals(&mut self) -> Option<&[f64]> {
+        if !self.has_duals {
+            return None;
+        }
+        if std::mem::take(&mut self.duals_pending) {
+            // `binv`, `head` and the costs are still those of the last solve.
+            if self.m == SPECIALISED_ROWS {
+                self.compute_dual_vector::<SPECIALISED_ROWS>();
+            } else if self.m == SPECIALISED_ROWS_WITH_CUTS {
+                self.compute_dual_vector::<SPECIALISED_ROWS_WITH_CUTS>();
+            } else {
+                self.compute_dual_vector::<0>();
+            }
+        }
+        Some(&self.y[..])
     }
 
     fn matrix_unchanged(&mut self) {
         self.matrix_promised_unchanged = true;
+    }
+
+    fn bounds_and_costs_unchanged(&mut self) {
+        self.bounds_promised_unchanged = true;
     }
 
     fn matrix_changed(&mut self) {
@@ -2134,6 +2275,47 @@ mod tests {
         a[(0, 2)] = 2.0;
         solver.matrix_unchanged();
         solver.solve(&two_row_problem(&a), &mut x);
+    }
+
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "bounds_and_costs_unchanged was promised, but they changed")]
+    fn debug_builds_catch_a_false_unchanged_bounds_promise() {
+        let a = two_row_matrix();
+        let mut solver = DualSimplex::new(2, 3);
+        let mut x = [0.0; 3];
+        solver.solve(&two_row_problem(&a), &mut x);
+        let hi = [10.0, 10.0, 0.5];
+        solver.bounds_and_costs_unchanged();
+        solver.solve(
+            &LpProblem {
+                hi: &hi,
+                ..two_row_problem(&a)
+            },
+            &mut x,
+        );
+    }
+
+    #[test]
+    fn kept_bounds_and_costs_give_the_same_solve_and_changed_ones_are_taken_over() {
+        // A true promise: the same optimum; then new bounds without a promise are used (x2 is
+        // capped at 0.5, so x0 = x1 = 0.5 make up the rest: 0.5 + 0.5 + 0.75 = 1.75).
+        let a = two_row_matrix();
+        let mut solver = DualSimplex::new(2, 3);
+        let mut x = [0.0; 3];
+        let first = solver.solve(&two_row_problem(&a), &mut x);
+        solver.bounds_and_costs_unchanged();
+        let again = solver.solve(&two_row_problem(&a), &mut x);
+        assert_eq!(first, again);
+        let hi = [10.0, 10.0, 0.5];
+        let capped = solver.solve(
+            &LpProblem {
+                hi: &hi,
+                ..two_row_problem(&a)
+            },
+            &mut x,
+        );
+        assert!((capped.objective - 1.75).abs() < 1e-12, "{x:?}");
     }
 
     #[test]

@@ -203,8 +203,8 @@ pub trait LpSolver: Send {
 
     /// The duals `y` (length m, `c_B^T B^-1`) of the last optimal solve, for which every reduced
     /// cost `c_j - y^T a_j` is >= 0 at a lower and <= 0 at an upper bound; None when the backend
-    /// does not provide them.
-    fn duals(&self) -> Option<&[f64]> {
+    /// does not provide them. (`&mut`: a backend may compute them only when asked.)
+    fn duals(&mut self) -> Option<&[f64]> {
         None
     }
 
@@ -216,6 +216,11 @@ pub trait LpSolver: Send {
     /// matrix of the last solve (the caller wrote none since), so the solver need not compare
     /// it with its copy. A false promise gives wrong results.
     fn matrix_unchanged(&mut self) {}
+
+    /// For the next solve only: its bounds `lo`, `hi` and costs `c` hold the same values, bit
+    /// for bit, as those of the last solve (LP1 while the availability stays), so the solver
+    /// may keep what it derived from them. A false promise gives wrong results.
+    fn bounds_and_costs_unchanged(&mut self) {}
 
     /// For the next solve only: the caller has no use for an optimum above `limit` (a
     /// branch-and-bound cut-off), so the solver may stop once it has proven that, with status
