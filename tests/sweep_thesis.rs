@@ -124,3 +124,57 @@ fn scenario1_lp_rounding_halves_the_dead_zone_error_of_table_2_1() {
         lp1.mean
     );
 }
+
+/// Every result of a cell except its timing, for comparing runs.
+fn without_times(cells: &[CellResult]) -> Vec<CellResult> {
+    cells
+        .iter()
+        .map(|c| CellResult {
+            solve_ms_median: 0.0,
+            solve_ms_p99: 0.0,
+            ..c.clone()
+        })
+        .collect()
+}
+
+fn run_on_threads(threads: usize, config: &SweepConfig) -> Vec<CellResult> {
+    let geometry = Geometry::load("ref24").unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let result = pool.install(|| sweep::run(&geometry, config, &|_| {}).unwrap());
+    without_times(&result.cells)
+}
+
+/// `tmf sweep` splits the wrenches over rayon's threads, one evaluator per split: its results
+/// must not depend on that split (every wrench is allocated from a cold start), for the LP, the
+/// MILP (whose carried incumbent is only a ceiling) and the QP alike, on large and small wrenches.
+#[test]
+fn sweep_results_do_not_depend_on_the_thread_count() {
+    for scenario in [Scenario::Uniform40, Scenario::Uniform1] {
+        let config = SweepConfig {
+            scenario,
+            samples: 60,
+            seed: 5,
+            variants: ["LP1", "LP3", "MILP1", "MILP2", "MILP3", "QP1", "IPI"]
+                .iter()
+                .map(|v| Variant::parse(v).unwrap())
+                .collect(),
+            f_ctrl: vec![10.0 / 3.0],
+            f_pwm: vec![1000.0 / 3.0],
+            base: TmfSettings::default(),
+        };
+        let one = run_on_threads(1, &config);
+        assert_eq!(
+            one,
+            run_on_threads(3, &config),
+            "{scenario:?}: 1 vs 3 threads"
+        );
+        assert_eq!(
+            one,
+            run_on_threads(2, &config),
+            "{scenario:?}: 1 vs 2 threads"
+        );
+    }
+}
