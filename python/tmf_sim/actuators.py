@@ -214,13 +214,7 @@ class FmuActuator:
         """Applies the parameters and initialises at ``t_start``. The first call instantiates
         the FMU; later calls terminate the run and ``fmi2Reset`` the same instance (fmpy's
         pattern for parameter variations), so many runs share one instance."""
-        if self._fmu is None:
-            self._instantiate()
-        else:
-            if self._initialized:
-                self._initialized = False
-                self._fmu.terminate()
-            self._fmu.reset()
+        self._fresh_instance()
         self._fmu.setupExperiment(startTime=t_start)
         for name, value in self.config.parameters().items():
             self._set_parameter(name, value)
@@ -228,6 +222,17 @@ class FmuActuator:
         self._fmu.setReal(self._input_refs, [0.0] * 6)
         self._fmu.exitInitializationMode()
         self._initialized = True
+
+    def _fresh_instance(self) -> None:
+        """Instantiates the FMU on the first run; later runs terminate the last one (if it was
+        initialised) and reset the same instance."""
+        if self._fmu is None:
+            self._instantiate()
+            return
+        if self._initialized:
+            self._initialized = False
+            self._fmu.terminate()
+        self._fmu.reset()
 
     def _set_parameter(self, name: str, value) -> None:
         variable = self._variable(name)
@@ -347,13 +352,7 @@ class Fmu3Actuator(FmuActuator):
 
     def start(self, t_start: float = 0.0) -> None:
         """As :meth:`FmuActuator.start`: instantiate once, later ``fmi3Reset``."""
-        if self._fmu is None:
-            self._instantiate()
-        else:
-            if self._initialized:
-                self._initialized = False
-                self._fmu.terminate()
-            self._fmu.reset()
+        self._fresh_instance()
         self._fmu.enterInitializationMode(startTime=t_start)
         for name, value in self.config.parameters().items():
             self._set_parameter(name, value)
