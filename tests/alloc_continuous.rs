@@ -693,3 +693,29 @@ fn lp1_reports_no_round_off_thrust_as_a_dead_zone_correction() {
     }
     assert!(degenerate > 0);
 }
+
+/// Every method answers wrongly sized arguments (wrench, availability, output buffers) with
+/// `invalid_input` and all thrusters off, instead of a panic, a resize or a guess.
+#[test]
+fn wrongly_sized_arguments_give_invalid_input_for_every_method() {
+    let ctx = context(10.0 / 3.0);
+    let n = ctx.n();
+    let t = wrench([1.0, -2.0, 0.5, 0.0, 0.3, 0.0]);
+    let short_t = DVector::from_row_slice(&[1.0, -2.0, 0.5, 0.0, 0.3]);
+    let short_mask = vec![true; n - 1];
+    for method in Method::ALL {
+        let mut allocator = build(method, &ctx).unwrap();
+        for (what, t, available, buffers) in [
+            ("wrench of 5", &short_t, &ALL[..], n),
+            ("availability of n - 1", &t, &short_mask[..], n),
+            ("buffers of n - 1", &t, &ALL[..], n - 1),
+        ] {
+            let mut out = Allocation::new(buffers);
+            out.u.fill(1.0);
+            allocator.allocate(t, available, &mut out);
+            assert_eq!(out.status, AllocStatus::InvalidInput, "{method}: {what}");
+            assert!(out.u.iter().all(|&u| u == 0.0), "{method}: {what}");
+            assert_eq!(out.u.len(), buffers, "{method}: {what}: buffers resized");
+        }
+    }
+}

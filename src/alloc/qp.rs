@@ -24,7 +24,7 @@
 //! zone (u = 0 is always feasible, so this ends after at most n solves): the final assignment
 //! still satisfies eq. 2.42 and is the QP optimum over the thrusters left on.
 
-use super::{AllocContext, AllocStatus, Allocation, Allocator, Method};
+use super::{has_buffers_for, AllocContext, AllocStatus, Allocation, Allocator, Method};
 use crate::alloc::pinv::PinvAllocator;
 use crate::geometry::Geometry;
 use crate::settings::SettingsError;
@@ -214,6 +214,11 @@ impl Allocator for QpAllocator {
     }
 
     fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {
+        let (m, n) = self.qp.b.shape();
+        if t.len() != m || available.len() != n || !has_buffers_for(out, n) {
+            out.set_zero(AllocStatus::InvalidInput);
+            return;
+        }
         let result =
             self.qp
                 .solve_clear_of_dead_zone(t, available, self.u_dead, &mut out.u_raw, &mut out.u);

@@ -100,7 +100,7 @@ pub mod search;
 pub use pieces::{dead_zone_penalty, thrust_pieces, Piece};
 
 use super::qp::SignPreservingQp;
-use super::{AllocContext, AllocStatus, Allocation, Allocator, Method};
+use super::{has_buffers_for, AllocContext, AllocStatus, Allocation, Allocator, Method};
 use crate::geometry::Geometry;
 use crate::settings::SettingsError;
 use crate::solver::clarabel_lp::ClarabelLp;
@@ -561,16 +561,14 @@ impl Allocator for MilpAllocator {
     }
 
     fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {
-        if out.u.len() != self.n || out.u_raw.len() != self.n {
-            *out = Allocation::new(self.n);
-        }
-        if t.len() != self.m || t.iter().any(|v| !v.is_finite()) {
+        // As the other allocators: wrongly sized arguments are invalid input, answered without
+        // allocating.
+        let sized = t.len() == self.m && available.len() == self.n && has_buffers_for(out, self.n);
+        if !sized || t.iter().any(|v| !v.is_finite()) {
             out.set_zero(AllocStatus::InvalidInput);
             return;
         }
-        for (i, slot) in self.available.iter_mut().enumerate() {
-            *slot = available.get(i).copied().unwrap_or(false);
-        }
+        self.available.copy_from_slice(available);
         let end = self.search(t);
         let has_incumbent = self.incumbent.cost.is_finite();
         let clean_incumbent = has_incumbent && !self.incumbent_has_dead_piece();
