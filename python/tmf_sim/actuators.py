@@ -100,6 +100,17 @@ def _enumeration_values(variable) -> dict[str, int]:
     return {}
 
 
+def _item_value(variable, name: str, value):
+    """The number behind an item name given for parameter ``name`` (numbers pass unchanged)."""
+    if not isinstance(value, str):
+        return value
+    items = _enumeration_values(variable)
+    if value not in items:
+        raise FmuError(f"parameter '{name}' = '{value}' is not one of "
+                       f"{sorted(items) or 'its values'}")
+    return items[value]
+
+
 _EXTRACTED: dict = {}
 
 
@@ -237,21 +248,8 @@ class FmuActuator:
     def _set_parameter(self, name: str, value) -> None:
         variable = self._variable(name)
         vr = [variable.valueReference]
-        if variable.type == "Enumeration":
-            items = _enumeration_values(variable)
-            if isinstance(value, str):
-                if value not in items:
-                    raise FmuError(f"parameter '{name}' = '{value}' is not one of {sorted(items)}")
-                value = items[value]
-            self._fmu.setInteger(vr, [int(value)])
-        elif variable.type == "Integer":
-            if isinstance(value, str):
-                items = _enumeration_values(variable)
-                if value not in items:
-                    raise FmuError(f"parameter '{name}' = '{value}' is not one of "
-                                   f"{sorted(items) or 'its integer values'}")
-                value = items[value]
-            self._fmu.setInteger(vr, [int(value)])
+        if variable.type in ("Enumeration", "Integer"):
+            self._fmu.setInteger(vr, [int(_item_value(variable, name, value))])
         elif variable.type == "Boolean":
             self._fmu.setBoolean(vr, [bool(value)])
         else:
@@ -362,12 +360,7 @@ class Fmu3Actuator(FmuActuator):
 
     def _set_parameter(self, name: str, value) -> None:
         variable = self._variable(name)
-        if isinstance(value, str):
-            items = _enumeration_values(variable)
-            if value not in items:
-                raise FmuError(f"parameter '{name}' = '{value}' is not one of "
-                               f"{sorted(items) or 'its values'}")
-            value = items[value]
+        value = _item_value(variable, name, value)
         setter = self._SETTERS.get(variable.type)
         if setter is None:
             raise FmuError(f"parameter '{name}' has the unsupported type {variable.type}")
