@@ -1538,6 +1538,80 @@ mod tests {
     }
 
     #[test]
+    fn configuration_mode_admits_only_the_structural_parameter() {
+        let c = leaked_instance(false);
+        let (u_max, fx, available, n) = (
+            [vr(c, "u_max")],
+            [vr(c, "Fx")],
+            [vr(c, "available")],
+            [vr(c, "n_thrusters")],
+        );
+        assert_eq!(fmi3EnterConfigurationMode(c), 0);
+        assert_eq!(fmi3SetUInt64(c, n.as_ptr(), 1, [2].as_ptr(), 1), 0);
+        assert_eq!(
+            fmi3SetFloat64(c, u_max.as_ptr(), 1, [5.0].as_ptr(), 1),
+            ERROR
+        );
+        assert_eq!(fmi3SetFloat64(c, fx.as_ptr(), 1, [1.0].as_ptr(), 1), ERROR);
+        assert_eq!(
+            fmi3SetBoolean(c, available.as_ptr(), 1, [false, false].as_ptr(), 2),
+            ERROR
+        );
+        let log = messages(c);
+        assert_eq!(log.len(), 3, "{log:?}");
+        for (message, name) in log.iter().zip(["u_max", "Fx", "available"]) {
+            assert!(
+                message.starts_with("fmi3Set")
+                    && message.contains(&format!("'{name}'"))
+                    && message.contains("Configuration Mode admits only structural parameters"),
+                "{message}"
+            );
+        }
+        let mut value = [0.0];
+        assert_eq!(fmi3ExitConfigurationMode(c), 0);
+        assert_eq!(
+            fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+            0
+        );
+        assert_eq!(
+            fmi3GetFloat64(c, u_max.as_ptr(), 1, value.as_mut_ptr(), 1),
+            0
+        );
+        assert_eq!(value, [10.0], "the refused value was not stored");
+        assert_eq!(fmi3GetFloat64(c, fx.as_ptr(), 1, value.as_mut_ptr(), 1), 0);
+        assert_eq!(value, [0.0], "the refused value was not stored");
+        // Outside Configuration Mode the parameters are settable again.
+        assert_eq!(fmi3SetFloat64(c, u_max.as_ptr(), 1, [5.0].as_ptr(), 1), 0);
+        fmi3FreeInstance(c);
+    }
+
+    #[test]
+    fn the_structural_parameter_is_fixed_after_initialization() {
+        for event_mode in [false, true] {
+            let layout = Layout::builtin("line2").unwrap();
+            let model =
+                TmfModel::of_version(&layout, FmiVersion::Fmi3, ExportOptions::default()).unwrap();
+            let logger = Logger::new(LogSink::Memory(Vec::new()), "test", false);
+            let instance =
+                Instance::new(model, logger, FmiVersion::Fmi3).with_fmi3_options(event_mode, false);
+            let c = into_handle(Box::new(instance));
+            initialize(c);
+            let n = [vr(c, "n_thrusters")];
+            assert_eq!(fmi3SetUInt64(c, n.as_ptr(), 1, [2].as_ptr(), 1), ERROR);
+            let log = messages(c);
+            assert!(
+                log[0].contains("'n_thrusters'")
+                    && log[0].contains("structural parameter and initialization has ended"),
+                "{log:?}"
+            );
+            let mut value = [0u64];
+            assert_eq!(fmi3GetUInt64(c, n.as_ptr(), 1, value.as_mut_ptr(), 1), 0);
+            assert_eq!(value, [2]);
+            fmi3FreeInstance(c);
+        }
+    }
+
+    #[test]
     fn early_return_stops_at_the_first_valve_edge() {
         let c = leaked_instance(true);
         initialize(c);

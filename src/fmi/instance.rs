@@ -570,6 +570,11 @@ pub trait Model {
         value: f64,
         initialized: bool,
     ) -> Result<(), AccessError>;
+    /// Ok when `vr` may be set in FMI 3 Configuration Mode, which exists to set structural
+    /// parameters and admits nothing else (FMI 3.0 section 3.2.2, as the Reference FMUs' state
+    /// table has it); else the error naming the variable. An unknown `vr` is Ok here: its set
+    /// call reports it.
+    fn settable_in_configuration_mode(&self, vr: u32) -> Result<(), AccessError>;
 
     fn save_state(&self) -> Self::State;
     fn restore_state(&mut self, state: &Self::State) -> Result<(), String>;
@@ -931,8 +936,14 @@ impl<M: Model> Instance<M> {
             return status;
         }
         let initialized = !self.phase.is_before_initialization_end();
+        let configuring = self.phase == Phase::CONFIGURATION_MODE;
         let mut index = 0;
         for &vr in vrs {
+            if configuring {
+                if let Err(e) = self.model.settable_in_configuration_mode(vr) {
+                    return self.error(function, &e.to_string());
+                }
+            }
             for element in 0..self.model.value_count(vr) {
                 let Some(&value) = values.get(index) else {
                     return self.too_few_values(function, vrs, values.len());
@@ -1196,6 +1207,13 @@ mod tests {
                 _ => return Err(AccessError::UnknownValueReference(vr)),
             }
             Ok(())
+        }
+        fn settable_in_configuration_mode(&self, vr: u32) -> Result<(), AccessError> {
+            Err(AccessError::NotSettable {
+                name: format!("v{vr}"),
+                vr,
+                reason: "not a structural parameter",
+            })
         }
         fn save_state(&self) -> Self::State {
             (self.gain, self.input, self.output, self.time)

@@ -209,6 +209,9 @@ impl TmfModel {
             Binding::Setting(_) if initialized => Err(refuse(
                 "it is a fixed parameter and initialization has ended (set it before ExitInitializationMode)",
             )),
+            Binding::NThrusters if initialized => Err(refuse(
+                "it is a fixed structural parameter and initialization has ended (set it in Configuration Mode)",
+            )),
             Binding::Setting(_)
             | Binding::Command(_)
             | Binding::CenterOfMass(_)
@@ -511,6 +514,17 @@ impl Model for TmfModel {
             _ => {}
         }
         Ok(())
+    }
+
+    fn settable_in_configuration_mode(&self, vr: u32) -> Result<(), AccessError> {
+        match self.table.get(vr) {
+            Some(v) if v.binding != Binding::NThrusters => Err(AccessError::NotSettable {
+                name: v.name.clone(),
+                vr,
+                reason: "Configuration Mode admits only structural parameters (n_thrusters): set it after fmi3ExitConfigurationMode",
+            }),
+            _ => Ok(()),
+        }
     }
 
     fn save_state(&self) -> TmfModelState {

@@ -294,6 +294,28 @@ def test_fmi3_call_order_array_sizes_and_structural_parameter_errors(new_fmu3):
     assert "does not continue" in fmu.errors()[-1]
 
 
+def test_configuration_mode_sets_only_the_structural_parameter_and_it_is_fixed_later(new_fmu3):
+    """FMI 3.0 section 3.2.2: Configuration Mode is for structural parameters only; after
+    initialization a fixed structural parameter is not settable (like every fixed parameter)."""
+    fmu = new_fmu3()
+    fmu.slave.enterConfigurationMode()
+    fmu.set("n_thrusters", 24)
+    for name, value in [("u_max", 5.0), ("Fx", 1.0), ("available", [False] * 24)]:
+        with pytest.raises(FMICallException):
+            fmu.set(name, value)
+        assert f"'{name}'" in fmu.errors()[-1], fmu.errors()
+        assert "Configuration Mode admits only structural parameters" in fmu.errors()[-1]
+    fmu.slave.exitConfigurationMode()
+    fmu.initialize(u_max=5.0)
+    assert fmu.get("u_max") == 5.0 and fmu.get("Fx") == 0.0
+    assert fmu.get("available") == [True] * 24, "the refused values were not stored"
+    with pytest.raises(FMICallException):
+        fmu.set("n_thrusters", 24)
+    assert "'n_thrusters'" in fmu.errors()[-1]
+    assert "structural parameter and initialization has ended" in fmu.errors()[-1]
+    assert fmu.step_to(0.3) == (0, False), "the refusals leave the instance usable"
+
+
 def test_fmi3_states_restore_bit_identically_and_reset(new_fmu3):
     fmu = new_fmu3().initialize(allocator="qp", modulator="pwpf")
     fmu.set("available", [i != 3 for i in range(24)])
