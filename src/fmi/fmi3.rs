@@ -24,7 +24,7 @@ use super::ffi::{
 };
 use super::instance::{mask, Instance, LogSink, Logger, Phase, Status};
 use super::model::TmfModel;
-use super::resource::resource_directory;
+use super::resource::resource_path_directory;
 use super::variables::Access;
 use super::{FmiVersion, MODEL_IDENTIFIER};
 use std::ffi::{c_char, c_int, c_void};
@@ -234,7 +234,7 @@ fn create_model(token: fmi3String, resource_path: fmi3String) -> Result<TmfModel
             text(resource_path, "resourcePath")?,
         )
     };
-    let directory = resource_directory(path).map_err(|e| e.to_string())?;
+    let directory = resource_path_directory(path)?;
     TmfModel::from_resources(&directory, token, FmiVersion::Fmi3).map_err(|e| e.to_string())
 }
 

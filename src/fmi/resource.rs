@@ -4,6 +4,10 @@
 //! Accepted forms: `file:///abs/path`, `file://localhost/abs/path`, `file:/abs/path` (the short
 //! form some importers send), each percent-encoded (`%20` for a space), and, leniently, a plain
 //! absolute path. A remote host or another scheme is rejected with a message saying so.
+//!
+//! FMI 3's `resourcePath` is a path, not a URI (FMI 3.0 section 2.3.1):
+//! [`resource_path_directory`] takes it as one (no percent-decoding), accepts a `file:` URI as
+//! well, and names `resourcePath` in its messages.
 
 use std::path::PathBuf;
 use thiserror::Error;
@@ -62,6 +66,26 @@ pub fn resource_directory(uri: &str) -> Result<PathBuf, ResourceError> {
             position: position + (uri.len() - encoded_path.len()),
         })?;
     Ok(path_from_bytes(bytes))
+}
+
+/// The local directory FMI 3's `resourcePath` designates: the absolute path of the resources
+/// directory (FMI 3.0 section 2.3.1), or, leniently, a `file:` URI as FMI 2 passed it. The
+/// messages name `resourcePath` and say that a path is expected.
+pub fn resource_path_directory(path: &str) -> Result<PathBuf, String> {
+    if path.is_empty() {
+        return Err(
+            "resourcePath is empty: pass the absolute path of the FMU's resources directory".into(),
+        );
+    }
+    match resource_directory(path) {
+        Ok(directory) => Ok(directory),
+        Err(ResourceError::NotFileUri(_)) => Err(format!(
+            "resourcePath '{path}' is not an absolute path: pass the absolute path of the FMU's resources directory, e.g. '/tmp/fmu/resources/'"
+        )),
+        Err(other) => Err(other
+            .to_string()
+            .replacen("fmuResourceLocation", "resourcePath", 1)),
+    }
 }
 
 fn strip_prefix_ignore_case<'a>(text: &'a str, prefix: &str) -> Option<&'a str> {
@@ -140,6 +164,43 @@ mod tests {
         );
         // UTF-8 "ü" is %C3%BC
         assert_eq!(dir("file:///tmp/%C3%BC"), PathBuf::from("/tmp/ü"));
+    }
+
+    #[test]
+    fn fmi3_resource_paths_are_paths_and_messages_name_resource_path() {
+        let expected = PathBuf::from("/tmp/my%20dir/resources/");
+        assert_eq!(
+            resource_path_directory("/tmp/my%20dir/resources/"),
+            Ok(expected),
+            "a path is not percent-decoded"
+        );
+        assert_eq!(
+            resource_path_directory("file:///tmp/my%20dir/"),
+            Ok(PathBuf::from("/tmp/my dir/"))
+        );
+        for (bad, says) in [
+            ("", "resourcePath is empty"),
+            (
+                "resources/",
+                "resourcePath 'resources/' is not an absolute path",
+            ),
+            (
+                "C:relative",
+                "resourcePath 'C:relative' is not an absolute path",
+            ),
+            (
+                "file://server/x/",
+                "resourcePath 'file://server/x/' names the remote host",
+            ),
+            (
+                "file:///tmp/%zz",
+                "resourcePath 'file:///tmp/%zz' has an invalid percent",
+            ),
+        ] {
+            let message = resource_path_directory(bad).unwrap_err();
+            assert!(message.starts_with(says), "{bad:?}: {message}");
+            assert!(!message.contains("fmuResourceLocation"), "{message}");
+        }
     }
 
     #[test]

@@ -5,6 +5,7 @@ run; call order, array sizes, the structural parameter, FMU states and reset."""
 
 from __future__ import annotations
 
+import ctypes
 import os
 import subprocess
 import zipfile
@@ -16,6 +17,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 from lxml import etree
 
+import fmu3_support
 from fmu3_support import Fmu3
 from fmu_support import AXES, F_CTRL, F_PWM, ROOT, Fmu, build_fmu
 
@@ -314,6 +316,23 @@ def test_configuration_mode_sets_only_the_structural_parameter_and_it_is_fixed_l
     assert "'n_thrusters'" in fmu.errors()[-1]
     assert "structural parameter and initialization has ended" in fmu.errors()[-1]
     assert fmu.step_to(0.3) == (0, False), "the refusals leave the instance usable"
+
+
+@pytest.mark.parametrize("path, says", [
+    ("", "resourcePath is empty"),
+    ("resources/", "resourcePath 'resources/' is not an absolute path"),
+    ("file://server/fmu/resources/", "resourcePath 'file://server/fmu/resources/' names the remote host"),
+])
+def test_a_resource_path_that_is_not_an_absolute_path_is_refused_naming_resource_path(fmu3_dir, path, says):
+    fmu = Fmu3(fmu3_dir)
+    fmu.slave.logMessage = fmu3_support._LOGGER
+    instance = fmu.slave.fmi3InstantiateCoSimulation(
+        b"tmf3", fmu.md.guid.encode(), path.encode(), False, False, False, False, None, 0,
+        ctypes.c_void_p(fmu.key), fmu3_support._LOGGER, fmpy.fmi3.fmi3IntermediateUpdateCallback(),
+    )
+    assert not instance
+    assert fmu.errors()[-1].startswith(f"fmi3InstantiateCoSimulation: {says}"), fmu.errors()
+    assert "fmuResourceLocation" not in fmu.errors()[-1]
 
 
 def test_fmi3_states_restore_bit_identically_and_reset(new_fmu3):
