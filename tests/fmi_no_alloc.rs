@@ -82,7 +82,10 @@ fn stepping_and_reading_outputs_allocates_nothing() {
         ),
         Status::Ok
     );
-    assert_eq!(fmu.setup_experiment("fmi2SetupExperiment", 0.0), Status::Ok);
+    assert_eq!(
+        fmu.setup_experiment("fmi2SetupExperiment", 0.0, None),
+        Status::Ok
+    );
     assert_eq!(
         fmu.enter_initialization_mode("fmi2EnterInitializationMode", None),
         Status::Ok

@@ -31,7 +31,7 @@ fn line2_pinv(start: f64) -> TmfModel {
     let mut model = TmfModel::new(&Layout::builtin("line2").unwrap()).unwrap();
     let allocator = model.table().by_name("allocator").unwrap().value_reference;
     model.set(allocator, 0, Access::Int32, 1.0, false).unwrap(); // pinv
-    model.setup_experiment(start).unwrap();
+    model.setup_experiment(start, None).unwrap();
     model.exit_initialization().unwrap();
     model
 }
@@ -136,7 +136,7 @@ fn a_point_that_skips_time_is_an_error_naming_both_times() {
 fn start_times_beyond_the_resolution_of_a_slot_are_refused() {
     // Near 1e12 s an ulp is 1.2e-4 s: 4 % of a 3 ms slot. Refused at initialization, by name.
     let mut model = TmfModel::new(&Layout::builtin("line2").unwrap()).unwrap();
-    model.setup_experiment(1e12).unwrap();
+    model.setup_experiment(1e12, None).unwrap();
     let message = model.exit_initialization().unwrap_err();
     assert!(
         message.contains("startTime") && message.contains("f_pwm"),
@@ -144,7 +144,7 @@ fn start_times_beyond_the_resolution_of_a_slot_are_refused() {
     );
     // 1e9 s (31 years) is fine, and so are its points (tested above).
     let mut model = TmfModel::new(&Layout::builtin("line2").unwrap()).unwrap();
-    model.setup_experiment(1e9).unwrap();
+    model.setup_experiment(1e9, None).unwrap();
     model.exit_initialization().unwrap();
     // The library clock refuses a time it cannot resolve instead of rounding it to slots.
     let mut tmf = tmf::Tmf::new(

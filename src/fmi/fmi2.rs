@@ -185,11 +185,12 @@ pub extern "C" fn fmi2SetupExperiment(
     _toleranceDefined: fmi2Boolean,
     _tolerance: fmi2Real,
     startTime: fmi2Real,
-    _stopTimeDefined: fmi2Boolean,
-    _stopTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
 ) -> fmi2Status {
     const F: &str = "fmi2SetupExperiment";
-    with_instance(c, F, |i| i.setup_experiment(F, startTime))
+    let stop_time = (stopTimeDefined != 0).then_some(stopTime);
+    with_instance(c, F, |i| i.setup_experiment(F, startTime, stop_time))
 }
 
 #[no_mangle]

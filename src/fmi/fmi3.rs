@@ -253,12 +253,13 @@ pub extern "C" fn fmi3EnterInitializationMode(
     _toleranceDefined: fmi3Boolean,
     _tolerance: fmi3Float64,
     startTime: fmi3Float64,
-    _stopTimeDefined: fmi3Boolean,
-    _stopTime: fmi3Float64,
+    stopTimeDefined: fmi3Boolean,
+    stopTime: fmi3Float64,
 ) -> fmi3Status {
     const F: &str = "fmi3EnterInitializationMode";
+    let stop_time = stopTimeDefined.then_some(stopTime);
     with_instance(instance, F, |i| {
-        i.enter_initialization_mode(F, Some(startTime))
+        i.enter_initialization_mode(F, Some((startTime, stop_time)))
     })
 }
 

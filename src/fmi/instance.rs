@@ -539,7 +539,9 @@ pub trait Model {
 
     /// The GUID (FMI 3: instantiation token) of the model description this model implements.
     fn guid(&self) -> &str;
-    fn setup_experiment(&mut self, start_time: f64) -> Result<(), String>;
+    /// The experiment's start time and, when the importer defined one, its stop time (no step
+    /// may end past it: FMI 2.0 section 2.1.6, FMI 3.0 section 2.3.4).
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<(), String>;
     /// Checks the parameters and builds what the simulation needs.
     fn exit_initialization(&mut self) -> Result<(), String>;
     /// Advances from `current_time` by `step_size`; with `early_return_allowed` the model may
@@ -745,25 +747,34 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// fmi2SetupExperiment.
-    pub fn setup_experiment(&mut self, function: &str, start_time: f64) -> Status {
+    /// fmi2SetupExperiment; `stop_time` is `Some` when stopTimeDefined.
+    pub fn setup_experiment(
+        &mut self,
+        function: &str,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Status {
         if let Err(status) = self.check_phase(function, mask::fmi2::SETUP_EXPERIMENT) {
             return status;
         }
-        match self.model.setup_experiment(start_time) {
+        match self.model.setup_experiment(start_time, stop_time) {
             Ok(()) => Status::Ok,
             Err(message) => self.error(function, &message),
         }
     }
 
-    /// EnterInitializationMode; FMI 3 passes the start time here (`Some`), FMI 2 passed it to
-    /// fmi2SetupExperiment before (`None`).
-    pub fn enter_initialization_mode(&mut self, function: &str, start_time: Option<f64>) -> Status {
+    /// EnterInitializationMode; FMI 3 passes the start and (optional) stop time here (`Some`),
+    /// FMI 2 passed them to fmi2SetupExperiment before (`None`).
+    pub fn enter_initialization_mode(
+        &mut self,
+        function: &str,
+        experiment: Option<(f64, Option<f64>)>,
+    ) -> Status {
         if let Err(status) = self.check_phase(function, self.chart.enter_initialization_mode) {
             return status;
         }
-        if let Some(start) = start_time {
-            if let Err(message) = self.model.setup_experiment(start) {
+        if let Some((start, stop)) = experiment {
+            if let Err(message) = self.model.setup_experiment(start, stop) {
                 return self.error(function, &message);
             }
         }
@@ -1140,7 +1151,7 @@ mod tests {
         fn guid(&self) -> &str {
             "{test}"
         }
-        fn setup_experiment(&mut self, start_time: f64) -> Result<(), String> {
+        fn setup_experiment(&mut self, start_time: f64, _: Option<f64>) -> Result<(), String> {
             self.time = start_time;
             Ok(())
         }
@@ -1296,7 +1307,7 @@ mod tests {
         );
         let mut i = initialized();
         assert_eq!(
-            i.setup_experiment("fmi2SetupExperiment", 0.0),
+            i.setup_experiment("fmi2SetupExperiment", 0.0, None),
             Status::Error
         );
         assert_eq!(
@@ -1325,7 +1336,7 @@ mod tests {
             Status::Ok
         );
         assert_eq!(
-            i.enter_initialization_mode("fmi3EnterInitializationMode", Some(1.0)),
+            i.enter_initialization_mode("fmi3EnterInitializationMode", Some((1.0, None))),
             Status::Error
         );
         let message = &i.logger().records()[0].2;
@@ -1343,7 +1354,7 @@ mod tests {
             Status::Ok
         );
         assert_eq!(
-            i.enter_initialization_mode("fmi3EnterInitializationMode", Some(1.0)),
+            i.enter_initialization_mode("fmi3EnterInitializationMode", Some((1.0, None))),
             Status::Ok
         );
         assert_eq!(

@@ -67,6 +67,8 @@ pub struct TmfModel {
     center_of_mass: [f64; 3],
     tmf: Option<Tmf>,
     start_time: f64,
+    /// The stop time the importer defined (no step may end past it), if any.
+    stop_time: Option<f64>,
     /// The master's time at the end of the last successful step (`t + h` as it passed them).
     last_time: f64,
 }
@@ -81,6 +83,9 @@ pub struct TmfModelState {
     center_of_mass: Vec<u64>,
     start_time: u64,
     last_time: u64,
+    /// Absent in states serialized before the stop time was kept (none defined).
+    #[serde(default)]
+    stop_time: Option<u64>,
     tmf: Option<TmfState>,
 }
 
@@ -116,6 +121,7 @@ impl TmfModel {
             center_of_mass,
             tmf: None,
             start_time: 0.0,
+            stop_time: None,
             last_time: 0.0,
         })
     }
@@ -361,6 +367,22 @@ impl TmfModel {
                 self.last_time
             ));
         }
+        self.check_stop_time(current_time + step_size)
+    }
+
+    /// Refuses a step that ends past the importer's stopTime (beyond the rounding of the times):
+    /// "if the environment tries to compute past stopTime the FMU has to return fmi2Error"
+    /// (FMI 2.0 section 2.1.6; FMI 3.0 section 2.3.4 likewise).
+    fn check_stop_time(&self, end: f64) -> Result<(), String> {
+        let Some(stop) = self.stop_time else {
+            return Ok(());
+        };
+        let tolerance = time_rounding(end.abs().max(stop.abs()) + self.start_time.abs());
+        if end - stop > tolerance {
+            return Err(format!(
+                "the step ends at t = {end} s, past stopTime = {stop} s: the importer defined the experiment to stop there (stopTimeDefined)"
+            ));
+        }
         Ok(())
     }
 }
@@ -372,11 +394,17 @@ impl Model for TmfModel {
         &self.description.guid
     }
 
-    fn setup_experiment(&mut self, start_time: f64) -> Result<(), String> {
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<(), String> {
         if !start_time.is_finite() {
             return Err(format!("startTime = {start_time} is not finite"));
         }
+        if let Some(stop) = stop_time.filter(|stop| !(stop.is_finite() && *stop >= start_time)) {
+            return Err(format!(
+                "stopTime = {stop} is invalid: it must be a finite time >= startTime = {start_time}"
+            ));
+        }
         self.start_time = start_time;
+        self.stop_time = stop_time;
         self.last_time = start_time;
         Ok(())
     }
@@ -452,6 +480,7 @@ impl Model for TmfModel {
         self.center_of_mass = self.geometry.center_of_mass();
         self.tmf = None;
         self.start_time = 0.0;
+        self.stop_time = None;
         self.last_time = 0.0;
     }
 
@@ -538,6 +567,7 @@ impl Model for TmfModel {
             center_of_mass: self.center_of_mass.iter().map(|v| v.to_bits()).collect(),
             start_time: self.start_time.to_bits(),
             last_time: self.last_time.to_bits(),
+            stop_time: self.stop_time.map(f64::to_bits),
             tmf: self.tmf.as_ref().map(Tmf::save_state),
         }
     }
@@ -577,6 +607,7 @@ impl Model for TmfModel {
         self.center_of_mass = center_of_mass;
         self.start_time = f64::from_bits(state.start_time);
         self.last_time = f64::from_bits(state.last_time);
+        self.stop_time = state.stop_time.map(f64::from_bits);
         Ok(())
     }
 }
@@ -802,6 +833,42 @@ mod tests {
         model.reset();
         assert_eq!(model.get(com_x, 0, Access::Float64).unwrap(), 0.0);
         assert_eq!(model.get(com_y, 0, Access::Float64).unwrap(), 0.1);
+    }
+
+    #[test]
+    fn no_step_ends_past_the_stop_time_and_the_stop_time_follows_the_start() {
+        let mut model = TmfModel::new(&Layout::builtin("line2").unwrap()).unwrap();
+        for bad in [0.5, f64::NAN, f64::NEG_INFINITY] {
+            let message = model.setup_experiment(1.0, Some(bad)).unwrap_err();
+            assert!(
+                message.contains("stopTime") && message.contains("startTime = 1"),
+                "{message}"
+            );
+        }
+        model.setup_experiment(0.0, Some(0.9)).unwrap();
+        model.exit_initialization().unwrap();
+        model.do_step(0.0, 0.3, false).unwrap();
+        model.do_step(0.3, 0.3, false).unwrap();
+        let state = model.save_state();
+        // 0.6 + 0.3000000000000001 is one ulp above 0.9: the same instant as the stop time.
+        model.do_step(0.6, 0.3000000000000001, false).unwrap();
+        model.restore_state(&state).unwrap();
+        let past = model.do_step(0.6, 0.303, false).unwrap_err();
+        assert!(
+            past.contains("ends at t = 0.903 s, past stopTime = 0.9 s"),
+            "{past}"
+        );
+        model.reset();
+        model.setup_experiment(0.0, None).unwrap();
+        model.restore_state(&state).unwrap();
+        assert!(
+            model.do_step(0.6, 0.303, false).is_err(),
+            "the stop time is part of the state"
+        );
+        model.reset();
+        model.setup_experiment(0.0, None).unwrap();
+        model.exit_initialization().unwrap();
+        model.do_step(0.0, 5.0, false).unwrap();
     }
 
     #[test]

@@ -335,6 +335,21 @@ def test_a_resource_path_that_is_not_an_absolute_path_is_refused_naming_resource
     assert "fmuResourceLocation" not in fmu.errors()[-1]
 
 
+def test_fmi3_no_step_ends_past_a_defined_stop_time(new_fmu3):
+    """FMI 3.0 section 2.3.4: stepping past the stopTime of fmi3EnterInitializationMode is an
+    error, and so is a stop time before the start time."""
+    fmu = new_fmu3()
+    with pytest.raises(FMICallException):
+        fmu.slave.enterInitializationMode(startTime=1.0, stopTime=0.5)
+    assert "stopTime = 0.5 is invalid" in fmu.errors()[-1], fmu.errors()
+    fmu.slave.enterInitializationMode(startTime=0.0, stopTime=0.6)
+    fmu.slave.exitInitializationMode()
+    assert fmu.step_to(0.3) == (0, False) and fmu.step_to(0.6) == (0, False)
+    with pytest.raises(FMICallException):
+        fmu.do_step(0.6, H)
+    assert "past stopTime = 0.6 s" in fmu.errors()[-1], fmu.errors()
+
+
 def test_fmi3_states_restore_bit_identically_and_reset(new_fmu3):
     fmu = new_fmu3().initialize(allocator="qp", modulator="pwpf")
     fmu.set("available", [i != 3 for i in range(24)])

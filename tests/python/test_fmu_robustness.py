@@ -208,6 +208,23 @@ def test_bad_communication_points_are_rejected(new_fmu):
         assert "communicationStepSize" in fmu2.errors()[-1]
 
 
+def test_no_step_ends_past_a_defined_stop_time(new_fmu):
+    """FMI 2.0 section 2.1.6: "if the environment tries to compute past stopTime the FMU has to
+    return fmi2Error"; a stop time before the start time is refused by fmi2SetupExperiment."""
+    fmu = new_fmu()
+    with pytest.raises(FMICallException):
+        fmu.slave.setupExperiment(startTime=1.0, stopTime=0.5)
+    assert "stopTime = 0.5 is invalid" in fmu.errors()[-1], fmu.errors()
+    fmu.slave.setupExperiment(startTime=0.0, stopTime=0.9)
+    fmu.slave.enterInitializationMode()
+    fmu.slave.exitInitializationMode()
+    for t in (0.3, 0.6, 0.9):  # 0.6 + 0.3 = 0.8999999999999999: the stop time, rounded
+        assert fmu.step_to(t) == 0
+    with pytest.raises(FMICallException):
+        fmu.do_step(0.9, H)
+    assert "past stopTime = 0.9 s" in fmu.errors()[-1], fmu.errors()
+
+
 def test_unknown_value_references_and_wrong_types(new_fmu):
     fmu = initialized(new_fmu)
     unknown = len(fmu.vr) + 1000
