@@ -398,9 +398,10 @@ impl Model for TmfModel {
         if !start_time.is_finite() {
             return Err(format!("startTime = {start_time} is not finite"));
         }
-        if let Some(stop) = stop_time.filter(|stop| !(stop.is_finite() && *stop >= start_time)) {
+        // +inf is accepted: some importers say "no stop time" that way.
+        if let Some(stop) = stop_time.filter(|stop| stop.is_nan() || *stop < start_time) {
             return Err(format!(
-                "stopTime = {stop} is invalid: it must be a finite time >= startTime = {start_time}"
+                "stopTime = {stop} is invalid: it must be a time >= startTime = {start_time}"
             ));
         }
         self.start_time = start_time;
@@ -865,10 +866,12 @@ mod tests {
             model.do_step(0.6, 0.303, false).is_err(),
             "the stop time is part of the state"
         );
-        model.reset();
-        model.setup_experiment(0.0, None).unwrap();
-        model.exit_initialization().unwrap();
-        model.do_step(0.0, 5.0, false).unwrap();
+        for no_stop in [None, Some(f64::INFINITY)] {
+            model.reset();
+            model.setup_experiment(0.0, no_stop).unwrap();
+            model.exit_initialization().unwrap();
+            model.do_step(0.0, 5.0, false).unwrap();
+        }
     }
 
     #[test]
