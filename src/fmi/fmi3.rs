@@ -1587,6 +1587,46 @@ mod tests {
     }
 
     #[test]
+    fn a_set_call_with_the_wrong_nvalues_writes_nothing() {
+        let c = leaked_instance(false);
+        initialize(c);
+        let wrench = [vr(c, "Fx"), vr(c, "Fy")];
+        let available = [vr(c, "available"), vr(c, "available")];
+        assert_eq!(
+            fmi3SetFloat64(c, wrench.as_ptr(), 2, [1.0].as_ptr(), 1),
+            ERROR
+        );
+        assert_eq!(
+            fmi3SetFloat64(c, wrench.as_ptr(), 2, [1.0, 2.0, 3.0].as_ptr(), 3),
+            ERROR
+        );
+        assert_eq!(
+            fmi3SetBoolean(c, available.as_ptr(), 2, [false, false, false].as_ptr(), 3),
+            ERROR
+        );
+        let log = messages(c);
+        assert!(log[0].contains("nValues = 1 is too small"), "{log:?}");
+        assert!(
+            log[1].contains("nValues = 3 does not match the 2"),
+            "{log:?}"
+        );
+        assert!(log[2].contains("nValues = 3 is too small"), "{log:?}");
+        let mut forces = [f64::NAN; 2];
+        assert_eq!(
+            fmi3GetFloat64(c, wrench.as_ptr(), 2, forces.as_mut_ptr(), 2),
+            0
+        );
+        assert_eq!(forces, [0.0, 0.0], "nothing was written");
+        let mut flags = [false; 2];
+        assert_eq!(
+            fmi3GetBoolean(c, available.as_ptr(), 1, flags.as_mut_ptr(), 2),
+            0
+        );
+        assert_eq!(flags, [true, true], "nothing was written");
+        fmi3FreeInstance(c);
+    }
+
+    #[test]
     fn the_structural_parameter_is_fixed_after_initialization() {
         for event_mode in [false, true] {
             let layout = Layout::builtin("line2").unwrap();

@@ -946,6 +946,14 @@ impl<M: Model> Instance<M> {
         if let Err(status) = self.check_phase(function, self.chart.set) {
             return status;
         }
+        // A wrong nValues is refused before anything is written (no half-applied call).
+        let needed: usize = vrs.iter().map(|&vr| self.model.value_count(vr)).sum();
+        if values.len() < needed {
+            return self.too_few_values(function, vrs, values.len());
+        }
+        if values.len() > needed {
+            return self.check_value_count(function, needed, values.len());
+        }
         let initialized = !self.phase.is_before_initialization_end();
         let configuring = self.phase == Phase::CONFIGURATION_MODE;
         let mut index = 0;
@@ -956,16 +964,13 @@ impl<M: Model> Instance<M> {
                 }
             }
             for element in 0..self.model.value_count(vr) {
-                let Some(&value) = values.get(index) else {
-                    return self.too_few_values(function, vrs, values.len());
-                };
-                if let Err(e) = set(&mut self.model, vr, element, value, initialized) {
+                if let Err(e) = set(&mut self.model, vr, element, values[index], initialized) {
                     return self.error(function, &e.to_string());
                 }
                 index += 1;
             }
         }
-        self.check_value_count(function, index, values.len())
+        Status::Ok
     }
 
     fn too_few_values(&mut self, function: &str, vrs: &[u32], given: usize) -> Status {
