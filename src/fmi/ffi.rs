@@ -5,7 +5,9 @@
 //!   process-wide set of live instances before anything is dereferenced (a double
 //!   FreeInstance, or a call after it, is an Error without touching freed memory), and the
 //!   instance also carries a magic number,
-//! - checks every pointer and array length before building a slice from it,
+//! - checks every pointer and array length before building a slice from it (an array must
+//!   be aligned for its element type: a Rust slice cannot be built on a misaligned one, which
+//!   C tolerates on x86; single values are read and written unaligned),
 //! - runs its body inside `catch_unwind`, so no panic crosses the ABI: a panic becomes an Error
 //!   status with a logged message and the instance goes to the Error phase.
 //!
@@ -133,7 +135,11 @@ pub unsafe fn slice<'a, T>(ptr: *const T, len: usize, what: &str) -> Result<&'a 
     if len > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
         return Err(format!("array length {len} of {what} is impossible"));
     }
-    // SAFETY: non-null, length checked against isize::MAX bytes, validity per the contract.
+    if !ptr.is_aligned() {
+        return Err(misaligned::<T>(ptr as usize, what));
+    }
+    // SAFETY: non-null, aligned, length checked against isize::MAX bytes, validity per the
+    // contract.
     Ok(unsafe { std::slice::from_raw_parts(ptr, len) })
 }
 
@@ -151,8 +157,20 @@ pub unsafe fn slice_mut<'a, T>(ptr: *mut T, len: usize, what: &str) -> Result<&'
     if len > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
         return Err(format!("array length {len} of {what} is impossible"));
     }
-    // SAFETY: non-null, length checked against isize::MAX bytes, validity per the contract.
+    if !ptr.is_aligned() {
+        return Err(misaligned::<T>(ptr as usize, what));
+    }
+    // SAFETY: non-null, aligned, length checked against isize::MAX bytes, validity per the
+    // contract.
     Ok(unsafe { std::slice::from_raw_parts_mut(ptr, len) })
+}
+
+/// The error for an array at `address` that is not aligned for `T`.
+fn misaligned<T>(address: usize, what: &str) -> String {
+    format!(
+        "{what} at address {address:#x} is not aligned to the {} bytes of its element type",
+        std::mem::align_of::<T>()
+    )
 }
 
 /// A C string argument as UTF-8 text.
@@ -232,8 +250,8 @@ pub unsafe fn write_out<T>(
     if out.is_null() {
         return instance.error(function, &format!("{what} is NULL"));
     }
-    // SAFETY: non-null and writable per the contract.
-    unsafe { out.write(value) };
+    // SAFETY: non-null and writable per the contract (unaligned: C may pass any address).
+    unsafe { out.write_unaligned(value) };
     Status::Ok
 }
 
@@ -293,11 +311,11 @@ pub unsafe fn get_state(i: &mut TmfInstance, function: &str, target: *mut *mut c
         return i.error(function, "FMUstate is NULL");
     }
     // SAFETY: non-null and readable per the contract.
-    let reuse = unsafe { *target } as usize;
+    let reuse = unsafe { target.read_unaligned() } as usize;
     match i.save_state(function, reuse) {
         Ok(handle) => {
             // SAFETY: non-null and writable per the contract.
-            unsafe { *target = handle as *mut c_void };
+            unsafe { target.write_unaligned(handle as *mut c_void) };
             Status::Ok
         }
         Err(status) => status,
@@ -321,11 +339,11 @@ pub unsafe fn free_state(
         return i.error(function, "FMUstate is NULL");
     }
     // SAFETY: non-null and readable per the contract.
-    let handle = unsafe { *target } as usize;
+    let handle = unsafe { target.read_unaligned() } as usize;
     let status = i.free_state(function, handle);
     if status == Status::Ok {
         // SAFETY: non-null and writable per the contract; the importer's handle is cleared.
-        unsafe { *target = std::ptr::null_mut() };
+        unsafe { target.write_unaligned(std::ptr::null_mut()) };
     }
     status
 }
@@ -386,11 +404,11 @@ pub unsafe fn deserialize_from(
     // SerializeFMUState pads a larger buffer with NULs.
     let end = bytes.iter().rposition(|&b| b != 0).map_or(0, |p| p + 1);
     // SAFETY: `target` is non-null and readable per the contract.
-    let reuse = unsafe { *target } as usize;
+    let reuse = unsafe { target.read_unaligned() } as usize;
     match i.deserialize_state(function, &bytes[..end], reuse) {
         Ok(handle) => {
             // SAFETY: `target` is non-null and writable per the contract.
-            unsafe { *target = handle as *mut c_void };
+            unsafe { target.write_unaligned(handle as *mut c_void) };
             Status::Ok
         }
         Err(status) => status,

@@ -1231,7 +1231,7 @@ pub extern "C" fn fmi3DoStep(
             (eventHandlingNeeded as *mut u8).write(0);
             (terminateSimulation as *mut u8).write(0);
             (earlyReturn as *mut u8).write(u8::from(early));
-            lastSuccessfulTime.write(time);
+            lastSuccessfulTime.write_unaligned(time);
         }
         status
     })
@@ -1623,6 +1623,54 @@ mod tests {
             0
         );
         assert_eq!(flags, [true, true], "nothing was written");
+        fmi3FreeInstance(c);
+    }
+
+    #[test]
+    fn misaligned_arrays_are_errors_and_single_outputs_may_be_misaligned() {
+        let c = leaked_instance(false);
+        initialize(c);
+        let fx = vr(c, "Fx");
+        // Byte buffers with room for a value one byte past an aligned address.
+        let mut bytes = [0u64; 4];
+        let odd = (bytes.as_mut_ptr() as *mut u8).wrapping_add(1);
+        let odd_f64 = odd as *mut f64;
+        let odd_vr = odd as *mut u32;
+        // SAFETY: `odd` lies inside `bytes` with at least 24 bytes after it.
+        unsafe { odd_vr.write_unaligned(fx) };
+        assert_eq!(fmi3GetFloat64(c, [fx].as_ptr(), 1, odd_f64, 1), ERROR);
+        assert_eq!(fmi3SetFloat64(c, [fx].as_ptr(), 1, odd_f64, 1), ERROR);
+        let mut value = [0.0];
+        assert_eq!(fmi3GetFloat64(c, odd_vr, 1, value.as_mut_ptr(), 1), ERROR);
+        let log = messages(c);
+        assert_eq!(log.len(), 3, "{log:?}");
+        assert!(
+            log[0].starts_with("fmi3GetFloat64: value[] at address 0x")
+                && log[0].ends_with("is not aligned to the 8 bytes of its element type"),
+            "{log:?}"
+        );
+        assert!(log[2].contains("vr[] at address"), "{log:?}");
+        let (mut event, mut terminate, mut early) = (true, true, true);
+        let status = fmi3DoStep(
+            c,
+            0.0,
+            0.1,
+            true,
+            &mut event,
+            &mut terminate,
+            &mut early,
+            odd_f64,
+        );
+        assert_eq!(status, 0);
+        // SAFETY: as above.
+        assert_eq!(unsafe { odd_f64.read_unaligned() }, 0.1);
+        let odd_state = odd as *mut fmi3FMUState;
+        // SAFETY: as above.
+        unsafe { odd_state.write_unaligned(null_mut()) };
+        assert_eq!(fmi3GetFMUState(c, odd_state), 0);
+        // SAFETY: as above.
+        assert!(!unsafe { odd_state.read_unaligned() }.is_null());
+        assert_eq!(fmi3FreeFMUState(c, odd_state), 0);
         fmi3FreeInstance(c);
     }
 
