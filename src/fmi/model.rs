@@ -596,6 +596,7 @@ impl Model for TmfModel {
                 "the state's centre of mass {center_of_mass:?} is not finite or beyond {MAX_CENTER_OF_MASS} m"
             ));
         }
+        let (start_time, last_time, stop_time) = times_of(state)?;
         match &state.tmf {
             Some(saved) => self.restore_tmf(&settings, saved)?,
             None => self.tmf = None,
@@ -606,11 +607,29 @@ impl Model for TmfModel {
         }
         self.available.copy_from_slice(&state.available);
         self.center_of_mass = center_of_mass;
-        self.start_time = f64::from_bits(state.start_time);
-        self.last_time = f64::from_bits(state.last_time);
-        self.stop_time = state.stop_time.map(f64::from_bits);
+        self.start_time = start_time;
+        self.last_time = last_time;
+        self.stop_time = stop_time;
         Ok(())
     }
+}
+
+/// The start, last and stop time of a state, checked as setup_experiment and doStep would
+/// (a tampered serialized state must not restore a time no call could have set).
+fn times_of(state: &TmfModelState) -> Result<(f64, f64, Option<f64>), String> {
+    let start = f64::from_bits(state.start_time);
+    let last = f64::from_bits(state.last_time);
+    let stop = state.stop_time.map(f64::from_bits);
+    let valid = start.is_finite()
+        && last.is_finite()
+        && last >= start
+        && stop.map_or(true, |stop| stop >= start);
+    if !valid {
+        return Err(format!(
+            "the state's times are inconsistent: start {start} s, last communication point {last} s, stop {stop:?} s (finite, start <= last, stop >= start)"
+        ));
+    }
+    Ok((start, last, stop))
 }
 
 impl TmfModel {
@@ -872,6 +891,40 @@ mod tests {
             model.exit_initialization().unwrap();
             model.do_step(0.0, 5.0, false).unwrap();
         }
+    }
+
+    #[test]
+    fn a_state_with_times_no_call_could_set_is_refused() {
+        let mut model = TmfModel::new(&Layout::builtin("line2").unwrap()).unwrap();
+        model.setup_experiment(1.0, Some(2.0)).unwrap();
+        model.exit_initialization().unwrap();
+        model.do_step(1.0, 0.3, false).unwrap();
+        let good = model.save_state();
+        let nan = f64::NAN.to_bits();
+        let tampered = [
+            TmfModelState {
+                start_time: nan,
+                ..good.clone()
+            },
+            TmfModelState {
+                last_time: nan,
+                ..good.clone()
+            },
+            TmfModelState {
+                last_time: 0.5f64.to_bits(),
+                ..good.clone()
+            },
+            TmfModelState {
+                stop_time: Some(nan),
+                ..good.clone()
+            },
+        ];
+        for state in tampered {
+            let message = model.restore_state(&state).unwrap_err();
+            assert!(message.contains("times are inconsistent"), "{message}");
+        }
+        model.restore_state(&good).unwrap();
+        model.do_step(1.3, 0.3, false).unwrap();
     }
 
     #[test]
