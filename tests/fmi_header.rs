@@ -288,6 +288,8 @@ fn fmi3_exports_compile_against_the_official_header_and_run() {
         "instantiationToken {wrong} does not match",
         "unknown log category '100%d%s'",
         "n_thrusters",
+        "cannot be set: Configuration Mode admits only structural parameters",
+        "is not aligned to the 8 bytes of its element type",
     ] {
         assert!(stdout.contains(logged), "'{logged}' is logged: {stdout}");
     }

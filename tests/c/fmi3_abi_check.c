@@ -132,6 +132,7 @@ int main(int argc, char **argv) {
         EXPECT(p_fmi3SetDebugLogging(c, fmi3True, 1, categories) == fmi3Error);
     }
     EXPECT(p_fmi3EnterConfigurationMode(c) == fmi3OK);
+    EXPECT(p_fmi3SetFloat64(c, &vr_fx, 1, &fx, 1) == fmi3Error); /* only structural parameters */
     EXPECT(p_fmi3SetUInt64(c, &vr_n, 1, &n, 1) == fmi3Error); /* the layout fixes it */
     n = n_thrusters;
     EXPECT(p_fmi3SetUInt64(c, &vr_n, 1, &n, 1) == fmi3OK);
@@ -139,6 +140,12 @@ int main(int argc, char **argv) {
     EXPECT(p_fmi3EnterInitializationMode(c, fmi3False, 0.0, 0.0, fmi3False, 0.0) == fmi3OK);
     EXPECT(p_fmi3ExitInitializationMode(c) == fmi3OK);
     EXPECT(p_fmi3SetFloat64(c, &vr_fx, 1, &fx, 1) == fmi3OK);
+    {
+        /* An array one byte off its alignment is refused, not read. */
+        unsigned char raw[2 * sizeof(fmi3Float64)];
+        fmi3Float64 *odd = (fmi3Float64 *)(void *)(raw + 1);
+        EXPECT(p_fmi3GetFloat64(c, &vr_fx, 1, odd, 1) == fmi3Error);
+    }
     for (k = 0; k < 40 && t < 1.2 - 1e-9; k++) {
         EXPECT(p_fmi3DoStep(c, t, 1.2 - t, fmi3True, &event, &terminate, &early, &last) == fmi3OK);
         EXPECT(!event && !terminate && last > t);
