@@ -493,6 +493,22 @@ fn c_string(text: &str) -> CString {
     CString::new(text.replace('\0', "\u{fffd}")).unwrap_or_default()
 }
 
+/// A time or duration in a message: plain decimals for everyday magnitudes, scientific
+/// notation outside 1e-6..1e15 s (plain `Display` writes 1e300 with 301 digits).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Seconds(pub f64);
+
+impl std::fmt::Display for Seconds {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let magnitude = self.0.abs();
+        if magnitude != 0.0 && magnitude.is_finite() && !(1e-6..1e15).contains(&magnitude) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
+}
+
 /// A failed access to one variable, naming it.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum AccessError {
@@ -881,9 +897,15 @@ impl<M: Model> Instance<M> {
             Ok(outcome) => {
                 if outcome.events > 0 && self.logger.is_enabled(Category::Events) {
                     let message = format!(
-                        "{function}: t = {current_time} s + {step_size} s: {} control tick(s) processed{}",
+                        "{function}: t = {} s + {} s: {} control tick(s) processed{}",
+                        Seconds(current_time),
+                        Seconds(step_size),
                         outcome.events,
-                        if outcome.early_return { ", early return at a valve edge" } else { "" }
+                        if outcome.early_return {
+                            ", early return at a valve edge"
+                        } else {
+                            ""
+                        }
                     );
                     self.logger.log(Status::Ok, &message);
                 }
@@ -1281,6 +1303,16 @@ mod tests {
             Status::Ok
         );
         i
+    }
+
+    #[test]
+    fn times_in_messages_stay_short_at_any_magnitude() {
+        assert_eq!(Seconds(0.3).to_string(), "0.3");
+        assert_eq!(Seconds(0.0).to_string(), "0");
+        assert_eq!(Seconds(-1e9).to_string(), "-1000000000");
+        assert_eq!(Seconds(1e300).to_string(), "1e300");
+        assert_eq!(Seconds(1e-300).to_string(), "1e-300");
+        assert_eq!(Seconds(f64::NAN).to_string(), "NaN");
     }
 
     #[test]

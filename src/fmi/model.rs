@@ -17,7 +17,7 @@
 //! ([`Tmf::next_valve_edge`]; an edge on a control tick is found by processing the tick,
 //! [`Tmf::process_due_tick`]); see the module documentation of [`super`].
 
-use super::instance::{AccessError, Model, StepOutcome};
+use super::instance::{AccessError, Model, Seconds, StepOutcome};
 use super::model_description::{self, ModelDescription};
 use super::variables::{Access, Binding, Setting, ThrusterQuantity, Variable, VariableTable};
 use super::{ExportOptions, FmiVersion};
@@ -363,8 +363,9 @@ impl TmfModel {
         let gap = current_time - self.last_time;
         if gap.abs() > tolerance {
             return Err(format!(
-                "currentCommunicationPoint = {current_time} s does not continue the last communication point {} s: they differ by {gap:e} s, more than the rounding ({tolerance:e} s) of these times (a step was skipped or repeated)",
-                self.last_time
+                "currentCommunicationPoint = {} s does not continue the last communication point {} s: they differ by {gap:e} s, more than the rounding ({tolerance:e} s) of these times (a step was skipped or repeated)",
+                Seconds(current_time),
+                Seconds(self.last_time)
             ));
         }
         self.check_stop_time(current_time + step_size)
@@ -380,7 +381,9 @@ impl TmfModel {
         let tolerance = time_rounding(end.abs().max(stop.abs()) + self.start_time.abs());
         if end - stop > tolerance {
             return Err(format!(
-                "the step ends at t = {end} s, past stopTime = {stop} s: the importer defined the experiment to stop there (stopTimeDefined)"
+                "the step ends at t = {} s, past stopTime = {} s: the importer defined the experiment to stop there (stopTimeDefined)",
+                Seconds(end),
+                Seconds(stop)
             ));
         }
         Ok(())
@@ -401,7 +404,9 @@ impl Model for TmfModel {
         // +inf is accepted: some importers say "no stop time" that way.
         if let Some(stop) = stop_time.filter(|stop| stop.is_nan() || *stop < start_time) {
             return Err(format!(
-                "stopTime = {stop} is invalid: it must be a time >= startTime = {start_time}"
+                "stopTime = {} is invalid: it must be a time >= startTime = {}",
+                Seconds(stop),
+                Seconds(start_time)
             ));
         }
         self.start_time = start_time;
