@@ -641,7 +641,8 @@ impl Tmf {
         let levels = self.plan.slot(self.plan_index(self.position.slots));
         for (entered, &level) in self.entered_levels.iter_mut().zip(levels) {
             if *entered == 0.0 && level > 0.0 {
-                self.valve_openings += 1;
+                // Saturates: a restored state may carry any count (FMU states are external input).
+                self.valve_openings = self.valve_openings.saturating_add(1);
             }
             *entered = level;
         }
@@ -1146,5 +1147,17 @@ mod tests {
             state,
             "a rejected state changes nothing"
         );
+    }
+
+    #[test]
+    fn a_restored_valve_opening_count_at_its_limit_saturates() {
+        let mut tmf = stand_in();
+        let mut state = tmf.save_state();
+        state.valve_openings = u64::MAX;
+        tmf.restore_state(&state).unwrap();
+        tmf.set_command(&Wrench::new(3.0, 0.0, 0.0, 0.0, 0.0, 0.0));
+        tmf.advance_to(0.025).unwrap();
+        assert!(tmf.outputs().on[0], "a valve opened");
+        assert_eq!(tmf.outputs().valve_openings, u64::MAX);
     }
 }

@@ -37,6 +37,10 @@ pub const LAYOUT_RESOURCE: &str = "layout.json";
 /// Name of the export options file inside `resources/` ([`ExportOptions`] as JSON; an FMU
 /// without it has the default options).
 pub const OPTIONS_RESOURCE: &str = "interface.json";
+
+/// Relative distance past stopTime within which a step's end still counts as the stop instant:
+/// the drift of a master clock summed over a few million steps (about one ulp per step).
+pub const STOP_TIME_DRIFT: f64 = 1e-9;
 /// Why a model could not be created.
 #[derive(Debug, Error)]
 pub enum ModelError {
@@ -373,12 +377,15 @@ impl TmfModel {
 
     /// Refuses a step that ends past the importer's stopTime (beyond the rounding of the times):
     /// "if the environment tries to compute past stopTime the FMU has to return fmi2Error"
-    /// (FMI 2.0 section 2.1.6; FMI 3.0 section 2.3.4 likewise).
+    /// (FMI 2.0 section 2.1.6; FMI 3.0 section 2.3.4 likewise). A master that sums its step
+    /// sizes drifts by up to about one ulp per step, so an end within [`STOP_TIME_DRIFT`] of the
+    /// stop time (relative) is the stop instant too.
     fn check_stop_time(&self, end: f64) -> Result<(), String> {
         let Some(stop) = self.stop_time else {
             return Ok(());
         };
-        let tolerance = time_rounding(end.abs().max(stop.abs()) + self.start_time.abs());
+        let scale = end.abs().max(stop.abs()) + self.start_time.abs();
+        let tolerance = time_rounding(scale).max(STOP_TIME_DRIFT * scale);
         if end - stop > tolerance {
             return Err(format!(
                 "the step ends at t = {} s, past stopTime = {} s: the importer defined the experiment to stop there (stopTimeDefined)",
@@ -877,6 +884,9 @@ mod tests {
         let state = model.save_state();
         // 0.6 + 0.3000000000000001 is one ulp above 0.9: the same instant as the stop time.
         model.do_step(0.6, 0.3000000000000001, false).unwrap();
+        model.restore_state(&state).unwrap();
+        // A summed clock's drift (here 1e-10 relative, a million steps' worth) is tolerated too.
+        model.do_step(0.6, 0.3 + 0.9e-10, false).unwrap();
         model.restore_state(&state).unwrap();
         let past = model.do_step(0.6, 0.303, false).unwrap_err();
         assert!(
