@@ -737,7 +737,22 @@ impl DualSimplex {
 
     /// `y = c_B^T B^-1` (rows of zero-cost basic variables contribute nothing).
     fn compute_dual_vector<const M: usize>(&mut self) {
-        let m = self.rows::<M>();
+        if M != 0 {
+            // The sums in a local array of the exact length: the row updates run vectorised.
+            let binv = &self.binv[..M * M];
+            let mut y = [0.0; M];
+            for (row, &p) in binv.chunks_exact(M).zip(&self.head[..M]) {
+                let cost = self.cost[p];
+                if cost != 0.0 {
+                    for (yk, &b) in y.iter_mut().zip(row) {
+                        *yk += cost * b;
+                    }
+                }
+            }
+            self.y[..M].copy_from_slice(&y);
+            return;
+        }
+        let m = self.m;
         let binv = &self.binv[..m * m];
         let y = &mut self.y[..m];
         y.fill(0.0);
@@ -1690,6 +1705,26 @@ impl LpSolver for DualSimplex {
             self.compute_penalty_alpha_row(row);
         }
         Some(self.long_step_dual_rise(delta))
+    }
+
+    /// The rows of the matrix copy combined with the nonzero weights in row order, one
+    /// vectorised pass over the columns per group of rows ([`combine_rows`]).
+    fn price_columns(&mut self, weights: &[f64], out: &mut [f64]) -> bool {
+        let Some((m, n)) = self.matrix_shape else {
+            return false;
+        };
+        if weights.len() != m || out.len() != n {
+            return false;
+        }
+        let rows = &self.matrix_rows[..m * n];
+        if m == SPECIALISED_ROWS {
+            combine_nonzero_rows::<SPECIALISED_ROWS>(rows, weights, out);
+        } else if m == SPECIALISED_ROWS_WITH_CUTS {
+            combine_nonzero_rows::<SPECIALISED_ROWS_WITH_CUTS>(rows, weights, out);
+        } else {
+            combine_nonzero_rows::<0>(rows, weights, out);
+        }
+        true
     }
 }
 

@@ -240,4 +240,13 @@ pub trait LpSolver: Send {
     fn bound_change_penalty(&mut self, _j: usize, _lo: f64, _hi: f64) -> Option<f64> {
         None
     }
+
+    /// `out[j] = sum_i weights[i] a_ij` for every column `j` of the last solve's matrix (m rows,
+    /// `out.len()` columns), the terms summed in row order from the first on, as a sequential
+    /// `map(..).sum()` over the rows gives them up to the sign of a zero result (zero weights may
+    /// be skipped): the Lagrangian pricing of the branch-and-bound. False (and `out` untouched)
+    /// when the backend keeps no copy of that matrix or the shapes differ.
+    fn price_columns(&mut self, _weights: &[f64], _out: &mut [f64]) -> bool {
+        false
+    }
 }

@@ -38,12 +38,16 @@ pub(super) struct Lagrangian {
     thruster_bound: Vec<f64>,
     /// The Lagrangian bound `L`.
     total: f64,
+    /// `lambda^T a_j` of every LP column `j` (up to the sign of a zero).
+    priced: Vec<f64>,
 }
 
 impl Lagrangian {
-    pub(super) fn new(n: usize, m: usize, pieces: usize) -> Lagrangian {
+    /// Room for `m` rows, `columns` LP columns and `n` thrusters of `pieces` pieces.
+    pub(super) fn new(n: usize, m: usize, columns: usize, pieces: usize) -> Lagrangian {
         Lagrangian {
             lambda: vec![0.0; m],
+            priced: vec![0.0; columns],
             has_duals: false,
             piece_bound: vec![0.0; n * pieces],
             thruster_bound: vec![0.0; n],
@@ -63,21 +67,31 @@ impl MilpAllocator {
         }
         let mut total: f64 = lg.lambda.iter().zip(&self.lp.b).map(|(l, b)| l * b).sum();
         let m = self.lp.a.nrows();
-        let a = self.lp.a.as_slice();
+        let columns = self.lp.c.len();
+        let priced = &mut lg.priced[..columns];
+        // `lambda^T a_j` for every column at once from the solver's row-major copy of the
+        // matrix (vectorised over the columns); its sums are those of the per-column dot
+        // products below up to the sign of a zero, which `c_j - priced` does not keep (every
+        // cost is `+0` or positive).
+        if !(lg.has_duals && self.solver.price_columns(&lg.lambda[..m], priced)) {
+            let a = self.lp.a.as_slice();
+            for (value, column) in priced.iter_mut().zip(a.chunks_exact(m.max(1))) {
+                *value = column.iter().zip(&lg.lambda).map(|(x, l)| x * l).sum();
+            }
+        }
+        let k = self.lp.columns_per_thruster;
         // Slack columns (MILP3 tolerances, row cuts): min over [lo, hi] of their reduced cost.
-        for j in self.n * self.lp.columns_per_thruster..self.lp.c.len() {
-            let column = &a[j * m..(j + 1) * m];
-            let priced: f64 = column.iter().zip(&lg.lambda).map(|(x, l)| x * l).sum();
-            let reduced = self.lp.c[j] - priced;
-            total += (reduced * self.lp.lo[j]).min(reduced * self.lp.hi[j]);
+        let slacks = self.n * k..columns;
+        let slack_bounds = self.lp.lo[slacks.clone()]
+            .iter()
+            .zip(&self.lp.hi[slacks.clone()]);
+        let slack_costs = self.lp.c[slacks.clone()].iter().zip(&priced[slacks]);
+        for ((&cost, &priced), (&lo, &hi)) in slack_costs.zip(slack_bounds) {
+            let reduced = cost - priced;
+            total += (reduced * lo).min(reduced * hi);
         }
         for i in 0..self.n {
-            let start = i * self.lp.columns_per_thruster * m;
-            let priced: f64 = a[start..start + m]
-                .iter()
-                .zip(&lg.lambda[..m])
-                .map(|(x, l)| l * x)
-                .sum();
+            let priced = priced[i * k];
             let reduced = self.k1 - priced;
             let mask = self.node_masks[i];
             let mut best = if mask == FORCED_OFF {

@@ -396,7 +396,7 @@ impl MilpAllocator {
             node_u: vec![0.0; n],
             node_piece: vec![0; n],
             heuristic_piece: vec![0; n],
-            lagrangian: Lagrangian::new(n, rows, p),
+            lagrangian: Lagrangian::new(n, rows, columns, p),
             domains,
             child_order: Vec::with_capacity(p * p),
             incumbent: Incumbent {
