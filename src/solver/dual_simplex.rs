@@ -684,6 +684,9 @@ impl DualSimplex {
     /// Recomputes `B^-1` from the basic columns (Gauss-Jordan, partial pivoting). False when the
     /// basis is numerically singular.
     fn refactor<const M: usize>(&mut self, a: &[f64]) -> bool {
+        if M != 0 {
+            return self.refactor_fixed::<M>(a);
+        }
         let (m, n) = (self.rows::<M>(), self.n);
         let w = 2 * m;
         let factor = &mut self.factor[..m * w];
@@ -730,6 +733,70 @@ impl DualSimplex {
         let binv = &mut self.binv[..m * m];
         for i in 0..m {
             binv[i * m..(i + 1) * m].copy_from_slice(&factor[i * w + m..(i + 1) * w]);
+        }
+        self.mark_factored();
+        true
+    }
+
+    /// [`DualSimplex::refactor`] for `M > 0` rows: the same Gauss-Jordan elimination, operation
+    /// for operation, on local arrays of the exact size (`B` and the identity as two halves of
+    /// each row), so that the row operations run unrolled and vectorised without bounds checks.
+    // Index loops of constant length over the two halves: unrolled and vectorised.
+    #[allow(clippy::needless_range_loop)]
+    fn refactor_fixed<const M: usize>(&mut self, a: &[f64]) -> bool {
+        let n = self.n;
+        let mut left = [[0.0f64; M]; M];
+        let mut right = [[0.0f64; M]; M];
+        for (k, &j) in self.head[..M].iter().enumerate() {
+            if j < n {
+                for (row, &value) in left.iter_mut().zip(&a[j * M..(j + 1) * M]) {
+                    row[k] = value;
+                }
+            } else {
+                left[j - n][k] = 1.0;
+            }
+        }
+        for (i, row) in right.iter_mut().enumerate() {
+            row[i] = 1.0;
+        }
+        for col in 0..M {
+            let mut pivot_row = col;
+            for r in col + 1..M {
+                if left[r][col].abs() > left[pivot_row][col].abs() {
+                    pivot_row = r;
+                }
+            }
+            let pivot = left[pivot_row][col];
+            if pivot.abs() < SINGULAR_PIVOT {
+                self.factor_valid = false;
+                return false;
+            }
+            if pivot_row != col {
+                left.swap(col, pivot_row);
+                right.swap(col, pivot_row);
+            }
+            let inverse = 1.0 / pivot;
+            for k in 0..M {
+                left[col][k] *= inverse;
+                right[col][k] *= inverse;
+            }
+            // Whole rows: the entries left of `col` in `left` are never read again (every later
+            // step reads only columns from its own on), so updating them too changes no result
+            // and gives fixed-length loops.
+            let (pivot_left, pivot_right) = (left[col], right[col]);
+            for i in 0..M {
+                let f = left[i][col];
+                if i == col || f == 0.0 {
+                    continue;
+                }
+                for k in 0..M {
+                    left[i][k] -= f * pivot_left[k];
+                    right[i][k] -= f * pivot_right[k];
+                }
+            }
+        }
+        for (row, values) in self.binv[..M * M].chunks_exact_mut(M).zip(&right) {
+            row.copy_from_slice(values);
         }
         self.mark_factored();
         true
@@ -1554,14 +1621,29 @@ impl DualSimplex {
     /// Writes the structural values (clamped onto their bounds) and checks `A x = b`.
     fn write_solution<const M: usize>(&mut self, p: &LpProblem<'_>, x: &mut [f64]) -> bool {
         let (m, n) = (self.rows::<M>(), self.n);
-        let residual = &mut self.residual[..m];
-        residual.copy_from_slice(&p.b[..m]);
         for (xj, ((&value, &lo), &hi)) in x
             .iter_mut()
             .zip(self.x[..n].iter().zip(&self.lo[..n]).zip(&self.hi[..n]))
         {
             *xj = value.clamp(lo, hi);
         }
+        let tolerance = 10.0 * self.tol_primal;
+        if M != 0 {
+            // The residual in a local array of the exact length: each column's update runs
+            // vectorised (the same operations, row by row).
+            let mut residual = [0.0; M];
+            residual.copy_from_slice(&p.b[..M]);
+            for (column, &xj) in p.a.as_slice().chunks_exact(M).zip(x.iter()) {
+                if xj != 0.0 {
+                    for (r, aij) in residual.iter_mut().zip(column) {
+                        *r -= aij * xj;
+                    }
+                }
+            }
+            return residual.iter().all(|r| r.abs() <= tolerance);
+        }
+        let residual = &mut self.residual[..m];
+        residual.copy_from_slice(&p.b[..m]);
         // Zero entries of x (most thrusters of a node) are skipped: they could only change the
         // sign of a zero residual, which the test below does not see.
         for (column, &xj) in p.a.as_slice().chunks_exact(m.max(1)).zip(x.iter()) {
@@ -1571,7 +1653,6 @@ impl DualSimplex {
                 }
             }
         }
-        let tolerance = 10.0 * self.tol_primal;
         residual.iter().all(|r| r.abs() <= tolerance)
     }
 
