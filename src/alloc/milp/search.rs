@@ -524,6 +524,10 @@ impl MilpAllocator {
     /// Thrust of thruster `i` at the current LP point.
     pub(super) fn lp_thrust(&self, i: usize) -> f64 {
         let k = self.lp.columns_per_thruster;
+        if k == 1 {
+            // The one-term sum `-0.0 + x_i` is `x_i`, bit for bit.
+            return self.lp.x[i];
+        }
         self.lp.x[i * k..(i + 1) * k].iter().sum()
     }
 
