@@ -1966,6 +1966,51 @@ mod tests {
     }
 
     #[test]
+    fn priced_columns_are_the_row_order_sums_of_the_last_solved_matrix() {
+        // 1..6 rows (the generic and the 6-row kernel) and 12 rows (the MILP node LPs), weights
+        // with zeros among them; the reference is the plain per-column sum in row order.
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut solver = DualSimplex::new(12, 100);
+        for index in 0..200 {
+            let (m, n) = match index % 3 {
+                0 => (12, rng.gen_range(12..=40)),
+                _ => (rng.gen_range(1..=6), rng.gen_range(6..=40)),
+            };
+            let a = DMatrix::from_fn(m, n, |_, _| rng.gen_range(-1.0..1.0));
+            let (lo, hi) = (vec![0.0; n], vec![1.0; n]);
+            let c: Vec<f64> = (0..n).map(|_| rng.gen_range(0.0..1.0)).collect();
+            let x0: Vec<f64> = (0..n).map(|_| rng.gen_range(0.0..1.0)).collect();
+            let b: Vec<f64> = (0..m)
+                .map(|i| (0..n).map(|j| a[(i, j)] * x0[j]).sum())
+                .collect();
+            let problem = LpProblem {
+                a: &a,
+                b: &b,
+                c: &c,
+                lo: &lo,
+                hi: &hi,
+            };
+            let mut x = vec![0.0; n];
+            solver.solve(&problem, &mut x);
+            let weights: Vec<f64> = (0..m)
+                .map(|_| match rng.gen_range(0..3) {
+                    0 => 0.0,
+                    _ => rng.gen_range(-2.0..2.0),
+                })
+                .collect();
+            let mut priced = vec![f64::NAN; n];
+            assert!(solver.price_columns(&weights, &mut priced));
+            for (j, &value) in priced.iter().enumerate() {
+                let expected: f64 = (0..m).map(|i| weights[i] * a[(i, j)]).sum();
+                assert_eq!(value, expected, "case {index} column {j}");
+            }
+            // Wrong shapes are refused and leave the output alone.
+            assert!(!solver.price_columns(&weights[..m - 1], &mut priced));
+            assert!(!solver.price_columns(&weights, &mut priced[..n - 1]));
+        }
+    }
+
+    #[test]
     fn a_stored_factor_is_reused_only_for_its_matrix_and_changes_no_result() {
         // Branch-and-bound style: a parent basis (with the factor saved in it) is the start of
         // several children solved one after another, and of a problem with another matrix.
