@@ -684,6 +684,9 @@ impl DualSimplex {
     /// Recomputes `B^-1` from the basic columns (Gauss-Jordan, partial pivoting). False when the
     /// basis is numerically singular.
     fn refactor<const M: usize>(&mut self, a: &[f64]) -> bool {
+        if M != 0 {
+            return self.refactor_fixed::<M>(a);
+        }
         let (m, n) = (self.rows::<M>(), self.n);
         let w = 2 * m;
         let factor = &mut self.factor[..m * w];
@@ -735,9 +738,88 @@ impl DualSimplex {
         true
     }
 
+    /// [`DualSimplex::refactor`] for `M > 0` rows: the same Gauss-Jordan elimination, operation
+    /// for operation, on local arrays of the exact size (`B` and the identity as two halves of
+    /// each row), so that the row operations run unrolled and vectorised without bounds checks.
+    // Index loops of constant length over the two halves: unrolled and vectorised.
+    #[allow(clippy::needless_range_loop)]
+    fn refactor_fixed<const M: usize>(&mut self, a: &[f64]) -> bool {
+        let n = self.n;
+        let mut left = [[0.0f64; M]; M];
+        let mut right = [[0.0f64; M]; M];
+        for (k, &j) in self.head[..M].iter().enumerate() {
+            if j < n {
+                for (row, &value) in left.iter_mut().zip(&a[j * M..(j + 1) * M]) {
+                    row[k] = value;
+                }
+            } else {
+                left[j - n][k] = 1.0;
+            }
+        }
+        for (i, row) in right.iter_mut().enumerate() {
+            row[i] = 1.0;
+        }
+        for col in 0..M {
+            let mut pivot_row = col;
+            for r in col + 1..M {
+                if left[r][col].abs() > left[pivot_row][col].abs() {
+                    pivot_row = r;
+                }
+            }
+            let pivot = left[pivot_row][col];
+            if pivot.abs() < SINGULAR_PIVOT {
+                self.factor_valid = false;
+                return false;
+            }
+            if pivot_row != col {
+                left.swap(col, pivot_row);
+                right.swap(col, pivot_row);
+            }
+            let inverse = 1.0 / pivot;
+            for k in 0..M {
+                left[col][k] *= inverse;
+                right[col][k] *= inverse;
+            }
+            // Whole rows: the entries left of `col` in `left` are never read again (every later
+            // step reads only columns from its own on), so updating them too changes no result
+            // and gives fixed-length loops.
+            let (pivot_left, pivot_right) = (left[col], right[col]);
+            for i in 0..M {
+                let f = left[i][col];
+                if i == col || f == 0.0 {
+                    continue;
+                }
+                for k in 0..M {
+                    left[i][k] -= f * pivot_left[k];
+                    right[i][k] -= f * pivot_right[k];
+                }
+            }
+        }
+        for (row, values) in self.binv[..M * M].chunks_exact_mut(M).zip(&right) {
+            row.copy_from_slice(values);
+        }
+        self.mark_factored();
+        true
+    }
+
     /// `y = c_B^T B^-1` (rows of zero-cost basic variables contribute nothing).
     fn compute_dual_vector<const M: usize>(&mut self) {
-        let m = self.rows::<M>();
+        if M != 0 {
+            // The sums in a local array of the exact length: the row updates run vectorised.
+            let binv = &self.binv[..M * M];
+            let mut y = [0.0; M];
+            for (row, &p) in binv.chunks_exact(M).zip(&self.head[..M]) {
+                let cost = self.cost[p];
+                if cost != 0.0 {
+                    for (yk, &b) in y.iter_mut().zip(row) {
+                        *yk += cost * b;
+                    }
+                }
+            }
+            self.y[..M].copy_from_slice(&y);
+            return;
+        }
+        let m = self.m;
         let binv = &self.binv[..m * m];
         let y = &mut self.y[..m];
         y.fill(0.0);
@@ -1539,14 +1621,29 @@ impl DualSimplex {
     /// Writes the structural values (clamped onto their bounds) and checks `A x = b`.
     fn write_solution<const M: usize>(&mut self, p: &LpProblem<'_>, x: &mut [f64]) -> bool {
         let (m, n) = (self.rows::<M>(), self.n);
-        let residual = &mut self.residual[..m];
-        residual.copy_from_slice(&p.b[..m]);
         for (xj, ((&value, &lo), &hi)) in x
             .iter_mut()
             .zip(self.x[..n].iter().zip(&self.lo[..n]).zip(&self.hi[..n]))
         {
             *xj = value.clamp(lo, hi);
         }
+        let tolerance = 10.0 * self.tol_primal;
+        if M != 0 {
+            // The residual in a local array of the exact length: each column's update runs
+            // vectorised (the same operations, row by row).
+            let mut residual = [0.0; M];
+            residual.copy_from_slice(&p.b[..M]);
+            for (column, &xj) in p.a.as_slice().chunks_exact(M).zip(x.iter()) {
+                if xj != 0.0 {
+                    for (r, aij) in residual.iter_mut().zip(column) {
+                        *r -= aij * xj;
+                    }
+                }
+            }
+            return residual.iter().all(|r| r.abs() <= tolerance);
+        }
+        let residual = &mut self.residual[..m];
+        residual.copy_from_slice(&p.b[..m]);
         // Zero entries of x (most thrusters of a node) are skipped: they could only change the
         // sign of a zero residual, which the test below does not see.
         for (column, &xj) in p.a.as_slice().chunks_exact(m.max(1)).zip(x.iter()) {
@@ -1556,7 +1653,6 @@ impl DualSimplex {
                 }
             }
         }
-        let tolerance = 10.0 * self.tol_primal;
         residual.iter().all(|r| r.abs() <= tolerance)
     }
 
@@ -1690,6 +1786,26 @@ impl LpSolver for DualSimplex {
             self.compute_penalty_alpha_row(row);
         }
         Some(self.long_step_dual_rise(delta))
+    }
+
+    /// The rows of the matrix copy combined with the nonzero weights in row order, one
+    /// vectorised pass over the columns per group of rows ([`combine_rows`]).
+    fn price_columns(&mut self, weights: &[f64], out: &mut [f64]) -> bool {
+        let Some((m, n)) = self.matrix_shape else {
+            return false;
+        };
+        if weights.len() != m || out.len() != n {
+            return false;
+        }
+        let rows = &self.matrix_rows[..m * n];
+        if m == SPECIALISED_ROWS {
+            combine_nonzero_rows::<SPECIALISED_ROWS>(rows, weights, out);
+        } else if m == SPECIALISED_ROWS_WITH_CUTS {
+            combine_nonzero_rows::<SPECIALISED_ROWS_WITH_CUTS>(rows, weights, out);
+        } else {
+            combine_nonzero_rows::<0>(rows, weights, out);
+        }
+        true
     }
 }
 
@@ -1847,6 +1963,51 @@ mod tests {
             }
         }
         next
+    }
+
+    #[test]
+    fn priced_columns_are_the_row_order_sums_of_the_last_solved_matrix() {
+        // 1..6 rows (the generic and the 6-row kernel) and 12 rows (the MILP node LPs), weights
+        // with zeros among them; the reference is the plain per-column sum in row order.
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut solver = DualSimplex::new(12, 100);
+        for index in 0..200 {
+            let (m, n) = match index % 3 {
+                0 => (12, rng.gen_range(12..=40)),
+                _ => (rng.gen_range(1..=6), rng.gen_range(6..=40)),
+            };
+            let a = DMatrix::from_fn(m, n, |_, _| rng.gen_range(-1.0..1.0));
+            let (lo, hi) = (vec![0.0; n], vec![1.0; n]);
+            let c: Vec<f64> = (0..n).map(|_| rng.gen_range(0.0..1.0)).collect();
+            let x0: Vec<f64> = (0..n).map(|_| rng.gen_range(0.0..1.0)).collect();
+            let b: Vec<f64> = (0..m)
+                .map(|i| (0..n).map(|j| a[(i, j)] * x0[j]).sum())
+                .collect();
+            let problem = LpProblem {
+                a: &a,
+                b: &b,
+                c: &c,
+                lo: &lo,
+                hi: &hi,
+            };
+            let mut x = vec![0.0; n];
+            solver.solve(&problem, &mut x);
+            let weights: Vec<f64> = (0..m)
+                .map(|_| match rng.gen_range(0..3) {
+                    0 => 0.0,
+                    _ => rng.gen_range(-2.0..2.0),
+                })
+                .collect();
+            let mut priced = vec![f64::NAN; n];
+            assert!(solver.price_columns(&weights, &mut priced));
+            for (j, &value) in priced.iter().enumerate() {
+                let expected: f64 = (0..m).map(|i| weights[i] * a[(i, j)]).sum();
+                assert_eq!(value, expected, "case {index} column {j}");
+            }
+            // Wrong shapes are refused and leave the output alone.
+            assert!(!solver.price_columns(&weights[..m - 1], &mut priced));
+            assert!(!solver.price_columns(&weights, &mut priced[..n - 1]));
+        }
     }
 
     #[test]
