@@ -264,3 +264,67 @@ fn the_pipeline_reports_outside_envelope_and_applies_a_sign_preserving_wrench() 
         }
     }
 }
+
+/// Found by the outside audit: commands far beyond reach, or thrusters far from 1 N, broke
+/// eq. 2.42 by a sign flip (or ended in `solver_fallback`, the clipped pseudoinverse): the QP
+/// kernel's tolerances are relative to the row bounds (1e300 N made every row count as held)
+/// and have absolute parts of about 1 N (coarser than the whole thrust of a 1e-6 N thruster, a
+/// command of 100 N was enough). Every commanded component must keep its sign and not
+/// overshoot, to 1e-9 of the thrusters' reach, at every thrust scale and command size the
+/// settings and the input checks admit.
+#[test]
+fn the_fallback_keeps_the_signs_for_huge_commands_and_any_thrust_scale() {
+    let layout = pairs14(None);
+    let geometry = Geometry::from_layout(&layout).unwrap();
+    let n = geometry.n_thrusters();
+    let mut available = [true; 14];
+    available[5] = false;
+    let mut failures = 0;
+    for u_max in [1e-6, 10.0, 1e6] {
+        let settings = TmfSettings {
+            u_max,
+            ..TmfSettings::default()
+        };
+        let reference = Reference::new(&layout, &geometry, &settings);
+        let ctx = AllocContext::new(&geometry, &settings);
+        let tolerance = 1e-9 * u_max * n as f64;
+        for method in METHODS {
+            let mut allocator = build(method, &ctx).unwrap();
+            let mut out = Allocation::new(n);
+            let mut rhs = DVector::zeros(geometry.n_axes());
+            for (case, direction) in outside_commands(6, 95).iter().enumerate() {
+                for exponent in [2, 8, 13, 20, 100, 200, 300] {
+                    let size = (u_max * 10f64.powi(exponent)).clamp(1e3, 1e300);
+                    let command = direction / direction.amax() * size;
+                    geometry.command_to_allocation(&command, &mut rhs);
+                    let mask = if case % 2 == 0 {
+                        &[true; 14]
+                    } else {
+                        &available
+                    };
+                    allocator.allocate(&rhs, mask, &mut out);
+                    let applied = reference.applied(&out.u);
+                    let worst = (0..6)
+                        .map(|axis| sign_violation(command[axis], applied[axis]))
+                        .fold(0.0, f64::max);
+                    let in_box = out.u.iter().all(|&u| (0.0..=u_max).contains(&u));
+                    let in_dead_zone = out.u.iter().any(|&u| u > 0.0 && u < ctx.u_dead);
+                    let expected_status = if method == Method::Qp {
+                        matches!(out.status, AllocStatus::Ok | AllocStatus::DeadZoneCorrected)
+                    } else {
+                        out.status == AllocStatus::OutsideEnvelope
+                    };
+                    if worst > tolerance || !in_box || in_dead_zone || !expected_status {
+                        failures += 1;
+                        eprintln!(
+                            "u_max {u_max:e} {method} case {case} |T| {size:e}: status {:?}, \
+                             violation {worst:e}, in box {in_box}, dead zone {in_dead_zone}",
+                            out.status
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(failures, 0);
+}

@@ -32,22 +32,47 @@ use crate::solver::clarabel_qp::ClarabelQp;
 use crate::solver::qp::{ActiveSetQp, QpData, QpStatus};
 use nalgebra::{DMatrix, DVector};
 
+/// A target more than this many times the largest reachable row magnitude is scaled down to it
+/// (see [`SignPreservingQp::solve_on`]).
+const TARGET_SCALE_LIMIT: f64 = 1e6;
+
+/// Thrusts from `1 / THRUST_UNIT_BAND` to `THRUST_UNIT_BAND` newtons are solved in newtons.
+const THRUST_UNIT_BAND: f64 = 1024.0;
+
+/// The unit of thrust the kernel solves in: 1 N for `u_max` within [`THRUST_UNIT_BAND`] of 1 N,
+/// else the power of two nearest to `u_max`. The kernel's tolerances have absolute parts of the
+/// order of one unit, which for a 1e-6 N thruster are coarser than its whole thrust (a command
+/// of 100 N came out with flipped signs) and for a 1e6 N thruster made it fail; a power of two
+/// rescales thrusts, wrenches and the fuel weight exactly (no rounding), so the solution is the
+/// same, and ordinary thrusts keep their results bit for bit.
+fn thrust_unit(u_max: f64) -> f64 {
+    if (1.0 / THRUST_UNIT_BAND..=THRUST_UNIT_BAND).contains(&u_max) {
+        1.0
+    } else {
+        2f64.powi(u_max.log2().round() as i32)
+    }
+}
+
 /// Sign-preserving QP of eqs. 2.41-2.42 for a fixed layout, fuel weight and wrench weights.
 pub struct SignPreservingQp {
     /// `B` over the controlled axes (m x n), for the Clarabel fallback.
     b: DMatrix<f64>,
     /// Diagonal of W over the controlled axes.
     weights: Vec<f64>,
-    /// `k 1`.
+    /// `k 1` in kernel units (`k / unit`).
     cost: Vec<f64>,
     k: f64,
     u_max: f64,
+    /// The thrust unit the kernel works in, a power of two ([`thrust_unit`]).
+    unit: f64,
     kernel: ActiveSetQp,
     fallback: ClarabelQp,
     /// Bounds of eq. 2.42 (length m) and of u (length n) of the current solve.
     row_lo: Vec<f64>,
     row_hi: Vec<f64>,
     upper: Vec<f64>,
+    /// The target of the current solve, scaled down when far beyond reach (see `solve_on`).
+    target: Vec<f64>,
     /// Thrusters allowed on in the current solve (availability minus dead-zone cuts).
     on: Vec<bool>,
     /// Solves the kernel could not do (Clarabel was used).
@@ -63,7 +88,8 @@ impl SignPreservingQp {
             .iter()
             .map(|&axis| ctx.settings.qp_weights[axis])
             .collect();
-        let cost = vec![k; n];
+        let unit = thrust_unit(ctx.u_max);
+        let cost = vec![k / unit; n];
         SignPreservingQp {
             kernel: ActiveSetQp::new(&ctx.b, &weights, &cost),
             b: ctx.b.clone(),
@@ -71,10 +97,12 @@ impl SignPreservingQp {
             cost,
             k,
             u_max: ctx.u_max,
+            unit,
             fallback: ClarabelQp::new(),
             row_lo: vec![0.0; m],
             row_hi: vec![0.0; m],
             upper: vec![0.0; n],
+            target: vec![0.0; m],
             on: vec![false; n],
             fallback_solves: 0,
         }
@@ -126,30 +154,68 @@ impl SignPreservingQp {
         }
     }
 
-    /// Solves with the thrusters of `self.on`.
+    /// Solves with the thrusters of `self.on`, writing `u` in newtons.
+    ///
+    /// The kernel solves in units of [`thrust_unit`], and on the reachable scale of each row,
+    /// which keeps its tolerances (relative to the row bounds, with absolute parts of about one
+    /// unit) meaningful for any finite wrench: a component of 1e300 N, or of 100 N with
+    /// u_max = 1e-6 N, made every row count as satisfied and broke eq. 2.42 by a sign flip.
+    /// - a row bound beyond what the available thrusters can reach, `R_i = sum_j |B_ij| hi_j`,
+    ///   is cut to `R_i`: `|(B u)_i| <= R_i` holds for every `u` of the box, so the feasible set
+    ///   is the same;
+    /// - a target more than [`TARGET_SCALE_LIMIT`] times the largest `R_i` is scaled down along
+    ///   its direction to that size (the kernel failed beyond about 1e12). The objective of so
+    ///   large a target is `-(W T)^T B u` up to terms of relative size `R / |T|`, so the optimum
+    ///   moves by no more than that (1e-6 of the reach) and eq. 2.42 holds as for any target.
     fn solve_on(&mut self, t: &DVector<f64>, u: &mut [f64]) -> bool {
         if t.len() != self.row_lo.len() || u.len() != self.upper.len() {
             return false;
         }
-        for (i, &ti) in t.iter().enumerate() {
-            (self.row_lo[i], self.row_hi[i]) = if ti >= 0.0 { (0.0, ti) } else { (ti, 0.0) };
-        }
+        let unit = self.unit;
         for (upper, &on) in self.upper.iter_mut().zip(&self.on) {
-            *upper = if on { self.u_max } else { 0.0 };
+            *upper = if on { self.u_max / unit } else { 0.0 };
+        }
+        let mut largest_reach = 0.0f64;
+        for (i, &ti) in t.iter().enumerate() {
+            let reach: f64 = (0..self.upper.len())
+                .map(|j| self.b[(i, j)].abs() * self.upper[j])
+                .sum();
+            largest_reach = largest_reach.max(reach);
+            let target = ti / unit;
+            (self.row_lo[i], self.row_hi[i]) = if ti >= 0.0 {
+                (0.0, target.min(reach))
+            } else {
+                (target.max(-reach), 0.0)
+            };
+        }
+        let target_size = t.amax() / unit;
+        let target_limit = TARGET_SCALE_LIMIT * largest_reach;
+        let target_factor = if target_size > target_limit {
+            target_limit / target_size
+        } else {
+            1.0
+        };
+        for (scaled, &ti) in self.target.iter_mut().zip(t.iter()) {
+            *scaled = ti / unit * target_factor;
         }
         let data = QpData {
-            target: t.as_slice(),
+            target: &self.target,
             row_lo: &self.row_lo,
             row_hi: &self.row_hi,
             upper: &self.upper,
         };
-        if self.kernel.solve(&data, u).status == QpStatus::Optimal {
-            return true;
+        let solved = self.kernel.solve(&data, u).status == QpStatus::Optimal || {
+            self.fallback_solves += 1;
+            self.fallback
+                .solve(&self.b, &self.weights, &self.cost, &data, u)
+                .is_some()
+        };
+        if unit != 1.0 {
+            for uj in u.iter_mut() {
+                *uj = (*uj * unit).min(self.u_max);
+            }
         }
-        self.fallback_solves += 1;
-        self.fallback
-            .solve(&self.b, &self.weights, &self.cost, &data, u)
-            .is_some()
+        solved
     }
 
     /// Takes a new allocation matrix of the same shape (the centre of mass moved).
@@ -177,9 +243,17 @@ impl SignPreservingQp {
         self.fallback_solves
     }
 
-    /// Objective of eq. 2.41 for wrench `t` and assignment `u`.
+    /// Objective of eq. 2.41 for wrench `t` and assignment `u` (newtons).
     pub fn objective_of(&self, t: &DVector<f64>, u: &[f64]) -> f64 {
-        self.kernel.objective_of(t.as_slice(), u)
+        let quadratic: f64 = (0..self.b.nrows().min(t.len()))
+            .map(|i| {
+                let value: f64 = (0..self.b.ncols().min(u.len()))
+                    .map(|j| self.b[(i, j)] * u[j])
+                    .sum();
+                0.5 * self.weights[i] * (value - t[i]).powi(2)
+            })
+            .sum();
+        quadratic + self.k * u.iter().sum::<f64>()
     }
 }
 
