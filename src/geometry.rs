@@ -2,7 +2,7 @@
 //! and the allocation matrix the allocators solve with.
 //!
 //! A layout gives each thruster's wrench column in its geometry frame G (eqs. 2.1-2.3), torques
-//! about the G origin: that is `b_full`, the matrix the chapter-3 analysis measures. The
+//! about the G origin: that is `b_full`. The
 //! controller commands a wrench in the body frame, torques about the centre of mass `c` (the
 //! body origin when the layout gives none). The adjoint of eq. 2.4, `(Ad_B^G)^T`, followed by the
 //! moment shift to `c`, maps every G column into that *command frame*:
@@ -38,11 +38,12 @@ pub struct Geometry {
     /// Thruster names in column order.
     pub thruster_names: Vec<String>,
     /// Full 6 x n mapping matrix in the geometry frame (eq. 2.3), per newton of thrust, torques
-    /// about the G origin (what the chapter-3 measures use).
+    /// about the G origin.
     pub b_full: DMatrix<f64>,
     /// Controlled wrench axes (indices into `Fx..Tz` of the body-frame command), sorted.
     pub axes: Vec<usize>,
-    /// Full 6 x n matrix in the command frame: body axes, torques about the centre of mass.
+    /// Full 6 x n matrix in the command frame: body axes, torques about the centre of mass
+    /// (what the chapter-3 measures use: `b` for all of them, this for the 6-vector bounds).
     pub b_body: DMatrix<f64>,
     /// The allocation matrix: rows `axes` of `b_body` (m x n, m = `axes.len()`).
     pub b: DMatrix<f64>,

@@ -20,7 +20,8 @@ use super::stats::Summary;
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-/// Eq. 3.10: per wrench axis (all six, unweighted), the largest and smallest value of `B u`.
+/// Eq. 3.10: per wrench axis (all six, unweighted), the largest and smallest value of `B u`, in
+/// the command frame of the other measures (body axes, torques about the centre of mass).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct WrenchBounds {
     /// I_b,Tmax: [Fx, Fy, Fz, Tx, Ty, Tz] maxima.
@@ -60,7 +61,7 @@ pub fn unit_ball_volume(m: usize) -> f64 {
     }
 }
 
-/// Eq. 3.10 over the full 6 x n matrix `b_full`.
+/// Eq. 3.10 over a full 6 x n mapping matrix (`Geometry::b_body` in [`super::analyze`]).
 pub fn wrench_bounds(b_full: &DMatrix<f64>, u_max: f64, backend: LpBackend) -> WrenchBounds {
     let mut bounds = WrenchBounds {
         max: [f64::NAN; 6],

@@ -215,7 +215,9 @@ pub fn analyze(
     progress.set_message(format!("{}: closure", geometry.name));
     let closure = closure::closure(b, backend);
     let manipulability = manipulability::manipulability(b, &axes);
-    let bounds = capability::wrench_bounds(&geometry.b_full, options.u_max, backend);
+    // Eq. 3.10 in the frame of every other measure: body axes, torques about the centre of
+    // mass (all six rows, controlled or not).
+    let bounds = capability::wrench_bounds(&geometry.b_body, options.u_max, backend);
     progress.set_message(format!("{}: capability (LP 3.12)", geometry.name));
     let capability = capability::capability(
         &weighted_b,
