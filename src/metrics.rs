@@ -11,6 +11,11 @@
 //!   value beyond the command, and the whole applied value when its sign is opposite;
 //! - fuel as the sum of delivered mean thrusts (Table 2.9), the number of assigned (Table 2.10)
 //!   and actuated (Table 2.11) thrusters and the mean thrust of actuated thrusters (Table B.15).
+//!
+//! Errors, relative errors and overactuation are taken over the layout's controlled axes, the
+//! components the allocators are asked to deliver: a layout that controls only `Fx` (`line2`) or
+//! only torques is not charged for the components of a scenario wrench it was never meant to
+//! produce (with all six axes controlled, as in the thesis, this is every component).
 
 use crate::alloc::Allocation;
 use crate::geometry::{Geometry, Wrench};
@@ -78,7 +83,7 @@ pub fn evaluate(
         fuel: ubar.iter().sum(),
         ..Default::default()
     };
-    for j in 0..6 {
+    for &j in &geometry.axes {
         let e_assigned = (command[j] - assigned[j]).abs();
         let e_modulated = (command[j] - modulated[j]).abs();
         let over = overactuation(command[j], modulated[j]);
