@@ -7,7 +7,7 @@
 //! the fraction of `(r+1)`-failures that still keep it (the thesis' examples: 16 of the 28
 //! double failures of its 2-D layout B_2 keep it, I_r = 1.57; "half" gives 2.5).
 
-use super::lp::{self, LpBackend, LpResult};
+use super::lp::{self, ClosureFeasibility, LpBackend, LpResult};
 use nalgebra::DMatrix;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -132,12 +132,17 @@ fn redundancy_within(
         }
         let combinations = combinations_of(n, failures);
         on_level(combinations.len());
+        let kept = n - failures;
         let failing = combinations
             .par_iter()
-            .filter(|failed| {
-                on_combination();
-                !has_form_closure(&without_columns(b, failed), backend)
-            })
+            .map_init(
+                || ClosureFeasibility::new(b.nrows(), kept, CLOSURE_TOLERANCE, backend),
+                |test, failed| {
+                    on_combination();
+                    !keeps_form_closure(test, b, failed)
+                },
+            )
+            .filter(|&lost| lost)
             .count();
         if failing > 0 {
             let total = combinations.len();
@@ -190,9 +195,19 @@ fn combinations_of(n: usize, k: usize) -> Vec<Vec<usize>> {
     }
 }
 
-fn without_columns(b: &DMatrix<f64>, removed: &[usize]) -> DMatrix<f64> {
-    let kept: Vec<usize> = (0..b.ncols()).filter(|c| !removed.contains(c)).collect();
-    DMatrix::from_fn(b.nrows(), kept.len(), |row, col| b[(row, kept[col])])
+/// Form-closure of `b` without the columns `failed` (sorted): more columns than rows, full row
+/// rank and a positive null vector (the feasibility form of LP 3.6 with [`CLOSURE_TOLERANCE`]);
+/// a numerical failure counts as "no closure", as in [`has_form_closure`].
+fn keeps_form_closure(test: &mut ClosureFeasibility, b: &DMatrix<f64>, failed: &[usize]) -> bool {
+    let m = b.nrows();
+    if b.ncols() - failed.len() <= m {
+        return false;
+    }
+    let kept = test.select(
+        b,
+        (0..b.ncols()).filter(|c| failed.binary_search(c).is_err()),
+    );
+    rank(kept) == m && matches!(test.holds(), LpResult::Value(_))
 }
 
 #[cfg(test)]

@@ -217,6 +217,68 @@ pub fn form_closure_index(b: &DMatrix<f64>, backend: LpBackend) -> LpResult {
     OwnedLp::new(a, c, lo, hi, backend).result(|objective| -objective)
 }
 
+/// The form-closure test of the failure enumeration (section 3.3.5) in feasibility form: does
+/// a null vector `B_K u = 0` with every `u_i` in `[1, 1 / tolerance]` exist for the kept columns
+/// `K`? Dividing such a `u` by its largest entry gives a point of LP 3.6 with
+/// `d >= tolerance`, and an optimum `d >= tolerance` of LP 3.6 divided by `d` gives such a `u`,
+/// so the answer is "I_c >= tolerance" without LP 3.6's n extra rows and 2n extra columns
+/// (m x k instead of (m + k) x (2k + 1)). One workspace per thread and failure count.
+pub struct ClosureFeasibility {
+    kept: DMatrix<f64>,
+    zeros_m: Vec<f64>,
+    zeros_k: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    x: Vec<f64>,
+    solver: Box<dyn LpSolver>,
+    backend: LpBackend,
+}
+
+impl ClosureFeasibility {
+    /// For `m` rows and `k` kept columns, with the closure threshold `tolerance` (> 0).
+    pub fn new(m: usize, k: usize, tolerance: f64, backend: LpBackend) -> ClosureFeasibility {
+        ClosureFeasibility {
+            kept: DMatrix::zeros(m, k),
+            zeros_m: vec![0.0; m],
+            zeros_k: vec![0.0; k],
+            lo: vec![1.0; k],
+            hi: vec![1.0 / tolerance; k],
+            x: vec![0.0; k],
+            solver: backend.solver(m, k),
+            backend,
+        }
+    }
+
+    /// The kept columns `kept` of `b` (exactly k of them), ready for [`Self::holds`].
+    pub fn select(&mut self, b: &DMatrix<f64>, kept: impl Iterator<Item = usize>) -> &DMatrix<f64> {
+        for (slot, column) in kept.enumerate() {
+            self.kept.set_column(slot, &b.column(column));
+        }
+        &self.kept
+    }
+
+    /// `Value(1)` when the selected columns admit such a positive null vector, `Infeasible`
+    /// when they do not, `Failed` when both backends fail numerically.
+    pub fn holds(&mut self) -> LpResult {
+        let problem = LpProblem {
+            a: &self.kept,
+            b: &self.zeros_m,
+            c: &self.zeros_k,
+            lo: &self.lo,
+            hi: &self.hi,
+        };
+        let mut outcome = self.solver.solve(&problem, &mut self.x);
+        if outcome.status == LpStatus::Failed && self.backend != LpBackend::Clarabel {
+            outcome = ClarabelLp::new().solve(&problem, &mut self.x);
+        }
+        match outcome.status {
+            LpStatus::Optimal => LpResult::Value(1.0),
+            LpStatus::Infeasible => LpResult::Infeasible,
+            LpStatus::Failed => LpResult::Failed,
+        }
+    }
+}
+
 /// The positive-span margin of thruster `i` (eq. 3.5, homogenised): `max x_i` subject to
 /// `B x = 0`, `1'x = 1`, `0 <= x <= 1`. It is positive exactly when `-b_i` is a positive
 /// combination of the other columns.
