@@ -328,3 +328,30 @@ fn control_characters_in_names_are_refused_naming_the_thruster() {
     assert_error(&output, &["thruster", "T\\u{1}2", "U+0001"]);
     assert!(!fmu.exists());
 }
+
+#[test]
+fn negative_counts_and_seeds_are_refused_naming_the_argument() {
+    // Found by an outside audit: clap took '-5' for an unknown flag ("unexpected argument '-5'
+    // found"), a message that names neither the option nor the problem.
+    for args in [
+        &["analyze", "--layout", "cube8", "--samples", "-5"][..],
+        &["analyze", "--layout", "cube8", "--seed", "-1"],
+        &["sweep", "--samples", "-1"],
+        &["sweep", "--seed", "-3"],
+        &["sweep", "--milp-node-limit", "-1"],
+        &["sweep", "--scenario", "-2"],
+    ] {
+        let output = tmf(args);
+        let message = stderr(&output);
+        let option = args[args.len() - 2];
+        assert!(!output.status.success(), "{args:?}");
+        assert!(
+            message.contains(&format!(
+                "invalid value '{}' for '{option}",
+                args[args.len() - 1]
+            )),
+            "{args:?}: {message}"
+        );
+        assert!(!message.contains("panicked"), "{message}");
+    }
+}

@@ -26,10 +26,10 @@ pub struct AnalyzeArgs {
     #[arg(long, required = true)]
     pub layout: Vec<String>,
     /// Sampled directions N per sampled index (LP 3.12 and each fuel surface).
-    #[arg(long, default_value_t = 10_000)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10_000)]
     pub samples: usize,
     /// Seed of the random directions (runs are reproducible for any thread count).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     pub seed: u64,
     /// Write the results as JSON: one object per layout, keyed by layout name.
     #[arg(long, value_name = "OUT.json")]

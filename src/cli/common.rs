@@ -57,7 +57,7 @@ pub struct PhysicalArgs {
     pub r_min: f64,
     /// MILP work bound in node LPs per solve; 0 = unlimited (exact). When reached, the best
     /// assignment found so far is used (status suboptimal).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
     pub milp_node_limit: u64,
     #[command(flatten)]
     pub thr_force_mapping: ThrForceMappingArgs,

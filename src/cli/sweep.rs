@@ -15,13 +15,13 @@ pub struct SweepArgs {
     pub layout: LayoutArg,
     /// Scenario of section 2.5.1: 1 = uniform +/-40, 2 = uniform +/-1, 3 = 10 N force sphere,
     /// 4 = 10 N m torque sphere.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4))]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4))]
     pub scenario: u32,
     /// Wrenches inside the controllability envelope to evaluate (1 to 10,000,000).
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 2000)]
     pub samples: usize,
     /// Random seed (runs are reproducible).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     pub seed: u64,
     /// Table rows: method names (lp, qp, qp:0.001, ...) or thesis labels (LP1, QP2, MILP3, ...).
     /// Default: the eleven rows of the thesis.
