@@ -355,3 +355,33 @@ fn negative_counts_and_seeds_are_refused_naming_the_argument() {
         assert!(!message.contains("panicked"), "{message}");
     }
 }
+
+#[test]
+fn analyze_json_keeps_every_layout_when_a_name_repeats() {
+    // Found by an outside audit: `--layout cube8 --layout cube8` (or two files with the same
+    // name) wrote the key "cube8" twice, and a JSON reader kept only one of the reports.
+    let json = scratch("repeated.json");
+    let output = tmf(&[
+        "analyze",
+        "--layout",
+        "cube8",
+        "--layout",
+        "cube8",
+        "--layout",
+        "line2",
+        "--samples",
+        "10",
+        "--no-redundancy",
+        "--no-exact",
+        "--json",
+        s(&json),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&json).unwrap();
+    let document: serde_json::Map<String, serde_json::Value> = serde_json::from_str(&text).unwrap();
+    let keys: Vec<&str> = document.keys().map(String::as_str).collect();
+    assert_eq!(keys.len(), 3, "{keys:?}");
+    for key in ["cube8", "cube8#2", "line2"] {
+        assert!(document[key]["I_c"].is_number(), "{key}: {text}");
+    }
+}

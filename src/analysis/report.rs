@@ -129,13 +129,31 @@ impl Serialize for LayoutReport {
     }
 }
 
-/// The JSON document of `tmf analyze --json`: one object per layout, keyed by layout name.
+/// The JSON keys of `reports`: the layout names, the second and later use of a name suffixed
+/// `#2`, `#3`, ... (a repeated key would leave all but one report to a JSON reader).
+pub fn json_keys(reports: &[LayoutReport]) -> Vec<String> {
+    let mut keys: Vec<String> = Vec::with_capacity(reports.len());
+    for report in reports {
+        let mut key = report.layout.clone();
+        let mut occurrence = 1;
+        while keys.contains(&key) {
+            occurrence += 1;
+            key = format!("{}#{occurrence}", report.layout);
+        }
+        keys.push(key);
+    }
+    keys
+}
+
+/// The JSON document of `tmf analyze --json`: one object per layout, keyed by layout name
+/// (made unique by [`json_keys`]).
 pub fn to_json(reports: &[LayoutReport]) -> String {
     let mut text = String::from("{\n");
-    for (i, report) in reports.iter().enumerate() {
+    let keys = json_keys(reports);
+    for (i, (report, key)) in reports.iter().zip(&keys).enumerate() {
         let body = serde_json::to_string_pretty(report).expect("reports always serialize");
         let indented = body.replace('\n', "\n  ");
-        let name = serde_json::to_string(&report.layout).expect("strings serialize");
+        let name = serde_json::to_string(key).expect("strings serialize");
         let comma = if i + 1 < reports.len() { "," } else { "" };
         let _ = writeln!(text, "  {name}: {indented}{comma}");
     }
