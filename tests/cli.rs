@@ -385,3 +385,40 @@ fn analyze_json_keeps_every_layout_when_a_name_repeats() {
         assert!(document[key]["I_c"].is_number(), "{key}: {text}");
     }
 }
+
+#[test]
+fn sweep_names_the_frequency_pair_that_fails() {
+    // Found by an outside audit: with several --f-ctrl / --f-pwm values the error read
+    // "n_disc = f_pwm / f_ctrl = 111.11 is not an integer" without saying which pair.
+    let output = tmf(&[
+        "sweep",
+        "--samples",
+        "2",
+        "--methods",
+        "lp",
+        "--f-ctrl",
+        "1,3",
+        "--f-pwm",
+        "100",
+    ]);
+    assert_error(
+        &output,
+        &["--f-ctrl 3 with --f-pwm 100", "n_disc", "not an integer"],
+    );
+    let output = tmf(&[
+        "sweep",
+        "--samples",
+        "2",
+        "--methods",
+        "lp",
+        "--f-ctrl",
+        "2,0",
+        "--f-pwm",
+        "100",
+    ]);
+    assert_error(&output, &["--f-ctrl 0 with --f-pwm", "f_ctrl = 0"]);
+    // Errors that are not about the frequencies keep their plain message.
+    let output = tmf(&["sweep", "--samples", "2", "--methods", "lp", "--u-max", "0"]);
+    assert_error(&output, &["u_max = 0"]);
+    assert!(!stderr(&output).contains("--f-ctrl"), "{}", stderr(&output));
+}

@@ -139,6 +139,13 @@ impl PhysicalArgs {
         f_ctrl: f64,
         f_pwm: f64,
     ) -> Result<TmfSettings, String> {
+        let s = self.unchecked_settings(method, f_ctrl, f_pwm);
+        s.validate().map_err(|e| e.to_string())?;
+        Ok(s)
+    }
+
+    /// Settings with the given method and frequencies, not yet validated.
+    pub fn unchecked_settings(&self, method: Method, f_ctrl: f64, f_pwm: f64) -> TmfSettings {
         let mut s = TmfSettings {
             u_max: self.u_max,
             t_mib: self.t_mib,
@@ -157,8 +164,7 @@ impl PhysicalArgs {
         s.modulation.r_min = self.r_min;
         s.alloc.milp_node_limit = self.milp_node_limit;
         s.alloc.thr_force_mapping = self.thr_force_mapping.to_settings();
-        s.validate().map_err(|e| e.to_string())?;
-        Ok(s)
+        s
     }
 }
 

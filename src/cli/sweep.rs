@@ -5,8 +5,9 @@ use super::common::{check_output_path, LayoutArg, PhysicalArgs};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
+use tmf::settings::Shown;
 use tmf::sweep::{self, Scenario, SweepConfig, Variant};
-use tmf::Method;
+use tmf::{Method, SettingsError};
 
 /// Arguments of `tmf sweep`.
 #[derive(Debug, Args)]
@@ -69,6 +70,7 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
     // The base settings are checked at the first cell of the grid (sweep::run checks every
     // cell): at the FMU's default 10/3 Hz, any t_mib above 0.3 s was refused for a frequency
     // the user never chose.
+    check_frequency_grid(&args.physical, &f_ctrl, &f_pwm)?;
     let base = args.physical.to_settings(
         Method::Lp,
         f_ctrl.first().copied().unwrap_or(10.0 / 3.0),
@@ -127,4 +129,43 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
         eprintln!("tmf: wrote {}", path.display());
     }
     Ok(())
+}
+
+/// Checks every `(f_ctrl, f_pwm)` pair of the grid, naming the pair when the frequencies are
+/// what fails: the settings' own message ("n_disc = f_pwm / f_ctrl = 6.3 is not an integer")
+/// does not say which of several `--f-ctrl` / `--f-pwm` values it is about. Other errors (e.g.
+/// `u_max`) are left to the base settings' check.
+fn check_frequency_grid(
+    physical: &PhysicalArgs,
+    f_ctrl: &[f64],
+    f_pwm: &[f64],
+) -> Result<(), String> {
+    for &control in f_ctrl {
+        for &pwm in f_pwm {
+            let settings = physical.unchecked_settings(Method::Lp, control, pwm);
+            match settings.validate() {
+                Err(e) if is_frequency_error(&e) => {
+                    return Err(format!(
+                        "--f-ctrl {} with --f-pwm {}: {e}",
+                        Shown(control),
+                        Shown(pwm)
+                    ))
+                }
+                _ => {}
+            }
+        }
+    }
+    Ok(())
+}
+
+/// True for the settings errors that are about the pair `(f_ctrl, f_pwm)`.
+fn is_frequency_error(error: &SettingsError) -> bool {
+    match error {
+        SettingsError::Invalid { name, .. } => matches!(*name, "f_ctrl" | "f_pwm"),
+        SettingsError::ControlTooFast { .. }
+        | SettingsError::PwmSlowerThanControl { .. }
+        | SettingsError::NonIntegerSlots { .. }
+        | SettingsError::PlanTooLarge { .. } => true,
+        _ => false,
+    }
 }
