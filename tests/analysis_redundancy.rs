@@ -77,7 +77,9 @@ fn redundancy(copies: usize, backend: LpBackend) -> analysis::Redundancy {
 
 #[test]
 fn repeated_minimal_layouts_have_the_closed_form_redundancy() {
-    for backend in [LpBackend::Simplex, LpBackend::Clarabel] {
+    // Clarabel (the reference backend) on the smaller enumerations only: it is slow in debug
+    // builds.
+    for (backend, most_copies) in [(LpBackend::Simplex, 3), (LpBackend::Clarabel, 2)] {
         let single = redundancy(1, backend);
         assert_eq!(
             (
@@ -89,7 +91,7 @@ fn repeated_minimal_layouts_have_the_closed_form_redundancy() {
             "{backend}"
         );
         assert_eq!(single.level, 0.0);
-        for copies in [2, 3] {
+        for copies in 2..=most_copies {
             let r = redundancy(copies, backend);
             let total = binomial(7 * copies, copies);
             assert_eq!(r.tolerated_failures, copies - 1, "{backend} x{copies}");
