@@ -422,3 +422,36 @@ fn sweep_names_the_frequency_pair_that_fails() {
     assert_error(&output, &["u_max = 0"]);
     assert!(!stderr(&output).contains("--f-ctrl"), "{}", stderr(&output));
 }
+
+#[test]
+fn sweep_on_a_layout_without_pairs_says_how_to_choose_the_rows() {
+    // The eleven default rows include LP3 and PI2, which need antagonistic pairs: on cube8 the
+    // sweep refused with a message that did not mention --methods.
+    let output = tmf(&["sweep", "--layout", "cube8", "--samples", "2"]);
+    assert_error(&output, &["lp_counter", "antagonistic", "--methods"]);
+    let output = tmf(&[
+        "sweep",
+        "--layout",
+        "cube8",
+        "--samples",
+        "2",
+        "--methods",
+        "LP3",
+    ]);
+    assert_error(&output, &["lp_counter", "antagonistic"]);
+    assert!(
+        !stderr(&output).contains("default rows"),
+        "{}",
+        stderr(&output)
+    );
+    let output = tmf(&[
+        "sweep",
+        "--layout",
+        "cube8",
+        "--samples",
+        "2",
+        "--methods",
+        "LP1,LP2,MILP1,QP1",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+}

@@ -103,7 +103,22 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
         .expect("static template")
         .progress_chars("=> "),
     );
-    let result = sweep::run(&geometry, &config, &|k| bar.inc(k)).map_err(|e| e.to_string())?;
+    let defaulted_rows = args.methods.is_empty();
+    let result = sweep::run(&geometry, &config, &|k| bar.inc(k)).map_err(|e| {
+        match e {
+            // The eleven default rows include LP3 and PI2 (antagonistic pairs) and PI1/IPI
+            // (a symmetric layout): say how to leave them out on other layouts.
+            SettingsError::NoAntagonist { .. } | SettingsError::NotSymmetric { .. }
+                if defaulted_rows =>
+            {
+                format!(
+                    "{e} (the default rows are the thesis' eleven methods; choose the rows this \
+                     layout supports with --methods, e.g. --methods LP1,LP2,MILP1,QP1)"
+                )
+            }
+            _ => e.to_string(),
+        }
+    })?;
     bar.finish_and_clear();
     let kept = result.cells.first().map_or(0, |c| c.samples);
     if kept == 0 {
