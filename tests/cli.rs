@@ -455,3 +455,33 @@ fn sweep_on_a_layout_without_pairs_says_how_to_choose_the_rows() {
     ]);
     assert!(output.status.success(), "{}", stderr(&output));
 }
+
+#[test]
+fn plots_stay_inside_the_plot_directory_whatever_the_layout_name() {
+    // Found by an outside audit: the plot files were named after the layout, so a layout named
+    // "sub/dir" failed after the whole analysis ("No such file or directory") and one named
+    // "../x" wrote its plots beside the --plot directory.
+    let layout = r#"{"name":"../up/x","axes":["Tz"],"thrusters":[
+        {"name":"T1","column":[0,0,0,0,0,1]},{"name":"T2","column":[0,0,0,0,0,-1]}]}"#;
+    let path = write("slashed.json", layout.as_bytes());
+    let dir = scratch("plots_slashed");
+    let output = tmf(&[
+        "analyze",
+        "--layout",
+        s(&path),
+        "--samples",
+        "20",
+        "--plot",
+        s(&dir),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        names.contains(&".._up_x_distances.png".to_string()),
+        "{names:?}"
+    );
+    assert!(!dir.parent().unwrap().join("up").exists());
+}

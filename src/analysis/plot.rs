@@ -344,21 +344,45 @@ pub fn write_plots(
             "{}: min fuel of LP1, clean {kind} |.| = {radius} {unit}",
             report.layout
         );
-        let path = dir.join(format!("{}_fuel_{kind}.png", report.layout));
+        let path = dir.join(format!("{}_fuel_{kind}.png", file_stem(&report.layout)));
         render_fuel_map(&map, &title).save(&path)?;
         written.push(path);
     }
     if let Some(canvas) = render_distance_histogram(report) {
-        let path = dir.join(format!("{}_distances.png", report.layout));
+        let path = dir.join(format!("{}_distances.png", file_stem(&report.layout)));
         canvas.save(&path)?;
         written.push(path);
     }
     Ok(written)
 }
 
+/// The layout name as a file-name stem: every character other than a letter, a digit, `-`,
+/// `_` or `.` becomes `_`, so a name such as `sub/dir` or `../x` stays one file inside the plot
+/// directory.
+pub fn file_stem(layout: &str) -> String {
+    layout
+        .chars()
+        .map(|c| {
+            if c.is_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn layout_names_become_plain_file_stems() {
+        assert_eq!(file_stem("cube8"), "cube8");
+        assert_eq!(file_stem("sub/dir name"), "sub_dir_name");
+        assert_eq!(file_stem("../up"), ".._up");
+        assert_eq!(file_stem("a\\b:c"), "a_b_c");
+    }
 
     #[test]
     fn colormap_ends() {
