@@ -328,3 +328,160 @@ fn control_characters_in_names_are_refused_naming_the_thruster() {
     assert_error(&output, &["thruster", "T\\u{1}2", "U+0001"]);
     assert!(!fmu.exists());
 }
+
+#[test]
+fn negative_counts_and_seeds_are_refused_naming_the_argument() {
+    // Found by an outside audit: clap took '-5' for an unknown flag ("unexpected argument '-5'
+    // found"), a message that names neither the option nor the problem.
+    for args in [
+        &["analyze", "--layout", "cube8", "--samples", "-5"][..],
+        &["analyze", "--layout", "cube8", "--seed", "-1"],
+        &["sweep", "--samples", "-1"],
+        &["sweep", "--seed", "-3"],
+        &["sweep", "--milp-node-limit", "-1"],
+        &["sweep", "--scenario", "-2"],
+    ] {
+        let output = tmf(args);
+        let message = stderr(&output);
+        let option = args[args.len() - 2];
+        assert!(!output.status.success(), "{args:?}");
+        assert!(
+            message.contains(&format!(
+                "invalid value '{}' for '{option}",
+                args[args.len() - 1]
+            )),
+            "{args:?}: {message}"
+        );
+        assert!(!message.contains("panicked"), "{message}");
+    }
+}
+
+#[test]
+fn analyze_json_keeps_every_layout_when_a_name_repeats() {
+    // Found by an outside audit: `--layout cube8 --layout cube8` (or two files with the same
+    // name) wrote the key "cube8" twice, and a JSON reader kept only one of the reports.
+    let json = scratch("repeated.json");
+    let output = tmf(&[
+        "analyze",
+        "--layout",
+        "cube8",
+        "--layout",
+        "cube8",
+        "--layout",
+        "line2",
+        "--samples",
+        "10",
+        "--no-redundancy",
+        "--no-exact",
+        "--json",
+        s(&json),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&json).unwrap();
+    let document: serde_json::Map<String, serde_json::Value> = serde_json::from_str(&text).unwrap();
+    let keys: Vec<&str> = document.keys().map(String::as_str).collect();
+    assert_eq!(keys.len(), 3, "{keys:?}");
+    for key in ["cube8", "cube8#2", "line2"] {
+        assert!(document[key]["I_c"].is_number(), "{key}: {text}");
+    }
+}
+
+#[test]
+fn sweep_names_the_frequency_pair_that_fails() {
+    // Found by an outside audit: with several --f-ctrl / --f-pwm values the error read
+    // "n_disc = f_pwm / f_ctrl = 111.11 is not an integer" without saying which pair.
+    let output = tmf(&[
+        "sweep",
+        "--samples",
+        "2",
+        "--methods",
+        "lp",
+        "--f-ctrl",
+        "1,3",
+        "--f-pwm",
+        "100",
+    ]);
+    assert_error(
+        &output,
+        &["--f-ctrl 3 with --f-pwm 100", "n_disc", "not an integer"],
+    );
+    let output = tmf(&[
+        "sweep",
+        "--samples",
+        "2",
+        "--methods",
+        "lp",
+        "--f-ctrl",
+        "2,0",
+        "--f-pwm",
+        "100",
+    ]);
+    assert_error(&output, &["--f-ctrl 0 with --f-pwm", "f_ctrl = 0"]);
+    // Errors that are not about the frequencies keep their plain message.
+    let output = tmf(&["sweep", "--samples", "2", "--methods", "lp", "--u-max", "0"]);
+    assert_error(&output, &["u_max = 0"]);
+    assert!(!stderr(&output).contains("--f-ctrl"), "{}", stderr(&output));
+}
+
+#[test]
+fn sweep_on_a_layout_without_pairs_says_how_to_choose_the_rows() {
+    // The eleven default rows include LP3 and PI2, which need antagonistic pairs: on cube8 the
+    // sweep refused with a message that did not mention --methods.
+    let output = tmf(&["sweep", "--layout", "cube8", "--samples", "2"]);
+    assert_error(&output, &["lp_counter", "antagonistic", "--methods"]);
+    let output = tmf(&[
+        "sweep",
+        "--layout",
+        "cube8",
+        "--samples",
+        "2",
+        "--methods",
+        "LP3",
+    ]);
+    assert_error(&output, &["lp_counter", "antagonistic"]);
+    assert!(
+        !stderr(&output).contains("default rows"),
+        "{}",
+        stderr(&output)
+    );
+    let output = tmf(&[
+        "sweep",
+        "--layout",
+        "cube8",
+        "--samples",
+        "2",
+        "--methods",
+        "LP1,LP2,MILP1,QP1",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+}
+
+#[test]
+fn plots_stay_inside_the_plot_directory_whatever_the_layout_name() {
+    // Found by an outside audit: the plot files were named after the layout, so a layout named
+    // "sub/dir" failed after the whole analysis ("No such file or directory") and one named
+    // "../x" wrote its plots beside the --plot directory.
+    let layout = r#"{"name":"../up/x","axes":["Tz"],"thrusters":[
+        {"name":"T1","column":[0,0,0,0,0,1]},{"name":"T2","column":[0,0,0,0,0,-1]}]}"#;
+    let path = write("slashed.json", layout.as_bytes());
+    let dir = scratch("plots_slashed");
+    let output = tmf(&[
+        "analyze",
+        "--layout",
+        s(&path),
+        "--samples",
+        "20",
+        "--plot",
+        s(&dir),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        names.contains(&".._up_x_distances.png".to_string()),
+        "{names:?}"
+    );
+    assert!(!dir.parent().unwrap().join("up").exists());
+}

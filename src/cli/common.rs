@@ -57,7 +57,7 @@ pub struct PhysicalArgs {
     pub r_min: f64,
     /// MILP work bound in node LPs per solve; 0 = unlimited (exact). When reached, the best
     /// assignment found so far is used (status suboptimal).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
     pub milp_node_limit: u64,
     #[command(flatten)]
     pub thr_force_mapping: ThrForceMappingArgs,
@@ -139,6 +139,13 @@ impl PhysicalArgs {
         f_ctrl: f64,
         f_pwm: f64,
     ) -> Result<TmfSettings, String> {
+        let s = self.unchecked_settings(method, f_ctrl, f_pwm);
+        s.validate().map_err(|e| e.to_string())?;
+        Ok(s)
+    }
+
+    /// Settings with the given method and frequencies, not yet validated.
+    pub fn unchecked_settings(&self, method: Method, f_ctrl: f64, f_pwm: f64) -> TmfSettings {
         let mut s = TmfSettings {
             u_max: self.u_max,
             t_mib: self.t_mib,
@@ -157,8 +164,7 @@ impl PhysicalArgs {
         s.modulation.r_min = self.r_min;
         s.alloc.milp_node_limit = self.milp_node_limit;
         s.alloc.thr_force_mapping = self.thr_force_mapping.to_settings();
-        s.validate().map_err(|e| e.to_string())?;
-        Ok(s)
+        s
     }
 }
 

@@ -5,8 +5,9 @@ use super::common::{check_output_path, LayoutArg, PhysicalArgs};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
+use tmf::settings::Shown;
 use tmf::sweep::{self, Scenario, SweepConfig, Variant};
-use tmf::Method;
+use tmf::{Method, SettingsError};
 
 /// Arguments of `tmf sweep`.
 #[derive(Debug, Args)]
@@ -15,13 +16,13 @@ pub struct SweepArgs {
     pub layout: LayoutArg,
     /// Scenario of section 2.5.1: 1 = uniform +/-40, 2 = uniform +/-1, 3 = 10 N force sphere,
     /// 4 = 10 N m torque sphere.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4))]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4))]
     pub scenario: u32,
     /// Wrenches inside the controllability envelope to evaluate (1 to 10,000,000).
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 2000)]
     pub samples: usize,
     /// Random seed (runs are reproducible).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     pub seed: u64,
     /// Table rows: method names (lp, qp, qp:0.001, ...) or thesis labels (LP1, QP2, MILP3, ...).
     /// Default: the eleven rows of the thesis.
@@ -69,6 +70,7 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
     // The base settings are checked at the first cell of the grid (sweep::run checks every
     // cell): at the FMU's default 10/3 Hz, any t_mib above 0.3 s was refused for a frequency
     // the user never chose.
+    check_frequency_grid(&args.physical, &f_ctrl, &f_pwm)?;
     let base = args.physical.to_settings(
         Method::Lp,
         f_ctrl.first().copied().unwrap_or(10.0 / 3.0),
@@ -101,7 +103,22 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
         .expect("static template")
         .progress_chars("=> "),
     );
-    let result = sweep::run(&geometry, &config, &|k| bar.inc(k)).map_err(|e| e.to_string())?;
+    let defaulted_rows = args.methods.is_empty();
+    let result = sweep::run(&geometry, &config, &|k| bar.inc(k)).map_err(|e| {
+        match e {
+            // The eleven default rows include LP3 and PI2 (antagonistic pairs) and PI1/IPI
+            // (a symmetric layout): say how to leave them out on other layouts.
+            SettingsError::NoAntagonist { .. } | SettingsError::NotSymmetric { .. }
+                if defaulted_rows =>
+            {
+                format!(
+                    "{e} (the default rows are the thesis' eleven methods; choose the rows this \
+                     layout supports with --methods, e.g. --methods LP1,LP2,MILP1,QP1)"
+                )
+            }
+            _ => e.to_string(),
+        }
+    })?;
     bar.finish_and_clear();
     let kept = result.cells.first().map_or(0, |c| c.samples);
     if kept == 0 {
@@ -127,4 +144,43 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
         eprintln!("tmf: wrote {}", path.display());
     }
     Ok(())
+}
+
+/// Checks every `(f_ctrl, f_pwm)` pair of the grid, naming the pair when the frequencies are
+/// what fails: the settings' own message ("n_disc = f_pwm / f_ctrl = 6.3 is not an integer")
+/// does not say which of several `--f-ctrl` / `--f-pwm` values it is about. Other errors (e.g.
+/// `u_max`) are left to the base settings' check.
+fn check_frequency_grid(
+    physical: &PhysicalArgs,
+    f_ctrl: &[f64],
+    f_pwm: &[f64],
+) -> Result<(), String> {
+    for &control in f_ctrl {
+        for &pwm in f_pwm {
+            let settings = physical.unchecked_settings(Method::Lp, control, pwm);
+            match settings.validate() {
+                Err(e) if is_frequency_error(&e) => {
+                    return Err(format!(
+                        "--f-ctrl {} with --f-pwm {}: {e}",
+                        Shown(control),
+                        Shown(pwm)
+                    ))
+                }
+                _ => {}
+            }
+        }
+    }
+    Ok(())
+}
+
+/// True for the settings errors that are about the pair `(f_ctrl, f_pwm)`.
+fn is_frequency_error(error: &SettingsError) -> bool {
+    match error {
+        SettingsError::Invalid { name, .. } => matches!(*name, "f_ctrl" | "f_pwm"),
+        SettingsError::ControlTooFast { .. }
+        | SettingsError::PwmSlowerThanControl { .. }
+        | SettingsError::NonIntegerSlots { .. }
+        | SettingsError::PlanTooLarge { .. } => true,
+        _ => false,
+    }
 }
