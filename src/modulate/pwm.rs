@@ -5,7 +5,8 @@
 //! 2. the pulse length is `n_on = floor(n_disc u_i / u_max)` slots (eq. 2.54, `n_disc` of
 //!    eq. 2.52), so the delivered mean thrust is `n_on u_disc` (eq. 2.53);
 //! 3. when `t_mib f_pwm` is not an integer, `u_dead` can give `0 < n_on < n_mib`; such pulses
-//!    are lengthened to `n_mib = ceil(t_mib f_pwm)` slots so that none is shorter than `t_mib`;
+//!    are lengthened to `n_mib = ceil(t_mib f_pwm)` slots so that none is shorter than `t_mib`
+//!    (`n_on = 0` stays 0: when `t_mib` is shorter than a slot, `[u_dead, u_disc)` fires nothing);
 //! 4. the pulse is centred in the interval (recommended by the thesis' ref. \[34\]): slots
 //!    `[floor((n_disc - n_on) / 2), floor((n_disc - n_on) / 2) + n_on)`.
 //!
@@ -16,8 +17,10 @@ use super::{Modulator, ModulatorKind, SlotPlan};
 use crate::settings::{SettingsError, TmfSettings};
 
 /// Relative guard against floating error: `u = u_dead` must give exactly the `t_mib` slot count
-/// although `f_ctrl t_mib u_max` and `n_disc u / u_max` round differently.
-const RELATIVE_GUARD: f64 = 1e-9;
+/// although `f_ctrl t_mib u_max` and `n_disc u / u_max` round differently (a few ulps). Kept far
+/// below any deliberate offset: at 1e-9, `u_dead (1 - 1e-9)` still fired `n_mib` slots and
+/// `u_max (1 - 1e-10)` the whole interval at `n_disc = 1000` instead of eq. 2.54's floor.
+const RELATIVE_GUARD: f64 = 1e-12;
 
 /// Centred pulse-width modulation on the slot clock `f_pwm`.
 #[derive(Debug, Clone)]
@@ -54,6 +57,13 @@ impl Pwm {
         }
         let exact = self.n_disc as f64 * thrust_fraction(u, self.u_max);
         let floored = (exact * (1.0 + RELATIVE_GUARD)).floor() as usize;
+        if floored == 0 {
+            // Eq. 2.54 rounds down to no pulse: with `t_mib` shorter than a slot, `u_dead`
+            // lies below `u_disc`, and `[u_dead, u_disc)` must not become a whole slot (at
+            // `n_disc = 1` that fired the full interval for any `u >= u_dead`, not the
+            // bang-bang with `u_cut = u_max` of section 2.4.2).
+            return 0;
+        }
         // No pulse shorter than t_mib; `min` last so that nothing can exceed the interval.
         floored.max(self.n_mib).min(self.n_disc)
     }

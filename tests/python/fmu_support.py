@@ -214,9 +214,12 @@ def expected_pwm_slots(u: float, u_max: float = U_MAX, n_disc: int = N_DISC, n_m
                        u_dead: float = F_CTRL * T_MIB * U_MAX) -> int:
     """Eq. 2.54 with the dead zone of eq. 2.50 and the t_mib lengthening, computed here
     independently of the Rust modulator."""
-    if not u > 0.0 or u < u_dead * (1 - 1e-9):
+    if not u > 0.0 or u < u_dead * (1 - 1e-12):
         return 0
-    return min(n_disc, max(n_mib, math.floor(n_disc * u / u_max * (1 + 1e-9))))
+    floored = math.floor(n_disc * u / u_max * (1 + 1e-12))
+    if floored == 0:  # eq. 2.54 rounds down to no pulse (t_mib shorter than a slot)
+        return 0
+    return min(n_disc, max(n_mib, floored))
 
 
 OK = fmi2OK

@@ -1,0 +1,158 @@
+//! Modulators on settings beyond the defaults: f_pwm / f_ctrl ratios 1, 2, 7 and 1000, `t_mib`
+//! of one slot, of the whole control period and not a multiple of the slot, assignments at the
+//! dead-zone and full-thrust edges. References are the thesis' equations evaluated here:
+//! eq. 2.49 (bang-bang), eqs. 2.50-2.54 with centring (PWM), section 2.4.4 (sigma-delta:
+//! decisions held for `t_mib`, mean equal to the input), section 2.4.3 (PWPF: interlock, no
+//! firing at zero input).
+
+use tmf::modulate::{self, ModulatorKind, SlotPlan};
+use tmf::TmfSettings;
+
+const U_MAX: f64 = 10.0;
+const F_CTRL: f64 = 10.0 / 3.0;
+
+/// `t_mib` as a number of slots of `1 / f_pwm` (may be fractional).
+fn settings(kind: ModulatorKind, n_disc: u64, t_mib_slots: f64) -> TmfSettings {
+    let f_pwm = F_CTRL * n_disc as f64;
+    let s = TmfSettings {
+        t_mib: t_mib_slots / f_pwm,
+        f_ctrl: F_CTRL,
+        f_pwm,
+        u_max: U_MAX,
+        modulator: kind,
+        ..Default::default()
+    };
+    s.validate().expect("test settings are valid");
+    s
+}
+
+/// Timings of the brief: (n_disc, t_mib in slots).
+fn timings() -> Vec<(u64, f64)> {
+    let mut out = Vec::new();
+    for n_disc in [1u64, 2, 7, 1000] {
+        let whole = n_disc as f64;
+        for t_mib_slots in [1.0, whole, 0.4, 0.5 * whole + 0.3, 2.5] {
+            if t_mib_slots <= whole {
+                out.push((n_disc, t_mib_slots));
+            }
+        }
+    }
+    out
+}
+
+/// One interval's levels of thruster 0 for the assignment `u`.
+fn one_interval(settings: &TmfSettings, u: f64) -> Vec<f64> {
+    let n_disc = settings.n_disc() as usize;
+    let mut modulator = modulate::build(settings.modulator, settings, 1).unwrap();
+    let mut plan = SlotPlan::new(1, n_disc);
+    modulator.plan(&[u], &mut plan);
+    (0..n_disc).map(|slot| plan.level(slot, 0)).collect()
+}
+
+/// Eq. 2.50 (cut below `u_dead = f_ctrl t_mib u_max`), eq. 2.54 (`floor(n_disc u / u_max)`),
+/// lengthened to `ceil(t_mib f_pwm)` when `0 < n_on` is shorter than `t_mib`.
+fn eq_2_54_slots(u: f64, n_disc: u64, t_mib_slots: f64) -> usize {
+    let u_dead = t_mib_slots / n_disc as f64 * U_MAX;
+    if u < u_dead * (1.0 - 1e-13) {
+        return 0;
+    }
+    let n_on = (n_disc as f64 * u / U_MAX * (1.0 + 1e-13)).floor() as usize;
+    let n_mib = (t_mib_slots - 1e-9).ceil() as usize;
+    if n_on == 0 {
+        0
+    } else {
+        n_on.max(n_mib).min(n_disc as usize)
+    }
+}
+
+/// Assignments of the brief: 0, around `u_dead`, exactly `u_dead`, around `u_max`.
+fn edge_assignments(u_dead: f64) -> Vec<f64> {
+    vec![
+        0.0,
+        u_dead * (1.0 - 1e-9),
+        u_dead * (1.0 - 1e-6),
+        u_dead,
+        u_dead * (1.0 + 1e-9),
+        u_dead * 1.01,
+        0.5 * U_MAX,
+        U_MAX * (1.0 - 1e-10),
+        U_MAX * (1.0 - 1e-6),
+        U_MAX - 1e-9,
+        U_MAX,
+    ]
+}
+
+fn on_slots(levels: &[f64]) -> Vec<usize> {
+    (0..levels.len()).filter(|&s| levels[s] == 1.0).collect()
+}
+
+#[test]
+fn pwm_fires_eq_2_54_slots_centred_at_every_ratio_and_t_mib() {
+    for (n_disc, t_mib_slots) in timings() {
+        let s = settings(ModulatorKind::Pwm, n_disc, t_mib_slots);
+        for u in edge_assignments(s.u_dead()) {
+            let levels = one_interval(&s, u);
+            assert!(levels.iter().all(|&l| l == 0.0 || l == 1.0));
+            let on = on_slots(&levels);
+            let expected = eq_2_54_slots(u, n_disc, t_mib_slots);
+            let case = format!("n_disc {n_disc}, t_mib {t_mib_slots} slots, u = {u:e}");
+            assert_eq!(on.len(), expected, "{case}: slot count");
+            if expected > 0 {
+                let first = (n_disc as usize - expected) / 2;
+                assert_eq!(on, (first..first + expected).collect::<Vec<_>>(), "{case}");
+                assert!(
+                    expected as f64 >= t_mib_slots - 1e-9,
+                    "{case}: shorter than t_mib"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn pwm_with_one_slot_per_interval_is_bang_bang_with_u_cut_u_max() {
+    // Section 2.4.2, "Relating PWM and Bang-Bang": f_pwm = f_ctrl gives no or full firing and
+    // only u = u_max fires (floor of eq. 2.54), whatever t_mib <= t_ctrl is.
+    for t_mib_slots in [0.3, 0.5, 1.0] {
+        let s = settings(ModulatorKind::Pwm, 1, t_mib_slots);
+        let below_u_max = [s.u_dead(), 0.5 * (s.u_dead() + U_MAX), U_MAX * (1.0 - 1e-9)];
+        for u in below_u_max.into_iter().filter(|&u| u < U_MAX) {
+            assert_eq!(one_interval(&s, u), vec![0.0], "t_mib {t_mib_slots}, u {u}");
+        }
+        assert_eq!(one_interval(&s, U_MAX), vec![1.0]);
+    }
+}
+
+#[test]
+fn pwm_below_one_slot_fires_nothing_when_t_mib_is_shorter_than_a_slot() {
+    // t_mib = 0.4 slot: u_dead = 0.4 u_disc, and floor(n_disc u / u_max) = 0 up to u_disc.
+    for n_disc in [2u64, 7, 1000] {
+        let s = settings(ModulatorKind::Pwm, n_disc, 0.4);
+        let u_disc = U_MAX / n_disc as f64;
+        for u in [s.u_dead(), 0.7 * u_disc, u_disc * (1.0 - 1e-9)] {
+            assert!(
+                on_slots(&one_interval(&s, u)).is_empty(),
+                "n_disc {n_disc}, u {u}"
+            );
+        }
+        assert_eq!(on_slots(&one_interval(&s, u_disc)).len(), 1);
+    }
+}
+
+#[test]
+fn bang_bang_fires_whole_intervals_strictly_above_u_cut() {
+    for (n_disc, t_mib_slots) in timings() {
+        for u_cut in [0.0, 2.5, U_MAX * (1.0 - 1e-9)] {
+            let mut s = settings(ModulatorKind::BangBang, n_disc, t_mib_slots);
+            s.modulation.u_cut = u_cut;
+            for u in [0.0, u_cut, u_cut + 1e-9, U_MAX] {
+                let expected = if u > u_cut { 1.0 } else { 0.0 };
+                let levels = one_interval(&s, u);
+                assert!(
+                    levels.iter().all(|&l| l == expected),
+                    "n_disc {n_disc}, u_cut {u_cut}, u {u}"
+                );
+            }
+        }
+    }
+}
