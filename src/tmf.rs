@@ -615,7 +615,24 @@ impl Tmf {
         self.solve_time_us = started.elapsed().as_secs_f64() * 1e6;
         // The modulator also sees the (zero) assignment of an invalid interval, so that its
         // internal state keeps step with the clock; its plan is then overridden to all-off.
+        // An unavailable thruster never fires: its modulator channel rests and its slots are off.
+        for (i, _) in self
+            .active_available
+            .iter()
+            .enumerate()
+            .filter(|(_, &a)| !a)
+        {
+            self.modulator.release(i);
+        }
         self.modulator.plan(&self.allocation.u, &mut self.plan);
+        for (i, _) in self
+            .active_available
+            .iter()
+            .enumerate()
+            .filter(|(_, &a)| !a)
+        {
+            self.plan.clear_thruster(i);
+        }
         if !command_is_finite {
             self.plan.clear();
             report.invalid_input_ticks += 1;

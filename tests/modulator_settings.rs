@@ -156,3 +156,73 @@ fn bang_bang_fires_whole_intervals_strictly_above_u_cut() {
         }
     }
 }
+
+// ------------------------------------------------- availability changes mid-run (pipeline)
+
+use tmf::{Geometry, Method, Tmf, Wrench};
+
+/// Slot-by-slot valve states of thruster T1 of `line2` (pseudoinverse: u1 = Fx / 2) under
+/// commands that charge the stateful modulators, with T1 unavailable in every second block of
+/// three intervals. Returns (valve state per slot, availability per slot).
+fn run_with_outages(s: &TmfSettings, intervals: u64) -> (Vec<bool>, Vec<bool>) {
+    let mut tmf = Tmf::new(
+        Geometry::load("line2").unwrap(),
+        TmfSettings {
+            method: Method::Pinv,
+            ..s.clone()
+        },
+    )
+    .unwrap();
+    let n_disc = s.n_disc();
+    let (mut on, mut available) = (Vec::new(), Vec::new());
+    for k in 0..intervals {
+        let up = (k / 3) % 2 == 0;
+        tmf.set_available(0, up);
+        let force = [20.0, 3.1, 12.7, 0.9, 7.3][k as usize % 5];
+        tmf.set_command(&Wrench::new(force, 0.0, 0.0, 0.0, 0.0, 0.0));
+        for slot in 0..n_disc {
+            tmf.advance_to((k * n_disc + slot + 1) as f64 / s.f_pwm)
+                .unwrap();
+            on.push(tmf.outputs().on[0]);
+            available.push(up);
+        }
+    }
+    (on, available)
+}
+
+#[test]
+fn an_unavailable_thruster_never_fires_with_any_modulator() {
+    for kind in [
+        ModulatorKind::BangBang,
+        ModulatorKind::Pwm,
+        ModulatorKind::Pwpf,
+        ModulatorKind::SigmaDelta,
+    ] {
+        for (n_disc, t_mib_slots) in [(100, 5.0), (7, 2.5), (1000, 0.4), (2, 2.0)] {
+            let mut s = settings(kind, n_disc, t_mib_slots);
+            s.modulation.r_min = 0.3;
+            let (on, available) = run_with_outages(&s, 36);
+            let case = format!("{kind:?}, n_disc {n_disc}, t_mib {t_mib_slots} slots");
+            let fired = on.iter().zip(&available).filter(|(&on, &up)| on && !up);
+            assert_eq!(fired.count(), 0, "{case}: fired while unavailable");
+            assert!(on.iter().any(|&on| on), "{case}: never fired at all");
+            // Pulses that start while available last t_mib unless an outage cuts them.
+            let mut start = None;
+            for (slot, (&on, &up)) in on.iter().zip(&available).enumerate() {
+                match (on, start) {
+                    (true, None) => start = Some(slot),
+                    (false, Some(first)) => {
+                        let cut = !up;
+                        assert!(
+                            cut || (slot - first) as f64 >= t_mib_slots - 1e-9,
+                            "{case}: pulse of {} slots at slot {first}",
+                            slot - first
+                        );
+                        start = None;
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+}

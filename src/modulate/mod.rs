@@ -65,6 +65,14 @@ impl SlotPlan {
     pub fn clear(&mut self) {
         self.levels.fill(0.0);
     }
+    /// Thruster `i` off in every slot (indices outside the plan are ignored).
+    pub fn clear_thruster(&mut self, i: usize) {
+        if i < self.n {
+            for slot in 0..self.n_disc {
+                self.set(slot, i, 0.0);
+            }
+        }
+    }
     /// Mean thrust of thruster `i` over the interval, as a fraction of u_max (eq. 2.46).
     pub fn mean_level(&self, i: usize) -> f64 {
         (0..self.n_disc).map(|s| self.level(s, i)).sum::<f64>() / self.n_disc as f64
@@ -83,6 +91,13 @@ pub trait Modulator: Send {
 
     /// Back to the state after construction.
     fn reset(&mut self);
+
+    /// Thruster `i` is unavailable for the coming interval: its channel goes back to rest, so
+    /// that it does not fire on state charged while it was available (a sigma-delta integrator
+    /// or a PWPF filter above its threshold, a PWPF interlock running into the interval) nor
+    /// pay that impulse back when it returns, after the allocator has already given its share
+    /// to the others. Stateless modulators need nothing (their assignment of 0 is off).
+    fn release(&mut self, _i: usize) {}
 
     /// Appends the internal state as numbers (for FMU state save/serialize).
     fn save_state(&self, out: &mut Vec<f64>);

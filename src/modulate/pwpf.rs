@@ -196,6 +196,13 @@ impl Modulator for Pwpf {
         self.channels.fill(Channel::default());
     }
 
+    /// Filter, trigger and interlock of thruster `i` back to rest (a pulse in progress ends).
+    fn release(&mut self, i: usize) {
+        if let Some(channel) = self.channels.get_mut(i) {
+            *channel = Channel::default();
+        }
+    }
+
     fn save_state(&self, out: &mut Vec<f64>) {
         for channel in &self.channels {
             let on = if channel.on { 1.0 } else { 0.0 };

@@ -75,6 +75,16 @@ impl Modulator for SigmaDelta {
         self.phase = (self.phase + plan.n_disc()) % self.block_slots;
     }
 
+    /// Integrator of thruster `i` back to 0 and its output off; the shared block clock runs on.
+    fn release(&mut self, i: usize) {
+        if let (Some(integrator), Some(output)) =
+            (self.integrators.get_mut(i), self.outputs.get_mut(i))
+        {
+            *integrator = 0.0;
+            *output = false;
+        }
+    }
+
     fn reset(&mut self) {
         self.phase = 0;
         self.integrators.fill(0.0);
