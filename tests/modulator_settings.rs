@@ -226,3 +226,157 @@ fn an_unavailable_thruster_never_fires_with_any_modulator() {
         }
     }
 }
+
+// ------------------------------------------------------------ long runs (library modulators)
+
+/// Levels of thruster 0 over the intervals of `inputs` (one assignment per interval).
+fn levels_over(s: &TmfSettings, inputs: &[f64]) -> Vec<f64> {
+    let n_disc = s.n_disc() as usize;
+    let mut modulator = modulate::build(s.modulator, s, 1).unwrap();
+    let mut plan = SlotPlan::new(1, n_disc);
+    let mut out = Vec::with_capacity(inputs.len() * n_disc);
+    for &u in inputs {
+        modulator.plan(&[u], &mut plan);
+        out.extend((0..n_disc).map(|slot| plan.level(slot, 0)));
+    }
+    out
+}
+
+/// (first slot, length) of every on-run that ends before the sequence does.
+fn closed_pulses(levels: &[f64]) -> Vec<(usize, usize)> {
+    let mut pulses = Vec::new();
+    let mut start = None;
+    for (slot, &level) in levels.iter().enumerate() {
+        match (level == 1.0, start) {
+            (true, None) => start = Some(slot),
+            (false, Some(first)) => {
+                pulses.push((first, slot - first));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    pulses
+}
+
+/// A deterministic staircase of assignments in [0, u_max] with zeros, u_max and tiny values.
+fn staircase(count: usize) -> Vec<f64> {
+    let mut x = 0.271_f64;
+    (0..count)
+        .map(|k| match k % 7 {
+            0 => 0.0,
+            3 => U_MAX,
+            5 => 1e-6,
+            _ => {
+                x = (x * 3.7 + 0.123).fract();
+                x * U_MAX
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn sigma_delta_holds_t_mib_blocks_and_bounds_the_impulse_error() {
+    for (n_disc, t_mib_slots) in timings() {
+        let s = settings(ModulatorKind::SigmaDelta, n_disc, t_mib_slots);
+        let block = (t_mib_slots - 1e-9).ceil() as usize;
+        let intervals = (20_000 / n_disc as usize).max(40);
+        let constant: Vec<Vec<f64>> = [0.0, 1e-6, 0.37 * U_MAX, 0.5 * U_MAX, U_MAX]
+            .iter()
+            .map(|&u| vec![u; intervals])
+            .collect();
+        for inputs in constant.iter().chain([&staircase(intervals)]) {
+            let levels = levels_over(&s, inputs);
+            let case = format!(
+                "n_disc {n_disc}, t_mib {t_mib_slots} slots, u0 {}",
+                inputs[1]
+            );
+            for (first, length) in closed_pulses(&levels) {
+                assert_eq!(first % block, 0, "{case}: pulse off the 1/t_mib clock");
+                assert_eq!(length % block, 0, "{case}: pulse of {length} slots");
+            }
+            // Section 2.4.4: the output equals the input on average. The integrator of
+            // r - U stays within [-block/2, 3 block/2), so the impulse error is below 1.5 blocks.
+            let (mut commanded, mut delivered) = (0.0, 0.0);
+            for (slot, &level) in levels.iter().enumerate() {
+                commanded += inputs[slot / n_disc as usize] / U_MAX;
+                delivered += level;
+                let error = (commanded - delivered).abs();
+                assert!(
+                    error <= 1.5 * block as f64 + 1e-6,
+                    "{case}: error {error} slots"
+                );
+            }
+        }
+    }
+}
+
+/// Eq. 2.64 (d = h = r_min, U_m = 1): static on and off times in units of t_mib.
+fn eq_2_64_times(r_min: f64, r_c: f64) -> (f64, f64) {
+    let scale = 1.0 / (1.0 - r_min).ln();
+    let t_on = scale * (1.0 + r_min / (r_c - 1.0 - r_min)).ln();
+    let t_off = scale * (1.0 - r_min / r_c).ln();
+    (t_on, t_off)
+}
+
+#[test]
+fn pwpf_at_extreme_r_min_keeps_t_mib_never_fires_at_zero_and_tracks_eq_2_61() {
+    // Slot clock 20 x finer than t_mib, so eq. 2.64 holds to a few per cent.
+    for r_min in [0.02, 0.3, 0.8] {
+        let mut s = settings(ModulatorKind::Pwpf, 1000, 20.0);
+        s.modulation.r_min = r_min;
+        s.validate().unwrap();
+        let zero = levels_over(&s, &[0.0; 20]);
+        assert!(
+            zero.iter().all(|&l| l == 0.0),
+            "r_min {r_min}: fired at r = 0"
+        );
+        for r_c in [0.5 * (1.0 + r_min), r_min + 0.2 * (1.0 - r_min)] {
+            let levels = levels_over(&s, &[r_c * U_MAX; 200]);
+            let pulses = closed_pulses(&levels);
+            assert!(
+                pulses.len() > 3,
+                "r_min {r_min}, r_c {r_c}: {} pulses",
+                pulses.len()
+            );
+            assert!(
+                pulses.iter().all(|&(_, length)| length >= 20),
+                "r_min {r_min}"
+            );
+            // Modulation factor eq. 2.61 over whole periods after the first pulse.
+            let (t_on, t_off) = eq_2_64_times(r_min, r_c);
+            let mf = t_on / (t_on + t_off);
+            let (first, last) = (pulses[0].0, pulses[pulses.len() - 1].0);
+            let on: f64 = levels[first..last].iter().sum();
+            let measured = on / (last - first) as f64;
+            assert!(
+                (measured - mf).abs() < 0.05 * mf + 0.02,
+                "r_min {r_min}, r_c {r_c}: MF {measured} vs eq. 2.61 {mf}"
+            );
+        }
+        // Below r_min: silent once settled (eq. 2.59 has no finite off-time).
+        let below = levels_over(&s, &[0.9 * r_min * U_MAX; 200]);
+        assert!(below[100_000..].iter().all(|&l| l == 0.0), "r_min {r_min}");
+    }
+}
+
+#[test]
+fn pwpf_pulses_last_t_mib_on_a_staircase_at_every_ratio() {
+    for (n_disc, t_mib_slots) in timings() {
+        for r_min in [0.05, 0.5] {
+            let mut s = settings(ModulatorKind::Pwpf, n_disc, t_mib_slots);
+            s.modulation.r_min = r_min;
+            if modulate::build(s.modulator, &s, 1).is_err() {
+                continue; // tau_m below half a slot: refused (tested in modulators.rs)
+            }
+            let intervals = (20_000 / n_disc as usize).max(40);
+            let levels = levels_over(&s, &staircase(intervals));
+            for (first, length) in closed_pulses(&levels) {
+                assert!(
+                    length as f64 >= t_mib_slots - 1e-9,
+                    "n_disc {n_disc}, t_mib {t_mib_slots}, r_min {r_min}: {length} at {first}"
+                );
+            }
+        }
+    }
+}
