@@ -9,7 +9,9 @@
 //! - `sigma_delta`: first-order sigma-delta modulator (section 2.4.4).
 //!
 //! Every modulator guarantees that no on-pulse is shorter than `t_mib`, also across control
-//! intervals, and carries its internal state from one interval to the next.
+//! intervals, and carries its internal state from one interval to the next. The one exception
+//! is [`Modulator::release`]: a thruster that becomes unavailable stops at the tick, even in the
+//! middle of a PWPF interlock, because an unavailable thruster must never fire.
 
 pub mod bang_bang;
 pub mod ideal;
