@@ -616,21 +616,11 @@ impl Tmf {
         // The modulator also sees the (zero) assignment of an invalid interval, so that its
         // internal state keeps step with the clock; its plan is then overridden to all-off.
         // An unavailable thruster never fires: its modulator channel rests and its slots are off.
-        for (i, _) in self
-            .active_available
-            .iter()
-            .enumerate()
-            .filter(|(_, &a)| !a)
-        {
+        for i in unavailable(&self.active_available) {
             self.modulator.release(i);
         }
         self.modulator.plan(&self.allocation.u, &mut self.plan);
-        for (i, _) in self
-            .active_available
-            .iter()
-            .enumerate()
-            .filter(|(_, &a)| !a)
-        {
+        for i in unavailable(&self.active_available) {
             self.plan.clear_thruster(i);
         }
         if !command_is_finite {
@@ -894,6 +884,15 @@ impl Tmf {
         }
         Ok(())
     }
+}
+
+/// Indices of the thrusters marked unavailable in `available`.
+fn unavailable(available: &[bool]) -> impl Iterator<Item = usize> + '_ {
+    available
+        .iter()
+        .enumerate()
+        .filter(|(_, &on)| !on)
+        .map(|(i, _)| i)
 }
 
 /// Number of ticks processed once the clock stands at `slots + fraction`: every tick whose
