@@ -638,7 +638,10 @@ fn times_of(state: &TmfModelState) -> Result<(f64, f64, Option<f64>), String> {
         && stop.map_or(true, |stop| stop >= start);
     if !valid {
         return Err(format!(
-            "the state's times are inconsistent: start {start} s, last communication point {last} s, stop {stop:?} s (finite, start <= last, stop >= start)"
+            "the state's times are inconsistent: start {} s, last communication point {} s, stop {} (finite, start <= last, stop >= start)",
+            Seconds(start),
+            Seconds(last),
+            stop.map_or("none".to_string(), |stop| format!("{} s", Seconds(stop)))
         ));
     }
     Ok((start, last, stop))

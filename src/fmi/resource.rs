@@ -10,22 +10,46 @@
 //! well, and names `resourcePath` in its messages.
 
 use std::path::PathBuf;
-use thiserror::Error;
 
 /// Why a resource location could not be turned into a local directory.
-#[derive(Debug, Error, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum ResourceError {
-    #[error("fmuResourceLocation is empty")]
     Empty,
-    #[error("fmuResourceLocation '{0}' is not a file: URI (only local files are supported)")]
     NotFileUri(String),
-    #[error("fmuResourceLocation '{uri}' names the remote host '{host}' (only local files are supported)")]
     RemoteHost { uri: String, host: String },
-    #[error("fmuResourceLocation '{uri}' has an invalid percent-encoding at byte {position}")]
     BadPercentEncoding { uri: String, position: usize },
-    #[error("fmuResourceLocation '{0}' does not name an absolute path")]
     NotAbsolute(String),
 }
+
+impl ResourceError {
+    /// The message, naming the argument the location came in (`fmuResourceLocation` of FMI 2,
+    /// `resourcePath` of FMI 3).
+    pub fn message(&self, argument: &str) -> String {
+        match self {
+            ResourceError::Empty => format!("{argument} is empty"),
+            ResourceError::NotFileUri(uri) => {
+                format!("{argument} '{uri}' is not a file: URI (only local files are supported)")
+            }
+            ResourceError::RemoteHost { uri, host } => format!(
+                "{argument} '{uri}' names the remote host '{host}' (only local files are supported)"
+            ),
+            ResourceError::BadPercentEncoding { uri, position } => {
+                format!("{argument} '{uri}' has an invalid percent-encoding at byte {position}")
+            }
+            ResourceError::NotAbsolute(uri) => {
+                format!("{argument} '{uri}' does not name an absolute path")
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for ResourceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message("fmuResourceLocation"))
+    }
+}
+
+impl std::error::Error for ResourceError {}
 
 /// The local directory a resource location URI designates.
 pub fn resource_directory(uri: &str) -> Result<PathBuf, ResourceError> {
@@ -82,9 +106,7 @@ pub fn resource_path_directory(path: &str) -> Result<PathBuf, String> {
         Err(ResourceError::NotFileUri(_)) => Err(format!(
             "resourcePath '{path}' is not an absolute path: pass the absolute path of the FMU's resources directory, e.g. '/tmp/fmu/resources/'"
         )),
-        Err(other) => Err(other
-            .to_string()
-            .replacen("fmuResourceLocation", "resourcePath", 1)),
+        Err(other) => Err(other.message("resourcePath")),
     }
 }
 
