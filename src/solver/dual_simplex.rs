@@ -804,32 +804,15 @@ impl DualSimplex {
 
     /// `y = c_B^T B^-1` (rows of zero-cost basic variables contribute nothing).
     fn compute_dual_vector<const M: usize>(&mut self) {
+        let m = self.rows::<M>();
+        let (binv, head, cost) = (&self.binv[..m * m], &self.head[..m], &self.cost[..]);
         if M != 0 {
             // The sums in a local array of the exact length: the row updates run vectorised.
-            let binv = &self.binv[..M * M];
             let mut y = [0.0; M];
-            for (row, &p) in binv.chunks_exact(M).zip(&self.head[..M]) {
-                let cost = self.cost[p];
-                if cost != 0.0 {
-                    for (yk, &b) in y.iter_mut().zip(row) {
-                        *yk += cost * b;
-                    }
-                }
-            }
+            accumulate_dual_vector(&mut y, binv, head, cost);
             self.y[..M].copy_from_slice(&y);
-            return;
-        }
-        let m = self.m;
-        let binv = &self.binv[..m * m];
-        let y = &mut self.y[..m];
-        y.fill(0.0);
-        for (i, &p) in self.head[..m].iter().enumerate() {
-            let cost = self.cost[p];
-            if cost != 0.0 {
-                for (yk, &b) in y.iter_mut().zip(&binv[i * m..(i + 1) * m]) {
-                    *yk += cost * b;
-                }
-            }
+        } else {
+            accumulate_dual_vector(&mut self.y[..m], binv, head, cost);
         }
     }
 
@@ -1633,27 +1616,11 @@ impl DualSimplex {
             // vectorised (the same operations, row by row).
             let mut residual = [0.0; M];
             residual.copy_from_slice(&p.b[..M]);
-            for (column, &xj) in p.a.as_slice().chunks_exact(M).zip(x.iter()) {
-                if xj != 0.0 {
-                    for (r, aij) in residual.iter_mut().zip(column) {
-                        *r -= aij * xj;
-                    }
-                }
-            }
-            return residual.iter().all(|r| r.abs() <= tolerance);
+            return residual_within(&mut residual, p.a.as_slice(), x, tolerance);
         }
         let residual = &mut self.residual[..m];
         residual.copy_from_slice(&p.b[..m]);
-        // Zero entries of x (most thrusters of a node) are skipped: they could only change the
-        // sign of a zero residual, which the test below does not see.
-        for (column, &xj) in p.a.as_slice().chunks_exact(m.max(1)).zip(x.iter()) {
-            if xj != 0.0 {
-                for (r, aij) in residual.iter_mut().zip(column) {
-                    *r -= aij * xj;
-                }
-            }
-        }
-        residual.iter().all(|r| r.abs() <= tolerance)
+        residual_within(residual, p.a.as_slice(), x, tolerance)
     }
 
     fn save_basis(&self, basis: &mut Basis) {
@@ -1684,6 +1651,36 @@ fn next_matrix_id() -> u64 {
 fn has_dimensions(p: &LpProblem<'_>, x_len: usize) -> bool {
     let (m, n) = (p.m(), p.n());
     p.b.len() == m && p.c.len() == n && p.lo.len() == n && p.hi.len() == n && x_len == n
+}
+
+/// `y = sum_i cost[head[i]] row_i(B^-1)` over the rows of nonzero basic cost, in row order
+/// (`y.len()` rows; a fixed-size `y` makes the loops constant-length once inlined).
+#[inline(always)]
+fn accumulate_dual_vector(y: &mut [f64], binv: &[f64], head: &[usize], cost: &[f64]) {
+    y.fill(0.0);
+    for (row, &p) in binv.chunks_exact(y.len().max(1)).zip(head) {
+        let c = cost[p];
+        if c != 0.0 {
+            for (yk, &b) in y.iter_mut().zip(row) {
+                *yk += c * b;
+            }
+        }
+    }
+}
+
+/// `residual -= A x` (columns of `a`, `residual.len()` rows each) and whether every entry is
+/// then within `tolerance`. Zero entries of x (most thrusters of a node) are skipped: they could
+/// only change the sign of a zero residual, which the test does not see.
+#[inline(always)]
+fn residual_within(residual: &mut [f64], a: &[f64], x: &[f64], tolerance: f64) -> bool {
+    for (column, &xj) in a.chunks_exact(residual.len().max(1)).zip(x) {
+        if xj != 0.0 {
+            for (r, aij) in residual.iter_mut().zip(column) {
+                *r -= aij * xj;
+            }
+        }
+    }
+    residual.iter().all(|r| r.abs() <= tolerance)
 }
 
 impl LpSolver for DualSimplex {
