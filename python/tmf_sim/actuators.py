@@ -31,7 +31,9 @@ THRUSTER_VARIABLE = re.compile(r"^thruster\[(\d+)\]\.(\w+)$")
 @dataclass
 class TmfConfig:
     """TMF parameters shared by the FMU and the reference. ``extra`` holds further FMU
-    parameters by name (``k1``, ``k2``, ``qp_k``, ``milp_tol_force``, ``u_cut``, ``r_min``...)."""
+    parameters by name (``k1``, ``k2``, ``qp_k``, ``milp_tol_force``, ``u_cut``, ``r_min``...)
+    and may set the start values of the inputs ``com_x/y/z`` (the centre of mass the TMF's
+    torques refer to; :class:`FmuActuator` then maps impulses about the same point)."""
 
     u_max: float = 10.0
     t_mib: float = 0.015
@@ -163,7 +165,8 @@ class FmuActuator:
         self.layout_data: dict | None = None  # the layout JSON shipped in resources/, if used
         self.unzip_dir, self.model_description = _extracted(self.fmu_path)
         self.variables = {v.name: v for v in self.model_description.modelVariables}
-        self.layout = layout or self._layout_from_resources()
+        self.nominal_layout = layout or self._layout_from_resources()
+        self.layout = self._layout_about_configured_center_of_mass()
         self.n = self._thruster_count()
         if self.n != self.layout.n:
             raise FmuError(f"FMU has {self.n} thrusters, layout '{self.layout.name}' has {self.layout.n}")
@@ -183,6 +186,25 @@ class FmuActuator:
                 self.layout_data = data
                 return layout_from_dict(data)
         raise FmuError(f"FMU '{self.fmu_path}' ships no layout JSON in resources/; pass layout=")
+
+    def _layout_about_configured_center_of_mass(self) -> Layout:
+        """The layout with torques about the centre of mass the TMF uses: ``com_x/y/z`` given
+        in ``config.extra`` replace the layout's ``center_of_mass`` (the FMU's start values),
+        so that the plant's ``B`` refers its torques to the same point as the TMF's."""
+        given = {axis: self.config.extra[f"com_{axis}"] for axis in "xyz"
+                 if f"com_{axis}" in self.config.extra}
+        for axis, value in given.items():
+            try:
+                finite = bool(np.isfinite(float(value)))
+            except (TypeError, ValueError):
+                finite = False
+            if not finite:
+                raise FmuError(f"parameter 'com_{axis}' = {value!r} must be a finite number [m]")
+        if not given:
+            return self.nominal_layout
+        center = [float(given.get(axis, nominal))
+                  for axis, nominal in zip("xyz", self.nominal_layout.center_of_mass)]
+        return self.nominal_layout.about(center)
 
     def _thruster_count(self) -> int:
         indices = [int(m.group(1)) for m in map(THRUSTER_VARIABLE.match, self.variables) if m]
@@ -225,6 +247,7 @@ class FmuActuator:
         """Applies the parameters and initialises at ``t_start``. The first call instantiates
         the FMU; later calls terminate the run and ``fmi2Reset`` the same instance (fmpy's
         pattern for parameter variations), so many runs share one instance."""
+        self.layout = self._layout_about_configured_center_of_mass()
         self._fresh_instance()
         self._fmu.setupExperiment(startTime=t_start)
         for name, value in self.config.parameters().items():
@@ -350,6 +373,7 @@ class Fmu3Actuator(FmuActuator):
 
     def start(self, t_start: float = 0.0) -> None:
         """As :meth:`FmuActuator.start`: instantiate once, later ``fmi3Reset``."""
+        self.layout = self._layout_about_configured_center_of_mass()
         self._fresh_instance()
         self._fmu.enterInitializationMode(startTime=t_start)
         for name, value in self.config.parameters().items():

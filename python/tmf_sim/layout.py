@@ -32,12 +32,15 @@ class LayoutError(ValueError):
 
 @dataclass(frozen=True)
 class Layout:
-    """A validated layout: names, body-frame ``B`` (6 x n, per newton) and controlled axes."""
+    """A validated layout: names, body-frame ``B`` (6 x n, per newton), controlled axes and the
+    torque reference point of ``B`` (body frame: the layout's ``center_of_mass``, else the
+    body origin)."""
 
     name: str
     thruster_names: tuple[str, ...]
     b_body: np.ndarray
     axes: tuple[int, ...]
+    center_of_mass: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     @property
     def n(self) -> int:
@@ -47,6 +50,20 @@ class Layout:
     def wrench_of(self, thrust_or_impulse: np.ndarray) -> np.ndarray:
         """Body wrench (or wrench impulse) of per-thruster thrusts (or impulses)."""
         return self.b_body @ np.asarray(thrust_or_impulse, dtype=float)
+
+    def about(self, center_of_mass) -> "Layout":
+        """The same layout with torques about ``center_of_mass`` (body frame) instead of
+        :attr:`center_of_mass`: ``tau_new = tau - (c_new - c) x F`` (eq. 2.4 with ``R = I``),
+        what the FMU does when its ``com_x/y/z`` inputs move the centre of mass."""
+        c_new = np.asarray(center_of_mass, dtype=float)
+        if c_new.shape != (3,) or not np.all(np.isfinite(c_new)):
+            raise LayoutError(f"layout '{self.name}': centre of mass {center_of_mass!r} is not "
+                              "three finite coordinates")
+        shift = c_new - np.asarray(self.center_of_mass, dtype=float)
+        b_body = self.b_body.copy()
+        b_body[3:] -= np.cross(shift, self.b_body[:3].T).T
+        return Layout(self.name, self.thruster_names, b_body, self.axes,
+                      tuple(float(v) for v in c_new))
 
 
 def _skew(p: np.ndarray) -> np.ndarray:
@@ -96,8 +113,10 @@ def layout_from_dict(data: dict) -> Layout:
     rotation = np.asarray(frame.get("rotation", np.eye(3)), dtype=float)
     origin = np.asarray(frame.get("body_origin", np.zeros(3)), dtype=float)
     to_body = adjoint_transpose(rotation, origin)
+    center_of_mass = np.zeros(3)
     if data.get("center_of_mass") is not None:
-        to_body = adjoint_transpose(np.eye(3), np.asarray(data["center_of_mass"], float)) @ to_body
+        center_of_mass = np.asarray(data["center_of_mass"], float)
+        to_body = adjoint_transpose(np.eye(3), center_of_mass) @ to_body
     axis_names = data.get("axes") or list(WRENCH_AXES)
     lower = [a.lower() for a in WRENCH_AXES]
     try:
@@ -109,6 +128,7 @@ def layout_from_dict(data: dict) -> Layout:
         thruster_names=tuple(t["name"] for t in thrusters),
         b_body=to_body @ b_geometry,
         axes=axes,
+        center_of_mass=tuple(float(v) for v in center_of_mass),
     )
 
 
