@@ -112,6 +112,7 @@ class Record:
     tick_command: np.ndarray
     tick_planned: np.ndarray
     tick_state: np.ndarray
+    tick_available: np.ndarray  # failed-thruster mask in effect at each tick (True: usable)
     meta: dict = field(default_factory=dict)
 
     def fuel(self) -> np.ndarray:
@@ -149,12 +150,14 @@ class _Recorder:
         self.steps: dict[str, list] = {k: [] for k in (
             "t", "h", "states", "impulse_increment", "wrench_impulse", "on", "applied",
             "fuel_reported", "valve_openings", "n_on", "status", "solve_time_us")}
-        self.ticks: dict[str, list] = {k: [] for k in ("t", "command", "planned", "state")}
+        self.ticks: dict[str, list] = {k: [] for k in ("t", "command", "planned", "state",
+                                                       "available")}
         self.steps["t"].append(0.0)
         self.steps["states"].append(_state_vector(plant))
 
-    def tick(self, t: float, command: np.ndarray, plant) -> None:
+    def tick(self, t: float, command: np.ndarray, plant, available: np.ndarray) -> None:
         self.ticks["t"].append(t)
+        self.ticks["available"].append(available)
         self.ticks["command"].append(np.array(command, dtype=float))
         self.ticks["state"].append(_state_vector(plant))
 
@@ -202,8 +205,28 @@ class _Recorder:
             tick_command=np.array(k["command"]),
             tick_planned=np.array(k["planned"]),
             tick_state=np.array(k["state"]),
+            tick_available=np.array(k["available"], dtype=bool),
             meta=meta,
         )
+
+
+def _availability(available, n: int):
+    """The mask function of ``run_closed_loop(available=...)``, checking every mask it gives."""
+
+    def checked(mask, t: float) -> np.ndarray:
+        values = np.asarray(mask)
+        if values.shape != (n,) or values.dtype.kind not in "bi" or not np.isin(values, (0, 1)).all():
+            raise ValueError(f"available at t = {t:g} s must be {n} booleans (one per "
+                             f"thruster, False: failed), got {mask!r}")
+        return values.astype(bool)
+
+    if available is None:
+        everything = np.ones(n, dtype=bool)
+        return lambda t: everything
+    if callable(available):
+        return lambda t: checked(available(t), t)
+    fixed = checked(available, 0.0)
+    return lambda t: fixed
 
 
 def run_closed_loop(
@@ -215,6 +238,7 @@ def run_closed_loop(
     t_start: float = 0.0,
     meta: dict | None = None,
     thrusters=None,
+    available=None,
 ) -> Record:
     """Runs ``ceil(duration f_ctrl)`` control intervals (at least one: a run shorter than an
     interval still covers it) and returns the :class:`Record`; ``duration`` must be a finite
@@ -226,22 +250,30 @@ def run_closed_loop(
     ``wrench_impulse(increment, outputs, h)`` returning the body wrench impulse delivered in a
     step from the TMF's per-thruster impulse increment and step outputs (see
     :mod:`tmf_sim.uncertainty`); default: ideal thrusters of the actuator's own layout.
+    ``available``: the failed-thruster mask, ``n`` booleans (False: failed) for the whole run,
+    or a function of the tick time returning them; it is set before every tick's first step,
+    so the TMF leaves a failed thruster out of that interval's plan (``Record.tick_available``).
     """
     if not (duration > 0.0 and math.isfinite(duration)):
         raise ValueError(f"duration = {duration} must be a finite time > 0 s")
+    # Starting first lets the TMF check its settings (and name a bad one) before they are used.
+    actuator.start(t_start)
     cfg = actuator.config
     schedule = _Schedule(master_step if master_step is not None else 1.0 / cfg.f_pwm, t_start)
     # The tolerance keeps a duration of whole intervals from gaining one by rounding.
     intervals = max(1, math.ceil(duration * cfg.f_ctrl - 1e-9))
     layout = actuator.layout
-    actuator.start(t_start)
+    mask_at = _availability(available, layout.n)
     recorder = _Recorder(plant)
     previous_impulse = np.zeros(layout.n)
     for k in range(intervals):
         t_tick = t_start + k / cfg.f_ctrl
         command = controller.command(t_tick, plant.state())
         actuator.set_command(command)
-        recorder.tick(t_tick, command, plant)
+        mask = mask_at(t_tick)
+        if available is not None:
+            actuator.set_available(mask)
+        recorder.tick(t_tick, command, plant, mask)
         t = t_tick
         for index, t_next in enumerate(schedule.points(t_tick, t_start + (k + 1) / cfg.f_ctrl)):
             h = t_next - t

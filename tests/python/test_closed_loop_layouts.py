@@ -1,5 +1,5 @@
-"""The closed loop beyond the nominal ``ref24`` hold: a centre of mass given to the TMF and
-layouts with rotated and offset frames.
+"""The closed loop beyond the nominal ``ref24`` hold: a centre of mass given to the TMF, failed
+thrusters, and layouts with rotated and offset frames.
 
 Oracle: the body-frame wrench of each thruster from its position and direction in the layout
 JSON (force ``R f``, torque ``(R (r - p) - c) x R f``, eqs. 2.2-2.4 written out with numpy),
@@ -18,6 +18,7 @@ from fmu_support import TMF, build_fmu
 from tmf_sim.actuators import FmuActuator, FmuError, TmfConfig
 from tmf_sim.cosim import run_closed_loop
 from tmf_sim.plants import RigidBody6DoF
+from tmf_sim.scenarios import HoldCase
 
 
 def _geometry_b(layout: dict, center_of_mass=None) -> np.ndarray:
@@ -110,3 +111,75 @@ def test_rotated_offset_frame_with_centre_of_mass(tmp_path, allocator):
                                                                     "com_y": com[1],
                                                                     "com_z": com[2]}))
     _assert_wrench_impulses_match(moved, _geometry_b(layout, com))
+
+
+# --- failed thrusters -----------------------------------------------------------------------
+
+
+def _hold_with_failures(fmu, available, duration=6.0):
+    case = HoldCase(duration=duration)
+    with FmuActuator(fmu, case.config()) as actuator:
+        plant = RigidBody6DoF(case.mass, case.inertia(), velocity=np.array(case.v0),
+                              omega=np.radians(np.array(case.omega0_deg)))
+        return case, run_closed_loop(actuator, plant, case.controller(), duration,
+                                     available=available)
+
+
+def _positively_spanning(b: np.ndarray) -> bool:
+    """Every body axis is reachable in both signs with non-negative thrusts (scipy's LP)."""
+    from scipy.optimize import linprog
+
+    for row in range(6):
+        for sign in (1.0, -1.0):
+            target = np.zeros(6)
+            target[row] = sign
+            if linprog(np.ones(b.shape[1]), A_eq=b, b_eq=target).status != 0:
+                return False
+    return True
+
+
+def _step_masks(record) -> np.ndarray:
+    step_tick = np.searchsorted(record.tick_t, record.t[:-1] + 1e-12, side="right") - 1
+    return record.tick_available[step_tick]
+
+
+@pytest.mark.parametrize("fmi_version", ["2", "3"])
+def test_failed_thrusters_stay_off_from_the_tick_they_fail(tmp_path, fmi_version):
+    """A thruster that fails at a tick gets no impulse from that tick on (README: ``available``
+    takes effect at the next control tick), the run before that tick is the nominal one, the
+    hold goes on with the others, and every step's wrench is the geometry's of the thrusters
+    that fired. The thruster failing at the second tick (0.3 s) is one that fires in the
+    nominal hold's first interval."""
+    fmu = build_fmu("ref24", tmp_path / "ref24.fmu", "--fmi-version", fmi_version)
+    _, nominal = _hold_with_failures(fmu, None, duration=0.3)
+    failing = np.flatnonzero(nominal.impulse_increment.sum(axis=0) > 0.0)[0]
+    fired_first = np.arange(24) == failing
+    layout = json.loads((REPO_ROOT / "layouts" / "ref24.json").read_text())
+    assert _positively_spanning(_geometry_b(layout)[:, ~fired_first])
+
+    def mask(t):
+        return ~fired_first if t >= 0.3 - 1e-9 else np.ones(24, dtype=bool)
+
+    case, record = _hold_with_failures(fmu, mask)
+    failed = ~_step_masks(record)
+    first_interval = record.t[1:] <= 0.3 + 1e-9
+    assert not failed[first_interval].any() and (failed[~first_interval] == fired_first).all()
+    np.testing.assert_array_equal(record.impulse_increment[first_interval],
+                                  nominal.impulse_increment)
+    assert np.abs(record.impulse_increment[failed]).max(initial=0.0) == 0.0
+    _assert_wrench_impulses_match(record, _geometry_b(layout))
+    # the remaining thrusters still span all six axes: the hold damps the initial momenta
+    speed = np.linalg.norm(record.states[:, 3:6], axis=1)
+    rate = np.linalg.norm(record.states[:, 10:13], axis=1)
+    assert speed[-1] < 0.25 * speed[0] and rate[-1] < 0.25 * rate[0]
+
+
+def test_a_fixed_mask_and_bad_masks(ref24_fmu):  # noqa: F811
+    available = [True] * 24
+    available[6] = False  # T7 fires in the nominal hold's first interval
+    _, record = _hold_with_failures(ref24_fmu, available, duration=1.5)
+    assert not record.tick_available[:, 6].any() and record.tick_available[:, 7].all()
+    assert record.impulse_increment[:, 6].sum() == 0.0
+    for bad in ([True] * 23, [1.5] * 24, lambda t: "all"):
+        with pytest.raises(ValueError, match="available"):
+            _hold_with_failures(ref24_fmu, bad, duration=0.5)
