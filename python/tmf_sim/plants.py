@@ -82,6 +82,24 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     )
 
 
+def _check_mass(mass) -> None:
+    if not (mass > 0.0 and math.isfinite(mass)):
+        raise ValueError(f"mass = {mass} must be a finite number > 0 [kg]")
+
+
+def _checked_inertia(inertia) -> np.ndarray:
+    """The inertia as a float 3x3 array, refused unless finite, symmetric (to 1e-9 of its
+    largest entry: ``eigvalsh`` would silently use one triangle) and positive definite."""
+    matrix = np.asarray(inertia, dtype=float)
+    if matrix.shape != (3, 3) or not np.all(np.isfinite(matrix)):
+        raise ValueError(f"inertia must be a finite 3x3 matrix [kg m^2], got {inertia!r}")
+    if np.abs(matrix - matrix.T).max() > 1e-9 * np.abs(matrix).max():
+        raise ValueError(f"inertia must be symmetric, got {matrix.tolist()}")
+    if np.any(np.linalg.eigvalsh(matrix) <= 0.0):
+        raise ValueError(f"inertia must be positive definite, got {matrix.tolist()}")
+    return matrix
+
+
 # ---------------------------------------------------------------------------------------------
 
 
@@ -97,8 +115,7 @@ class PointMass1D:
     """The 1-D point mass of chapter 4, pushed along one body wrench axis (``Fx`` by default)."""
 
     def __init__(self, mass: float, x0: float = 0.0, v0: float = 0.0, axis: int = 0):
-        if not mass > 0.0:
-            raise ValueError(f"mass = {mass} must be > 0")
+        _check_mass(mass)
         self.mass = float(mass)
         self.axis = axis
         self.x = float(x0)
@@ -147,11 +164,8 @@ class RigidBody6DoF:
         omega: np.ndarray | None = None,
         max_substep: float = 0.005,
     ):
-        inertia = np.asarray(inertia, dtype=float)
-        if not mass > 0.0:
-            raise ValueError(f"mass = {mass} must be > 0")
-        if inertia.shape != (3, 3) or np.any(np.linalg.eigvalsh(inertia) <= 0.0):
-            raise ValueError("inertia must be a symmetric positive definite 3x3 matrix")
+        _check_mass(mass)
+        inertia = _checked_inertia(inertia)
         self.mass = float(mass)
         self.inertia = inertia
         self.inertia_inv = np.linalg.inv(inertia)
@@ -159,6 +173,9 @@ class RigidBody6DoF:
         self.position = np.zeros(3) if position is None else np.array(position, dtype=float)
         self.velocity = np.zeros(3) if velocity is None else np.array(velocity, dtype=float)
         q = np.array([1.0, 0, 0, 0]) if quaternion is None else np.array(quaternion, float)
+        if q.shape != (4,) or not np.all(np.isfinite(q)) or np.linalg.norm(q) == 0.0:
+            raise ValueError(f"quaternion = {quaternion!r} must be four finite numbers, not all "
+                             "zero [w, x, y, z]")
         self.quaternion = q / np.linalg.norm(q)
         self.omega = np.zeros(3) if omega is None else np.array(omega, dtype=float)
 

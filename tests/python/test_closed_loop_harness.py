@@ -129,6 +129,26 @@ def test_torque_free_body_conserves_angular_momentum_and_energy():
     assert 0.5 * body.omega @ inertia @ body.omega == pytest.approx(energy0, rel=1e-10)
 
 
+@pytest.mark.parametrize("mass, inertia, quaternion, names", [
+    (300.0, [[50.0, 5.0, 0.0], [0.0, 50.0, 0.0], [0.0, 0.0, 50.0]], None, "symmetric"),
+    (300.0, np.diag([50.0, np.nan, 50.0]), None, "finite 3x3"),
+    (300.0, np.diag([50.0, -1.0, 50.0]), None, "positive definite"),
+    (300.0, np.eye(2), None, "3x3"),
+    (math.inf, np.eye(3), None, "mass"),
+    (-1.0, np.eye(3), None, "mass"),
+    (300.0, np.eye(3), [0.0, 0.0, 0.0, 0.0], "quaternion"),
+    (300.0, np.eye(3), [1.0, np.nan, 0.0, 0.0], "quaternion"),
+])
+def test_a_rigid_body_refuses_impossible_mass_properties(mass, inertia, quaternion, names):
+    """A non-symmetric inertia used to be accepted (``eigvalsh`` reads one triangle, the
+    dynamics used the whole matrix), a NaN one failed with numpy's LinAlgError and an infinite
+    mass or a zero quaternion gave NaN states later; each is now a ValueError naming it."""
+    with pytest.raises(ValueError, match=names):
+        RigidBody6DoF(mass, inertia, quaternion=quaternion)
+    with pytest.raises(ValueError, match="mass"):
+        PointMass1D(math.nan)
+
+
 # --- trajectories and bounds ----------------------------------------------------------------------
 
 
