@@ -45,6 +45,8 @@ from .actuators import FmuActuator, FmuError, _enumeration_values
 from .layout import LayoutError
 from .scenarios import HoldCase
 from .uncertainty import (
+    COUNT_COLUMNS,
+    METRIC_COLUMNS,
     NOT_APPLICABLE,
     SCENARIOS,
     SampleResult,
@@ -351,22 +353,20 @@ def expand_deterministic(results: list[SampleResult], settings: Settings) -> lis
 # Output
 
 
-METRIC_ORDER = ("fuel", "fuel_delivered", "valve_openings", "misfires")
-
-
 def runs_frame(results: list[SampleResult]):
-    """One row per sample: scenario, sample, metrics, error, then the ``p_*`` parameters."""
+    """One row per sample: scenario, sample, every metric of :data:`METRIC_COLUMNS`, error,
+    then the ``p_*`` parameters. The schema does not depend on failures: a failed sample's
+    metrics are missing values (NaN, or <NA> in the integer counts, nullable ``Int64``)."""
     import pandas as pd
 
     frame = pd.DataFrame.from_records([r.row for r in results])
     first = ["scenario", "sample"]
     params = [c for c in frame.columns if c.startswith("p_")]
-    metric = [c for c in frame.columns if c not in first + params + ["error"]]
-    frame = frame[first + metric + ["error"] + params]
-    for column in ("valve_openings", "misfires"):
-        if column in frame and not frame[column].isna().any():
-            frame[column] = frame[column].astype("int64")
-    return frame
+    frame = frame.reindex(columns=first + list(METRIC_COLUMNS) + ["error"] + params)
+    for column in METRIC_COLUMNS:
+        frame[column] = frame[column].astype("Int64" if column in COUNT_COLUMNS else "float64")
+    frame["error"] = frame["error"].fillna("").astype(str)
+    return frame.astype({"scenario": "int64", "sample": "int64"})
 
 
 def traces_frame(results: list[SampleResult]):

@@ -442,6 +442,17 @@ class Histories:
         )
 
 
+#: Every metric column of :func:`metrics`, in its order; the counts are integers.
+METRIC_COLUMNS: tuple[str, ...] = (
+    "fuel", "fuel_delivered", "valve_openings", "misfires",
+    *(f"{label}_{ext}_{axis}_{unit}" for label, unit in (("pos_err", "mm"), ("att_err", "deg"),
+                                                        ("com_err", "mm"))
+      for axis in "xyz" for ext in ("min", "max")),
+    "final_speed_mm_s", "final_rate_deg_s", "peak_h_Nms",
+)
+COUNT_COLUMNS = ("valve_openings", "misfires")
+
+
 def metrics(record: Record, system: TrueSystem, thrusters: TrueThrusters, t_conv: float) -> dict:
     """Fuel, openings and the eq. 5.7 errors after ``t_conv`` (min and max per axis)."""
     hist = Histories.of(record, system)

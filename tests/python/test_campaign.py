@@ -222,6 +222,41 @@ def test_a_failing_sample_becomes_an_error_row(ref24_fmu):  # noqa: F811
     assert list(frame.columns[:2]) == ["scenario", "sample"] and "error" in frame
 
 
+def _parquet_schema(frame, path):
+    import pyarrow.parquet as pq
+
+    frame.to_parquet(path, index=False)
+    text = {"large_string": "string"}  # pandas' string dtype is written as either
+    return {field.name: text.get(str(field.type), str(field.type))
+            for field in pq.read_schema(path) if not field.name.startswith("p_")}
+
+
+def test_the_schema_of_runs_parquet_does_not_depend_on_failures(ref24_fmu, tmp_path):  # noqa: F811
+    """docs/campaign.md: every metric column is there, a failed sample's metrics are missing.
+    The counts used to turn from int64 into double as soon as one sample failed, and a
+    campaign whose samples all failed wrote no metric columns at all."""
+    good_settings = campaign.Settings(scenarios=(1,), samples=1, t_end=0.6, t_conv=0.3)
+    bad_settings = campaign.Settings(scenarios=(1,), samples=2, t_end=0.6, t_conv=5.0)
+    fmu = Path(ref24_fmu).read_bytes()
+    good = campaign.run_task(fmu, good_settings, [(1, 0)])
+    bad = campaign.run_task(fmu, bad_settings, [(1, 1)])
+    assert good[0].row["error"] == "" and bad[0].row["error"]
+    documented = {"fuel", "fuel_delivered", "valve_openings", "misfires", "final_speed_mm_s",
+                  "final_rate_deg_s", "peak_h_Nms"} | {
+        f"{kind}_{ext}_{axis}_{unit}" for kind, unit in (("pos_err", "mm"), ("att_err", "deg"),
+                                                         ("com_err", "mm"))
+        for ext in ("min", "max") for axis in "xyz"}
+    expected = {"scenario": "int64", "sample": "int64", "error": "string",
+                **{name: "double" for name in documented},
+                "valve_openings": "int64", "misfires": "int64"}
+    for results in (good, good + bad, bad):
+        assert _parquet_schema(campaign.runs_frame(results), tmp_path / "runs.parquet") == \
+            expected
+    mixed = campaign.runs_frame(good + bad)
+    assert mixed["valve_openings"].isna().tolist() == [False, True]
+    assert mixed["fuel"].isna().tolist() == [False, True]
+
+
 # --- distributions, without the plant -------------------------------------------------------
 
 
