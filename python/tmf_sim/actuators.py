@@ -14,6 +14,7 @@ the harness can be unit-tested without a built FMU.
 from __future__ import annotations
 
 import atexit
+import contextlib
 import re
 import shutil
 import tempfile
@@ -83,7 +84,70 @@ class StepOutputs:
 
 
 class FmuError(RuntimeError):
-    """The FMU does not offer what the harness needs; the message names the variable."""
+    """The FMU does not offer what the harness needs, or refused a call; the message names the
+    variable, or carries the FMU's own error message (which names the setting)."""
+
+
+STATUS_LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
+KEPT_MESSAGES = 20  # per instance: the messages an error report can quote
+
+
+class _FmuLog:
+    """The messages of every FMU instance this module created, by instance.
+
+    fmpy's native FMI 2 logger proxy (it formats the "%s" arguments) forwards to one Python
+    function per process, the last one registered; :func:`_fmi2_logger` is that function for
+    the harness' instances and routes by ``componentEnvironment``. Every message is also
+    printed as fmpy's default logger does, so nothing that was visible before is hidden."""
+
+    def __init__(self):
+        self.records: dict[int, list[tuple[int, str]]] = {}
+        self.next_key = 1 << 40  # far from the small keys other users of the proxy may pick
+
+    def register(self) -> tuple[int, list]:
+        key, self.next_key = self.next_key, self.next_key + 1
+        self.records[key] = []
+        return key, self.records[key]
+
+    def forget(self, key: int) -> None:
+        self.records.pop(key, None)
+
+    def add(self, key, status: int, message: bytes) -> None:
+        text = message.decode("utf-8", errors="replace")
+        label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
+        print(f"[{label}] {text}")
+        records = self.records.get(key)
+        if records is not None:
+            records.append((status, text))
+            del records[:-KEPT_MESSAGES]
+
+
+_LOG = _FmuLog()
+
+
+def _fmi2_logger(env, instance_name, status, category, message):
+    _LOG.add(env, status, message or b"")
+
+
+def _fmi2_callbacks(key: int):
+    """Fresh FMI 2 callbacks logging into ``_LOG`` under ``key`` (a fresh structure, so that
+    fmpy's proxy makes :func:`_fmi2_logger` its Python logger again)."""
+    from ctypes import byref
+
+    from fmpy.fmi2 import (
+        defaultCallbacks,
+        fmi2CallbackFunctions,
+        fmi2CallbackLoggerTYPE,
+    )
+    from fmpy.logging import addLoggerProxy
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(_fmi2_logger)
+    callbacks.allocateMemory = defaultCallbacks.allocateMemory
+    callbacks.freeMemory = defaultCallbacks.freeMemory
+    callbacks.componentEnvironment = key
+    addLoggerProxy(byref(callbacks))
+    return callbacks
 
 
 ITEM_IN_DESCRIPTION = re.compile(r"(?<![\w.])(\d+) = (\w+)")
@@ -173,6 +237,7 @@ class FmuActuator:
         self._resolve_value_references()
         self._fmu = None
         self._initialized = False  # between exitInitializationMode and terminate
+        self._log_key, self.messages = None, []  # the FMU's messages (status, text)
 
     # -- model description ---------------------------------------------------------------------
 
@@ -249,13 +314,28 @@ class FmuActuator:
         pattern for parameter variations), so many runs share one instance."""
         self.layout = self._layout_about_configured_center_of_mass()
         self._fresh_instance()
-        self._fmu.setupExperiment(startTime=t_start)
-        for name, value in self.config.parameters().items():
-            self._set_parameter(name, value)
-        self._fmu.enterInitializationMode()
-        self._fmu.setReal(self._input_refs, [0.0] * 6)
-        self._fmu.exitInitializationMode()
+        with self._explained("start"):
+            self._fmu.setupExperiment(startTime=t_start)
+            for name, value in self.config.parameters().items():
+                self._set_parameter(name, value)
+            self._fmu.enterInitializationMode()
+            self._fmu.setReal(self._input_refs, [0.0] * 6)
+            self._fmu.exitInitializationMode()
         self._initialized = True
+
+    @contextlib.contextmanager
+    def _explained(self, what: str):
+        """Turns fmpy's bare "fmi2X failed with status 3" into an :class:`FmuError` carrying
+        the FMU's own error messages of the failed call (which name the setting)."""
+        from fmpy.fmi1 import FMICallException
+
+        seen = len(self.messages)
+        try:
+            yield
+        except FMICallException as error:
+            new = [text for status, text in self.messages[seen:] if status >= 2]
+            reason = "; ".join(new) if new else "the FMU gave no message"
+            raise FmuError(f"FMU '{self.fmu_path}' refused {what}: {error} ({reason})") from None
 
     def _fresh_instance(self) -> None:
         """Instantiates the FMU on the first run; later runs terminate the last one (if it was
@@ -280,16 +360,19 @@ class FmuActuator:
 
     def set_command(self, wrench: np.ndarray) -> None:
         """Sets the body-frame wrench command ``[Fx, Fy, Fz, Tx, Ty, Tz]``."""
-        self._fmu.setReal(self._input_refs, [float(w) for w in wrench])
+        with self._explained("the wrench command"):
+            self._fmu.setReal(self._input_refs, [float(w) for w in wrench])
 
     def set_available(self, available: np.ndarray) -> None:
         """Marks thrusters available (True) or failed (False)."""
-        self._fmu.setBoolean(self._available_refs, [bool(a) for a in available])
+        with self._explained("the availability mask"):
+            self._fmu.setBoolean(self._available_refs, [bool(a) for a in available])
 
     def step(self, t: float, h: float) -> StepOutputs:
         """``fmi2DoStep(t, h)`` and the outputs at ``t + h`` (three get calls)."""
         fmu = self._fmu
-        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        with self._explained(f"the step from t = {t:g} s by h = {h:g} s"):
+            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         reals = fmu.getReal(self._real_refs)
         scalars = dict(zip(self._scalar_real, reals[len(reals) - len(self._scalar_real):]))
         if self._int_refs:
@@ -323,7 +406,9 @@ class FmuActuator:
             )
         except Exception as error:  # noqa: BLE001 - fmpy raises plain Exception
             raise FmuError(f"FMU '{self.fmu_path}': its binary cannot be loaded: {error}") from None
-        fmu.instantiate()
+        self._log_key, self.messages = _LOG.register()
+        self._callbacks = _fmi2_callbacks(self._log_key)  # kept alive with the instance
+        fmu.instantiate(callbacks=self._callbacks)
         self._fmu = fmu
 
     def close_instance(self) -> None:
@@ -336,6 +421,7 @@ class FmuActuator:
             finally:
                 self._fmu.freeInstance()
                 self._fmu = None
+                _LOG.forget(self._log_key)
 
     def close(self) -> None:
         """Frees the instance (the extracted FMU is shared and removed at exit)."""
@@ -375,11 +461,12 @@ class Fmu3Actuator(FmuActuator):
         """As :meth:`FmuActuator.start`: instantiate once, later ``fmi3Reset``."""
         self.layout = self._layout_about_configured_center_of_mass()
         self._fresh_instance()
-        self._fmu.enterInitializationMode(startTime=t_start)
-        for name, value in self.config.parameters().items():
-            self._set_parameter(name, value)
-        self._fmu.setFloat64(self._input_refs, [0.0] * 6)
-        self._fmu.exitInitializationMode()
+        with self._explained("start"):
+            self._fmu.enterInitializationMode(startTime=t_start)
+            for name, value in self.config.parameters().items():
+                self._set_parameter(name, value)
+            self._fmu.setFloat64(self._input_refs, [0.0] * 6)
+            self._fmu.exitInitializationMode()
         self._initialized = True
 
     def _set_parameter(self, name: str, value) -> None:
@@ -392,15 +479,18 @@ class Fmu3Actuator(FmuActuator):
         getattr(self._fmu, setter)([variable.valueReference], [convert(value)])
 
     def set_command(self, wrench: np.ndarray) -> None:
-        self._fmu.setFloat64(self._input_refs, [float(w) for w in wrench])
+        with self._explained("the wrench command"):
+            self._fmu.setFloat64(self._input_refs, [float(w) for w in wrench])
 
     def set_available(self, available: np.ndarray) -> None:
-        self._fmu.setBoolean([self._available_ref], [bool(a) for a in available])
+        with self._explained("the availability mask"):
+            self._fmu.setBoolean([self._available_ref], [bool(a) for a in available])
 
     def step(self, t: float, h: float) -> StepOutputs:
         """``fmi3DoStep(t, h)`` and the outputs at ``t + h``."""
         fmu, n = self._fmu, self.n
-        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        with self._explained(f"the step from t = {t:g} s by h = {h:g} s"):
+            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         reals = fmu.getFloat64(self._real_refs)
         n_on, openings, status = fmu.getInt32(self._int_refs)
         return StepOutputs(
@@ -427,5 +517,8 @@ class Fmu3Actuator(FmuActuator):
                             instanceName="tmf_sim")
         except Exception as error:  # noqa: BLE001 - fmpy raises plain Exception
             raise FmuError(f"FMU '{self.fmu_path}': its binary cannot be loaded: {error}") from None
-        fmu.instantiate()
+        self._log_key, self.messages = _LOG.register()
+        key = self._log_key
+        fmu.instantiate(logMessage=lambda env, status, category, message:
+                        _LOG.add(key, status, message or b""))
         self._fmu = fmu

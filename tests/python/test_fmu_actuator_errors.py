@@ -11,7 +11,9 @@ before any step, and never hidden behind a follow-up failure of the cleanup.
   archive each give an ``FmuError`` naming the FMU (they were lxml, fmpy and zipfile
   tracebacks);
 - an FMU built with ``--enumerations integer`` takes allocator and modulator names (the items
-  its description lists), as the Enumeration FMU does.
+  its description lists), as the Enumeration FMU does;
+- a setting the FMU refuses (f_pwm no multiple of f_ctrl, NaN f_ctrl, ...) is an ``FmuError``
+  carrying the FMU's own message, which names the setting.
 """
 
 from __future__ import annotations
@@ -24,6 +26,8 @@ import pytest
 from closed_loop_fixtures import ref24_fmu  # noqa: F401
 from tmf_sim import build
 from tmf_sim.actuators import FmuActuator, FmuError
+from tmf_sim.cosim import run_closed_loop
+from tmf_sim.plants import RigidBody6DoF
 from tmf_sim.scenarios import HoldCase, fmu_factory, run_pose_hold
 
 
@@ -134,3 +138,32 @@ def test_integer_enumerations_take_the_item_names(ref24_fmu, tmp_path):  # noqa:
         run_pose_hold(fmu_factory(integer_fmu), HoldCase(allocator="simplex", duration=1.0))
     assert "allocator" in str(error.value) and "simplex" in str(error.value)
     assert "lp_counter" in str(error.value)
+
+
+@pytest.mark.parametrize("fmi_version", ["2", "3"])
+@pytest.mark.parametrize("settings,named", [
+    ({"f_ctrl": 3.0, "f_pwm": 100.0}, "n_disc = f_pwm / f_ctrl"),  # 33.3, no integer (2.52)
+    ({"f_ctrl": float("nan")}, "f_ctrl = NaN is invalid"),
+    ({"t_mib": 10.0}, "exceeds 1/t_mib"),  # eq. 2.48
+    ({"u_max": -1.0}, "u_max = -1 is invalid"),
+])
+def test_settings_the_fmu_refuses_are_named_in_the_error(ref24_fmu, tmp_path, fmi_version,  # noqa: F811
+                                                         settings, named):
+    """The TMF's settings are checked by the FMU itself (the harness does not re-implement
+    them); its message names the setting. The closed loop used to end in fmpy's bare
+    "fmi2ExitInitializationMode failed with status 3 (error)" (and a NaN f_ctrl in "cannot
+    convert float NaN to integer" before the FMU was even asked); the FmuError now carries the
+    FMU's message."""
+    fmu = ref24_fmu if fmi_version == "2" else _fmi3_fmu(tmp_path)
+    case = HoldCase(duration=1.0)
+    case.f_ctrl = settings.get("f_ctrl", case.f_ctrl)
+    case.f_pwm = settings.get("f_pwm", case.f_pwm)
+    config = case.config()
+    config.u_max = settings.get("u_max", config.u_max)
+    config.t_mib = settings.get("t_mib", config.t_mib)
+    with pytest.raises(FmuError) as error:
+        with FmuActuator(fmu, config) as actuator:
+            plant = RigidBody6DoF(case.mass, case.inertia())
+            run_closed_loop(actuator, plant, case.controller(), case.duration)
+    message = str(error.value)
+    assert named in message and "invalid TMF settings" in message, message
