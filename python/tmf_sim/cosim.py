@@ -239,10 +239,12 @@ def run_closed_loop(
     meta: dict | None = None,
     thrusters=None,
     available=None,
+    stop_at_duration: bool = False,
 ) -> Record:
     """Runs ``ceil(duration f_ctrl)`` control intervals (at least one: a run shorter than an
     interval still covers it) and returns the :class:`Record`; ``duration`` must be a finite
-    time > 0 s.
+    time > 0 s. With ``stop_at_duration`` the last interval is cut at ``t_start + duration``
+    instead, so the record ends exactly there (the campaign's ``t_end`` of eq. 5.7).
 
     ``master_step``: communication step [s] (default ``1 / f_pwm``) or a :class:`RandomStep`.
     The actuator is started at ``t_start``; the plant starts from its current state.
@@ -275,7 +277,10 @@ def run_closed_loop(
             actuator.set_available(mask)
         recorder.tick(t_tick, command, plant, mask)
         t = t_tick
-        for index, t_next in enumerate(schedule.points(t_tick, t_start + (k + 1) / cfg.f_ctrl)):
+        t_interval_end = t_start + (k + 1) / cfg.f_ctrl
+        if stop_at_duration and t_start + duration < t_interval_end - POINT_TOLERANCE:
+            t_interval_end = t_start + duration
+        for index, t_next in enumerate(schedule.points(t_tick, t_interval_end)):
             h = t_next - t
             outputs = actuator.step(t, h)
             increment = outputs.impulse - previous_impulse

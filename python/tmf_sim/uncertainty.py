@@ -515,8 +515,10 @@ def run_sample(actuator, case: HoldCase, scenario: Scenario, seed: int, sample: 
         jitter_rng=streams["jitter"], misfire_rng=streams["misfire"])
     controller = SensedController(case.controller(),
                                   Sensor(system.com_offset, scenario.noise, streams["noise"]))
+    # The run ends at t_end exactly: eq. 5.7 takes the errors over [t_conv, t_end] and the
+    # final values are those at t_end (ceil(t_end f_ctrl) whole intervals would overshoot).
     record = run_closed_loop(actuator, system.plant(case), controller, case.duration,
-                             thrusters=thrusters)
+                             thrusters=thrusters, stop_at_duration=True)
     row = {"scenario": scenario.number, "sample": sample, **params,
            **metrics(record, system, thrusters, t_conv)}
     return SampleResult(row, trace(record, system) if with_trace else None)

@@ -199,6 +199,36 @@ def test_every_scenario_keeps_the_trace_of_the_trace_sample(ref24_fmu):  # noqa:
     assert set(traces["scenario"]) == {0, 1} and set(traces["sample"]) == {1}
 
 
+def test_a_sample_ends_at_t_end_and_eq_5_7_uses_t_conv_to_t_end(ref24_fmu):  # noqa: F811
+    """Eq. 5.7: e_min,x = min(e_x[t_conv .. t_end]), and the final values are those at t_end.
+    The run used to cover ceil(t_end f_ctrl) whole control intervals, 1.2 s for t_end = 1.05 s
+    at 3.33 Hz (20.1 s for the default 20 s), so the window and the final values reached
+    past t_end. Scenario 0 is the main job's hold, whose record cut at t_end is the oracle
+    (t_end = 1.05 s lies on the 3 ms slot grid and inside the fourth control interval)."""
+    t_end, t_conv = 1.05, 0.5
+    case = HoldCase(duration=t_end)
+    actuator = FmuActuator(ref24_fmu, case.config())
+    try:
+        result = run_sample(actuator, case, SCENARIOS[0], 7, 0, t_conv, with_trace=True)
+    finally:
+        actuator.close()
+    assert result.trace["t"][-1] == pytest.approx(t_end, abs=1e-12)
+    record = run_pose_hold(fmu_factory(ref24_fmu), HoldCase(duration=1.2))
+    up_to_t_end = record.t <= t_end + 1e-9
+    window = up_to_t_end & (record.t >= t_conv - 1e-9)
+    position_mm = record.states[:, 0:3] * 1e3
+    for k, axis in enumerate("xyz"):
+        assert result.row[f"pos_err_min_{axis}_mm"] == pytest.approx(
+            position_mm[window, k].min(), abs=1e-9)
+        assert result.row[f"pos_err_max_{axis}_mm"] == pytest.approx(
+            position_mm[window, k].max(), abs=1e-9)
+    at_t_end = np.flatnonzero(up_to_t_end)[-1]
+    assert record.t[at_t_end] == pytest.approx(t_end, abs=1e-9)
+    assert result.row["fuel"] == pytest.approx(record.fuel()[at_t_end], abs=1e-12)
+    assert result.row["final_speed_mm_s"] == pytest.approx(
+        np.linalg.norm(record.states[at_t_end, 3:6]) * 1e3, abs=1e-9)
+
+
 def test_rows_do_not_depend_on_the_chunk_size(ref24_fmu):  # noqa: F811
     """Module doc: rows are bit-identical for any task split. Three samples of scenario 13
     (every random stream: misalignment-free thruster errors, misfires, jitter, noise) in one
