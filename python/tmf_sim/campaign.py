@@ -207,9 +207,17 @@ def local_fmu(fmu: bytes) -> Path:
     return _LOCAL_FMUS[digest]
 
 
-def _failed(number: int, sample: int, error: BaseException) -> SampleResult:
+def _failed(number: int, sample: int, error: BaseException, parameters: dict) -> SampleResult:
+    """The row of a failed sample: its error and its sampled parameters (to reproduce it)."""
     return SampleResult({"scenario": number, "sample": sample,
-                         "error": f"{type(error).__name__}: {error}"})
+                         "error": f"{type(error).__name__}: {error}", **parameters})
+
+
+def _parameters_or_none(scenario: Scenario, names, seed: int, sample: int) -> dict:
+    try:
+        return sample_parameters(scenario, names, seed, sample)
+    except Exception:  # noqa: BLE001 - the error row is written without them
+        return {}
 
 
 def run_task(fmu: bytes, settings: Settings, items: list[tuple[int, int]]) -> list[SampleResult]:
@@ -229,7 +237,9 @@ def run_task(fmu: bytes, settings: Settings, items: list[tuple[int, int]]) -> li
                                     settings.t_conv, with_trace)
                 result.row["error"] = ""
             except Exception as error:  # noqa: BLE001 - the row records it, the campaign goes on
-                result = _failed(number, sample, error)
+                parameters = _parameters_or_none(scenario, actuator.layout.thruster_names,
+                                                 settings.seed, sample)
+                result = _failed(number, sample, error, parameters)
                 try:
                     actuator.close()
                 except Exception:  # noqa: BLE001

@@ -285,6 +285,9 @@ def test_the_schema_of_runs_parquet_does_not_depend_on_failures(ref24_fmu, tmp_p
     mixed = campaign.runs_frame(good + bad)
     assert mixed["valve_openings"].isna().tolist() == [False, True]
     assert mixed["fuel"].isna().tolist() == [False, True]
+    # the failed sample keeps its draws (docs: p_* are missing only where not drawn)
+    drawn = sample_parameters(SCENARIOS[1], [f"T{i}" for i in range(1, 25)], 1, 1)
+    assert {k: v for k, v in bad[0].row.items() if k.startswith("p_")} == drawn
 
 
 # --- distributions, without the plant -------------------------------------------------------
