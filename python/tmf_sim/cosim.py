@@ -215,7 +215,8 @@ def _availability(available, n: int):
 
     def checked(mask, t: float) -> np.ndarray:
         values = np.asarray(mask)
-        if values.shape != (n,) or values.dtype.kind not in "bi" or not np.isin(values, (0, 1)).all():
+        boolean = values.dtype.kind in "bi" and np.isin(values, (0, 1)).all()
+        if values.shape != (n,) or not boolean:
             raise ValueError(f"available at t = {t:g} s must be {n} booleans (one per "
                              f"thruster, False: failed), got {mask!r}")
         return values.astype(bool)

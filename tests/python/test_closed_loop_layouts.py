@@ -14,11 +14,17 @@ import json
 import numpy as np
 import pytest
 from closed_loop_fixtures import REPO_ROOT, _fmu_or_fail, ref24_fmu  # noqa: F401
-from fmu_support import TMF, build_fmu
+import fmu_support
 from tmf_sim.actuators import FmuActuator, FmuError, TmfConfig
 from tmf_sim.cosim import run_closed_loop
 from tmf_sim.plants import RigidBody6DoF
 from tmf_sim.scenarios import HoldCase
+
+
+def build_fmu(layout: str, output, *options: str):
+    """``tmf fmu`` as a user runs it, after the session's one ``cargo build``."""
+    _fmu_or_fail("ref24")
+    return fmu_support.build_fmu(layout, output, *options)
 
 
 def _geometry_b(layout: dict, center_of_mass=None) -> np.ndarray:
@@ -99,10 +105,8 @@ def _rotated_offset_layout(tmp_path):
 
 @pytest.mark.parametrize("allocator", ["lp", "milp_band"])
 def test_rotated_offset_frame_with_centre_of_mass(tmp_path, allocator):
-    _fmu_or_fail("cube8")  # builds target/debug once
     layout, path = _rotated_offset_layout(tmp_path)
     fmu = build_fmu(str(path), tmp_path / "cube8_rotated.fmu")
-    assert TMF.exists()
     record = _run_random(fmu, TmfConfig(allocator=allocator))
     _assert_wrench_impulses_match(record, _geometry_b(layout))
     # moving the centre of mass at start-up moves the plant's torque reference with it
