@@ -92,6 +92,23 @@ STATUS_LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 KEPT_MESSAGES = 20  # per instance: the messages an error report can quote
 
 
+class _InstanceLog:
+    """The last :data:`KEPT_MESSAGES` messages of one FMU instance, numbered from 1."""
+
+    def __init__(self):
+        self.total = 0
+        self.items: list[tuple[int, int, str]] = []  # (number, status, text)
+
+    def add(self, status: int, text: str) -> None:
+        self.total += 1
+        self.items.append((self.total, status, text))
+        del self.items[:-KEPT_MESSAGES]
+
+    def errors_after(self, number: int) -> list[str]:
+        """Texts of the messages after message ``number`` with status Discard or worse."""
+        return [text for n, status, text in self.items if n > number and status >= 2]
+
+
 class _FmuLog:
     """The messages of every FMU instance this module created, by instance.
 
@@ -101,25 +118,24 @@ class _FmuLog:
     printed as fmpy's default logger does, so nothing that was visible before is hidden."""
 
     def __init__(self):
-        self.records: dict[int, list[tuple[int, str]]] = {}
+        self.instances: dict[int, _InstanceLog] = {}
         self.next_key = 1 << 40  # far from the small keys other users of the proxy may pick
 
-    def register(self) -> tuple[int, list]:
+    def register(self) -> tuple[int, _InstanceLog]:
         key, self.next_key = self.next_key, self.next_key + 1
-        self.records[key] = []
-        return key, self.records[key]
+        self.instances[key] = _InstanceLog()
+        return key, self.instances[key]
 
-    def forget(self, key: int) -> None:
-        self.records.pop(key, None)
+    def forget(self, key) -> None:
+        self.instances.pop(key, None)
 
     def add(self, key, status: int, message: bytes) -> None:
         text = message.decode("utf-8", errors="replace")
         label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
         print(f"[{label}] {text}")
-        records = self.records.get(key)
-        if records is not None:
-            records.append((status, text))
-            del records[:-KEPT_MESSAGES]
+        log = self.instances.get(key)
+        if log is not None:
+            log.add(status, text)
 
 
 _LOG = _FmuLog()
@@ -237,7 +253,7 @@ class FmuActuator:
         self._resolve_value_references()
         self._fmu = None
         self._initialized = False  # between exitInitializationMode and terminate
-        self._log_key, self.messages = None, []  # the FMU's messages (status, text)
+        self._log_key, self.log = None, _InstanceLog()  # the FMU's last messages
 
     # -- model description ---------------------------------------------------------------------
 
@@ -329,11 +345,11 @@ class FmuActuator:
         the FMU's own error messages of the failed call (which name the setting)."""
         from fmpy.fmi1 import FMICallException
 
-        seen = len(self.messages)
+        seen = self.log.total
         try:
             yield
         except FMICallException as error:
-            new = [text for status, text in self.messages[seen:] if status >= 2]
+            new = self.log.errors_after(seen)
             reason = "; ".join(new) if new else "the FMU gave no message"
             raise FmuError(f"FMU '{self.fmu_path}' refused {what}: {error} ({reason})") from None
 
@@ -406,7 +422,7 @@ class FmuActuator:
             )
         except Exception as error:  # noqa: BLE001 - fmpy raises plain Exception
             raise FmuError(f"FMU '{self.fmu_path}': its binary cannot be loaded: {error}") from None
-        self._log_key, self.messages = _LOG.register()
+        self._log_key, self.log = _LOG.register()
         self._callbacks = _fmi2_callbacks(self._log_key)  # kept alive with the instance
         fmu.instantiate(callbacks=self._callbacks)
         self._fmu = fmu
@@ -517,7 +533,7 @@ class Fmu3Actuator(FmuActuator):
                             instanceName="tmf_sim")
         except Exception as error:  # noqa: BLE001 - fmpy raises plain Exception
             raise FmuError(f"FMU '{self.fmu_path}': its binary cannot be loaded: {error}") from None
-        self._log_key, self.messages = _LOG.register()
+        self._log_key, self.log = _LOG.register()
         key = self._log_key
         fmu.instantiate(logMessage=lambda env, status, category, message:
                         _LOG.add(key, status, message or b""))

@@ -167,3 +167,22 @@ def test_settings_the_fmu_refuses_are_named_in_the_error(ref24_fmu, tmp_path, fm
             run_closed_loop(actuator, plant, case.controller(), case.duration)
     message = str(error.value)
     assert named in message and "invalid TMF settings" in message, message
+
+
+def test_a_refused_step_is_explained_after_many_warnings(ref24_fmu):  # noqa: F811
+    """The message of a refused call is found however many messages came before it (only the
+    last few are kept): 25 intervals of NaN commands (one warning each, the documented safe
+    state: thrusters off) and then a step that skips a second."""
+    from tmf_sim.actuators import KEPT_MESSAGES
+
+    with FmuActuator(ref24_fmu, HoldCase().config()) as actuator:
+        actuator.start()
+        actuator.set_command([float("nan")] * 6)
+        t, h = 0.0, 0.3
+        for _ in range(KEPT_MESSAGES + 5):
+            assert actuator.step(t, h).fuel == 0.0
+            t += h
+        assert actuator.log.total >= KEPT_MESSAGES + 5
+        with pytest.raises(FmuError) as error:
+            actuator.step(t + 1.0, h)
+    assert "does not continue the last communication point" in str(error.value)
