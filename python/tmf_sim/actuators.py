@@ -349,6 +349,9 @@ class FmuActuator:
         try:
             yield
         except FMICallException as error:
+            # A refused call leaves the instance in the Error state, where fmi2Terminate is
+            # illegal: close() and the next start() go straight to freeInstance / reset.
+            self._initialized = False
             new = self.log.errors_after(seen)
             reason = "; ".join(new) if new else "the FMU gave no message"
             raise FmuError(f"FMU '{self.fmu_path}' refused {what}: {error} ({reason})") from None

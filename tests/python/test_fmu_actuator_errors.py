@@ -172,7 +172,9 @@ def test_settings_the_fmu_refuses_are_named_in_the_error(ref24_fmu, tmp_path, fm
 def test_a_refused_step_is_explained_after_many_warnings(ref24_fmu):  # noqa: F811
     """The message of a refused call is found however many messages came before it (only the
     last few are kept): 25 intervals of NaN commands (one warning each, the documented safe
-    state: thrusters off) and then a step that skips a second."""
+    state: thrusters off) and then a step that skips a second. The instance then is in the
+    Error state: leaving the ``with`` block or restarting used to call the illegal
+    fmi2Terminate, whose failure hid the message; now it is reset and runs again."""
     from tmf_sim.actuators import KEPT_MESSAGES
 
     with FmuActuator(ref24_fmu, HoldCase().config()) as actuator:
@@ -185,4 +187,12 @@ def test_a_refused_step_is_explained_after_many_warnings(ref24_fmu):  # noqa: F8
         assert actuator.log.total >= KEPT_MESSAGES + 5
         with pytest.raises(FmuError) as error:
             actuator.step(t + 1.0, h)
-    assert "does not continue the last communication point" in str(error.value)
+        assert "does not continue the last communication point" in str(error.value)
+        actuator.start()  # fmi2Reset of the instance in the Error state
+        out = actuator.step(0.0, 0.003)
+    assert out.status == 0 and out.fuel == 0.0
+    with FmuActuator(ref24_fmu, HoldCase().config()) as actuator:  # closing after the error
+        actuator.start()
+        actuator.step(0.0, 0.003)
+        with pytest.raises(FmuError, match="does not continue"):
+            actuator.step(1.0, 0.003)
