@@ -53,10 +53,12 @@ def reference_factory(layout_name: str):
     return build
 
 
-def _run(factory, config: TmfConfig, plant, controller, duration, master_step, meta) -> Record:
+def _run(factory, config: TmfConfig, plant, controller, duration, master_step, meta,
+         available=None) -> Record:
     actuator = factory(config)
     try:
-        return run_closed_loop(actuator, plant, controller, duration, master_step, meta=meta)
+        return run_closed_loop(actuator, plant, controller, duration, master_step, meta=meta,
+                               available=available)
     finally:
         actuator.close()
 
@@ -202,12 +204,13 @@ class HoldCase:
             self.c_samp_attitude, self.hold_attitude, self.hold_position)
 
 
-def run_pose_hold(factory, case: HoldCase, master_step=None) -> Record:
-    """Runs the 6-DoF hold and returns the record (state columns: r, v, q, omega)."""
+def run_pose_hold(factory, case: HoldCase, master_step=None, available=None) -> Record:
+    """Runs the 6-DoF hold and returns the record (state columns: r, v, q, omega);
+    ``available``: failed thrusters as in :func:`tmf_sim.cosim.run_closed_loop`."""
     plant = RigidBody6DoF(case.mass, case.inertia(), velocity=np.array(case.v0),
                           omega=np.radians(np.array(case.omega0_deg)))
     return _run(factory, case.config(), plant, case.controller(), case.duration, master_step,
-                {"case": case})
+                {"case": case}, available)
 
 
 def hold_bounds(case: HoldCase) -> dict:

@@ -18,7 +18,7 @@ import fmu_support
 from tmf_sim.actuators import FmuActuator, FmuError, TmfConfig
 from tmf_sim.cosim import run_closed_loop
 from tmf_sim.plants import RigidBody6DoF
-from tmf_sim.scenarios import HoldCase
+from tmf_sim.scenarios import HoldCase, fmu_factory, run_pose_hold
 
 
 def build_fmu(layout: str, output, *options: str):
@@ -184,6 +184,8 @@ def test_a_fixed_mask_and_bad_masks(ref24_fmu):  # noqa: F811
     _, record = _hold_with_failures(ref24_fmu, available, duration=1.5)
     assert not record.tick_available[:, 6].any() and record.tick_available[:, 7].all()
     assert record.impulse_increment[:, 6].sum() == 0.0
+    hold = run_pose_hold(fmu_factory(ref24_fmu), HoldCase(duration=1.5), available=available)
+    np.testing.assert_array_equal(hold.impulse_increment, record.impulse_increment)
     for bad in ([True] * 23, [1.5] * 24, lambda t: "all"):
         with pytest.raises(ValueError, match="available"):
             _hold_with_failures(ref24_fmu, bad, duration=0.5)
