@@ -49,6 +49,7 @@ from .uncertainty import (
     METRIC_COLUMNS,
     NOT_APPLICABLE,
     SCENARIOS,
+    TRACE_COLUMNS,
     SampleResult,
     Scenario,
     TrueSystem,
@@ -380,12 +381,18 @@ def runs_frame(results: list[SampleResult]):
 
 
 def traces_frame(results: list[SampleResult]):
-    """The down-sampled histories, long format with a ``scenario`` column."""
+    """The down-sampled histories, long format with ``scenario`` and ``sample`` columns; the
+    columns are the same when no trace was kept (every traced sample failed)."""
     import pandas as pd
 
+    columns = ["scenario", "sample", *TRACE_COLUMNS]
     parts = [pd.DataFrame({"scenario": r.row["scenario"], "sample": r.row["sample"], **r.trace})
              for r in results if r.trace is not None]
-    return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
+    if not parts:
+        empty = {name: pd.Series(dtype="int64" if name in ("scenario", "sample") else "float64")
+                 for name in columns}
+        return pd.DataFrame(empty)
+    return pd.concat(parts, ignore_index=True)[columns]
 
 
 def write_outputs(out: Path, results: list[SampleResult], settings: Settings, info: dict) -> dict:

@@ -476,6 +476,12 @@ def metrics(record: Record, system: TrueSystem, thrusters: TrueThrusters, t_conv
     return row
 
 
+#: The columns of :func:`trace`, in its order (``traces.parquet`` adds scenario and sample).
+TRACE_COLUMNS: tuple[str, ...] = (
+    "t", "fuel", *(f"{label}_{axis}" for label in ("pos_err", "att_err", "com_err", "h")
+                   for axis in "xyz"), "h_norm")
+
+
 def trace(record: Record, system: TrueSystem, stride: int = 10) -> dict[str, np.ndarray]:
     """Down-sampled time histories (every ``stride``-th step and the last) for the figures."""
     hist = Histories.of(record, system)

@@ -264,7 +264,8 @@ def _parquet_schema(frame, path):
 def test_the_schema_of_runs_parquet_does_not_depend_on_failures(ref24_fmu, tmp_path):  # noqa: F811
     """docs/campaign.md: every metric column is there, a failed sample's metrics are missing.
     The counts used to turn from int64 into double as soon as one sample failed, and a
-    campaign whose samples all failed wrote no metric columns at all."""
+    campaign whose samples all failed wrote no metric columns at all (and a traces.parquet
+    without any column)."""
     good_settings = campaign.Settings(scenarios=(1,), samples=1, t_end=0.6, t_conv=0.3)
     bad_settings = campaign.Settings(scenarios=(1,), samples=2, t_end=0.6, t_conv=5.0)
     fmu = Path(ref24_fmu).read_bytes()
@@ -285,6 +286,11 @@ def test_the_schema_of_runs_parquet_does_not_depend_on_failures(ref24_fmu, tmp_p
     mixed = campaign.runs_frame(good + bad)
     assert mixed["valve_openings"].isna().tolist() == [False, True]
     assert mixed["fuel"].isna().tolist() == [False, True]
+    # traces.parquet too: the same columns when no traced sample succeeded
+    assert good[0].trace is not None and bad[0].trace is None
+    traced = _parquet_schema(campaign.traces_frame(good), tmp_path / "traces.parquet")
+    assert traced["t"] == "double" and traced["scenario"] == "int64" and "h_norm" in traced
+    assert _parquet_schema(campaign.traces_frame(bad), tmp_path / "none.parquet") == traced
     # the failed sample keeps its draws (docs: p_* are missing only where not drawn)
     drawn = sample_parameters(SCENARIOS[1], [f"T{i}" for i in range(1, 25)], 1, 1)
     assert {k: v for k, v in bad[0].row.items() if k.startswith("p_")} == drawn
