@@ -47,6 +47,8 @@ from Basilisk.fswAlgorithms import thrForceMapping
 
 ROOT = Path(__file__).resolve().parents[1]
 MAX_THRUSTERS = 8
+#: Cases of random_layouts.json (4-36 thrusters each).
+RANDOM_LAYOUT_CASES = 200
 D2R = math.pi / 180.0
 
 RCS8_POSITIONS = [
@@ -130,6 +132,12 @@ def layout_json(name: str) -> dict:
 def run_module(layout: str, case: dict) -> tuple[list[float], float]:
     """thrForce (length n, zero for unavailable thrusters) and outTorqAngErr of the real module."""
     spec = LAYOUTS[layout]
+    return run_module_on(spec["positions"], spec["directions"], case)
+
+
+def run_module_on(positions, directions, case: dict) -> tuple[list[float], float]:
+    """run_module for body-frame thruster positions and directions given as lists."""
+    spec = {"positions": positions, "directions": directions}
     n = len(spec["positions"])
     installed = [i for i in range(n) if case["available"][i]]
     module = thrForceMapping.thrForceMapping()
@@ -328,6 +336,155 @@ def symmetric_cases(rng) -> list[dict]:
     return cases
 
 
+def com_rounding_cases() -> list[dict]:
+    """Centres of mass off the symmetry axes of the unit-test layouts, epsilon 0 or 0.0005.
+
+    Draws 2000 cases and keeps the first 40 and the five (700, 951, 1073, 1114, 1826) where torque
+    arms formed as `r x g - c x g` instead of the module's `(r - c) x g` gave other forces (an
+    off-pulsing second loop on two thrusters with three control axes: a singular [CD][CD]^T whose
+    determinant is rounding noise against epsilon 0, or a torque norm at rounding level).
+    """
+    rng = np.random.default_rng(1)
+    flipped = {700, 951, 1073, 1114, 1826}
+    cases = []
+    for k in range(2000):
+        name = str(rng.choice(["rcs8", "dv6", "dv6_canted"]))
+        n = len(LAYOUTS[name]["positions"])
+        com = [float(rng.choice([0, 0.01, -0.02, 0.1])) for _ in range(3)]
+        rng.random()  # (the probe's choice between the layout's and a run-time centre of mass)
+        n_axes = int(rng.integers(1, 4))
+        rows = np.eye(3)[rng.permutation(3)[:n_axes]]
+        torque = np.zeros(3)
+        for a in rng.choice(3, size=int(rng.integers(1, 4)), replace=False):
+            torque[a] = float(rng.choice([-1, 1]) * rng.choice([0.5, 1, 4, 20]))
+        case = {
+            "group": "com_rounding",
+            "layout": name,
+            "control_axes": axes_matrix(rows),
+            "thr_force_sign": int(rng.choice([1, -1])),
+            "use_2nd_loop": bool(rng.random() < 0.7),
+            "ang_err_thresh": float(rng.choice([0, 0.17])),
+            "epsilon": float(rng.choice([0.0, 0.0005])),
+            "f_max": float(rng.choice([0.95, 10.0])),
+            "com": com,
+            "torque": controlled_torque(name, torque),
+            "available": [True] * n,
+        }
+        if rng.random() < 0.3:
+            case["available"][int(rng.integers(n))] = False
+        if k < 40 or k in flipped:
+            cases.append(case)
+    return cases
+
+
+def body_vector(rotation, v) -> list[float]:
+    """R v with the sums in index order, as tmf (nalgebra) forms the body-frame vectors."""
+    return [(rotation[i][0] * v[0] + rotation[i][1] * v[1]) + rotation[i][2] * v[2] for i in range(3)]
+
+
+def random_orthonormal(rng) -> np.ndarray:
+    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
+    q = q @ np.diag(np.sign(np.diag(r)))
+    if np.linalg.det(q) < 0:
+        q[:, 0] *= -1
+    return q
+
+
+def random_layout_case(rng) -> dict | None:
+    """A random layout of 4-36 thrusters (Basilisk's MAX_EFF_CNT is 36) and random settings.
+
+    Kinds: random positions and directions, antagonistic pairs, all thrust axes parallel (DV-like,
+    no torque about them) and all thrusters on one line through the origin (no torque about it);
+    the last two declare only the torque axes they can produce. Layouts in a rotated and shifted
+    geometry frame (Basilisk gets the body-frame vectors R (r - p), R g), centres of mass in the
+    layout or moved at run time, 1-3 body or rotated control axes, both signs, the second loop,
+    angErrThresh 0 to 4 rad, epsilon 0 to 0.5, unavailable thrusters, torques 0 to 1e8 F_max.
+    None when the layout is rank-deficient over its declared axes (tmf refuses such a layout).
+    """
+    kind = str(rng.choice(["random", "random", "pairs", "parallel", "on_axis"]))
+    n = int(rng.integers(4, 37))
+    if kind == "pairs":
+        n = min(n + n % 2, 36)
+    positions, directions = [], []
+    for i in range(n):
+        if kind == "random" or (kind == "pairs" and i % 2 == 0):
+            r = rng.normal(size=3) * float(rng.choice([0.3, 1.0, 3.0]))
+            g = rng.normal(size=3)
+        elif kind == "pairs":
+            r, g = -positions[-1], -directions[-1]
+        elif kind == "parallel":
+            r, g = np.array([rng.normal(), rng.normal(), -0.2]), np.array([0.0, 0.0, 1.0])
+        else:
+            r, g = np.array([0.0, 0.0, rng.normal()]), rng.normal(size=3)
+        positions.append(np.array(r, float))
+        directions.append(np.array(g, float) / np.linalg.norm(g))
+    rotation, origin = np.eye(3), np.zeros(3)
+    layout = {"name": f"random_{kind}", "axes": ["Tx", "Ty", "Tz"]}
+    if rng.random() < 0.4:
+        rotation, origin = random_orthonormal(rng), rng.normal(size=3) * 0.2
+        layout["frame"] = {"rotation": rotation.tolist(), "body_origin": origin.tolist()}
+    layout["thrusters"] = [
+        {"name": f"T{i + 1}", "position": r.tolist(), "direction": g.tolist()}
+        for i, (r, g) in enumerate(zip(positions, directions))
+    ]
+    r_body = [body_vector(rotation, [float(r[k] - origin[k]) for k in range(3)]) for r in positions]
+    g_body = [body_vector(rotation, [float(v) for v in g]) for g in directions]
+    arms = np.array([np.cross(r, g) for r, g in zip(r_body, g_body)]).T
+    tolerance = 1e-9 * max(1.0, float(np.abs(np.vstack([np.array(g_body).T, arms])).max()))
+    if kind in ("parallel", "on_axis"):
+        rows = []
+        for k in range(3):
+            if np.linalg.matrix_rank(arms[rows + [k], :], tol=tolerance) == len(rows) + 1:
+                rows.append(k)
+        layout["axes"] = [TORQUE_AXES[k] for k in rows]
+    elif n >= 6 and rng.random() < 0.3:
+        layout["axes"] = ["Fx", "Fy", "Fz"] + TORQUE_AXES
+    full = np.vstack([np.array(g_body).T, arms])
+    declared = [["Fx", "Fy", "Fz", "Tx", "Ty", "Tz"].index(a) for a in layout["axes"]]
+    if np.linalg.matrix_rank(full[declared, :], tol=tolerance) < len(declared):
+        return None
+    com = None
+    if rng.random() < 0.5:
+        com = (rng.normal(size=3) * float(rng.choice([0.01, 0.1]))).tolist()
+        if rng.random() < 0.5:
+            layout["center_of_mass"] = com
+    n_axes = int(rng.integers(1, 4))
+    rows = np.eye(3)[rng.permutation(3)[:n_axes]] if rng.random() < 0.5 else random_orthonormal(rng)[:n_axes]
+    f_max = float(rng.choice([0.5, 1.0, 10.0]))
+    direction = rng.normal(size=3)
+    magnitude = float(rng.choice([0.0, 1e-12, 1e-6, 0.1, 1.0, 10.0, 1e3, 1e8])) * f_max
+    available = [True] * n
+    if rng.random() < 0.4:
+        for i in rng.choice(n, size=int(rng.integers(1, max(2, n // 3))), replace=False):
+            available[int(i)] = False
+    case = {
+        "layout": layout,
+        "control_axes": axes_matrix(rows),
+        "thr_force_sign": int(rng.choice([1, 1, -1])),
+        "use_2nd_loop": bool(rng.random() < 0.5),
+        "ang_err_thresh": float(rng.choice([0.0, 10 * D2R, 40 * D2R, math.pi / 2, 2.0, math.pi, 4.0])),
+        "epsilon": float(rng.choice([0.0, 1e-12, 0.0005, 0.000515, 0.01, 0.5])),
+        "f_max": f_max,
+        "com": com if com is not None else [0.0, 0.0, 0.0],
+        "com_at_run_time": com is not None and "center_of_mass" not in layout,
+        "torque": [float(v) if a in layout["axes"] else 0.0
+                   for v, a in zip(magnitude * direction / np.linalg.norm(direction), TORQUE_AXES)],
+        "available": available,
+    }
+    case["thr_force"], case["torque_angle_error"] = run_module_on(r_body, g_body, case)
+    return case
+
+
+def random_layout_cases(count: int) -> list[dict]:
+    rng = np.random.default_rng(36)
+    cases = []
+    while len(cases) < count:
+        case = random_layout_case(rng)
+        if case is not None:
+            cases.append(case)
+    return cases
+
+
 def fmt(x: float) -> str:
     return repr(float(x))
 
@@ -372,12 +529,18 @@ def main() -> None:
     cases += random_cases(rng, "dv6", +1, 20)
     cases += near_singular_cases(rng)
     cases += symmetric_cases(rng)
+    cases += com_rounding_cases()
     for case in cases:
         case["thr_force"], case["torque_angle_error"] = run_module(case["layout"], case)
     write_outputs(args.out, cases)
     groups = {g: sum(c["group"] == g for c in cases)
-              for g in ("unit_test", "random", "near_singular", "symmetric")}
+              for g in ("unit_test", "random", "near_singular", "symmetric", "com_rounding")}
     print(f"{len(cases)} cases {groups} -> {args.out}")
+    layouts = random_layout_cases(RANDOM_LAYOUT_CASES)
+    with open(args.out / "random_layouts.json", "w") as f:
+        json.dump(layouts, f, separators=(",", ":"))
+        f.write("\n")
+    print(f"{len(layouts)} random-layout cases -> {args.out / 'random_layouts.json'}")
 
 
 if __name__ == "__main__":

@@ -53,6 +53,9 @@ pub struct Geometry {
     b_body_origin: DMatrix<f64>,
     /// Current torque reference point in the body frame [m].
     center_of_mass: Vector3<f64>,
+    /// Thruster positions in the body frame `R_G^B (r_i - p_B^G)` \[m\], when every thruster
+    /// of the layout has a position (`None` when some are given as raw columns).
+    positions_body: Option<Vec<[f64; 3]>>,
 }
 
 impl Geometry {
@@ -72,6 +75,16 @@ impl Geometry {
                 .map(|k| geometry_to_body[(row, k)] * b_full[(k, col)])
                 .sum()
         });
+        let positions_body = layout
+            .thrusters
+            .iter()
+            .map(|thruster| {
+                thruster.position.map(|r| {
+                    let body = rotation * (Vector3::from(r) - origin);
+                    [body.x, body.y, body.z]
+                })
+            })
+            .collect();
         let mut geometry = Geometry {
             name: layout.name.clone(),
             thruster_names: layout.thrusters.iter().map(|t| t.name.clone()).collect(),
@@ -82,6 +95,7 @@ impl Geometry {
             geometry_to_body,
             b_body_origin,
             center_of_mass: Vector3::zeros(),
+            positions_body,
         };
         geometry.set_center_of_mass(layout.center_of_mass.unwrap_or([0.0; 3]));
         geometry.check_rank()?;
@@ -127,6 +141,12 @@ impl Geometry {
     /// The current torque reference point (body frame) \[m\].
     pub fn center_of_mass(&self) -> [f64; 3] {
         self.center_of_mass.into()
+    }
+
+    /// Thruster positions in the body frame \[m\] (`R_G^B (r_i - p_B^G)`, eq. 2.4), or `None`
+    /// when the layout gives some thrusters as raw wrench columns.
+    pub fn positions_body(&self) -> Option<&[[f64; 3]]> {
+        self.positions_body.as_deref()
     }
 
     /// Moves the torque reference point to `c` (body frame, m): recomputes `b_body` and `b` in

@@ -38,6 +38,8 @@ fn context(matrix: &DMatrix<f64>) -> AllocContext {
         b: matrix.clone(),
         b_body: matrix.clone(),
         axes: (0..matrix.nrows()).collect(),
+        positions_body: None,
+        center_of_mass: [0.0; 3],
         layout: "reference".into(),
         u_max: settings.u_max,
         u_dead: settings.u_dead(),

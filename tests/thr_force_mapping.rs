@@ -397,3 +397,90 @@ fn the_epsilon_guard_has_the_unit_of_the_determinant_not_of_d_i_squared() {
     assert!(one.thr_force.iter().any(|&f| f != 0.0));
     assert!(two.thr_force.iter().all(|&f| f == 0.0));
 }
+
+fn vec3(value: &serde_json::Value) -> [f64; 3] {
+    [0, 1, 2].map(|k| value[k].as_f64().unwrap())
+}
+
+/// A case of `random_layouts.json` through the user's path (layout JSON -> Geometry ->
+/// allocator, centre of mass in the layout or moved at run time): thrForce and outTorqAngErr.
+fn run_random_layout(case: &serde_json::Value) -> (Allocation, f64) {
+    let layout = Layout::from_json(&case["layout"].to_string()).unwrap();
+    let mut geometry = Geometry::from_layout(&layout).unwrap();
+    let mut s = TmfSettings {
+        u_max: case["f_max"].as_f64().unwrap(),
+        method: Method::ThrForceMapping,
+        ..TmfSettings::default()
+    };
+    s.alloc.thr_force_mapping = ThrForceMappingSettings {
+        control_axes: [0, 1, 2].map(|j| vec3(&case["control_axes"][j])),
+        thr_force_sign: i32::try_from(case["thr_force_sign"].as_i64().unwrap()).unwrap(),
+        use_2nd_loop: case["use_2nd_loop"].as_bool().unwrap(),
+        ang_err_thresh: case["ang_err_thresh"].as_f64().unwrap(),
+        epsilon: case["epsilon"].as_f64().unwrap(),
+    };
+    s.validate().unwrap();
+    let mut allocator = ThrForceMappingAllocator::new(&AllocContext::new(&geometry, &s)).unwrap();
+    if case["com_at_run_time"].as_bool().unwrap() {
+        geometry.set_center_of_mass(vec3(&case["com"]));
+        allocator.update_geometry(&geometry);
+    }
+    let [tx, ty, tz] = vec3(&case["torque"]);
+    let mut t = DVector::zeros(geometry.n_axes());
+    geometry.command_to_allocation(&Wrench::new(3.0, -2.0, 1.0, tx, ty, tz), &mut t);
+    let available: Vec<bool> = case["available"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a.as_bool().unwrap())
+        .collect();
+    let mut out = Allocation::new(geometry.n_thrusters());
+    allocator.allocate(&t, &available, &mut out);
+    (out, allocator.mapping().torque_angle_error())
+}
+
+#[test]
+fn random_layouts_of_4_to_36_thrusters_match_the_basilisk_module() {
+    // random_layouts.json (scripts/basilisk_reference.py): random, antagonistic, parallel (DV) and
+    // on-axis layouts of 4-36 thrusters, rotated and shifted frames, centres of mass, 1-3 body or
+    // rotated control axes, both signs, the second loop, angErrThresh 0 to 4 rad, epsilon 0 to
+    // 0.5, unavailable thrusters, torques 0 to 1e8 F_max; thrForce of the real module.
+    let text = std::fs::read_to_string(format!("{DATA}/random_layouts.json")).unwrap();
+    let cases: Vec<serde_json::Value> = serde_json::from_str(&text).unwrap();
+    assert!(cases.len() >= 200, "{} cases", cases.len());
+    let mut failures = Vec::new();
+    let mut sizes = std::collections::BTreeSet::new();
+    for (k, case) in cases.iter().enumerate() {
+        let (out, angle) = run_random_layout(case);
+        let theirs: Vec<f64> = case["thr_force"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f.as_f64().unwrap())
+            .collect();
+        sizes.insert(theirs.len());
+        assert_eq!(out.status, AllocStatus::Ok, "case {k}");
+        let scale = theirs.iter().fold(1.0f64, |m, f| m.max(f.abs()));
+        let error = out
+            .signed_raw
+            .iter()
+            .zip(&theirs)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        let angle_error = (angle - case["torque_angle_error"].as_f64().unwrap()).abs();
+        if error > TOLERANCE * scale || angle_error > 1e-6 {
+            failures.push(format!(
+                "case {k} ({}, {} thrusters): |thrForce - Basilisk| = {error:e}, angle {angle_error:e}",
+                case["layout"]["name"],
+                theirs.len()
+            ));
+        }
+    }
+    assert!(sizes.contains(&4) || sizes.contains(&5), "{sizes:?}");
+    assert!(sizes.iter().any(|&n| n >= 30), "{sizes:?}");
+    assert!(
+        failures.is_empty(),
+        "{} mismatches:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}

@@ -75,6 +75,10 @@ pub struct AllocContext {
     pub b_body: DMatrix<f64>,
     /// Controlled axes (indices into Fx..Tz) of the rows of `b`.
     pub axes: Vec<usize>,
+    /// Thruster positions in the body frame \[m\] ([`Geometry::positions_body`]), if known.
+    pub positions_body: Option<Vec<[f64; 3]>>,
+    /// The torque reference point of `b` and `b_body`, body frame \[m\].
+    pub center_of_mass: [f64; 3],
     /// Layout name (for error messages).
     pub layout: String,
     /// Nominal thrust \[N\].
@@ -93,6 +97,8 @@ impl AllocContext {
             b: geometry.b.clone(),
             b_body: geometry.b_body.clone(),
             axes: geometry.axes.clone(),
+            positions_body: geometry.positions_body().map(<[_]>::to_vec),
+            center_of_mass: geometry.center_of_mass(),
             layout: geometry.name.clone(),
             u_max: settings.u_max,
             u_dead: settings.u_dead(),

@@ -1,12 +1,13 @@
 //! `thr_force_mapping`: Basilisk's `thrForceMapping` module (memo 000, "Algorithms to map desired
 //! torque vector onto a set of thrusters", H. Schaub, rev. 2.1), step by step, so that a Basilisk
-//! user gets the forces the module gives (checked against the real module to 1e-9 N,
-//! `tests/thr_force_mapping.rs`).
+//! user gets the forces the module gives (checked against the real module, bit for bit on its
+//! unit test's layouts and to 1e-9 N on random ones, `tests/thr_force_mapping.rs`).
 //!
 //! The method maps only the **torque** part of the command; the force part is ignored, as in
 //! Basilisk. Per control tick, with `D = [d_1 .. d_N]`, `d_i = (r_i - r_COM) x g_i` the body-frame
-//! torque arms about the centre of mass (eqs. 4-7, taken from the torque rows of
-//! [`Geometry::b_body`], so a run-time centre-of-mass move works) and `F_max = u_max`:
+//! torque arms about the centre of mass (eqs. 4-7, formed as the module forms them from
+//! [`Geometry::positions_body`] and the directions, recomputed on a run-time centre-of-mass move)
+//! and `F_max = u_max`:
 //!
 //! 1. off-pulsing (`thr_force_sign = -1`) only: `L_r <- L_r - sum_i F_max d_i`, the torque the
 //!    nominally open thrusters already produce (the module's `Lr_offset`; not in the memo);
@@ -371,7 +372,16 @@ impl ThrForceMappingAllocator {
             });
         }
         Ok(ThrForceMappingAllocator {
-            mapping: ThrForceMapping::new(torque_arms(&ctx.b_body).collect(), ctx.u_max, settings),
+            mapping: ThrForceMapping::new(
+                torque_arms(
+                    &ctx.b_body,
+                    ctx.positions_body.as_deref(),
+                    ctx.center_of_mass,
+                )
+                .collect(),
+                ctx.u_max,
+                settings,
+            ),
             torque_rows,
             n_rows: ctx.m(),
             u_max: ctx.u_max,
@@ -407,11 +417,26 @@ impl ThrForceMappingAllocator {
     }
 }
 
-/// The torque rows of `b_body` (6 x n, torques about the centre of mass): d_i of eq. 6.
-fn torque_arms(b_body: &DMatrix<f64>) -> impl Iterator<Item = Vec3> + '_ {
+/// d_i of eq. 6 for every thruster, as the module forms them: `(r_i - r_COM) x g_i` from the
+/// body-frame positions `positions` and directions (the force rows of `b_body`), with
+/// `v3Subtract` and `v3Cross` (a torque `r x g - r_COM x g` rounds differently, and the second
+/// loop and a near-singular determinant guard turn such roundings into different forces). From the
+/// torque rows of `b_body` (torques about the centre of mass) when the layout gives raw columns.
+fn torque_arms<'a>(
+    b_body: &'a DMatrix<f64>,
+    positions: Option<&'a [[f64; 3]]>,
+    center_of_mass: [f64; 3],
+) -> impl Iterator<Item = Vec3> + 'a {
     b_body
         .column_iter()
-        .map(|column| [column[3], column[4], column[5]])
+        .enumerate()
+        .map(move |(i, column)| match positions {
+            Some(positions) => cross(
+                &sub(&positions[i], &center_of_mass),
+                &[column[0], column[1], column[2]],
+            ),
+            None => [column[3], column[4], column[5]],
+        })
 }
 
 impl Allocator for ThrForceMappingAllocator {
@@ -421,7 +446,11 @@ impl Allocator for ThrForceMappingAllocator {
 
     fn update_geometry(&mut self, geometry: &Geometry) {
         if geometry.b_body.ncols() == self.mapping.n() && geometry.b_body.nrows() == 6 {
-            self.mapping.set_arms(torque_arms(&geometry.b_body));
+            self.mapping.set_arms(torque_arms(
+                &geometry.b_body,
+                geometry.positions_body(),
+                geometry.center_of_mass(),
+            ));
         }
     }
 
@@ -496,6 +525,15 @@ fn sub(a: &Vec3, b: &Vec3) -> Vec3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
+/// `v3Cross`.
+fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
 /// `m33MultV3`.
 fn mat_vec(m: &Mat3, v: &Vec3) -> Vec3 {
     let row = |r: &Vec3| 0.0 + r[0] * v[0] + r[1] * v[1] + r[2] * v[2];
@@ -557,7 +595,13 @@ mod tests {
 
     /// Torque arms of `RCS8` about the origin, through the tmf geometry.
     fn rcs8_arms() -> Vec<Vec3> {
-        torque_arms(&rcs8_context(ThrForceMappingSettings::default()).b_body).collect()
+        let ctx = rcs8_context(ThrForceMappingSettings::default());
+        torque_arms(
+            &ctx.b_body,
+            ctx.positions_body.as_deref(),
+            ctx.center_of_mass,
+        )
+        .collect()
     }
 
     fn settings(rows: &[Vec3]) -> ThrForceMappingSettings {
