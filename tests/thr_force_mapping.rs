@@ -484,3 +484,102 @@ fn random_layouts_of_4_to_36_thrusters_match_the_basilisk_module() {
         failures.join("\n")
     );
 }
+
+fn random_layout_cases() -> Vec<serde_json::Value> {
+    let text = std::fs::read_to_string(format!("{DATA}/random_layouts.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+/// `tmf allocate` on one random-layout case (all thrusters available: the CLI has no outage
+/// input): the `raw` columns of its one output row.
+fn cli_raw(k: usize, case: &serde_json::Value) -> Vec<f64> {
+    let dir = std::env::temp_dir().join(format!("tmf-tfm-cli-{}-{k}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let layout = dir.join("layout.json");
+    std::fs::write(&layout, case["layout"].to_string()).unwrap();
+    let [tx, ty, tz] = vec3(&case["torque"]);
+    let mut csv = String::from("Fx,Fy,Fz,Tx,Ty,Tz");
+    let mut row = format!("0.5,-1,2,{tx:?},{ty:?},{tz:?}");
+    if case["com_at_run_time"].as_bool().unwrap() {
+        let [cx, cy, cz] = vec3(&case["com"]);
+        csv.push_str(",com_x,com_y,com_z");
+        row.push_str(&format!(",{cx:?},{cy:?},{cz:?}"));
+    }
+    std::fs::write(dir.join("w.csv"), format!("{csv}\n{row}\n")).unwrap();
+    let axes: Vec<String> = (0..3)
+        .map(|j| {
+            let [x, y, z] = vec3(&case["control_axes"][j]);
+            format!("{x:?},{y:?},{z:?}")
+        })
+        .collect();
+    let number = |key: &str| format!("{:?}", case[key].as_f64().unwrap());
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_tmf"))
+        .arg("allocate")
+        .args(["--layout", layout.to_str().unwrap()])
+        .args(["--method", "thr_force_mapping", "--modulator", "ideal"])
+        .args(["--u-max", &number("f_max")])
+        .args(["--control-axes", &axes.join(";")])
+        .args(["--thr-force-sign", &case["thr_force_sign"].to_string()])
+        .args(["--ang-err-thresh", &number("ang_err_thresh")])
+        .args(["--epsilon", &number("epsilon")])
+        .args(if case["use_2nd_loop"].as_bool().unwrap() {
+            &["--use-2nd-loop"][..]
+        } else {
+            &[][..]
+        })
+        .arg("--input")
+        .arg(dir.join("w.csv"))
+        .arg("--output")
+        .arg(dir.join("out.csv"))
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "case {k}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let text = std::fs::read_to_string(dir.join("out.csv")).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let values: Vec<&str> = lines.next().unwrap().split(',').collect();
+    header
+        .iter()
+        .zip(&values)
+        .filter(|(h, _)| h.starts_with("raw"))
+        .map(|(_, v)| v.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn the_cli_raw_columns_are_the_module_thr_force_to_the_last_digit() {
+    // Random layouts without outages, torques from 0 to 1e8 F_max: a 1e-12 N m request gives
+    // forces of 1e-13 N, which fixed 9-decimal columns printed as 0.
+    let mut tiny = 0;
+    for (k, case) in random_layout_cases().iter().enumerate() {
+        let available = case["available"].as_array().unwrap();
+        if !available.iter().all(|a| a.as_bool().unwrap()) {
+            continue;
+        }
+        let theirs: Vec<f64> = case["thr_force"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f.as_f64().unwrap())
+            .collect();
+        let largest = theirs.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+        if largest > 0.0 && largest < 1e-9 {
+            tiny += 1;
+        }
+        let ours = cli_raw(k, case);
+        assert_eq!(ours.len(), theirs.len(), "case {k}");
+        for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
+            assert!(
+                (a - b).abs() <= 1e-12 * largest,
+                "case {k} thruster {}: CLI raw {a} vs Basilisk {b}",
+                i + 1
+            );
+        }
+    }
+    assert!(tiny >= 3, "{tiny} cases with forces below 1e-9 N");
+}

@@ -236,12 +236,13 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
         row.extend(ubar.iter().map(|v| format!("{v:.9}")));
         row.push(format!("{:.9}", ubar.iter().sum::<f64>()));
         row.push(format!("{solve_us:.2}"));
-        let raw = if settings.method == Method::ThrForceMapping {
-            &allocation.signed_raw
+        if settings.method == Method::ThrForceMapping {
+            // The module's thrForce itself: shortest round-trip digits, so that tiny forces
+            // (a 1e-10 N m request gives 5e-11 N) are not printed as 0.000000000.
+            row.extend(allocation.signed_raw.iter().map(|v| format!("{v:?}")));
         } else {
-            &allocation.u_raw
-        };
-        row.extend(raw.iter().map(|v| format!("{v:.9}")));
+            row.extend(allocation.u_raw.iter().map(|v| format!("{v:.9}")));
+        }
         writeln!(out, "{}", row.join(",")).map_err(write_err)?;
     }
     out.flush().map_err(write_err)?;
