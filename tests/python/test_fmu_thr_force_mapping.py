@@ -212,7 +212,8 @@ def test_cli_raw_columns_are_basilisk_thrforce(tmf_built, layout_files, tmp_path
     raw = np.array([float(row[f"raw{i + 1}"]) for i in range(n)])
     u = np.array([float(row[f"u{i + 1}"]) for i in range(n)])
     assert row["status"] == "ok"
-    assert np.allclose(raw, case["thr_force"], rtol=0, atol=1e-9)  # 9 decimals
+    # shortest round-trip digits: the module's thrForce to the last bits
+    assert np.allclose(raw, case["thr_force"], rtol=1e-15, atol=0)
     assert np.allclose(u, commanded(case), rtol=0, atol=1e-9)
 
 
@@ -230,3 +231,53 @@ def test_cli_rejects_bad_settings_naming_them(tmf_built, layout_files, tmp_path)
                                  "--method", "thr_force_mapping", *options, "--input", str(wrenches),
                                  "--output", str(tmp_path / "out.csv")], capture_output=True, text=True)
         assert result.returncode != 0 and named in result.stderr, (options, result.stderr)
+
+
+#: Cases of random_layouts.json (scripts/basilisk_reference.py): off-pulsing antagonistic pairs
+#: with 9 of 36 thrusters out (4), pairs with outages and a centre of mass set through the
+#: com_x/y/z inputs (1), 31 thrusters in a rotated frame (2), parallel DV-like thrusters (15),
+#: thrusters on one line with outages and a 1e8 F_max request (5), a saturated second loop (26),
+#: a six-axis layout (6), six off-pulsing pairs (13).
+RANDOM_LAYOUT_IDS = [4, 1, 2, 15, 5, 26, 6, 13]
+
+
+@pytest.fixture(scope="module")
+def random_layout_fmus(tmf_built, tmp_path_factory):
+    cases = json.loads((DATA / "random_layouts.json").read_text())
+    fmus = {}
+    for k in RANDOM_LAYOUT_IDS:
+        directory = tmp_path_factory.mktemp(f"random_layout_{k}")
+        (directory / "layout.json").write_text(json.dumps(cases[k]["layout"]))
+        fmpy.extract(str(build_fmu(str(directory / "layout.json"), directory / "tmf.fmu")),
+                     str(directory / "unzipped"))
+        fmus[k] = (cases[k], directory / "unzipped")
+    return fmus
+
+
+@pytest.mark.parametrize("case_id", RANDOM_LAYOUT_IDS)
+def test_random_layout_assignments_are_basilisk_thrforce(random_layout_fmus, case_id):
+    case, unzipped = random_layout_fmus[case_id]
+    fmu = Fmu(unzipped).instantiate()
+    fmu.slave.setupExperiment(startTime=0.0)
+    fmu.slave.enterInitializationMode()
+    parameters = {"allocator": "thr_force_mapping", "modulator": "ideal", "u_max": case["f_max"],
+                  "thr_force_sign": case["thr_force_sign"], "use_2nd_loop": case["use_2nd_loop"],
+                  "ang_err_thresh": case["ang_err_thresh"], "epsilon": case["epsilon"]}
+    parameters.update({f"control_axes[{j + 1},{k + 1}]": case["control_axes"][j][k]
+                       for j in range(3) for k in range(3)})
+    if case["com_at_run_time"]:
+        parameters.update({f"com_{a}": v for a, v in zip("xyz", case["com"])})
+    for name, value in parameters.items():
+        fmu.set(name, value)
+    for i, on in enumerate(case["available"]):
+        fmu.set(f"thruster[{i + 1}].available", on)
+    fmu.slave.exitInitializationMode()
+    fmu.set_wrench([0.3, -0.2, 0.1, *case["torque"]])
+    assert fmu.step(1.0 / F_CTRL) == 0
+    assert fmu.get("status") == 0
+    u_max, f = case["f_max"], np.array(case["thr_force"])
+    expected = np.where(case["available"],
+                        np.clip(f if case["thr_force_sign"] > 0 else u_max + f, 0.0, u_max), 0.0)
+    assigned = np.array(fmu.thrusters("assigned"))
+    assert np.allclose(assigned, expected, rtol=0, atol=1e-9 * u_max), assigned - expected
+    fmu.free()
