@@ -8,6 +8,8 @@ reads the committed vectors) on the layouts and cases below and writes
     tests/data/thr_force_mapping/dv6.json         6-thruster DV layout of the module's unit test
     tests/data/thr_force_mapping/dv6_canted.json  the DV layout canted by 1 deg (weak Tz)
     tests/data/thr_force_mapping/cases.csv        one case per row: settings, request, thrForce
+    tests/data/thr_force_mapping/random_layouts.json  random layouts of 4-36 thrusters with their
+                                                  cases and thrForce (random_layout_case)
 
 `tests/thr_force_mapping.rs` feeds every case through tmf (layout file -> Geometry ->
 allocator) and compares every thrust to 1e-9 N. Groups of cases:
@@ -22,7 +24,9 @@ allocator) and compares every thrust to 1e-9 N. Groups of cases:
   det([CD][CD]^T), on both sides of the guard (cases within 1 % of it are skipped);
 - `symmetric`: centres of mass on a symmetry axis of the layout and requests along body axes,
   with the second loop, where forces that are equal in exact arithmetic meet the discontinuous
-  steps (the minimum, the sign test of the second loop, the saturation angle).
+  steps (the minimum, the sign test of the second loop, the saturation angle);
+- `com_rounding`: centres of mass off the symmetry axes with epsilon 0, where torque arms that
+  round differently from the module's `(r - c) x g` give other forces.
 
 tmf passes the method only the torque components the layout controls (`axes`); the generator
 zeroes the others before calling the module (DV layouts cannot control Tz), except in the
