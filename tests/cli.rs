@@ -485,3 +485,39 @@ fn plots_stay_inside_the_plot_directory_whatever_the_layout_name() {
     );
     assert!(!dir.parent().unwrap().join("up").exists());
 }
+
+#[test]
+fn a_row_with_more_values_than_columns_is_refused_trailing_empty_fields_are_not() {
+    // Found by an outside audit: `1,5,0,0,0,0,0` (a decimal comma for Fx = 1.5) was read as
+    // Fx = 1, Fy = 5 without a word. The pair line2 (B = [1 -1], Fx only) with LP1 delivers
+    // Fx = 1.5 N as u = (1.5, 0), the minimum-fuel solution of eq. 2.12.
+    let out = scratch("comma_out.csv");
+    let comma = write(
+        "decimal_comma.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n1.5,0,0,0,0,0\n1,5,0,0,0,0,0\n",
+    );
+    assert_error(
+        &allocate(&comma, &out, &["--layout", "line2"]),
+        &["decimal_comma.csv", "line 3", "7 values", "6 columns"],
+    );
+    let trailing = write(
+        "trailing_commas.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\r\n1.5,0,0,0,0,0,,\r\n1.5,0,0,0,0,0, \r\n",
+    );
+    let output = allocate(&trailing, &out, &["--layout", "line2"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 2);
+    for row in rows {
+        let u1: f64 = row[column("u1")].parse().unwrap();
+        let u2: f64 = row[column("u2")].parse().unwrap();
+        assert!((u1 - 1.5).abs() < 1e-9 && u2 == 0.0, "{row:?}");
+    }
+}

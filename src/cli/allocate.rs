@@ -5,7 +5,8 @@
 //! `Fx,Fy,Fz,Tx,Ty,Tz` (body frame, N and N m, any order, other columns ignored) and optionally
 //! `com_x,com_y,com_z`: the centre of mass (body frame, m) that row's torques are about, from
 //! that row on (default: the layout's `center_of_mass`). A UTF-8 byte-order mark before the
-//! header, blank lines (also before the header) and CRLF line ends are accepted; every error
+//! header, blank lines (also before the header) and CRLF line ends are accepted; a row may not
+//! hold more values than the header has columns (empty trailing fields aside); every error
 //! names the file and the line, and shows a bad field with its control characters escaped.
 //!
 //! The output has one row per wrench: `status`, `u1..un` (assignment after dead-zone handling),
@@ -107,6 +108,8 @@ pub fn read_wrenches(path: &Path) -> Result<Vec<WrenchRow>, String> {
 
 /// Positions of the wrench and centre-of-mass columns in the header.
 struct Columns {
+    /// Number of columns the header names; a row may not hold more non-empty fields.
+    width: usize,
     wrench: [usize; 6],
     center_of_mass: Option<[usize; 3]>,
 }
@@ -146,6 +149,7 @@ impl Columns {
             }
         };
         Ok(Columns {
+            width: names.len(),
             wrench,
             center_of_mass,
         })
@@ -153,6 +157,16 @@ impl Columns {
 
     fn row(&self, line: &str) -> Result<WrenchRow, String> {
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        // Empty trailing fields (a spreadsheet's trailing commas) are harmless; more values than
+        // the header has columns mean the fields are shifted, most often by a decimal comma
+        // (`1,5` for 1.5), and would be read into the wrong components.
+        let used = fields.len() - fields.iter().rev().take_while(|f| f.is_empty()).count();
+        if used > self.width {
+            return Err(format!(
+                "{used} values but the header has {} columns (a decimal comma? write 1.5, not 1,5)",
+                self.width
+            ));
+        }
         let value = |column: usize, name: &str| -> Result<f64, String> {
             let text = fields
                 .get(column)
