@@ -521,3 +521,40 @@ fn a_row_with_more_values_than_columns_is_refused_trailing_empty_fields_are_not(
         assert!((u1 - 1.5).abs() < 1e-9 && u2 == 0.0, "{row:?}");
     }
 }
+
+#[test]
+fn fmu_refuses_a_library_that_is_not_the_fmi_cdylib() {
+    // Found by an outside audit: `--library` pointing at a text file, the tmf executable or
+    // a directory's file gave an FMU (exit 0) that no importer can load.
+    let fmu = scratch("wrong_library.fmu");
+    let text = write("not_a_library.so", b"not an ELF file");
+    let executable = env!("CARGO_BIN_EXE_tmf");
+    for (library, needle) in [
+        (s(&text), "not a 64-bit ELF shared library"),
+        (executable, "does not export fmi2DoStep"),
+    ] {
+        let output = tmf(&["fmu", "--library", library, "--output", s(&fmu)]);
+        assert_error(&output, &["--library", library, needle]);
+        assert!(!fmu.exists());
+    }
+    let output = tmf(&[
+        "fmu",
+        "--fmi-version",
+        "3",
+        "--library",
+        executable,
+        "--output",
+        s(&fmu),
+    ]);
+    assert_error(&output, &["does not export fmi3DoStep"]);
+    let dir = scratch("");
+    let output = tmf(&["fmu", "--library", s(&dir), "--output", s(&fmu)]);
+    assert_error(&output, &["--library", "is a directory"]);
+    // The cdylib next to the executable (the default) is accepted, for both versions.
+    for version in ["2", "3"] {
+        let output = tmf(&["fmu", "--fmi-version", version, "--output", s(&fmu)]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        assert!(fmu.exists());
+        std::fs::remove_file(&fmu).unwrap();
+    }
+}

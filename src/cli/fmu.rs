@@ -57,6 +57,7 @@ pub fn run(args: FmuArgs) -> Result<(), String> {
         Some(path) => path,
         None => default_library()?,
     };
+    check_library(&library, version)?;
     let output = args.output.unwrap_or_else(|| PathBuf::from("tmf.fmu"));
     let description = package::write_fmu_of(&layout, &library, &output, version, options)
         .map_err(|e| e.to_string())?;
@@ -96,4 +97,75 @@ fn default_library() -> Result<PathBuf, String> {
         .parent()
         .ok_or_else(|| "the tmf executable has no directory; pass --library PATH".to_string())?;
     Ok(dir.join(package::cdylib_name()))
+}
+
+/// Refuses a `--library` that an importer could not load as this FMU's binary: a directory, or
+/// (on Linux, the platform the FMU is built for) a file that is not an ELF shared library
+/// exporting the FMI entry points of `version` (`tmf`, `libtmf.rlib` or a stale build).
+fn check_library(library: &Path, version: FmiVersion) -> Result<(), String> {
+    let shown = library.display();
+    if library.is_dir() {
+        return Err(format!(
+            "--library '{shown}' is a directory; pass the cdylib file ({})",
+            package::cdylib_name()
+        ));
+    }
+    if !cfg!(target_os = "linux") || !library.exists() {
+        // The package step names a missing file.
+        return Ok(());
+    }
+    let bytes = std::fs::read(library).map_err(|e| format!("--library '{shown}': {e}"))?;
+    let entry = match version {
+        FmiVersion::Fmi2 => "fmi2DoStep",
+        FmiVersion::Fmi3 => "fmi3DoStep",
+    };
+    match elf_dynamic_symbols(&bytes) {
+        None => Err(format!(
+            "--library '{shown}' is not a 64-bit ELF shared library; pass the cdylib `cargo build` writes ({})",
+            package::cdylib_name()
+        )),
+        Some(symbols) if !symbols.contains(&entry.as_bytes()) => Err(format!(
+            "--library '{shown}' does not export {entry}, so it is not the tmf cdylib of {version}; pass the {} that `cargo build` writes",
+            package::cdylib_name()
+        )),
+        Some(_) => Ok(()),
+    }
+}
+
+/// Names of the defined symbols in the dynamic symbol table (`.dynsym`) of a little-endian
+/// 64-bit ELF file, or `None` when `bytes` is not one (bounds-checked, never panics).
+fn elf_dynamic_symbols(bytes: &[u8]) -> Option<Vec<&[u8]>> {
+    let u16_at = |at: usize| Some(u16::from_le_bytes(bytes.get(at..at + 2)?.try_into().ok()?));
+    let u32_at = |at: usize| Some(u32::from_le_bytes(bytes.get(at..at + 4)?.try_into().ok()?));
+    let u64_at = |at: usize| {
+        let value = u64::from_le_bytes(bytes.get(at..at + 8)?.try_into().ok()?);
+        usize::try_from(value).ok()
+    };
+    const SHT_DYNSYM: u32 = 11;
+    if bytes.get(..6)? != b"\x7fELF\x02\x01" {
+        return None;
+    }
+    let section_table = u64_at(0x28)?;
+    let entry_size = usize::from(u16_at(0x3a)?);
+    let count = usize::from(u16_at(0x3c)?);
+    let section = |k: usize| section_table.checked_add(k.checked_mul(entry_size)?);
+    let dynsym = (0..count).find_map(|k| {
+        let at = section(k)?;
+        (u32_at(at + 4)? == SHT_DYNSYM).then_some(at)
+    })?;
+    let (offset, size) = (u64_at(dynsym + 0x18)?, u64_at(dynsym + 0x20)?);
+    let strings_at = section(usize::try_from(u32_at(dynsym + 0x28)?).ok()?)?;
+    let strings = bytes.get(u64_at(strings_at + 0x18)?..)?;
+    let strings = strings.get(..u64_at(strings_at + 0x20)?.min(strings.len()))?;
+    let symbols = bytes.get(offset..offset.checked_add(size)?)?;
+    let names = symbols
+        .chunks_exact(24)
+        .filter(|symbol| symbol[6..8] != [0, 0]) // st_shndx 0: undefined (imported)
+        .filter_map(|symbol| {
+            let name = usize::try_from(u32::from_le_bytes(symbol[..4].try_into().ok()?)).ok()?;
+            let tail = strings.get(name..)?;
+            Some(&tail[..tail.iter().position(|&b| b == 0)?])
+        })
+        .collect();
+    Some(names)
 }
