@@ -211,11 +211,15 @@ impl Layout {
                 message: "is a directory, expected a layout JSON file".into(),
             });
         }
-        let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
+        let bytes = std::fs::read(path).map_err(|e| ConfigError::Io {
             path: name_or_path.to_string(),
             message: e.to_string(),
         })?;
-        Layout::from_json(&text)
+        let text = layout_text(&bytes).map_err(|message| ConfigError::Io {
+            path: name_or_path.to_string(),
+            message,
+        })?;
+        Layout::from_json(text)
     }
 
     /// Number of thrusters.
@@ -396,6 +400,22 @@ impl ThrusterSpec {
             gamma.sin(),
         ])
     }
+}
+
+/// The JSON text of a layout file: UTF-8, with a leading byte-order mark (as Windows editors
+/// save files) dropped. A byte that is not UTF-8 is named by its line and column.
+fn layout_text(bytes: &[u8]) -> Result<&str, String> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let valid = &bytes[..e.valid_up_to()];
+        let line = 1 + valid.iter().filter(|&&b| b == b'\n').count();
+        let line_start = valid.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        format!(
+            "line {line}, column {}: byte 0x{:02x} is not UTF-8; save the file as UTF-8",
+            valid.len() - line_start + 1,
+            bytes[e.valid_up_to()]
+        )
+    })?;
+    Ok(text.strip_prefix('\u{feff}').unwrap_or(text))
 }
 
 /// Rejects text XML 1.0 cannot carry and, in names, any control character (`free_text` allows
@@ -651,6 +671,44 @@ mod tests {
             layout.controlled_axes().unwrap_err(),
             ConfigError::BadAxis("Qz".into())
         );
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_skipped_and_a_non_utf8_byte_is_named_by_line_and_column() {
+        // Found by an outside audit: a layout saved with a BOM failed with "expected value at
+        // line 1 column 1", a non-UTF-8 byte with "stream did not contain valid UTF-8".
+        let dir = std::env::temp_dir().join(format!("tmf-config-bom-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let json = "{\"name\": \"pair\", \"axes\": [\"Fx\"],\r\n \"thrusters\": [\r\n  {\"name\": \"A\", \"column\": [1, 0, 0, 0, 0, 0]}]}\r\n";
+        let with_bom = dir.join("bom.json");
+        std::fs::write(
+            &with_bom,
+            [b"\xef\xbb\xbf".as_slice(), json.as_bytes()].concat(),
+        )
+        .unwrap();
+        let layout = Layout::load(with_bom.to_str().unwrap()).unwrap();
+        assert_eq!((layout.name.as_str(), layout.len()), ("pair", 1));
+        assert_eq!(
+            layout.columns().unwrap(),
+            vec![[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]]
+        );
+        let latin1 = dir.join("latin1.json");
+        // "A" becomes "A\xfc" ('ü' in Latin-1) on line 3, whose first 13 characters are
+        // `  {"name": "A`.
+        let bytes = json.replacen("\"A\"", "\"A\u{1}\"", 1).into_bytes();
+        let bytes: Vec<u8> = bytes
+            .iter()
+            .map(|&b| if b == 1 { 0xfc } else { b })
+            .collect();
+        std::fs::write(&latin1, &bytes).unwrap();
+        let e = Layout::load(latin1.to_str().unwrap())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("latin1.json") && e.contains("line 3, column 14") && e.contains("0xfc"),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
