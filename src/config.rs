@@ -21,7 +21,8 @@ pub const WRENCH_AXES: [&str; 6] = ["Fx", "Fy", "Fz", "Tx", "Ty", "Tz"];
 const UNIT_TOLERANCE: f64 = 1e-6;
 
 /// Largest magnitude of a coordinate of a thruster position, the body origin and the centre of
-/// mass \[m\] (the same bound as the run-time centre of mass of the CLI and the FMU). Beyond it,
+/// mass \[m\] (the same bound as the run-time centre of mass of the CLI and the FMU), and of an
+/// entry of a raw `column` (per newton of thrust). Beyond it,
 /// torque arms dwarf the unit forces and the rank test of the allocation matrix fails with a
 /// misleading message, or the adjoint overflows.
 pub const MAX_LENGTH: f64 = 1e6;
@@ -57,6 +58,12 @@ pub enum ConfigError {
     PositionOutOfRange {
         thruster: String,
         field: &'static str,
+        value: f64,
+    },
+    #[error("thruster '{thruster}': column[{index}] = {value:e} is out of range: the entries of a raw column must be within {max:e} (newtons and newton-metres per newton of thrust, as a position within {max:e} m gives)", max = MAX_LENGTH)]
+    ColumnOutOfRange {
+        thruster: String,
+        index: usize,
         value: f64,
     },
     #[error("thruster '{thruster}': direction has norm {norm}, it must be a unit vector")]
@@ -307,6 +314,13 @@ impl ThrusterSpec {
                 });
             }
             check_finite(&column, &self.name, "column")?;
+            if let Some(index) = column.iter().position(|v| v.abs() > MAX_LENGTH) {
+                return Err(ConfigError::ColumnOutOfRange {
+                    thruster: name(),
+                    index,
+                    value: column[index],
+                });
+            }
             if column.iter().all(|v| *v == 0.0) {
                 return Err(ConfigError::ZeroColumn { thruster: name() });
             }
@@ -649,6 +663,25 @@ mod tests {
             e.contains("'T3'") && e.contains("position") && e.contains("1.5e6"),
             "{e}"
         );
+        // A raw column is bounded the same way: entries of 1e9 per newton made LP1 return all
+        // zeros with status ok for Fx = 2e9 on the pair [1e9, -1e9] (u = (2, 0) is optimal).
+        let far_column = thruster(r#"{"name":"K2","column":[1,0,0,0,-2e6,0]}"#);
+        assert_eq!(
+            far_column.column().unwrap_err(),
+            ConfigError::ColumnOutOfRange {
+                thruster: "K2".into(),
+                index: 4,
+                value: -2e6
+            }
+        );
+        let e = far_column.column().unwrap_err().to_string();
+        assert!(
+            e.contains("'K2'") && e.contains("column[4]") && e.contains("-2e6"),
+            "{e}"
+        );
+        thruster(r#"{"name":"K2","column":[1,0,0,0,-1e6,0]}"#)
+            .column()
+            .unwrap();
         // The bound itself is fine.
         let mut at_bound = Layout::builtin("ref24").unwrap();
         at_bound.center_of_mass = Some([1e6, -1e6, 0.0]);
