@@ -558,3 +558,77 @@ fn fmu_refuses_a_library_that_is_not_the_fmi_cdylib() {
         std::fs::remove_file(&fmu).unwrap();
     }
 }
+
+#[test]
+fn unavailable_thrusters_get_no_thrust_named_or_by_index() {
+    // The failed-thruster mask through the CLI. Oracles: on line2 (B = [1 -1], Fx) without T1,
+    // Fx = -1.5 N is u = (0, 1.5) and Fx = +1.5 N is out of reach, so the sign-preserving
+    // fallback (eq. 2.42: 0 <= Fx <= 1.5) fires nothing; on ref24 without the +x thrusters
+    // T13..T16 (direction +1, 0, 0), LP1 (eq. 2.12) cannot push along +x at all.
+    let input = write(
+        "mask.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n-1.5,0,0,0,0,0\n1.5,0,0,0,0,0\n",
+    );
+    let out = scratch("mask_out.csv");
+    for mask in ["T1", "1", " T1 ,T1"] {
+        let output = allocate(&input, &out, &["--layout", "line2", "--unavailable", mask]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        let text = std::fs::read_to_string(&out).unwrap();
+        let rows: Vec<Vec<&str>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect())
+            .collect();
+        assert_eq!(rows[0][..3], ["ok", "0.000000000", "1.500000000"], "{mask}");
+        assert_eq!(
+            rows[1][..3],
+            ["outside_envelope", "0.000000000", "0.000000000"],
+            "{mask}"
+        );
+    }
+    let layout: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string("layouts/ref24.json").unwrap()).unwrap();
+    let (plus_x, names): (Vec<usize>, Vec<String>) = layout["thrusters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| t["direction"] == serde_json::json!([1.0, 0.0, 0.0]))
+        .map(|(i, t)| (i + 1, t["name"].as_str().unwrap().to_string()))
+        .unzip();
+    assert_eq!(plus_x.len(), 4);
+    let push = write(
+        "push.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n2,0,0,0,0,0\n-2,0,0,0,0,0\n",
+    );
+    let output = allocate(
+        &push,
+        &out,
+        &["--layout", "ref24", "--unavailable", &names.join(",")],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows[0][0], "outside_envelope");
+    assert!(
+        ["ok", "dead_zone_corrected"].contains(&rows[1][0]),
+        "{:?}",
+        rows[1]
+    );
+    for i in plus_x {
+        let k = header.iter().position(|h| *h == format!("u{i}")).unwrap();
+        assert!(rows.iter().all(|row| row[k] == "0.000000000"), "u{i}");
+    }
+    for bad in ["T9", "0", "3", ""] {
+        let output = allocate(&input, &out, &["--layout", "line2", "--unavailable", bad]);
+        assert_error(
+            &output,
+            &["--unavailable", &format!("'{bad}'"), "line2", "1..=2"],
+        );
+    }
+}

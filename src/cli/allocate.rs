@@ -9,6 +9,9 @@
 //! hold more values than the header has columns (empty trailing fields aside); every error
 //! names the file and the line, and shows a bad field with its control characters escaped.
 //!
+//! `--unavailable` takes thrusters out of the allocation for the whole file (the mask every
+//! allocator takes; an unavailable thruster gets no thrust and never fires).
+//!
 //! The output has one row per wrench: `status`, `u1..un` (assignment after dead-zone handling),
 //! `ubar1..ubarn` (mean thrust delivered over the interval after modulation, eq. 2.46), `fuel`
 //! (sum of `ubar`), `solve_us` (allocation time) and `raw1..rawn` (the method's assignment
@@ -41,6 +44,41 @@ pub struct AllocateArgs {
     /// Output CSV.
     #[arg(long)]
     pub output: PathBuf,
+    /// Thrusters out of service in every row (failed or isolated), by name or 1-based index,
+    /// comma-separated (`--unavailable T3,7`): they get no thrust and never fire.
+    #[arg(long, value_delimiter = ',')]
+    pub unavailable: Vec<String>,
+}
+
+/// The availability mask of `--unavailable`: each entry is a thruster name of the layout or a
+/// 1-based index, else an error naming the entry and what it may be.
+pub fn availability_mask(
+    names: &[String],
+    layout: &str,
+    unavailable: &[String],
+) -> Result<Vec<bool>, String> {
+    let mut available = vec![true; names.len()];
+    for entry in unavailable.iter().map(|e| e.trim()) {
+        let index = names
+            .iter()
+            .position(|name| name == entry)
+            .or_else(|| {
+                entry
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|i| (1..=names.len()).contains(i))
+                    .map(|i| i - 1)
+            })
+            .ok_or_else(|| {
+                format!(
+                    "--unavailable '{}': not a thruster of layout '{layout}' (give its name or its index 1..={})",
+                    entry.escape_debug(),
+                    names.len()
+                )
+            })?;
+        available[index] = false;
+    }
+    Ok(available)
 }
 
 /// One row of the wrench file.
@@ -207,6 +245,7 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
     let settings = args.settings.to_settings()?;
     let n = geometry.n_thrusters();
     settings.check_plan_size(n).map_err(|e| e.to_string())?;
+    let available = availability_mask(&geometry.thruster_names, &geometry.name, &args.unavailable)?;
     check_output_path(&args.output)?;
     let rows = read_wrenches(&args.input)?;
     let ctx = AllocContext::new(&geometry, &settings);
@@ -216,7 +255,6 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
     let mut plan = SlotPlan::new(n, settings.n_disc() as usize);
     let mut allocation = Allocation::new(n);
     let mut rhs = DVector::zeros(geometry.n_axes());
-    let available = vec![true; n];
 
     let file = std::fs::File::create(&args.output)
         .map_err(|e| format!("{}: {e}", args.output.display()))?;
