@@ -560,10 +560,12 @@ fn layouts_without_symmetry_or_antagonists_are_rejected_by_name() {
             Some(SettingsError::NoAntagonist {
                 layout,
                 method: name,
-                ..
+                thruster,
             }) => {
                 assert_eq!(layout, "lopsided");
                 assert_eq!(name, method.name());
+                // Named as in the layout file (was its column, '#1', found by an outside audit).
+                assert!(geometry.thruster_names.contains(&thruster), "{thruster}");
             }
             other => panic!("{method}: expected NoAntagonist, got {other:?}"),
         }

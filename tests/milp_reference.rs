@@ -39,6 +39,7 @@ fn context(matrix: &DMatrix<f64>) -> AllocContext {
         b_body: matrix.clone(),
         axes: (0..matrix.nrows()).collect(),
         layout: "reference".into(),
+        thruster_names: Vec::new(),
         u_max: settings.u_max,
         u_dead: settings.u_dead(),
         u_disc: settings.u_disc(),

@@ -77,6 +77,9 @@ pub struct AllocContext {
     pub axes: Vec<usize>,
     /// Layout name (for error messages).
     pub layout: String,
+    /// Thruster names in column order (for error messages); when empty, a thruster is named by
+    /// its 1-based column (`#3`).
+    pub thruster_names: Vec<String>,
     /// Nominal thrust \[N\].
     pub u_max: f64,
     /// Dead-zone limit u_dead (eq. 2.50) \[N\].
@@ -94,6 +97,7 @@ impl AllocContext {
             b_body: geometry.b_body.clone(),
             axes: geometry.axes.clone(),
             layout: geometry.name.clone(),
+            thruster_names: geometry.thruster_names.clone(),
             u_max: settings.u_max,
             u_dead: settings.u_dead(),
             u_disc: settings.u_disc(),
@@ -243,12 +247,16 @@ pub(crate) fn has_buffers_for(out: &Allocation, n: usize) -> bool {
     out.u.len() == n && out.u_raw.len() == n
 }
 
-/// The error for a layout without antagonistic pairs (the context carries no thruster names, so
-/// the thruster is named by its 1-based column).
+/// The error for a layout without antagonistic pairs, naming the first thruster without one (by
+/// its name, or by its 1-based column when the context has no names).
 pub(crate) fn no_antagonist(method: &'static str, ctx: &AllocContext, i: usize) -> SettingsError {
     SettingsError::NoAntagonist {
         method,
         layout: ctx.layout.clone(),
-        thruster: format!("#{}", i + 1),
+        thruster: ctx
+            .thruster_names
+            .get(i)
+            .cloned()
+            .unwrap_or_else(|| format!("#{}", i + 1)),
     }
 }
