@@ -721,3 +721,67 @@ fn wrongly_sized_arguments_give_invalid_input_for_every_method() {
         }
     }
 }
+
+#[test]
+fn pseudoinverse_methods_keep_rows_of_very_different_scale() {
+    // Found by an outside audit: with torque arms of 1e5 m (or positions in micrometres) the
+    // Gram eigenvalues of the force and torque rows are 1e10 apart, the relative threshold
+    // dropped the force row, and pinv, pinv_shift, pinv_double and ipi delivered no force at all
+    // (status ok). Pairs at y = +-arm firing along +-x, axes Fx and Tz:
+    // B = [[1, 1, -1, -1], [-arm, arm, arm, -arm]] has orthogonal rows, so
+    // B^+ T = B^T diag(1/4, 1/(4 arm^2)) T (eq. 2.5), PI1 adds |min| 1 (eq. 2.10), PI2 doubles and
+    // drops negatives (eq. 2.11), and Algorithm 1 re-solves on the thrusters left positive.
+    for arm in [1.0, 1e3, 1e5, 1e6] {
+        let thrusters: Vec<String> = [(arm, 1.0), (-arm, 1.0), (arm, -1.0), (-arm, -1.0)]
+            .iter()
+            .enumerate()
+            .map(|(i, (y, d))| {
+                format!(r#"{{"name":"P{i}","position":[0,{y:?},0],"direction":[{d:?},0,0]}}"#)
+            })
+            .collect();
+        let json = format!(
+            r#"{{"name":"long_arms","axes":["Fx","Tz"],"thrusters":[{}]}}"#,
+            thrusters.join(",")
+        );
+        let geometry = Geometry::from_layout(&Layout::from_json(&json).unwrap()).unwrap();
+        let ctx = AllocContext::new(&geometry, &settings(10.0 / 3.0));
+        let cases: [([f64; 2], [[f64; 4]; 4]); 2] = [
+            (
+                [2.0, 0.0],
+                [
+                    [0.5, 0.5, 0.0, 0.0], // pinv
+                    [1.0, 1.0, 0.0, 0.0], // pinv_shift
+                    [1.0, 1.0, 0.0, 0.0], // pinv_double
+                    [1.0, 1.0, 0.0, 0.0], // ipi
+                ],
+            ),
+            (
+                [1.0, -3.0 * arm],
+                [
+                    [1.0, 0.0, 0.0, 0.5],
+                    [2.0, 0.5, 0.0, 1.5],
+                    [2.0, 0.0, 0.0, 1.0],
+                    [2.0, 0.0, 0.0, 1.0],
+                ],
+            ),
+        ];
+        for (t, expected) in cases {
+            let methods = [
+                Method::Pinv,
+                Method::PinvShift,
+                Method::PinvDouble,
+                Method::Ipi,
+            ];
+            for (method, want) in methods.iter().zip(expected) {
+                let out = allocate(*method, &ctx, &DVector::from_row_slice(&t), &[true; 4]);
+                for (got, want) in out.u_raw.iter().zip(want) {
+                    assert!(
+                        (got - want).abs() < 1e-9,
+                        "{method} arm {arm:e} T {t:?}: {:?}, expected {want:?}",
+                        out.u_raw
+                    );
+                }
+            }
+        }
+    }
+}

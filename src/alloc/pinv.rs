@@ -249,7 +249,17 @@ fn residual_after(b: &DMatrix<f64>, t: &DVector<f64>, u_full: &[f64], residual: 
 }
 
 /// `(B B^T)^+` for `B` with at most 6 rows, embedded in a 6 x 6 matrix (padding rows are zero
-/// and land in its null space), from a stack-allocated eigendecomposition.
+/// and land in its null space), from stack-allocated eigendecompositions.
+///
+/// The eigenvalues of the Gram matrix are the squared singular values of `B`, so a layout whose
+/// force and torque rows differ in scale by 1e5 (torque arms of 1e5 m, or positions in
+/// micrometres) has Gram eigenvalues 1e10 apart: the relative threshold dropped the weaker rows
+/// and every pseudoinverse method delivered no force at all. When the plain decomposition finds
+/// `B` rank-deficient, the Gram matrix with unit diagonal `S G S` (`S = diag(G_ii^-1/2)`, rows of
+/// `B` scaled to unit norm) decides again; if it is of full rank over the non-zero rows, `S (S G
+/// S)^-1 S` is the inverse, exactly (`G^-1` of a full-rank `G`). Otherwise (a truly rank-deficient
+/// `B`, e.g. after a mask) the plain Moore-Penrose result stands, so every layout whose rows are
+/// of comparable scale gets bit-identical results.
 fn gram_pseudoinverse(b: &DMatrix<f64>) -> Matrix6<f64> {
     let (m, n) = b.shape();
     let mut gram = Matrix6::<f64>::zeros();
@@ -260,16 +270,42 @@ fn gram_pseudoinverse(b: &DMatrix<f64>) -> Matrix6<f64> {
             gram[(k, i)] = value;
         }
     }
-    let eigen = SymmetricEigen::new(gram);
+    let (inverse, rank) = eigen_pseudoinverse(&gram);
+    let nonzero_rows = (0..6).filter(|&i| gram[(i, i)] > 0.0).count();
+    if rank == nonzero_rows {
+        return inverse;
+    }
+    let scale = Vector6::from_fn(|i, _| {
+        let d = gram[(i, i)];
+        if d > 0.0 {
+            1.0 / d.sqrt()
+        } else {
+            0.0
+        }
+    });
+    let equilibrated = Matrix6::from_fn(|i, k| scale[i] * gram[(i, k)] * scale[k]);
+    let (scaled_inverse, scaled_rank) = eigen_pseudoinverse(&equilibrated);
+    if scaled_rank < nonzero_rows {
+        return inverse;
+    }
+    Matrix6::from_fn(|i, k| scale[i] * scaled_inverse[(i, k)] * scale[k])
+}
+
+/// Pseudoinverse of a symmetric positive semidefinite 6 x 6 matrix from its eigendecomposition
+/// (eigenvalues below [`RANK_TOLERANCE`] times the largest count as zero), and its rank.
+fn eigen_pseudoinverse(gram: &Matrix6<f64>) -> (Matrix6<f64>, usize) {
+    let eigen = SymmetricEigen::new(*gram);
     let largest = eigen.eigenvalues.amax();
     let mut inverse = Matrix6::<f64>::zeros();
+    let mut rank = 0;
     for (l, &lambda) in eigen.eigenvalues.iter().enumerate() {
         if lambda > RANK_TOLERANCE * largest {
             let v = eigen.eigenvectors.column(l);
             inverse += v * v.transpose() / lambda;
+            rank += 1;
         }
     }
-    inverse
+    (inverse, rank)
 }
 
 /// `u = B^T (B B^T)^+ r`, the Moore-Penrose solution for any rank, without heap allocation.
