@@ -632,3 +632,38 @@ fn unavailable_thrusters_get_no_thrust_named_or_by_index() {
         );
     }
 }
+
+#[test]
+fn comment_lines_are_skipped_and_a_commented_header_is_the_header() {
+    // Found by an outside audit: numpy.savetxt(header="Fx,...") writes "# Fx,Fy,Fz,Tx,Ty,Tz"
+    // by default, refused with "missing Fx; found '# Fx,...'", and a comment line between rows
+    // failed with "Fx = '# c': invalid float literal". On line2 (B = [1 -1], Fx) LP1 delivers
+    // Fx = 1.5 N as u = (1.5, 0) and Fx = -2 N as u = (0, 2).
+    let out = scratch("comment_out.csv");
+    let numpy = write(
+        "numpy_default.csv",
+        b"# Fx,Fy,Fz,Tx,Ty,Tz\n1.5,0,0,0,0,0\n  # a comment\n-2,0,0,0,0,0\n# end\n",
+    );
+    let leading = write(
+        "leading_comments.csv",
+        b"# written by a script\n#\nFx,Fy,Fz,Tx,Ty,Tz\r\n1.5,0,0,0,0,0\r\n# a comment\r\n-2,0,0,0,0,0\r\n",
+    );
+    for input in [&numpy, &leading] {
+        let output = allocate(input, &out, &["--layout", "line2"]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        let text = std::fs::read_to_string(&out).unwrap();
+        let rows: Vec<Vec<&str>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect())
+            .collect();
+        assert_eq!(rows.len(), 2, "{text}");
+        assert_eq!(rows[0][1..3], ["1.500000000", "0.000000000"]);
+        assert_eq!(rows[1][1..3], ["0.000000000", "2.000000000"]);
+    }
+    let only_comments = write("only_comments.csv", b"# nothing here\n# Fx,Fy\n");
+    assert_error(
+        &allocate(&only_comments, &out, &[]),
+        &["only_comments.csv", "no header line", "comment"],
+    );
+}

@@ -5,7 +5,9 @@
 //! `Fx,Fy,Fz,Tx,Ty,Tz` (body frame, N and N m, any order, other columns ignored) and optionally
 //! `com_x,com_y,com_z`: the centre of mass (body frame, m) that row's torques are about, from
 //! that row on (default: the layout's `center_of_mass`). A UTF-8 byte-order mark before the
-//! header, blank lines (also before the header) and CRLF line ends are accepted; a row may not
+//! header, blank lines (also before the header), comment lines (first non-blank character `#`;
+//! a comment holding the header, `# Fx,Fy,Fz,Tx,Ty,Tz` as `numpy.savetxt` writes it, is the
+//! header) and CRLF line ends are accepted; a row may not
 //! hold more values than the header has columns (empty trailing fields aside); every error
 //! names the file and the line, and shows a bad field with its control characters escaped.
 //!
@@ -38,7 +40,8 @@ pub struct AllocateArgs {
     #[command(flatten)]
     pub settings: SettingsArgs,
     /// Input CSV with the header `Fx,Fy,Fz,Tx,Ty,Tz` (body frame, N and N m) and optionally
-    /// `com_x,com_y,com_z` (centre of mass per row, body frame, m).
+    /// `com_x,com_y,com_z` (centre of mass per row, body frame, m); blank and `#` comment lines
+    /// are skipped.
     #[arg(long)]
     pub input: PathBuf,
     /// Output CSV.
@@ -106,33 +109,37 @@ pub fn read_wrenches(path: &Path) -> Result<Vec<WrenchRow>, String> {
                 )
             })
     });
-    // The header is the first line that is not blank (blank lines are skipped everywhere).
+    // The header is the first line that is neither blank nor a comment; a comment that holds the
+    // header (`# Fx,Fy,Fz,Tx,Ty,Tz`, as numpy.savetxt writes it by default) is the header.
     let (header_line, header) = loop {
         match lines.next().transpose()? {
             None => {
                 return Err(format!(
-                    "{shown}: empty file (no header), expected the header Fx,Fy,Fz,Tx,Ty,Tz"
+                    "{shown}: no header line (empty file, or only blank and comment lines), expected the header Fx,Fy,Fz,Tx,Ty,Tz"
                 ))
             }
             Some((number, text)) => {
                 let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-                if !text.trim().is_empty() {
-                    break (number, text);
+                if text.contains('\r') {
+                    return Err(format!(
+                        "{shown}: line {number}: the lines end with a bare carriage return (CR, classic Mac OS); save the file with LF or CRLF line ends"
+                    ));
+                }
+                match comment(text) {
+                    Some(rest) if Columns::parse(rest).is_ok() => break (number, rest),
+                    Some(_) => {}
+                    None if text.trim().is_empty() => {}
+                    None => break (number, text),
                 }
             }
         }
     };
-    if header.contains('\r') {
-        return Err(format!(
-            "{shown}: line {header_line}: the lines end with a bare carriage return (CR, classic Mac OS); save the file with LF or CRLF line ends"
-        ));
-    }
     let columns =
         Columns::parse(header).map_err(|e| format!("{shown}: line {header_line}: {e}"))?;
     let mut rows = Vec::new();
     for line in lines {
         let (number, text) = line?;
-        if text.trim().is_empty() {
+        if text.trim().is_empty() || comment(text).is_some() {
             continue;
         }
         rows.push(
@@ -142,6 +149,11 @@ pub fn read_wrenches(path: &Path) -> Result<Vec<WrenchRow>, String> {
         );
     }
     Ok(rows)
+}
+
+/// The text after the `#` of a comment line (first non-blank character `#`), else `None`.
+fn comment(line: &str) -> Option<&str> {
+    line.trim_start().strip_prefix('#')
 }
 
 /// Positions of the wrench and centre-of-mass columns in the header.
