@@ -66,8 +66,12 @@ pub enum ConfigError {
         index: usize,
         value: f64,
     },
-    #[error("thruster '{thruster}': direction has norm {norm}, it must be a unit vector")]
-    NonUnitDirection { thruster: String, norm: f64 },
+    #[error("thruster '{thruster}': direction has norm {norm}, it must be a unit vector (norm within {tolerance:e} of 1){}", normalised_hint(direction, *norm), tolerance = UNIT_TOLERANCE)]
+    NonUnitDirection {
+        thruster: String,
+        norm: f64,
+        direction: [f64; 3],
+    },
     #[error("thruster '{thruster}': {field} = {value} is out of range {range}")]
     AngleOutOfRange {
         thruster: String,
@@ -353,6 +357,7 @@ impl ThrusterSpec {
                     return Err(ConfigError::NonUnitDirection {
                         thruster: name(),
                         norm,
+                        direction: d,
                     });
                 }
                 d
@@ -413,6 +418,16 @@ impl ThrusterSpec {
             chi.sin() * gamma.cos(),
             gamma.sin(),
         ])
+    }
+}
+
+/// `; normalised: [x, y, z]` (17 significant digits, ready to paste) for a non-zero direction.
+fn normalised_hint(direction: &[f64; 3], norm: f64) -> String {
+    if norm > 0.0 && norm.is_finite() {
+        let [x, y, z] = direction.map(|v| v / norm);
+        format!("; normalised: [{x:?}, {y:?}, {z:?}]")
+    } else {
+        String::new()
     }
 }
 
@@ -535,6 +550,15 @@ mod tests {
             .unwrap_err();
         assert!(
             e.to_string().contains("T7") && e.to_string().contains("norm"),
+            "{e}"
+        );
+        // Four decimals (0.7071 for 45 degrees) are refused with the normalised vector to use.
+        let e = thruster(r#"{"name":"T7","position":[0,0,0],"direction":[0.7071,0.7071,0]}"#)
+            .column()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("T7") && e.contains("normalised: [0.70710678118654") && e.contains(", 0.0]"),
             "{e}"
         );
         let e = thruster(r#"{"name":"T8","position":[0,0,0]}"#)
