@@ -48,7 +48,8 @@ pub struct AllocateArgs {
     #[arg(long)]
     pub output: PathBuf,
     /// Thrusters out of service in every row (failed or isolated), by name or 1-based index,
-    /// comma-separated (`--unavailable T3,7`): they get no thrust and never fire.
+    /// comma-separated (`--unavailable T3,7`; a name wins over an index): they get no thrust and
+    /// never fire.
     #[arg(long, value_delimiter = ',')]
     pub unavailable: Vec<String>,
 }
