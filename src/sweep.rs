@@ -126,7 +126,15 @@ impl Variant {
             ),
             None => (text, None),
         };
-        let method: Method = name.parse()?;
+        let method: Method = name.parse().map_err(|e| {
+            let labels: Vec<String> = thesis_variants().into_iter().map(|v| v.label).collect();
+            format!("{e}, or a thesis label ({})", labels.join(", "))
+        })?;
+        if k.is_some() && method != Method::Qp {
+            return Err(format!(
+                "{text}: a fuel weight ':k' is only for qp (eq. 2.41), not for {method}"
+            ));
+        }
         let label = match (method, k) {
             (Method::Qp, Some(k)) => format!("QP(k={k})"),
             (Method::Qp, None) => "QP1".to_string(),

@@ -667,3 +667,26 @@ fn comment_lines_are_skipped_and_a_commented_header_is_the_header() {
         &["only_comments.csv", "no header line", "comment"],
     );
 }
+
+#[test]
+fn sweep_rows_name_the_thesis_labels_and_refuse_a_weight_on_a_method_without_one() {
+    // Found by an outside audit: `--methods PI` listed only the method names although thesis
+    // labels are accepted, and `lp:0.5` silently dropped the weight (only QP has k, eq. 2.41).
+    let json = scratch("rows.json");
+    let sweep = |methods: &str| {
+        tmf(&[
+            "sweep",
+            "--samples",
+            "2",
+            "--methods",
+            methods,
+            "--json",
+            s(&json),
+        ])
+    };
+    assert_error(
+        &sweep("PI"),
+        &["'PI'", "pinv", "thesis label", "PI1", "MILP3"],
+    );
+    assert_error(&sweep("lp:0.5"), &["lp:0.5", "only for qp"]);
+}
