@@ -21,7 +21,8 @@ pub const WRENCH_AXES: [&str; 6] = ["Fx", "Fy", "Fz", "Tx", "Ty", "Tz"];
 const UNIT_TOLERANCE: f64 = 1e-6;
 
 /// Largest magnitude of a coordinate of a thruster position, the body origin and the centre of
-/// mass \[m\] (the same bound as the run-time centre of mass of the CLI and the FMU). Beyond it,
+/// mass \[m\] (the same bound as the run-time centre of mass of the CLI and the FMU), and of an
+/// entry of a raw `column` (per newton of thrust). Beyond it,
 /// torque arms dwarf the unit forces and the rank test of the allocation matrix fails with a
 /// misleading message, or the adjoint overflows.
 pub const MAX_LENGTH: f64 = 1e6;
@@ -59,8 +60,18 @@ pub enum ConfigError {
         field: &'static str,
         value: f64,
     },
-    #[error("thruster '{thruster}': direction has norm {norm}, it must be a unit vector")]
-    NonUnitDirection { thruster: String, norm: f64 },
+    #[error("thruster '{thruster}': column[{index}] = {value:e} is out of range: the entries of a raw column must be within {max:e} (newtons and newton-metres per newton of thrust, as a position within {max:e} m gives)", max = MAX_LENGTH)]
+    ColumnOutOfRange {
+        thruster: String,
+        index: usize,
+        value: f64,
+    },
+    #[error("thruster '{thruster}': direction has norm {norm}, it must be a unit vector (norm within {tolerance:e} of 1){}", normalised_hint(direction, *norm), tolerance = UNIT_TOLERANCE)]
+    NonUnitDirection {
+        thruster: String,
+        norm: f64,
+        direction: [f64; 3],
+    },
     #[error("thruster '{thruster}': {field} = {value} is out of range {range}")]
     AngleOutOfRange {
         thruster: String,
@@ -211,11 +222,15 @@ impl Layout {
                 message: "is a directory, expected a layout JSON file".into(),
             });
         }
-        let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
+        let bytes = std::fs::read(path).map_err(|e| ConfigError::Io {
             path: name_or_path.to_string(),
             message: e.to_string(),
         })?;
-        Layout::from_json(&text)
+        let text = layout_text(&bytes).map_err(|message| ConfigError::Io {
+            path: name_or_path.to_string(),
+            message,
+        })?;
+        Layout::from_json(text)
     }
 
     /// Number of thrusters.
@@ -303,6 +318,13 @@ impl ThrusterSpec {
                 });
             }
             check_finite(&column, &self.name, "column")?;
+            if let Some(index) = column.iter().position(|v| v.abs() > MAX_LENGTH) {
+                return Err(ConfigError::ColumnOutOfRange {
+                    thruster: name(),
+                    index,
+                    value: column[index],
+                });
+            }
             if column.iter().all(|v| *v == 0.0) {
                 return Err(ConfigError::ZeroColumn { thruster: name() });
             }
@@ -335,6 +357,7 @@ impl ThrusterSpec {
                     return Err(ConfigError::NonUnitDirection {
                         thruster: name(),
                         norm,
+                        direction: d,
                     });
                 }
                 d
@@ -396,6 +419,32 @@ impl ThrusterSpec {
             gamma.sin(),
         ])
     }
+}
+
+/// `; normalised: [x, y, z]` (17 significant digits, ready to paste) for a non-zero direction.
+fn normalised_hint(direction: &[f64; 3], norm: f64) -> String {
+    if norm > 0.0 && norm.is_finite() {
+        let [x, y, z] = direction.map(|v| v / norm);
+        format!("; normalised: [{x:?}, {y:?}, {z:?}]")
+    } else {
+        String::new()
+    }
+}
+
+/// The JSON text of a layout file: UTF-8, with a leading byte-order mark (as Windows editors
+/// save files) dropped. A byte that is not UTF-8 is named by its line and column.
+fn layout_text(bytes: &[u8]) -> Result<&str, String> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let valid = &bytes[..e.valid_up_to()];
+        let line = 1 + valid.iter().filter(|&&b| b == b'\n').count();
+        let line_start = valid.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        format!(
+            "line {line}, column {}: byte 0x{:02x} is not UTF-8; save the file as UTF-8",
+            valid.len() - line_start + 1,
+            bytes[e.valid_up_to()]
+        )
+    })?;
+    Ok(text.strip_prefix('\u{feff}').unwrap_or(text))
 }
 
 /// Rejects text XML 1.0 cannot carry and, in names, any control character (`free_text` allows
@@ -501,6 +550,15 @@ mod tests {
             .unwrap_err();
         assert!(
             e.to_string().contains("T7") && e.to_string().contains("norm"),
+            "{e}"
+        );
+        // Four decimals (0.7071 for 45 degrees) are refused with the normalised vector to use.
+        let e = thruster(r#"{"name":"T7","position":[0,0,0],"direction":[0.7071,0.7071,0]}"#)
+            .column()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("T7") && e.contains("normalised: [0.70710678118654") && e.contains(", 0.0]"),
             "{e}"
         );
         let e = thruster(r#"{"name":"T8","position":[0,0,0]}"#)
@@ -629,6 +687,25 @@ mod tests {
             e.contains("'T3'") && e.contains("position") && e.contains("1.5e6"),
             "{e}"
         );
+        // A raw column is bounded the same way: entries of 1e9 per newton made LP1 return all
+        // zeros with status ok for Fx = 2e9 on the pair [1e9, -1e9] (u = (2, 0) is optimal).
+        let far_column = thruster(r#"{"name":"K2","column":[1,0,0,0,-2e6,0]}"#);
+        assert_eq!(
+            far_column.column().unwrap_err(),
+            ConfigError::ColumnOutOfRange {
+                thruster: "K2".into(),
+                index: 4,
+                value: -2e6
+            }
+        );
+        let e = far_column.column().unwrap_err().to_string();
+        assert!(
+            e.contains("'K2'") && e.contains("column[4]") && e.contains("-2e6"),
+            "{e}"
+        );
+        thruster(r#"{"name":"K2","column":[1,0,0,0,-1e6,0]}"#)
+            .column()
+            .unwrap();
         // The bound itself is fine.
         let mut at_bound = Layout::builtin("ref24").unwrap();
         at_bound.center_of_mass = Some([1e6, -1e6, 0.0]);
@@ -651,6 +728,44 @@ mod tests {
             layout.controlled_axes().unwrap_err(),
             ConfigError::BadAxis("Qz".into())
         );
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_skipped_and_a_non_utf8_byte_is_named_by_line_and_column() {
+        // Found by an outside audit: a layout saved with a BOM failed with "expected value at
+        // line 1 column 1", a non-UTF-8 byte with "stream did not contain valid UTF-8".
+        let dir = std::env::temp_dir().join(format!("tmf-config-bom-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let json = "{\"name\": \"pair\", \"axes\": [\"Fx\"],\r\n \"thrusters\": [\r\n  {\"name\": \"A\", \"column\": [1, 0, 0, 0, 0, 0]}]}\r\n";
+        let with_bom = dir.join("bom.json");
+        std::fs::write(
+            &with_bom,
+            [b"\xef\xbb\xbf".as_slice(), json.as_bytes()].concat(),
+        )
+        .unwrap();
+        let layout = Layout::load(with_bom.to_str().unwrap()).unwrap();
+        assert_eq!((layout.name.as_str(), layout.len()), ("pair", 1));
+        assert_eq!(
+            layout.columns().unwrap(),
+            vec![[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]]
+        );
+        let latin1 = dir.join("latin1.json");
+        // "A" becomes "A\xfc" ('ü' in Latin-1) on line 3, whose first 13 characters are
+        // `  {"name": "A`.
+        let bytes = json.replacen("\"A\"", "\"A\u{1}\"", 1).into_bytes();
+        let bytes: Vec<u8> = bytes
+            .iter()
+            .map(|&b| if b == 1 { 0xfc } else { b })
+            .collect();
+        std::fs::write(&latin1, &bytes).unwrap();
+        let e = Layout::load(latin1.to_str().unwrap())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("latin1.json") && e.contains("line 3, column 14") && e.contains("0xfc"),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

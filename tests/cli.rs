@@ -485,3 +485,208 @@ fn plots_stay_inside_the_plot_directory_whatever_the_layout_name() {
     );
     assert!(!dir.parent().unwrap().join("up").exists());
 }
+
+#[test]
+fn a_row_with_more_values_than_columns_is_refused_trailing_empty_fields_are_not() {
+    // Found by an outside audit: `1,5,0,0,0,0,0` (a decimal comma for Fx = 1.5) was read as
+    // Fx = 1, Fy = 5 without a word. The pair line2 (B = [1 -1], Fx only) with LP1 delivers
+    // Fx = 1.5 N as u = (1.5, 0), the minimum-fuel solution of eq. 2.12.
+    let out = scratch("comma_out.csv");
+    let comma = write(
+        "decimal_comma.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n1.5,0,0,0,0,0\n1,5,0,0,0,0,0\n",
+    );
+    assert_error(
+        &allocate(&comma, &out, &["--layout", "line2"]),
+        &["decimal_comma.csv", "line 3", "7 values", "6 columns"],
+    );
+    let trailing = write(
+        "trailing_commas.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\r\n1.5,0,0,0,0,0,,\r\n1.5,0,0,0,0,0, \r\n",
+    );
+    let output = allocate(&trailing, &out, &["--layout", "line2"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 2);
+    for row in rows {
+        let u1: f64 = row[column("u1")].parse().unwrap();
+        let u2: f64 = row[column("u2")].parse().unwrap();
+        assert!((u1 - 1.5).abs() < 1e-9 && u2 == 0.0, "{row:?}");
+    }
+}
+
+#[test]
+fn fmu_refuses_a_library_that_is_not_the_fmi_cdylib() {
+    // Found by an outside audit: `--library` pointing at a text file, the tmf executable or
+    // a directory's file gave an FMU (exit 0) that no importer can load.
+    let fmu = scratch("wrong_library.fmu");
+    let text = write("not_a_library.so", b"not an ELF file");
+    let executable = env!("CARGO_BIN_EXE_tmf");
+    for (library, needle) in [
+        (s(&text), "not a 64-bit ELF shared library"),
+        (executable, "does not export fmi2DoStep"),
+    ] {
+        let output = tmf(&["fmu", "--library", library, "--output", s(&fmu)]);
+        assert_error(&output, &["--library", library, needle]);
+        assert!(!fmu.exists());
+    }
+    let output = tmf(&[
+        "fmu",
+        "--fmi-version",
+        "3",
+        "--library",
+        executable,
+        "--output",
+        s(&fmu),
+    ]);
+    assert_error(&output, &["does not export fmi3DoStep"]);
+    let dir = scratch("");
+    let output = tmf(&["fmu", "--library", s(&dir), "--output", s(&fmu)]);
+    assert_error(&output, &["--library", "is a directory"]);
+    // The cdylib next to the executable (the default) is accepted, for both versions.
+    for version in ["2", "3"] {
+        let output = tmf(&["fmu", "--fmi-version", version, "--output", s(&fmu)]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        assert!(fmu.exists());
+        std::fs::remove_file(&fmu).unwrap();
+    }
+}
+
+#[test]
+fn unavailable_thrusters_get_no_thrust_named_or_by_index() {
+    // The failed-thruster mask through the CLI. Oracles: on line2 (B = [1 -1], Fx) without T1,
+    // Fx = -1.5 N is u = (0, 1.5) and Fx = +1.5 N is out of reach, so the sign-preserving
+    // fallback (eq. 2.42: 0 <= Fx <= 1.5) fires nothing; on ref24 without the +x thrusters
+    // T13..T16 (direction +1, 0, 0), LP1 (eq. 2.12) cannot push along +x at all.
+    let input = write(
+        "mask.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n-1.5,0,0,0,0,0\n1.5,0,0,0,0,0\n",
+    );
+    let out = scratch("mask_out.csv");
+    for mask in ["T1", "1", " T1 ,T1"] {
+        let output = allocate(&input, &out, &["--layout", "line2", "--unavailable", mask]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        let text = std::fs::read_to_string(&out).unwrap();
+        let rows: Vec<Vec<&str>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect())
+            .collect();
+        assert_eq!(rows[0][..3], ["ok", "0.000000000", "1.500000000"], "{mask}");
+        assert_eq!(
+            rows[1][..3],
+            ["outside_envelope", "0.000000000", "0.000000000"],
+            "{mask}"
+        );
+    }
+    let layout: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string("layouts/ref24.json").unwrap()).unwrap();
+    let (plus_x, names): (Vec<usize>, Vec<String>) = layout["thrusters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| t["direction"] == serde_json::json!([1.0, 0.0, 0.0]))
+        .map(|(i, t)| (i + 1, t["name"].as_str().unwrap().to_string()))
+        .unzip();
+    assert_eq!(plus_x.len(), 4);
+    let push = write(
+        "push.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n2,0,0,0,0,0\n-2,0,0,0,0,0\n",
+    );
+    let output = allocate(
+        &push,
+        &out,
+        &["--layout", "ref24", "--unavailable", &names.join(",")],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows[0][0], "outside_envelope");
+    assert!(
+        ["ok", "dead_zone_corrected"].contains(&rows[1][0]),
+        "{:?}",
+        rows[1]
+    );
+    for i in plus_x {
+        let k = header.iter().position(|h| *h == format!("u{i}")).unwrap();
+        assert!(rows.iter().all(|row| row[k] == "0.000000000"), "u{i}");
+    }
+    for bad in ["T9", "0", "3", ""] {
+        let output = allocate(&input, &out, &["--layout", "line2", "--unavailable", bad]);
+        assert_error(
+            &output,
+            &["--unavailable", &format!("'{bad}'"), "line2", "1..=2"],
+        );
+    }
+}
+
+#[test]
+fn comment_lines_are_skipped_and_a_commented_header_is_the_header() {
+    // Found by an outside audit: numpy.savetxt(header="Fx,...") writes "# Fx,Fy,Fz,Tx,Ty,Tz"
+    // by default, refused with "missing Fx; found '# Fx,...'", and a comment line between rows
+    // failed with "Fx = '# c': invalid float literal". On line2 (B = [1 -1], Fx) LP1 delivers
+    // Fx = 1.5 N as u = (1.5, 0) and Fx = -2 N as u = (0, 2).
+    let out = scratch("comment_out.csv");
+    let numpy = write(
+        "numpy_default.csv",
+        b"# Fx,Fy,Fz,Tx,Ty,Tz\n1.5,0,0,0,0,0\n  # a comment\n-2,0,0,0,0,0\n# end\n",
+    );
+    let leading = write(
+        "leading_comments.csv",
+        b"# written by a script\n#\nFx,Fy,Fz,Tx,Ty,Tz\r\n1.5,0,0,0,0,0\r\n# a comment\r\n-2,0,0,0,0,0\r\n",
+    );
+    for input in [&numpy, &leading] {
+        let output = allocate(input, &out, &["--layout", "line2"]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        let text = std::fs::read_to_string(&out).unwrap();
+        let rows: Vec<Vec<&str>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect())
+            .collect();
+        assert_eq!(rows.len(), 2, "{text}");
+        assert_eq!(rows[0][1..3], ["1.500000000", "0.000000000"]);
+        assert_eq!(rows[1][1..3], ["0.000000000", "2.000000000"]);
+    }
+    let only_comments = write("only_comments.csv", b"# nothing here\n# Fx,Fy\n");
+    assert_error(
+        &allocate(&only_comments, &out, &[]),
+        &["only_comments.csv", "no header line", "comment"],
+    );
+}
+
+#[test]
+fn sweep_rows_name_the_thesis_labels_and_refuse_a_weight_on_a_method_without_one() {
+    // Found by an outside audit: `--methods PI` listed only the method names although thesis
+    // labels are accepted, and `lp:0.5` silently dropped the weight (only QP has k, eq. 2.41).
+    let json = scratch("rows.json");
+    let sweep = |methods: &str| {
+        tmf(&[
+            "sweep",
+            "--samples",
+            "2",
+            "--methods",
+            methods,
+            "--json",
+            s(&json),
+        ])
+    };
+    assert_error(
+        &sweep("PI"),
+        &["'PI'", "pinv", "thesis label", "PI1", "MILP3"],
+    );
+    assert_error(&sweep("lp:0.5"), &["lp:0.5", "only for qp"]);
+}

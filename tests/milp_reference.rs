@@ -41,6 +41,7 @@ fn context(matrix: &DMatrix<f64>) -> AllocContext {
         positions_body: None,
         center_of_mass: [0.0; 3],
         layout: "reference".into(),
+        thruster_names: Vec::new(),
         u_max: settings.u_max,
         u_dead: settings.u_dead(),
         u_disc: settings.u_disc(),

@@ -5,8 +5,14 @@
 //! `Fx,Fy,Fz,Tx,Ty,Tz` (body frame, N and N m, any order, other columns ignored) and optionally
 //! `com_x,com_y,com_z`: the centre of mass (body frame, m) that row's torques are about, from
 //! that row on (default: the layout's `center_of_mass`). A UTF-8 byte-order mark before the
-//! header, blank lines (also before the header) and CRLF line ends are accepted; every error
+//! header, blank lines (also before the header), comment lines (first non-blank character `#`;
+//! a comment holding the header, `# Fx,Fy,Fz,Tx,Ty,Tz` as `numpy.savetxt` writes it, is the
+//! header) and CRLF line ends are accepted; a row may not
+//! hold more values than the header has columns (empty trailing fields aside); every error
 //! names the file and the line, and shows a bad field with its control characters escaped.
+//!
+//! `--unavailable` takes thrusters out of the allocation for the whole file (the mask every
+//! allocator takes; an unavailable thruster gets no thrust and never fires).
 //!
 //! The output has one row per wrench: `status`, `u1..un` (assignment after dead-zone handling),
 //! `ubar1..ubarn` (mean thrust delivered over the interval after modulation, eq. 2.46), `fuel`
@@ -34,12 +40,49 @@ pub struct AllocateArgs {
     #[command(flatten)]
     pub settings: SettingsArgs,
     /// Input CSV with the header `Fx,Fy,Fz,Tx,Ty,Tz` (body frame, N and N m) and optionally
-    /// `com_x,com_y,com_z` (centre of mass per row, body frame, m).
+    /// `com_x,com_y,com_z` (centre of mass per row, body frame, m); blank and `#` comment lines
+    /// are skipped.
     #[arg(long)]
     pub input: PathBuf,
     /// Output CSV.
     #[arg(long)]
     pub output: PathBuf,
+    /// Thrusters out of service in every row (failed or isolated), by name or 1-based index,
+    /// comma-separated (`--unavailable T3,7`; a name wins over an index): they get no thrust and
+    /// never fire.
+    #[arg(long, value_delimiter = ',')]
+    pub unavailable: Vec<String>,
+}
+
+/// The availability mask of `--unavailable`: each entry is a thruster name of the layout or a
+/// 1-based index, else an error naming the entry and what it may be.
+pub fn availability_mask(
+    names: &[String],
+    layout: &str,
+    unavailable: &[String],
+) -> Result<Vec<bool>, String> {
+    let mut available = vec![true; names.len()];
+    for entry in unavailable.iter().map(|e| e.trim()) {
+        let index = names
+            .iter()
+            .position(|name| name == entry)
+            .or_else(|| {
+                entry
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|i| (1..=names.len()).contains(i))
+                    .map(|i| i - 1)
+            })
+            .ok_or_else(|| {
+                format!(
+                    "--unavailable '{}': not a thruster of layout '{layout}' (give its name or its index 1..={})",
+                    entry.escape_debug(),
+                    names.len()
+                )
+            })?;
+        available[index] = false;
+    }
+    Ok(available)
 }
 
 /// One row of the wrench file.
@@ -67,33 +110,37 @@ pub fn read_wrenches(path: &Path) -> Result<Vec<WrenchRow>, String> {
                 )
             })
     });
-    // The header is the first line that is not blank (blank lines are skipped everywhere).
+    // The header is the first line that is neither blank nor a comment; a comment that holds the
+    // header (`# Fx,Fy,Fz,Tx,Ty,Tz`, as numpy.savetxt writes it by default) is the header.
     let (header_line, header) = loop {
         match lines.next().transpose()? {
             None => {
                 return Err(format!(
-                    "{shown}: empty file (no header), expected the header Fx,Fy,Fz,Tx,Ty,Tz"
+                    "{shown}: no header line (empty file, or only blank and comment lines), expected the header Fx,Fy,Fz,Tx,Ty,Tz"
                 ))
             }
             Some((number, text)) => {
                 let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-                if !text.trim().is_empty() {
-                    break (number, text);
+                if text.contains('\r') {
+                    return Err(format!(
+                        "{shown}: line {number}: the lines end with a bare carriage return (CR, classic Mac OS); save the file with LF or CRLF line ends"
+                    ));
+                }
+                match comment(text) {
+                    Some(rest) if Columns::parse(rest).is_ok() => break (number, rest),
+                    Some(_) => {}
+                    None if text.trim().is_empty() => {}
+                    None => break (number, text),
                 }
             }
         }
     };
-    if header.contains('\r') {
-        return Err(format!(
-            "{shown}: line {header_line}: the lines end with a bare carriage return (CR, classic Mac OS); save the file with LF or CRLF line ends"
-        ));
-    }
     let columns =
         Columns::parse(header).map_err(|e| format!("{shown}: line {header_line}: {e}"))?;
     let mut rows = Vec::new();
     for line in lines {
         let (number, text) = line?;
-        if text.trim().is_empty() {
+        if text.trim().is_empty() || comment(text).is_some() {
             continue;
         }
         rows.push(
@@ -105,8 +152,15 @@ pub fn read_wrenches(path: &Path) -> Result<Vec<WrenchRow>, String> {
     Ok(rows)
 }
 
+/// The text after the `#` of a comment line (first non-blank character `#`), else `None`.
+fn comment(line: &str) -> Option<&str> {
+    line.trim_start().strip_prefix('#')
+}
+
 /// Positions of the wrench and centre-of-mass columns in the header.
 struct Columns {
+    /// Number of columns the header names; a row may not hold more non-empty fields.
+    width: usize,
     wrench: [usize; 6],
     center_of_mass: Option<[usize; 3]>,
 }
@@ -146,6 +200,7 @@ impl Columns {
             }
         };
         Ok(Columns {
+            width: names.len(),
             wrench,
             center_of_mass,
         })
@@ -153,6 +208,16 @@ impl Columns {
 
     fn row(&self, line: &str) -> Result<WrenchRow, String> {
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        // Empty trailing fields (a spreadsheet's trailing commas) are harmless; more values than
+        // the header has columns mean the fields are shifted, most often by a decimal comma
+        // (`1,5` for 1.5), and would be read into the wrong components.
+        let used = fields.len() - fields.iter().rev().take_while(|f| f.is_empty()).count();
+        if used > self.width {
+            return Err(format!(
+                "{used} values but the header has {} columns (a decimal comma? write 1.5, not 1,5)",
+                self.width
+            ));
+        }
         let value = |column: usize, name: &str| -> Result<f64, String> {
             let text = fields
                 .get(column)
@@ -193,6 +258,7 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
     let settings = args.settings.to_settings()?;
     let n = geometry.n_thrusters();
     settings.check_plan_size(n).map_err(|e| e.to_string())?;
+    let available = availability_mask(&geometry.thruster_names, &geometry.name, &args.unavailable)?;
     check_output_path(&args.output)?;
     let rows = read_wrenches(&args.input)?;
     let ctx = AllocContext::new(&geometry, &settings);
@@ -202,7 +268,6 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
     let mut plan = SlotPlan::new(n, settings.n_disc() as usize);
     let mut allocation = Allocation::new(n);
     let mut rhs = DVector::zeros(geometry.n_axes());
-    let available = vec![true; n];
 
     let file = std::fs::File::create(&args.output)
         .map_err(|e| format!("{}: {e}", args.output.display()))?;
