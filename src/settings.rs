@@ -565,7 +565,10 @@ impl TmfSettings {
     /// The dead zone `u_dead` of the configured modulator: the smallest assignment it can carry
     /// out, below which allocators cut (section 2.1.2: "u_dead is also depending on the signal
     /// modulation"):
-    /// - `pwm` and `ideal` (a PWM of infinite resolution): `f_ctrl t_mib u_max` (eq. 2.50);
+    /// - `pwm` and `ideal` (a PWM of infinite resolution): `f_ctrl t_mib u_max` (eq. 2.50), at
+    ///   most `u_max`: [`TmfSettings::validate`] accepts `f_ctrl` up to `1/t_mib` within a
+    ///   relative 1e-9 (eq. 2.48, so that a rounded `1/t_mib` such as 66.66666667 Hz for 15 ms
+    ///   passes), and such an `f_ctrl` is the limit itself, where `t_mib` fills the interval;
     /// - `bang_bang`: 0, every positive assignment fires a whole interval (section 2.4.1);
     /// - `pwpf`: `r_min u_max`, the analogy of eq. 4.51; the interlock guarantees `t_mib`;
     /// - `sigma_delta`: 0, clocking at `1/t_mib` guarantees `t_mib` (eq. 2.66) and any
@@ -574,7 +577,9 @@ impl TmfSettings {
         match self.modulator {
             ModulatorKind::BangBang | ModulatorKind::SigmaDelta => 0.0,
             ModulatorKind::Pwpf => self.modulation.r_min * self.u_max,
-            ModulatorKind::Pwm | ModulatorKind::Ideal => self.f_ctrl * self.t_mib * self.u_max,
+            ModulatorKind::Pwm | ModulatorKind::Ideal => {
+                (self.f_ctrl * self.t_mib).min(1.0) * self.u_max
+            }
         }
     }
 

@@ -824,3 +824,36 @@ fn advance_to_allocates_nothing_for_thr_force_mapping_with_every_modulator() {
         );
     }
 }
+
+/// Eq. 2.48 admits `f_ctrl = 1/t_mib`, and validation takes a rounded `1/t_mib` (66.66666667 Hz
+/// for 15 ms, 5e-11 above it) as that limit. There `t_mib` fills the interval, so eq. 2.50's
+/// dead zone is `u_max` itself and a full-thrust assignment fires the whole interval, as at the
+/// exact limit. Before, `u_dead` came out 5e-10 N above `u_max`: every assignment counted as
+/// dead zone and nothing ever fired.
+#[test]
+fn f_ctrl_rounded_to_one_over_t_mib_still_fires_full_intervals() {
+    for (f_ctrl, f_pwm) in [(1.0 / 0.015, 1000.0 / 1.5), (66.66666667, 666.6666667)] {
+        let s = TmfSettings {
+            t_mib: 0.015,
+            f_ctrl,
+            f_pwm,
+            method: Method::Lp,
+            modulator: ModulatorKind::Pwm,
+            ..TmfSettings::default()
+        };
+        s.validate()
+            .expect("f_ctrl within rounding of 1/t_mib is accepted (eq. 2.48)");
+        assert!(s.u_dead() <= s.u_max, "u_dead {} above u_max", s.u_dead());
+        let mut tmf = Tmf::new(Geometry::load("line2").unwrap(), s.clone()).unwrap();
+        tmf.set_command(&fx(s.u_max));
+        tmf.advance_to(1.0 / f_ctrl).unwrap();
+        let out = tmf.outputs();
+        assert_eq!(out.assigned, vec![s.u_max, 0.0], "f_ctrl = {f_ctrl}");
+        assert_close(
+            out.impulse[0],
+            s.u_max * s.n_disc() as f64 / f_pwm,
+            "T1 impulse",
+        );
+        assert_eq!(out.impulse[1], 0.0);
+    }
+}
