@@ -194,6 +194,40 @@ fn lp3_adds_counter_thrust_on_the_antagonist() {
     assert_eq!(out.corrected, 0.0);
 }
 
+/// Outside eq. 4.16 (`f_ctrl t_mib > 1/2`, here 2/3: u_dead = 6.67 N of u_max = 10 N) eq. 2.36
+/// lifts a dead-zone thrust of 3.5 N to 10.17 N, beyond the thruster. The method's assignment
+/// `u_raw` is documented as clipped to `[0, u_max]`; it reported 10.17 N.
+#[test]
+fn lp3_counter_thrust_never_reports_more_than_u_max() {
+    let line2 = Geometry::load("line2").unwrap();
+    let s = TmfSettings {
+        t_mib: 0.2,
+        f_ctrl: 10.0 / 3.0,
+        f_pwm: 1000.0 / 3.0,
+        ..TmfSettings::default()
+    };
+    let ctx = AllocContext::new(&line2, &s);
+    for force in [1.0, 3.5, 6.0] {
+        let t = DVector::from_row_slice(&[force]);
+        let out = allocate(Method::LpCounter, &ctx, &t, &[true, true]);
+        for (i, (&raw, &u)) in out.u_raw.iter().zip(&out.u).enumerate() {
+            assert!(
+                (0.0..=s.u_max).contains(&raw),
+                "F = {force}: raw{} = {raw}",
+                i + 1
+            );
+            assert!(
+                u == 0.0 || (s.u_dead()..=s.u_max).contains(&u),
+                "F = {force}: u = {u}"
+            );
+        }
+        // Eq. 2.36 where it fits: 1 N becomes 7.67 N against 6.67 N.
+        if force == 1.0 {
+            assert!((b_times(&ctx.b, &out.u)[0] - force).abs() < 1e-9);
+        }
+    }
+}
+
 #[test]
 fn lp1_is_fuel_optimal_exact_and_sparse_on_scenario1() {
     let ctx = context(10.0 / 9.0);

@@ -152,7 +152,7 @@ impl LpAllocator {
             Method::LpCounter => add_counter_thrust(
                 &self.antagonist,
                 available,
-                (self.u_disc, self.u_dead),
+                (self.u_disc, self.u_dead, self.u_max),
                 &out.u_raw,
                 &mut self.handled,
             ),
@@ -189,19 +189,21 @@ fn snap_round_off(u: &mut [f64], largest_target: f64, u_dead: f64) {
 
 /// Eqs. 2.35-2.37: `u_add = u_dead` where `u_disc < u_i < u_dead`, applied to the thruster and its
 /// antagonist (`u_new = u_old + B_count u_add`, eq. 2.36). Without an available antagonist
-/// nothing is added.
+/// nothing is added. The sums are clipped to `u_max`: they exceed it only outside eq. 4.16
+/// (`f_ctrl t_mib > 1/2`, so `u_i + u_dead` can pass `u_max`), where the pair then delivers
+/// `u_max - u_dead` along the thruster instead of `u_i` (the thesis' condition for LP3 is not met).
 fn add_counter_thrust(
     antagonist: &[usize],
     available: &[bool],
-    (u_disc, u_dead): (f64, f64),
+    (u_disc, u_dead, u_max): (f64, f64, f64),
     u_old: &[f64],
     u: &mut [f64],
 ) {
     for (i, &old) in u_old.iter().enumerate() {
         let partner = antagonist[i];
         if old > u_disc && old < u_dead && available[partner] {
-            u[i] += u_dead;
-            u[partner] += u_dead;
+            u[i] = (u[i] + u_dead).min(u_max);
+            u[partner] = (u[partner] + u_dead).min(u_max);
         }
     }
 }
