@@ -228,6 +228,58 @@ fn lp3_counter_thrust_never_reports_more_than_u_max() {
     }
 }
 
+/// `u_max` down to its documented minimum of 1e-9 N: LP1 (eq. 2.12) and MILP1 (eqs. 2.14-2.32)
+/// still realise a wrench made of semi-continuous thrusts, at no more cost than those thrusts.
+/// At 1e-9 N the simplex tolerances (about 1e-9 in absolute terms) were the whole thrust: LP1
+/// and MILP1 returned status ok with the wrench entirely missed.
+#[test]
+fn lp_and_milp_realise_wrenches_down_to_the_smallest_u_max() {
+    let pattern = [(0, 0.3), (5, 0.7), (9, 1.0), (17, 0.55), (22, 0.9)];
+    for u_max in [1e-9, 3e-8, 1e-6, 1e-4] {
+        let s = TmfSettings {
+            u_max,
+            ..settings(10.0 / 3.0)
+        };
+        let ctx = AllocContext::new(&ref24(), &s);
+        let mut generator = vec![0.0; N];
+        for &(i, fraction) in &pattern {
+            generator[i] = fraction * u_max;
+        }
+        let t = b_times(&ctx.b, &generator);
+        let tolerance = 1e-9 * t.amax();
+        let lp = allocate(Method::Lp, &ctx, &t, &ALL);
+        let lp_error = (b_times(&ctx.b, &lp.u_raw) - &t).amax();
+        assert!(
+            lp_error <= tolerance,
+            "u_max {u_max}: LP1 misses T by {lp_error}"
+        );
+        let lp_fuel: f64 = lp.u_raw.iter().sum();
+        let generator_fuel: f64 = generator.iter().sum();
+        assert!(
+            lp_fuel <= generator_fuel * (1.0 + 1e-9),
+            "u_max {u_max}: LP1 fuel {lp_fuel}"
+        );
+        let milp = allocate(Method::Milp, &ctx, &t, &ALL);
+        assert_eq!(milp.status, AllocStatus::Ok, "u_max {u_max}");
+        let milp_error = (b_times(&ctx.b, &milp.u) - &t).amax();
+        assert!(
+            milp_error <= tolerance,
+            "u_max {u_max}: MILP1 misses T by {milp_error}"
+        );
+        let cost = |u: &[f64]| -> f64 {
+            u.iter().sum::<f64>() + s.alloc.k2 * u.iter().filter(|&&v| v > 0.0).count() as f64
+        };
+        assert!(
+            cost(&milp.u) <= cost(&generator) * (1.0 + 1e-9),
+            "u_max {u_max}"
+        );
+        assert!(milp
+            .u
+            .iter()
+            .all(|&u| u == 0.0 || (u >= s.u_dead() * (1.0 - 1e-9) && u <= u_max)));
+    }
+}
+
 #[test]
 fn lp1_is_fuel_optimal_exact_and_sparse_on_scenario1() {
     let ctx = context(10.0 / 9.0);

@@ -101,6 +101,23 @@ impl AllocContext {
         }
     }
 
+    /// The same problem in `unit` newtons of thrust (`u = unit v`, `T = unit T'`): thrusts,
+    /// thrust limits and wrench tolerances divided by `unit`, and the weights rescaled so that
+    /// every objective keeps its minimisers: MILP's `k1 u + k2 y` divided by `unit` (`k2 / unit`,
+    /// the dead-zone weight follows from the scaled values), the QP's objective of eq. 2.41
+    /// divided by `unit^2` (`qp_k / unit`); LP1's costs are uniform and stay.
+    fn in_thrust_unit(&self, unit: f64) -> AllocContext {
+        let mut scaled = self.clone();
+        scaled.u_max /= unit;
+        scaled.u_dead /= unit;
+        scaled.u_disc /= unit;
+        scaled.settings.k2 /= unit;
+        scaled.settings.qp_k /= unit;
+        scaled.settings.milp_tol_force /= unit;
+        scaled.settings.milp_tol_torque /= unit;
+        scaled
+    }
+
     /// Number of thrusters n.
     pub fn n(&self) -> usize {
         self.b.ncols()
@@ -206,7 +223,89 @@ pub trait Allocator: Send {
 
 /// Builds the allocator for `method`. Fails when the layout does not support it (e.g. no
 /// antagonistic pairs for `lp_counter`).
+///
+/// The LP and MILP methods solve in the power-of-two unit of thrust of [`qp::thrust_unit`]
+/// ([`UnitScaled`]) when `u_max` is below 1/1024 N: their simplex tolerances have absolute parts
+/// of about 1e-9 units, which at `u_max = 1e-9` N are the whole thrust (every command came out
+/// as all thrusters off with status `ok`).
 pub fn build(method: Method, ctx: &AllocContext) -> Result<Box<dyn Allocator>, SettingsError> {
+    let allocator = build_in_newtons(method, ctx)?;
+    let unit = qp::thrust_unit(ctx.u_max);
+    let scaled = matches!(
+        method,
+        Method::Lp
+            | Method::LpRound
+            | Method::LpCounter
+            | Method::Milp
+            | Method::MilpBand
+            | Method::MilpTol
+    );
+    // Large thrusters are fine in newtons: the simplex tolerances grow with the target.
+    if !scaled || unit >= 1.0 {
+        return Ok(allocator);
+    }
+    // The allocator in newtons checked the settings (its errors name the user's values).
+    drop(allocator);
+    let inner = build_in_newtons(method, &ctx.in_thrust_unit(unit))?;
+    Ok(Box::new(UnitScaled {
+        inner,
+        unit,
+        scaled_target: DVector::zeros(ctx.m()),
+    }))
+}
+
+/// An allocator working in `unit` newtons of thrust (a power of two, so the rescaling of
+/// wrenches and thrusts is exact): the command is divided by `unit` before the solve, the
+/// thrusts are multiplied by it after.
+struct UnitScaled {
+    inner: Box<dyn Allocator>,
+    unit: f64,
+    /// `t / unit`, preallocated.
+    scaled_target: DVector<f64>,
+}
+
+impl Allocator for UnitScaled {
+    fn method(&self) -> Method {
+        self.inner.method()
+    }
+
+    fn solve(&mut self, t: &DVector<f64>, available: &[bool], out: &mut Allocation) {
+        if t.len() != self.scaled_target.len() {
+            out.set_zero(AllocStatus::InvalidInput);
+            return;
+        }
+        for (scaled, &ti) in self.scaled_target.iter_mut().zip(t.iter()) {
+            *scaled = ti / self.unit;
+        }
+        self.inner.solve(&self.scaled_target, available, out);
+        for value in out.u.iter_mut().chain(out.u_raw.iter_mut()) {
+            *value *= self.unit;
+        }
+        out.corrected *= self.unit;
+    }
+
+    fn update_geometry(&mut self, geometry: &Geometry) {
+        self.inner.update_geometry(geometry);
+    }
+
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        self.inner.save_state(out);
+    }
+
+    fn load_state(&mut self, state: &[f64]) -> bool {
+        self.inner.load_state(state)
+    }
+}
+
+/// [`build`] without the change of thrust unit.
+fn build_in_newtons(
+    method: Method,
+    ctx: &AllocContext,
+) -> Result<Box<dyn Allocator>, SettingsError> {
     Ok(match method {
         Method::Pinv | Method::PinvShift | Method::PinvDouble | Method::Ipi => {
             Box::new(pinv::PinvAllocator::new(method, ctx)?)

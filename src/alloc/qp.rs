@@ -45,7 +45,7 @@ const THRUST_UNIT_BAND: f64 = 1024.0;
 /// of 100 N came out with flipped signs) and for a 1e6 N thruster made it fail; a power of two
 /// rescales thrusts, wrenches and the fuel weight exactly (no rounding), so the solution is the
 /// same, and ordinary thrusts keep their results bit for bit.
-fn thrust_unit(u_max: f64) -> f64 {
+pub(crate) fn thrust_unit(u_max: f64) -> f64 {
     if (1.0 / THRUST_UNIT_BAND..=THRUST_UNIT_BAND).contains(&u_max) {
         1.0
     } else {
