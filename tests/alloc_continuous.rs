@@ -280,6 +280,55 @@ fn lp_and_milp_realise_wrenches_down_to_the_smallest_u_max() {
     }
 }
 
+/// Commands far beyond the reach of thrusters of 1e-9 N: the sign-preserving QP (eq. 2.42)
+/// answers and, as the minimiser of eq. 2.41 for a command a billion times the reach, pushes
+/// along it. Before, a 1e6 N command was scaled to 1e6 times the reach (4e-3 N), where the fuel
+/// weight (0.01 per N) outweighed it and every thruster stayed off with status ok; near
+/// `f64::MAX` the command overflowed in the thrust unit (2^-30 N), `qp` ended in its numerical
+/// fallback (`solver_fallback`) and the LP and MILP methods with all thrusters off.
+#[test]
+fn huge_commands_to_tiny_thrusters_get_the_sign_preserving_qp() {
+    let s = TmfSettings {
+        u_max: 1e-9,
+        ..settings(10.0 / 3.0)
+    };
+    let ctx = AllocContext::new(&ref24(), &s);
+    let methods = [
+        Method::Lp,
+        Method::LpRound,
+        Method::LpCounter,
+        Method::Milp,
+        Method::MilpBand,
+        Method::MilpTol,
+        Method::Qp,
+    ];
+    let commands = [
+        [1e6, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1e300, 0.0, 0.0, 0.0, 0.0, -1e300],
+        [f64::MAX, 1.0, 0.0, 0.0, 0.0, 0.0],
+    ];
+    for values in commands {
+        let t = wrench(values);
+        for method in methods {
+            let out = allocate(method, &ctx, &t, &ALL);
+            let expected = match method {
+                Method::Qp => [AllocStatus::Ok, AllocStatus::DeadZoneCorrected],
+                _ => [AllocStatus::OutsideEnvelope; 2],
+            };
+            assert!(
+                expected.contains(&out.status),
+                "{method:?}: {:?}",
+                out.status
+            );
+            let applied = b_times(&ctx.b, &out.u);
+            for (i, (&a, &ti)) in applied.iter().zip(t.iter()).enumerate() {
+                assert!(a * ti >= 0.0, "{method:?}: component {i} flips sign");
+            }
+            assert!(applied[0] > 0.0, "{method:?}: nothing along Fx");
+        }
+    }
+}
+
 #[test]
 fn lp1_is_fuel_optimal_exact_and_sparse_on_scenario1() {
     let ctx = context(10.0 / 9.0);

@@ -254,6 +254,9 @@ pub fn build(method: Method, ctx: &AllocContext) -> Result<Box<dyn Allocator>, S
     }))
 }
 
+/// Largest command component, in units of thrust, [`UnitScaled`] passes on.
+const MAX_SCALED_TARGET: f64 = 1e300;
+
 /// An allocator working in `unit` newtons of thrust (a power of two, so the rescaling of
 /// wrenches and thrusts is exact): the command is divided by `unit` before the solve, the
 /// thrusts are multiplied by it after.
@@ -274,8 +277,15 @@ impl Allocator for UnitScaled {
             out.set_zero(AllocStatus::InvalidInput);
             return;
         }
+        // A command that would overflow in the small unit is far outside the envelope (beyond
+        // 1e300 units): it is halved along its direction, exactly, until it fits; the
+        // sign-preserving fallback scales such targets down anyway.
+        let mut factor = 1.0 / self.unit;
+        while t.amax() * factor > MAX_SCALED_TARGET {
+            factor *= 0.5;
+        }
         for (scaled, &ti) in self.scaled_target.iter_mut().zip(t.iter()) {
-            *scaled = ti / self.unit;
+            *scaled = ti * factor;
         }
         self.inner.solve(&self.scaled_target, available, out);
         for value in out.u.iter_mut().chain(out.u_raw.iter_mut()) {

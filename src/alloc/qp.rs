@@ -188,15 +188,15 @@ impl SignPreservingQp {
                 (target.max(-reach), 0.0)
             };
         }
-        let target_size = t.amax() / unit;
-        let target_limit = TARGET_SCALE_LIMIT * largest_reach;
-        let target_factor = if target_size > target_limit {
-            target_limit / target_size
-        } else {
-            1.0
-        };
+        // In newtons, so that a command near f64::MAX over a unit below 1 N cannot overflow.
+        let target_size = t.amax();
+        let target_limit = TARGET_SCALE_LIMIT * self.dominant_scale(t, largest_reach) * unit;
         for (scaled, &ti) in self.target.iter_mut().zip(t.iter()) {
-            *scaled = ti / unit * target_factor;
+            *scaled = if target_size > target_limit {
+                ti * (target_limit / target_size) / unit
+            } else {
+                ti / unit
+            };
         }
         let data = QpData {
             target: &self.target,
@@ -216,6 +216,36 @@ impl SignPreservingQp {
             }
         }
         solved
+    }
+
+    /// The size (in kernel units) a target far beyond reach must keep, before the factor
+    /// [`TARGET_SCALE_LIMIT`], for its wrench term to dominate the objective: the reach, and
+    /// the size at which the best-aligned available thruster's wrench gradient
+    /// `(B^T W d)_j` (d the unit direction of the target) equals the fuel weight. The second
+    /// matters when the fuel weight in kernel units is large against the reach (thrusters far
+    /// below 1 N: at `u_max = 1e-9` N, `k = 0.01` is 1e7 units, and a 1e6 N command scaled to
+    /// 1e6 times the reach of 4e-9 N switched every thruster off).
+    fn dominant_scale(&self, t: &DVector<f64>, largest_reach: f64) -> f64 {
+        let size = t.amax();
+        let k_units = self.cost.first().copied().unwrap_or(0.0);
+        if size == 0.0 || k_units == 0.0 {
+            return largest_reach;
+        }
+        let mut best_alignment = 0.0f64;
+        for (j, &upper) in self.upper.iter().enumerate() {
+            if upper == 0.0 {
+                continue;
+            }
+            let alignment: f64 = (0..t.len())
+                .map(|i| self.b[(i, j)] * self.weights[i] * (t[i] / size))
+                .sum();
+            best_alignment = best_alignment.max(alignment);
+        }
+        if best_alignment > 0.0 {
+            largest_reach.max(k_units / best_alignment)
+        } else {
+            largest_reach
+        }
     }
 
     /// Takes a new allocation matrix of the same shape (the centre of mass moved).
