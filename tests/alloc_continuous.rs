@@ -194,6 +194,141 @@ fn lp3_adds_counter_thrust_on_the_antagonist() {
     assert_eq!(out.corrected, 0.0);
 }
 
+/// Outside eq. 4.16 (`f_ctrl t_mib > 1/2`, here 2/3: u_dead = 6.67 N of u_max = 10 N) eq. 2.36
+/// lifts a dead-zone thrust of 3.5 N to 10.17 N, beyond the thruster. The method's assignment
+/// `u_raw` is documented as clipped to `[0, u_max]`; it reported 10.17 N.
+#[test]
+fn lp3_counter_thrust_never_reports_more_than_u_max() {
+    let line2 = Geometry::load("line2").unwrap();
+    let s = TmfSettings {
+        t_mib: 0.2,
+        f_ctrl: 10.0 / 3.0,
+        f_pwm: 1000.0 / 3.0,
+        ..TmfSettings::default()
+    };
+    let ctx = AllocContext::new(&line2, &s);
+    for force in [1.0, 3.5, 6.0] {
+        let t = DVector::from_row_slice(&[force]);
+        let out = allocate(Method::LpCounter, &ctx, &t, &[true, true]);
+        for (i, (&raw, &u)) in out.u_raw.iter().zip(&out.u).enumerate() {
+            assert!(
+                (0.0..=s.u_max).contains(&raw),
+                "F = {force}: raw{} = {raw}",
+                i + 1
+            );
+            assert!(
+                u == 0.0 || (s.u_dead()..=s.u_max).contains(&u),
+                "F = {force}: u = {u}"
+            );
+        }
+        // Eq. 2.36 where it fits: 1 N becomes 7.67 N against 6.67 N.
+        if force == 1.0 {
+            assert!((b_times(&ctx.b, &out.u)[0] - force).abs() < 1e-9);
+        }
+    }
+}
+
+/// `u_max` down to its documented minimum of 1e-9 N: LP1 (eq. 2.12) and MILP1 (eqs. 2.14-2.32)
+/// still realise a wrench made of semi-continuous thrusts, at no more cost than those thrusts.
+/// At 1e-9 N the simplex tolerances (about 1e-9 in absolute terms) were the whole thrust: LP1
+/// and MILP1 returned status ok with the wrench entirely missed.
+#[test]
+fn lp_and_milp_realise_wrenches_down_to_the_smallest_u_max() {
+    let pattern = [(0, 0.3), (5, 0.7), (9, 1.0), (17, 0.55), (22, 0.9)];
+    for u_max in [1e-9, 3e-8, 1e-6, 1e-4] {
+        let s = TmfSettings {
+            u_max,
+            ..settings(10.0 / 3.0)
+        };
+        let ctx = AllocContext::new(&ref24(), &s);
+        let mut generator = vec![0.0; N];
+        for &(i, fraction) in &pattern {
+            generator[i] = fraction * u_max;
+        }
+        let t = b_times(&ctx.b, &generator);
+        let tolerance = 1e-9 * t.amax();
+        let lp = allocate(Method::Lp, &ctx, &t, &ALL);
+        let lp_error = (b_times(&ctx.b, &lp.u_raw) - &t).amax();
+        assert!(
+            lp_error <= tolerance,
+            "u_max {u_max}: LP1 misses T by {lp_error}"
+        );
+        let lp_fuel: f64 = lp.u_raw.iter().sum();
+        let generator_fuel: f64 = generator.iter().sum();
+        assert!(
+            lp_fuel <= generator_fuel * (1.0 + 1e-9),
+            "u_max {u_max}: LP1 fuel {lp_fuel}"
+        );
+        let milp = allocate(Method::Milp, &ctx, &t, &ALL);
+        assert_eq!(milp.status, AllocStatus::Ok, "u_max {u_max}");
+        let milp_error = (b_times(&ctx.b, &milp.u) - &t).amax();
+        assert!(
+            milp_error <= tolerance,
+            "u_max {u_max}: MILP1 misses T by {milp_error}"
+        );
+        let cost = |u: &[f64]| -> f64 {
+            u.iter().sum::<f64>() + s.alloc.k2 * u.iter().filter(|&&v| v > 0.0).count() as f64
+        };
+        assert!(
+            cost(&milp.u) <= cost(&generator) * (1.0 + 1e-9),
+            "u_max {u_max}"
+        );
+        assert!(milp
+            .u
+            .iter()
+            .all(|&u| u == 0.0 || (u >= s.u_dead() * (1.0 - 1e-9) && u <= u_max)));
+    }
+}
+
+/// Commands far beyond the reach of thrusters of 1e-9 N: the sign-preserving QP (eq. 2.42)
+/// answers and, as the minimiser of eq. 2.41 for a command a billion times the reach, pushes
+/// along it. Before, a 1e6 N command was scaled to 1e6 times the reach (4e-3 N), where the fuel
+/// weight (0.01 per N) outweighed it and every thruster stayed off with status ok; near
+/// `f64::MAX` the command overflowed in the thrust unit (2^-30 N), `qp` ended in its numerical
+/// fallback (`solver_fallback`) and the LP and MILP methods with all thrusters off.
+#[test]
+fn huge_commands_to_tiny_thrusters_get_the_sign_preserving_qp() {
+    let s = TmfSettings {
+        u_max: 1e-9,
+        ..settings(10.0 / 3.0)
+    };
+    let ctx = AllocContext::new(&ref24(), &s);
+    let methods = [
+        Method::Lp,
+        Method::LpRound,
+        Method::LpCounter,
+        Method::Milp,
+        Method::MilpBand,
+        Method::MilpTol,
+        Method::Qp,
+    ];
+    let commands = [
+        [1e6, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1e300, 0.0, 0.0, 0.0, 0.0, -1e300],
+        [f64::MAX, 1.0, 0.0, 0.0, 0.0, 0.0],
+    ];
+    for values in commands {
+        let t = wrench(values);
+        for method in methods {
+            let out = allocate(method, &ctx, &t, &ALL);
+            let expected = match method {
+                Method::Qp => [AllocStatus::Ok, AllocStatus::DeadZoneCorrected],
+                _ => [AllocStatus::OutsideEnvelope; 2],
+            };
+            assert!(
+                expected.contains(&out.status),
+                "{method:?}: {:?}",
+                out.status
+            );
+            let applied = b_times(&ctx.b, &out.u);
+            for (i, (&a, &ti)) in applied.iter().zip(t.iter()).enumerate() {
+                assert!(a * ti >= 0.0, "{method:?}: component {i} flips sign");
+            }
+            assert!(applied[0] > 0.0, "{method:?}: nothing along Fx");
+        }
+    }
+}
+
 #[test]
 fn lp1_is_fuel_optimal_exact_and_sparse_on_scenario1() {
     let ctx = context(10.0 / 9.0);
