@@ -24,6 +24,7 @@ tests/data/milp_fuzz_repro/ (README.md there has the diagnosis) are regression c
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 from functools import lru_cache
 from pathlib import Path
@@ -32,10 +33,12 @@ import numpy as np
 import pytest
 
 from milp_fuzz import (
+    BUILTINS,
     ROOT,
     Case,
     CliSettings,
     body_matrix,
+    builtin_layout,
     case_family_method,
     case_name,
     check_wrench,
@@ -45,6 +48,7 @@ from milp_fuzz import (
     padded_matrix,
     padded_target,
     random_layout,
+    random_wrenches,
     run_case,
     run_tmf,
 )
@@ -168,14 +172,14 @@ def cli_error(binary, tmp_path, layout: dict, *settings: str):
     return process.returncode, process.stderr
 
 
-@pytest.mark.parametrize("method", ["milp", "milp_band", "milp_tol"])
-def test_u_dead_equal_to_u_max_is_refused_cleanly(tmf_binary, tmp_path, method):
-    """f_ctrl = 1 / t_mib makes u_dead = u_max (eq. 2.50): no thrust above the dead zone; the
-    MILP methods refuse it with an error message, exit code 1 and no panic."""
+def test_f_ctrl_above_one_over_t_mib_is_refused_cleanly(tmf_binary, tmp_path):
+    """f_ctrl > 1 / t_mib (eq. 2.48: u_dead would exceed u_max) is refused naming f_ctrl, with
+    exit code 1 and no panic; f_ctrl = 1 / t_mib itself is legal
+    (test_full_dead_zone_matches_highs)."""
     layout = json.loads((ROOT / "layouts" / "cube8.json").read_text())
-    code, stderr = cli_error(tmf_binary, tmp_path, layout, "--t-mib", "0.05", "--f-ctrl", "20",
-                             "--f-pwm", "200")
-    assert code == 1 and stderr.startswith("tmf: error:") and "u_dead" in stderr, stderr
+    code, stderr = cli_error(tmf_binary, tmp_path, layout, "--t-mib", "0.05", "--f-ctrl", "20.1",
+                             "--f-pwm", "201")
+    assert code == 1 and stderr.startswith("tmf: error:") and "f_ctrl" in stderr, stderr
     assert "panick" not in stderr
 
 
@@ -189,3 +193,35 @@ def test_rank_deficient_random_layouts_are_refused_cleanly(tmf_binary, tmp_path)
         assert np.linalg.matrix_rank(body_matrix(layout), tol=1e-9) < 6
         code, stderr = cli_error(tmf_binary, tmp_path, layout)
         assert code == 1 and "rank" in stderr and "panick" not in stderr, stderr
+
+
+#: f_ctrl t_mib = 1 exactly in floating point (eq. 2.48's limit, legal): u_dead = u_max, so
+#: every thruster is off or at full thrust, and the MILPs are pure 0/1 problems.
+FULL_DEAD_ZONE_SETTINGS = [
+    CliSettings(t_mib="0.05", f_ctrl="20.0", f_pwm="100.0"),
+    CliSettings(u_max="3.0", t_mib="0.2", f_ctrl="5.0", f_pwm="5.0", k2="0.0"),
+]
+FULL_DEAD_ZONE_FAMILIES = ["cube8", "pyth12", "line2", "generic", "antagonist", "framed"]
+
+
+def full_dead_zone_case(family: str, method: str, settings: CliSettings) -> Case:
+    rng = np.random.default_rng([77, FULL_DEAD_ZONE_FAMILIES.index(family)])
+    if family in BUILTINS:
+        layout = builtin_layout(family)
+    else:
+        layout = random_layout(rng, family, int(rng.integers(4, 13)))
+    b_ctrl = body_matrix(layout)[controlled_axes(layout)]
+    wrenches, labels = random_wrenches(rng, b_ctrl, settings.reference(), 10)
+    return Case(f"full_dead_zone_{family}_{method}", family, layout, method, settings,
+                wrenches, labels)
+
+
+@pytest.mark.parametrize("settings", FULL_DEAD_ZONE_SETTINGS, ids=["ndisc5", "ndisc1_k2zero"])
+@pytest.mark.parametrize("family", FULL_DEAD_ZONE_FAMILIES)
+@pytest.mark.parametrize("method", ["milp", "milp_band", "milp_tol"])
+def test_full_dead_zone_matches_highs(tmf_binary, tmp_path, method, family, settings):
+    """At f_ctrl = 1/t_mib (u_dead = u_max, the largest legal dead zone) every MILP method solves
+    the 0/1 problem to HiGHS' optimum (it used to refuse the setting)."""
+    case = full_dead_zone_case(family, method, settings)
+    assert math.isclose(case.settings.reference().u_dead, float(settings.u_max))
+    assert_case_matches_highs(tmf_binary, case, tmp_path)

@@ -739,11 +739,11 @@ fn check_context(ctx: &AllocContext) -> Result<(), SettingsError> {
     non_negative("milp_tol_torque", s.milp_tol_torque)?;
     non_negative("u_dead", ctx.u_dead)?;
     positive("u_max", ctx.u_max)?;
-    if ctx.u_dead >= ctx.u_max {
+    if ctx.u_dead > ctx.u_max {
         return Err(SettingsError::Invalid {
             name: "u_dead",
             value: ctx.u_dead,
-            reason: format!("must be below u_max = {} (eq. 2.50)", ctx.u_max),
+            reason: format!("must be at most u_max = {} (eq. 2.50)", ctx.u_max),
         });
     }
     let c_num = ctx.c_num();

@@ -323,10 +323,17 @@ impl MilpAllocator {
     }
 
     /// Solves one node (again after each reduced-cost fixing) and branches or closes it.
+    ///
+    /// Only the root's first relaxation can show that the wrench is outside the envelope: once
+    /// pieces were removed against the cut-off, an infeasible root means that no assignment is
+    /// cheaper than the incumbent (with `u_dead = u_max` every fixing leaves a point piece, so
+    /// this is common there), and the node is closed like any other.
     fn process_node(&mut self, is_root: bool, lp_failed: &mut bool) -> NodeEnd {
         let mut rounded = !is_root;
         let mut cut_rounds = if is_root { self.cut_rounds() } else { 0 };
+        let mut first_pass = true;
         loop {
+            let envelope_test = is_root && std::mem::replace(&mut first_pass, false);
             if self.node_limit > 0 && self.stats.nodes as u64 >= self.node_limit {
                 // Re-solves count as nodes: out of budget, the node stays unexplored.
                 self.stats.node_limit_reached = true;
@@ -334,7 +341,7 @@ impl MilpAllocator {
             }
             if !self.propagate() {
                 self.stats.propagation_closed += 1;
-                return match is_root {
+                return match envelope_test {
                     true => NodeEnd::RootInfeasible,
                     false => NodeEnd::Closed,
                 };
@@ -349,7 +356,7 @@ impl MilpAllocator {
                     self.stats.cut_off += 1;
                     return NodeEnd::Closed;
                 }
-                LpStatus::Infeasible if is_root => return NodeEnd::RootInfeasible,
+                LpStatus::Infeasible if envelope_test => return NodeEnd::RootInfeasible,
                 LpStatus::Infeasible => return NodeEnd::Closed,
                 LpStatus::Failed => {
                     *lp_failed = true;
