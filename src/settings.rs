@@ -468,32 +468,53 @@ const QP_WEIGHT_NAMES: [&str; 6] = [
     "qp_weights[5] (qp_w_Tz)",
 ];
 
+impl AllocSettings {
+    /// Every scalar allocation setting with its name and documented range (part of
+    /// [`TmfSettings::scalar_ranges`]).
+    pub fn scalar_ranges(&self) -> Vec<(&'static str, f64, Range)> {
+        let mut ranges = vec![
+            ("k1", self.k1, WEIGHT_RANGE),
+            ("k2", self.k2, WEIGHT_RANGE),
+            ("qp_k", self.qp_k, WEIGHT_RANGE),
+            ("milp_tol_force", self.milp_tol_force, WEIGHT_RANGE),
+            ("milp_tol_torque", self.milp_tol_torque, WEIGHT_RANGE),
+            ("c_num_fraction", self.c_num_fraction, FRACTION_RANGE),
+        ];
+        ranges.extend(
+            QP_WEIGHT_NAMES
+                .iter()
+                .zip(self.qp_weights)
+                .map(|(&name, w)| (name, w, POSITIVE_WEIGHT_RANGE)),
+        );
+        ranges
+    }
+
+    /// Checks every allocation setting against its documented range and the
+    /// `thr_force_mapping` settings; the error names the offending setting.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        for (name, value, range) in self.scalar_ranges() {
+            range.check(name, value)?;
+        }
+        self.thr_force_mapping.validate()
+    }
+}
+
 impl TmfSettings {
     /// Every scalar setting with its name and documented range, the first thing
     /// [`TmfSettings::validate`] checks. A new setting is one more line here.
     pub fn scalar_ranges(&self) -> Vec<(&'static str, f64, Range)> {
-        let a = &self.alloc;
         let m = &self.modulation;
         let mut ranges = vec![
             ("u_max", self.u_max, FORCE_RANGE),
             ("t_mib", self.t_mib, DURATION_RANGE),
             ("f_ctrl", self.f_ctrl, FREQUENCY_RANGE),
             ("f_pwm", self.f_pwm, FREQUENCY_RANGE),
-            ("k1", a.k1, WEIGHT_RANGE),
-            ("k2", a.k2, WEIGHT_RANGE),
-            ("qp_k", a.qp_k, WEIGHT_RANGE),
-            ("milp_tol_force", a.milp_tol_force, WEIGHT_RANGE),
-            ("milp_tol_torque", a.milp_tol_torque, WEIGHT_RANGE),
-            ("c_num_fraction", a.c_num_fraction, FRACTION_RANGE),
+        ];
+        ranges.extend(self.alloc.scalar_ranges());
+        ranges.extend([
             ("u_cut", m.u_cut, WEIGHT_RANGE),
             ("r_min", m.r_min, FRACTION_RANGE),
-        ];
-        ranges.extend(
-            QP_WEIGHT_NAMES
-                .iter()
-                .zip(a.qp_weights)
-                .map(|(&name, w)| (name, w, POSITIVE_WEIGHT_RANGE)),
-        );
+        ]);
         ranges
     }
 

@@ -76,6 +76,7 @@ impl LpAllocator {
     /// Allocator for `lp`, `lp_round` or `lp_counter`. `lp_counter` fails with
     /// [`SettingsError::NoAntagonist`] when some thruster has no antagonist.
     pub fn new(method: Method, ctx: &AllocContext) -> Result<Self, SettingsError> {
+        ctx.validate()?;
         let (m, n) = (ctx.m(), ctx.n());
         let antagonist = if method == Method::LpCounter {
             antagonist_pairs(&ctx.b).map_err(|i| no_antagonist("lp_counter", ctx, i))?

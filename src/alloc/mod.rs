@@ -25,7 +25,9 @@ pub mod thr_force_mapping;
 pub use crate::kinds::Method;
 
 use crate::geometry::Geometry;
-use crate::settings::{AllocSettings, SettingsError, TmfSettings};
+use crate::settings::{
+    non_negative, positive, AllocSettings, SettingsError, TmfSettings, FORCE_RANGE,
+};
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -109,6 +111,65 @@ impl AllocContext {
     /// Number of controlled axes m.
     pub fn m(&self) -> usize {
         self.b.nrows()
+    }
+
+    /// Checks what every allocator relies on, so that [`build`] refuses a context written by
+    /// hand (its fields are public) instead of an allocator panicking or returning NaN later:
+    /// an allocation matrix of 1 to 6 finite rows over at least one thruster, `axes` naming one
+    /// distinct wrench axis per row, a finite 6 x n `b_body`, `u_max` in the range of
+    /// [`TmfSettings::validate`], finite `u_dead >= 0` and `u_disc > 0`, and allocation settings
+    /// in their documented ranges. A context from [`AllocContext::new`] with validated settings
+    /// always passes. The error names the offending field.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let (m, n) = (self.m(), self.n());
+        let shape_error = |name: &'static str, value: f64, reason: String| {
+            Err(SettingsError::Invalid {
+                name,
+                value,
+                reason,
+            })
+        };
+        if n == 0 {
+            return shape_error("b", 0.0, "has no thruster column".into());
+        }
+        if m == 0 || m > 6 {
+            return shape_error(
+                "b",
+                m as f64,
+                "must have 1 to 6 rows (controlled axes)".into(),
+            );
+        }
+        if self.axes.len() != m {
+            return shape_error(
+                "axes",
+                self.axes.len() as f64,
+                format!("must name one axis per row of b ({m})"),
+            );
+        }
+        for (k, &axis) in self.axes.iter().enumerate() {
+            if axis >= 6 || self.axes[..k].contains(&axis) {
+                return shape_error("axes", axis as f64, "must be distinct indices 0..6".into());
+            }
+        }
+        if self.b_body.shape() != (6, n) {
+            return shape_error(
+                "b_body",
+                self.b_body.nrows() as f64,
+                format!("must be 6 x {n} like b's columns"),
+            );
+        }
+        if let Some(&bad) = self
+            .b
+            .iter()
+            .chain(self.b_body.iter())
+            .find(|v| !v.is_finite())
+        {
+            return shape_error("b", bad, "entries must be finite".into());
+        }
+        FORCE_RANGE.check("u_max", self.u_max)?;
+        non_negative("u_dead", self.u_dead)?;
+        positive("u_disc", self.u_disc)?;
+        self.settings.validate()
     }
 
     /// c_num of eq. 2.23: a small fraction of u_disc, below u_dead.
@@ -204,8 +265,9 @@ pub trait Allocator: Send {
     }
 }
 
-/// Builds the allocator for `method`. Fails when the layout does not support it (e.g. no
-/// antagonistic pairs for `lp_counter`).
+/// Builds the allocator for `method`. Fails when the context is invalid
+/// ([`AllocContext::validate`]) or the layout does not support the method (e.g. no antagonistic
+/// pairs for `lp_counter`).
 pub fn build(method: Method, ctx: &AllocContext) -> Result<Box<dyn Allocator>, SettingsError> {
     Ok(match method {
         Method::Pinv | Method::PinvShift | Method::PinvDouble | Method::Ipi => {

@@ -70,6 +70,7 @@ impl PinvAllocator {
     /// whose all-ones vector is not in the null space of B, `pinv_double` layouts without
     /// antagonistic pairs.
     pub fn new(method: Method, ctx: &AllocContext) -> Result<Self, SettingsError> {
+        ctx.validate()?;
         let (m, n) = (ctx.m(), ctx.n());
         if m > 6 {
             return Err(SettingsError::Invalid {

@@ -269,6 +269,7 @@ pub struct QpAllocator {
 impl QpAllocator {
     /// QP allocator for a context; `ctx.settings.qp_k` and `qp_weights` parameterise eq. 2.41.
     pub fn new(ctx: &AllocContext) -> Result<Self, SettingsError> {
+        ctx.validate()?;
         Ok(QpAllocator {
             qp: SignPreservingQp::new(ctx, ctx.settings.qp_k),
             fallback: PinvAllocator::new(Method::Pinv, ctx)?,

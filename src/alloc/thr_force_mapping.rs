@@ -350,6 +350,7 @@ pub struct ThrForceMappingAllocator {
 impl ThrForceMappingAllocator {
     /// Fails when the settings are invalid or the layout controls no torque axis.
     pub fn new(ctx: &AllocContext) -> Result<Self, SettingsError> {
+        ctx.validate()?;
         let settings = &ctx.settings.thr_force_mapping;
         settings.validate()?;
         let mut torque_rows = [None; 3];

@@ -306,6 +306,7 @@ pub struct MilpAllocator {
 impl MilpAllocator {
     /// Allocator for `method` (`milp`, `milp_band` or `milp_tol`) on the dual simplex kernel.
     pub fn new(method: Method, ctx: &AllocContext) -> Result<Self, SettingsError> {
+        ctx.validate()?;
         let (rows, columns) = Self::lp_size(method, ctx);
         Self::with_solver(method, ctx, Box::new(DualSimplex::new(rows, columns)))
     }

@@ -1,0 +1,108 @@
+//! The public library API called directly, as a crate user does: inputs built with struct
+//! literals (bypassing the CLI's and `Tmf::new`'s validation), wrong lengths and huge sizes must
+//! give a typed error naming the offending field, never a panic or NaN thrusts.
+
+use ::tmf::alloc::{self, AllocContext};
+use ::tmf::settings::SettingsError;
+use ::tmf::{Allocation, Geometry, Method, TmfSettings};
+use nalgebra::DVector;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+const METHODS: [Method; 12] = [
+    Method::Pinv,
+    Method::PinvShift,
+    Method::PinvDouble,
+    Method::Ipi,
+    Method::Lp,
+    Method::LpRound,
+    Method::LpCounter,
+    Method::Milp,
+    Method::MilpBand,
+    Method::MilpTol,
+    Method::Qp,
+    Method::ThrForceMapping,
+];
+
+/// The name of the setting an error blames.
+fn blamed(error: &SettingsError) -> &'static str {
+    match error {
+        SettingsError::Invalid { name, .. } => name,
+        other => panic!("expected an Invalid error naming the field, got {other}"),
+    }
+}
+
+/// `alloc::build` with the context of `layout` after `edit`.
+fn build_edited(
+    layout: &str,
+    method: Method,
+    edit: impl Fn(&mut AllocContext),
+) -> Result<Box<dyn alloc::Allocator>, SettingsError> {
+    let geometry = Geometry::load(layout).unwrap();
+    let mut ctx = AllocContext::new(&geometry, &TmfSettings::default());
+    edit(&mut ctx);
+    catch_unwind(AssertUnwindSafe(|| alloc::build(method, &ctx)))
+        .unwrap_or_else(|_| panic!("alloc::build panicked for {layout} {method:?}"))
+}
+
+#[test]
+fn hand_written_context_with_bad_thrust_bounds_is_refused_naming_the_field() {
+    type Edit = fn(&mut AllocContext);
+    let cases: [(&str, Edit); 8] = [
+        ("u_max", |c| c.u_max = f64::NAN),
+        ("u_max", |c| c.u_max = -1.0),
+        ("u_max", |c| c.u_max = 0.0),
+        ("u_max", |c| c.u_max = f64::INFINITY),
+        ("u_dead", |c| c.u_dead = f64::NAN),
+        ("u_dead", |c| c.u_dead = -0.5),
+        ("u_disc", |c| c.u_disc = 0.0),
+        ("k1", |c| c.settings.k1 = f64::NAN),
+    ];
+    for layout in ["ref24", "line2"] {
+        for method in METHODS {
+            for (field, edit) in cases {
+                match build_edited(layout, method, edit) {
+                    Ok(_) => panic!("{layout} {method:?}: a bad {field} was accepted"),
+                    Err(e) => assert_eq!(blamed(&e), field, "{layout} {method:?}: {e}"),
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn hand_written_context_with_inconsistent_matrix_is_refused() {
+    type Edit = fn(&mut AllocContext);
+    let cases: [(&str, Edit); 5] = [
+        ("axes", |c| c.axes.pop().map(drop).unwrap_or(())),
+        ("axes", |c| c.axes[0] = 9),
+        ("b", |c| c.b = nalgebra::DMatrix::zeros(c.b.nrows(), 0)),
+        ("b", |c| c.b[(0, 0)] = f64::NAN),
+        ("b_body", |c| c.b_body = c.b_body.rows(0, 3).into_owned()),
+    ];
+    for method in METHODS {
+        for (field, edit) in cases {
+            match build_edited("ref24", method, edit) {
+                Ok(_) => panic!("ref24 {method:?}: an inconsistent {field} was accepted"),
+                Err(e) => assert_eq!(blamed(&e), field, "ref24 {method:?}: {e}"),
+            }
+        }
+    }
+}
+
+/// A validated context still builds, and the allocation it gives realises a wrench inside the
+/// envelope: `b u = T` checked by matrix product, `0 <= u <= u_max`.
+#[test]
+fn context_from_validated_settings_still_builds_and_allocates() {
+    let geometry = Geometry::load("ref24").unwrap();
+    let settings = TmfSettings::default();
+    let ctx = AllocContext::new(&geometry, &settings);
+    let t = DVector::from_vec(vec![3.0, -2.0, 1.0, 0.5, 0.0, -0.5]);
+    for method in [Method::Lp, Method::Ipi] {
+        let mut allocator = alloc::build(method, &ctx).unwrap();
+        let mut out = Allocation::new(geometry.n_thrusters());
+        allocator.allocate(&t, &[true; 24], &mut out);
+        let produced = &geometry.b * DVector::from_column_slice(&out.u_raw);
+        assert!((produced - &t).amax() < 1e-6, "{method:?}");
+        assert!(out.u.iter().all(|&u| (0.0..=settings.u_max).contains(&u)));
+    }
+}
