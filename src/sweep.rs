@@ -310,7 +310,9 @@ impl EnvelopeTest {
     }
 }
 
-/// Draws `samples` wrenches inside the envelope; returns them and the number drawn.
+/// Draws `samples` wrenches inside the envelope; returns them and the number drawn. Gives up
+/// after `1000 samples` draws (a layout whose envelope the scenario rarely hits), and keeps at
+/// most [`MAX_SAMPLES`] wrenches whatever `samples` asks for, so that memory stays bounded.
 pub fn sample_wrenches(
     geometry: &Geometry,
     scenario: Scenario,
@@ -320,6 +322,7 @@ pub fn sample_wrenches(
 ) -> (Vec<Wrench>, usize) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut test = EnvelopeTest::new(geometry, u_max);
+    let samples = samples.min(MAX_SAMPLES);
     let mut kept = Vec::with_capacity(samples);
     let mut drawn = 0usize;
     let max_draws = samples.saturating_mul(1000).max(1000);
@@ -473,7 +476,24 @@ fn summarize(label: &str, s: &TmfSettings, rows: &[(WrenchMetrics, f64, usize)])
 
 /// Validates the settings of every cell (ranges, slot-plan size, the method on this layout)
 /// before anything is computed.
+/// Most wrenches a sweep evaluates (each cell keeps one row of metrics per wrench, and the drawn
+/// wrenches are held in memory): beyond it [`run`] refuses the configuration.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// Refuses a sample count outside `1..=MAX_SAMPLES`, naming `samples`.
+fn check_samples(samples: usize) -> Result<(), SettingsError> {
+    if (1..=MAX_SAMPLES).contains(&samples) {
+        return Ok(());
+    }
+    Err(SettingsError::Invalid {
+        name: "samples",
+        value: samples as f64,
+        reason: format!("evaluate between 1 and {MAX_SAMPLES} wrenches"),
+    })
+}
+
 fn check_cells(geometry: &Geometry, config: &SweepConfig) -> Result<(), SettingsError> {
+    check_samples(config.samples)?;
     for variant in &config.variants {
         for &f_ctrl in &config.f_ctrl {
             for &f_pwm in &config.f_pwm {
@@ -488,7 +508,8 @@ fn check_cells(geometry: &Geometry, config: &SweepConfig) -> Result<(), Settings
 }
 
 /// Runs the sweep over all cells, in parallel over samples. `progress` is called with the
-/// number of evaluated samples as they complete (from worker threads).
+/// number of evaluated samples as they complete (from worker threads). Refuses `samples`
+/// outside `1..=MAX_SAMPLES` and any cell whose settings do not validate, naming the setting.
 pub fn run(
     geometry: &Geometry,
     config: &SweepConfig,

@@ -106,3 +106,41 @@ fn context_from_validated_settings_still_builds_and_allocates() {
         assert!(out.u.iter().all(|&u| (0.0..=settings.u_max).contains(&u)));
     }
 }
+
+/// A sweep configuration for `samples` wrenches of scenario 2 with one LP cell.
+fn lp_sweep(samples: usize) -> ::tmf::sweep::SweepConfig {
+    ::tmf::sweep::SweepConfig {
+        scenario: ::tmf::sweep::Scenario::Uniform1,
+        samples,
+        seed: 1,
+        variants: vec![::tmf::sweep::Variant::parse("lp").unwrap()],
+        f_ctrl: vec![10.0 / 3.0],
+        f_pwm: vec![1000.0 / 3.0],
+        base: TmfSettings::default(),
+    }
+}
+
+/// `sweep::run` used to reserve `samples` wrenches up front: `usize::MAX / 2` panicked with
+/// "capacity overflow", 10^10 aborted the process on allocation failure. It now refuses what the
+/// CLI refuses (`--samples` in 1..=10^7), naming `samples`, and 0 samples too (every mean 0/0).
+#[test]
+fn sweep_refuses_sample_counts_outside_the_documented_range() {
+    let geometry = Geometry::load("cube8").unwrap();
+    for samples in [
+        0,
+        ::tmf::sweep::MAX_SAMPLES + 1,
+        10_000_000_000,
+        usize::MAX / 2,
+    ] {
+        let result = catch_unwind(AssertUnwindSafe(|| {
+            ::tmf::sweep::run(&geometry, &lp_sweep(samples), &|_| {})
+        }))
+        .unwrap_or_else(|_| panic!("sweep::run panicked for samples = {samples}"));
+        match result {
+            Ok(_) => panic!("samples = {samples} was accepted"),
+            Err(e) => assert_eq!(blamed(&e), "samples", "{e}"),
+        }
+    }
+    let result = ::tmf::sweep::run(&geometry, &lp_sweep(3), &|_| {}).unwrap();
+    assert_eq!(result.cells[0].samples, 3);
+}

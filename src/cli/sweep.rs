@@ -6,7 +6,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use tmf::settings::Shown;
-use tmf::sweep::{self, Scenario, SweepConfig, Variant};
+use tmf::sweep::{self, Scenario, SweepConfig, Variant, MAX_SAMPLES};
 use tmf::{Method, SettingsError};
 
 /// Arguments of `tmf sweep`.
@@ -40,9 +40,6 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub physical: PhysicalArgs,
 }
-
-/// Most wrenches a sweep evaluates (each cell keeps one row of metrics per wrench).
-pub const MAX_SAMPLES: usize = 10_000_000;
 
 /// Runs `tmf sweep`.
 pub fn run(args: SweepArgs) -> Result<(), String> {
