@@ -144,3 +144,32 @@ fn sweep_refuses_sample_counts_outside_the_documented_range() {
     let result = ::tmf::sweep::run(&geometry, &lp_sweep(3), &|_| {}).unwrap();
     assert_eq!(result.cells[0].samples, 3);
 }
+
+/// `save_state` then `restore_state` is the identity (the FMI get/set FMU state contract) also
+/// when the LP allocator carries no warm-start basis: right after `Tmf::new` or `reset`, or when
+/// the last command was NaN. The empty basis was saved as `[0, 0]` and then refused ("the
+/// allocator state does not fit this allocator").
+#[test]
+fn lp_state_without_a_basis_restores() {
+    for method in [Method::Lp, Method::LpRound, Method::LpCounter] {
+        let geometry = Geometry::load("ref24").unwrap();
+        let settings = TmfSettings {
+            method,
+            ..TmfSettings::default()
+        };
+        let mut tmf = ::tmf::Tmf::new(geometry, settings).unwrap();
+        let fresh = tmf.save_state();
+        tmf.restore_state(&fresh)
+            .unwrap_or_else(|e| panic!("{method:?} fresh: {e}"));
+        tmf.set_command(&::tmf::Wrench::new(2.0, 0.0, 0.0, 0.0, 0.5, 0.0));
+        tmf.advance_to(0.3).unwrap();
+        let warm = tmf.save_state();
+        tmf.reset();
+        let after_reset = tmf.save_state();
+        tmf.restore_state(&after_reset)
+            .unwrap_or_else(|e| panic!("{method:?} after reset: {e}"));
+        tmf.restore_state(&warm)
+            .unwrap_or_else(|e| panic!("{method:?} warm: {e}"));
+        assert_eq!(tmf.save_state(), warm, "{method:?}");
+    }
+}

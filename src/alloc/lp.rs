@@ -282,9 +282,11 @@ impl Allocator for LpAllocator {
             return true;
         }
         let (m, n) = self.b.shape();
-        let fits = self.basis.decode(state) == Some(state.len())
-            && self.basis.head.len() == m
-            && self.basis.state.len() == n + m;
+        // An empty basis (no solve yet, or forgotten) is saved as `[0, 0]`: it restores as such.
+        let decoded = self.basis.decode(state) == Some(state.len());
+        let no_basis = self.basis.head.is_empty() && self.basis.state.is_empty();
+        let fits = decoded
+            && (no_basis || (self.basis.head.len() == m && self.basis.state.len() == n + m));
         if !fits {
             self.basis.clear();
         }
