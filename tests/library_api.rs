@@ -173,3 +173,47 @@ fn lp_state_without_a_basis_restores() {
         assert_eq!(tmf.save_state(), warm, "{method:?}");
     }
 }
+
+/// `modulate::build` is public and took unvalidated settings on trust: a NaN `t_mib` or a
+/// negative `u_max` built a modulator whose slot counts came from NaN. It now refuses them,
+/// naming the setting, for every modulator.
+#[test]
+fn modulator_build_refuses_unvalidated_settings() {
+    use ::tmf::modulate;
+    use ::tmf::ModulatorKind;
+    type Edit = fn(&mut TmfSettings);
+    let cases: [(&str, Edit); 4] = [
+        ("t_mib", |s| s.t_mib = f64::NAN),
+        ("u_max", |s| s.u_max = -1.0),
+        ("f_pwm", |s| s.f_pwm = f64::INFINITY),
+        ("r_min", |s| s.modulation.r_min = 2.0),
+    ];
+    for kind in [
+        ModulatorKind::Ideal,
+        ModulatorKind::BangBang,
+        ModulatorKind::Pwm,
+        ModulatorKind::Pwpf,
+        ModulatorKind::SigmaDelta,
+    ] {
+        for (field, edit) in cases {
+            let mut settings = TmfSettings {
+                modulator: kind,
+                ..TmfSettings::default()
+            };
+            edit(&mut settings);
+            match modulate::build(kind, &settings, 8) {
+                Ok(_) => panic!("{kind:?}: a bad {field} was accepted"),
+                Err(e) => assert_eq!(blamed(&e), field, "{kind:?}: {e}"),
+            }
+        }
+        let settings = TmfSettings {
+            f_pwm: 1e12,
+            f_ctrl: 1.0,
+            ..TmfSettings::default()
+        };
+        assert!(matches!(
+            modulate::build(kind, &settings, 8),
+            Err(SettingsError::PlanTooLarge { .. })
+        ));
+    }
+}

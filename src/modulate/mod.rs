@@ -108,13 +108,17 @@ pub trait Modulator: Send {
     fn load_state(&mut self, state: &[f64]) -> bool;
 }
 
-/// Builds the modulator `kind` for `n` thrusters. Settings must be validated already; checks
-/// that only concern one modulator are done here and name the setting.
+/// Builds the modulator `kind` for `n` thrusters. Validates the settings first
+/// ([`TmfSettings::validate`], [`TmfSettings::check_plan_size`]) so that a library caller's
+/// unvalidated settings give an error naming the setting, not a modulator computing with NaN
+/// slot counts; checks that only concern one modulator are done here too.
 pub fn build(
     kind: ModulatorKind,
     settings: &TmfSettings,
     n: usize,
 ) -> Result<Box<dyn Modulator>, SettingsError> {
+    settings.validate()?;
+    settings.check_plan_size(n)?;
     Ok(match kind {
         ModulatorKind::Ideal => Box::new(ideal::Ideal::new(settings, n)?),
         ModulatorKind::BangBang => Box::new(bang_bang::BangBang::new(settings, n)?),
