@@ -217,3 +217,74 @@ fn modulator_build_refuses_unvalidated_settings() {
         ));
     }
 }
+
+/// README "Library use": the two snippets as written compile and do what the text claims
+/// (the command is delivered over the step; the centre of mass takes effect at the next tick).
+#[test]
+fn readme_library_snippets_run_as_documented() -> Result<(), Box<dyn std::error::Error>> {
+    use ::tmf::{Tmf, Wrench};
+    let geometry = Geometry::load("ref24")?; // or a layout JSON path
+    let settings = TmfSettings {
+        method: Method::MilpBand,
+        ..TmfSettings::default()
+    };
+    let mut tmf = Tmf::new(geometry, settings)?; // validates, sizes every buffer
+    tmf.set_command(&Wrench::new(2.0, 0.0, 0.0, 0.0, 0.5, 0.0)); // body frame, held until the next tick
+    tmf.advance_to(0.3)?; // seconds since start, any step
+    let out = tmf.outputs(); // on, thrust, assigned, impulse, applied, ...
+    let expected = [2.0, 0.0, 0.0, 0.0, 0.5, 0.0];
+    for (axis, want) in expected.iter().enumerate() {
+        // MILP2 realises the command up to the PWM resolution u_disc = 0.1 N per thruster.
+        assert!(
+            (out.applied[axis] - want).abs() < 0.2,
+            "axis {axis}: {}",
+            out.applied[axis]
+        );
+    }
+    assert_eq!(out.on.len(), 24);
+
+    tmf.set_center_of_mass([0.03, -0.02, 0.05])?; // from the next control tick on
+    assert_eq!(
+        tmf.center_of_mass(),
+        [0.0; 3],
+        "takes effect only at the next tick"
+    );
+    tmf.advance_to(0.6)?;
+    assert_eq!(tmf.center_of_mass(), [0.03, -0.02, 0.05]);
+    Ok(())
+}
+
+/// `Allocator::allocate` with a wrench, mask or output buffers of the wrong length: all thrusters
+/// off with status `invalid_input`, for every method (the documented safe state).
+#[test]
+fn allocate_with_wrong_lengths_gives_all_off_invalid_input() {
+    use ::tmf::AllocStatus;
+    let geometry = Geometry::load("ref24").unwrap();
+    let (m, n) = (geometry.n_axes(), geometry.n_thrusters());
+    let ctx = AllocContext::new(&geometry, &TmfSettings::default());
+    let t = DVector::from_element(m, 1.0);
+    for method in METHODS {
+        let Ok(mut allocator) = alloc::build(method, &ctx) else {
+            continue;
+        };
+        let cases = [
+            (DVector::from_element(m - 1, 1.0), vec![true; n], n),
+            (DVector::from_element(m + 1, 1.0), vec![true; n], n),
+            (t.clone(), vec![true; n - 1], n),
+            (t.clone(), vec![true; n + 1], n),
+            (t.clone(), vec![true; n], n - 1),
+            (t.clone(), vec![true; n], n + 1),
+        ];
+        for (case, (t, available, out_len)) in cases.into_iter().enumerate() {
+            let mut out = Allocation::new(out_len);
+            out.u.fill(1.0);
+            allocator.allocate(&t, &available, &mut out);
+            assert_eq!(
+                out.status,
+                AllocStatus::InvalidInput,
+                "{method:?} case {case}"
+            );
+            assert!(out.u.iter().all(|&u| u == 0.0), "{method:?} case {case}");
+        }
+    }
+}
