@@ -288,3 +288,27 @@ fn allocate_with_wrong_lengths_gives_all_off_invalid_input() {
         }
     }
 }
+
+/// `SlotPlan::new(n, n_disc)` reserved `n * n_disc` levels unchecked: `usize::MAX / 2` threads
+/// panicked with "capacity overflow" and 10^5 x 10^5 would abort the process asking for 80 GB.
+/// `try_new` refuses more than `MAX_PLAN_CELLS` cells, naming `n_disc`.
+#[test]
+fn slot_plan_refuses_more_than_the_documented_cells() {
+    use ::tmf::settings::MAX_PLAN_CELLS;
+    use ::tmf::SlotPlan;
+    for (n, n_disc) in [
+        (usize::MAX / 2, 4),
+        (100_000, 100_000),
+        (1, MAX_PLAN_CELLS as usize + 1),
+    ] {
+        match SlotPlan::try_new(n, n_disc) {
+            Ok(_) => panic!("{n} x {n_disc} was accepted"),
+            Err(e) => assert_eq!(blamed(&e), "n_disc", "{e}"),
+        }
+    }
+    let plan = SlotPlan::try_new(24, 100).unwrap();
+    assert_eq!(
+        (plan.n(), plan.n_disc(), plan.mean_level(23)),
+        (24, 100, 0.0)
+    );
+}

@@ -21,7 +21,7 @@ pub mod sigma_delta;
 
 pub use crate::kinds::ModulatorKind;
 
-use crate::settings::{SettingsError, TmfSettings};
+use crate::settings::{SettingsError, TmfSettings, MAX_PLAN_CELLS};
 use serde::{Deserialize, Serialize};
 
 /// The valve schedule of one control interval: `n_disc` slots of `1 / f_pwm` for `n` thrusters.
@@ -36,12 +36,35 @@ pub struct SlotPlan {
 
 impl SlotPlan {
     /// An all-off plan (allocated once, at initialisation).
+    ///
+    /// # Panics
+    /// When `n * n_disc` exceeds [`MAX_PLAN_CELLS`] (rather than reserving gigabytes or
+    /// aborting on allocation failure); [`SlotPlan::try_new`] returns the error instead.
     pub fn new(n: usize, n_disc: usize) -> SlotPlan {
-        SlotPlan {
+        SlotPlan::try_new(n, n_disc).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// An all-off plan, or an error naming `n_disc` when `n * n_disc` exceeds
+    /// [`MAX_PLAN_CELLS`] (the limit [`TmfSettings::check_plan_size`] applies to settings).
+    pub fn try_new(n: usize, n_disc: usize) -> Result<SlotPlan, SettingsError> {
+        let cells = n
+            .checked_mul(n_disc)
+            .filter(|&c| c as u64 <= MAX_PLAN_CELLS);
+        let Some(cells) = cells else {
+            return Err(SettingsError::Invalid {
+                name: "n_disc",
+                value: n_disc as f64,
+                reason: format!(
+                    "{n} thruster(s) x {n_disc} slots is more than the limit of {MAX_PLAN_CELLS} \
+                     slot-plan cells (MAX_PLAN_CELLS)"
+                ),
+            });
+        };
+        Ok(SlotPlan {
             n,
             n_disc,
-            levels: vec![0.0; n * n_disc],
-        }
+            levels: vec![0.0; cells],
+        })
     }
     /// Thrusters.
     pub fn n(&self) -> usize {
