@@ -163,6 +163,9 @@ impl Geometry {
 
     /// Picks the controlled components of a body-frame command (torques about the centre of
     /// mass): the right-hand side `T` of `b u = T`. Writes `out` (length m) without allocating.
+    ///
+    /// # Panics
+    /// When `out` is shorter than [`Geometry::n_axes`] (a caller's buffer-size bug).
     pub fn command_to_allocation(&self, body: &Wrench, out: &mut DVector<f64>) {
         for (row, &axis) in self.axes.iter().enumerate() {
             out[row] = body[axis];
@@ -171,6 +174,10 @@ impl Geometry {
 
     /// The body-frame wrench (torques about the centre of mass) that thrusts `u` (newtons,
     /// length n) produce: `b_body u`.
+    ///
+    /// # Panics
+    /// When `u` is longer than [`Geometry::n_thrusters`]; a shorter `u` leaves the missing
+    /// thrusters off.
     pub fn wrench_of(&self, u: &[f64]) -> Wrench {
         let mut w = Wrench::zeros();
         for (col, &thrust) in u.iter().enumerate() {
@@ -184,6 +191,10 @@ impl Geometry {
     }
 
     /// The wrench over the controlled axes that thrusts `u` produce (`b u`).
+    ///
+    /// # Panics
+    /// When `u` is longer than [`Geometry::n_thrusters`] or `out` shorter than
+    /// [`Geometry::n_axes`] (a caller's buffer-size bug).
     pub fn controlled_wrench_of(&self, u: &[f64], out: &mut DVector<f64>) {
         out.fill(0.0);
         for (col, &thrust) in u.iter().enumerate() {
