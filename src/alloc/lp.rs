@@ -76,6 +76,7 @@ impl LpAllocator {
     /// Allocator for `lp`, `lp_round` or `lp_counter`. `lp_counter` fails with
     /// [`SettingsError::NoAntagonist`] when some thruster has no antagonist.
     pub fn new(method: Method, ctx: &AllocContext) -> Result<Self, SettingsError> {
+        ctx.validate()?;
         let (m, n) = (ctx.m(), ctx.n());
         let antagonist = if method == Method::LpCounter {
             antagonist_pairs(&ctx.b).map_err(|i| no_antagonist("lp_counter", ctx, i))?
@@ -283,9 +284,11 @@ impl Allocator for LpAllocator {
             return true;
         }
         let (m, n) = self.b.shape();
-        let fits = self.basis.decode(state) == Some(state.len())
-            && self.basis.head.len() == m
-            && self.basis.state.len() == n + m;
+        // An empty basis (no solve yet, or forgotten) is saved as `[0, 0]`: it restores as such.
+        let decoded = self.basis.decode(state) == Some(state.len());
+        let no_basis = self.basis.head.is_empty() && self.basis.state.is_empty();
+        let fits = decoded
+            && (no_basis || (self.basis.head.len() == m && self.basis.state.len() == n + m));
         if !fits {
             self.basis.clear();
         }
