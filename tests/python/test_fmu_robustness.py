@@ -510,3 +510,23 @@ def test_log_categories(new_fmu):
     with pytest.raises(FMICallException):
         fmu.slave.getReal([10**6])
     assert len(fmu.messages) == count, "all categories switched off"
+
+
+@pytest.mark.parametrize("allocator", ["lp", "lp_round", "lp_counter", "milp_tol"])
+def test_state_saved_before_the_first_solve_restores(new_fmu, allocator):
+    """A state saved right after initialization, and one saved after a NaN command (no LP basis
+    kept yet in either), restores and replays the same outputs as the uninterrupted run."""
+    fmu = initialized(new_fmu, allocator=allocator, modulator="pwm")
+    fresh = fmu.slave.getFMUstate()
+    first = record(fmu, PHASES)
+    fmu.slave.setFMUstate(fresh)
+    fmu.time = 0.0
+    assert same(first, record(fmu, PHASES))
+    assert any(h["fuel"] > 0 for h in first)
+    other = initialized(new_fmu, allocator=allocator, modulator="pwm")
+    record(other, [[math.nan] * 6])
+    after_nan, t_saved = other.slave.getFMUstate(), other.time
+    tail = record(other, PHASES[:2])
+    other.slave.setFMUstate(after_nan)
+    other.time = t_saved
+    assert same(tail, record(other, PHASES[:2]))
