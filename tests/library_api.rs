@@ -8,21 +8,6 @@ use ::tmf::{Allocation, Geometry, Method, TmfSettings};
 use nalgebra::DVector;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-const METHODS: [Method; 12] = [
-    Method::Pinv,
-    Method::PinvShift,
-    Method::PinvDouble,
-    Method::Ipi,
-    Method::Lp,
-    Method::LpRound,
-    Method::LpCounter,
-    Method::Milp,
-    Method::MilpBand,
-    Method::MilpTol,
-    Method::Qp,
-    Method::ThrForceMapping,
-];
-
 /// The name of the setting an error blames.
 fn blamed(error: &SettingsError) -> &'static str {
     match error {
@@ -58,7 +43,7 @@ fn hand_written_context_with_bad_thrust_bounds_is_refused_naming_the_field() {
         ("k1", |c| c.settings.k1 = f64::NAN),
     ];
     for layout in ["ref24", "line2"] {
-        for method in METHODS {
+        for method in Method::ALL {
             for (field, edit) in cases {
                 match build_edited(layout, method, edit) {
                     Ok(_) => panic!("{layout} {method:?}: a bad {field} was accepted"),
@@ -79,7 +64,7 @@ fn hand_written_context_with_inconsistent_matrix_is_refused() {
         ("b", |c| c.b[(0, 0)] = f64::NAN),
         ("b_body", |c| c.b_body = c.b_body.rows(0, 3).into_owned()),
     ];
-    for method in METHODS {
+    for method in Method::ALL {
         for (field, edit) in cases {
             match build_edited("ref24", method, edit) {
                 Ok(_) => panic!("ref24 {method:?}: an inconsistent {field} was accepted"),
@@ -263,7 +248,7 @@ fn allocate_with_wrong_lengths_gives_all_off_invalid_input() {
     let (m, n) = (geometry.n_axes(), geometry.n_thrusters());
     let ctx = AllocContext::new(&geometry, &TmfSettings::default());
     let t = DVector::from_element(m, 1.0);
-    for method in METHODS {
+    for method in Method::ALL {
         let Ok(mut allocator) = alloc::build(method, &ctx) else {
             continue;
         };

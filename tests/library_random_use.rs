@@ -11,27 +11,6 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-const METHODS: [Method; 12] = [
-    Method::Pinv,
-    Method::PinvShift,
-    Method::PinvDouble,
-    Method::Ipi,
-    Method::Lp,
-    Method::LpRound,
-    Method::LpCounter,
-    Method::Milp,
-    Method::MilpBand,
-    Method::MilpTol,
-    Method::Qp,
-    Method::ThrForceMapping,
-];
-const KINDS: [ModulatorKind; 5] = [
-    ModulatorKind::Ideal,
-    ModulatorKind::BangBang,
-    ModulatorKind::Pwm,
-    ModulatorKind::Pwpf,
-    ModulatorKind::SigmaDelta,
-];
 const AXES: [&str; 6] = ["Fx", "Fy", "Fz", "Tx", "Ty", "Tz"];
 
 /// A random layout of 1-14 thrusters with raw columns, a random non-empty axis subset and
@@ -69,8 +48,8 @@ fn random_geometry(rng: &mut ChaCha8Rng) -> Option<Geometry> {
 
 fn random_settings(rng: &mut ChaCha8Rng) -> TmfSettings {
     let mut s = TmfSettings {
-        method: METHODS[rng.gen_range(0..METHODS.len())],
-        modulator: KINDS[rng.gen_range(0..KINDS.len())],
+        method: Method::ALL[rng.gen_range(0..Method::ALL.len())],
+        modulator: ModulatorKind::ALL[rng.gen_range(0..ModulatorKind::ALL.len())],
         ..TmfSettings::default()
     };
     s.alloc.milp_node_limit = 200;

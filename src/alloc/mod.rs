@@ -303,17 +303,8 @@ pub trait Allocator: Send {
 pub fn build(method: Method, ctx: &AllocContext) -> Result<Box<dyn Allocator>, SettingsError> {
     let allocator = build_in_newtons(method, ctx)?;
     let unit = qp::thrust_unit(ctx.u_max);
-    let scaled = matches!(
-        method,
-        Method::Lp
-            | Method::LpRound
-            | Method::LpCounter
-            | Method::Milp
-            | Method::MilpBand
-            | Method::MilpTol
-    );
     // Large thrusters are fine in newtons: the simplex tolerances grow with the target.
-    if !scaled || unit >= 1.0 {
+    if !method.is_optimization() || unit >= 1.0 {
         return Ok(allocator);
     }
     // The allocator in newtons checked the settings (its errors name the user's values).
