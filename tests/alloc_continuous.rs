@@ -233,6 +233,45 @@ fn lp3_counter_thrust_never_reports_more_than_u_max() {
 /// At 1e-9 N the simplex tolerances (about 1e-9 in absolute terms) were the whole thrust: LP1
 /// and MILP1 returned status ok with the wrench entirely missed.
 #[test]
+fn tiny_thrusters_take_every_documented_weight() {
+    // k2 = 1 N and MILP3 tolerances of 5 N are in their documented ranges (TmfSettings::validate
+    // accepts them); at u_max = 1e-9 N the thrust-unit copy holds them as 1.07e9 and 5.4e9 per
+    // unit, which the allocators built from it must not refuse as out of range.
+    let mut s = TmfSettings {
+        u_max: 1e-9,
+        ..settings(10.0 / 3.0)
+    };
+    s.alloc.k2 = 1.0;
+    s.alloc.milp_tol_force = 5.0;
+    s.alloc.milp_tol_torque = 5.0;
+    s.validate().expect("documented ranges");
+    let ctx = AllocContext::new(&ref24(), &s);
+    let generator: Vec<f64> = (0..N)
+        .map(|i| if i % 5 == 0 { 0.8e-9 } else { 0.0 })
+        .collect();
+    let t = b_times(&ctx.b, &generator);
+    for method in [
+        Method::Lp,
+        Method::LpRound,
+        Method::LpCounter,
+        Method::Milp,
+        Method::MilpBand,
+        Method::MilpTol,
+    ] {
+        let out = allocate(method, &ctx, &t, &ALL);
+        assert!(
+            out.u.iter().all(|&u| (0.0..=1e-9).contains(&u)),
+            "{method:?}: {:?}",
+            out.u
+        );
+    }
+    let milp = allocate(Method::Milp, &ctx, &t, &ALL);
+    assert_eq!(milp.status, AllocStatus::Ok);
+    let error = (b_times(&ctx.b, &milp.u) - &t).amax();
+    assert!(error <= 1e-9 * t.amax(), "MILP1 misses T by {error}");
+}
+
+#[test]
 fn lp_and_milp_realise_wrenches_down_to_the_smallest_u_max() {
     let pattern = [(0, 0.3), (5, 0.7), (9, 1.0), (17, 0.55), (22, 0.9)];
     for u_max in [1e-9, 3e-8, 1e-6, 1e-4] {

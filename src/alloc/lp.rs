@@ -77,6 +77,16 @@ impl LpAllocator {
     /// [`SettingsError::NoAntagonist`] when some thruster has no antagonist.
     pub fn new(method: Method, ctx: &AllocContext) -> Result<Self, SettingsError> {
         ctx.validate()?;
+        Self::for_valid_context(method, ctx)
+    }
+
+    /// [`LpAllocator::new`] for a context checked already: the thrust-unit copy that
+    /// [`super::build`] makes of a validated context, whose rescaled weights may lie beyond the
+    /// documented ranges.
+    pub(crate) fn for_valid_context(
+        method: Method,
+        ctx: &AllocContext,
+    ) -> Result<Self, SettingsError> {
         let (m, n) = (ctx.m(), ctx.n());
         let antagonist = if method == Method::LpCounter {
             antagonist_pairs(&ctx.b).map_err(|i| no_antagonist("lp_counter", ctx, i))?

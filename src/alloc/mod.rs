@@ -307,9 +307,17 @@ pub fn build(method: Method, ctx: &AllocContext) -> Result<Box<dyn Allocator>, S
     if !method.is_optimization() || unit >= 1.0 {
         return Ok(allocator);
     }
-    // The allocator in newtons checked the settings (its errors name the user's values).
+    // The allocator in newtons checked the context (its errors name the user's values); the
+    // rescaled weights of the copy may pass the documented ranges (k2 = 1 at u_max = 1e-9 N is
+    // 1.07e9 per unit), so it is not checked again.
     drop(allocator);
-    let inner = build_in_newtons(method, &ctx.in_thrust_unit(unit))?;
+    let scaled = ctx.in_thrust_unit(unit);
+    let inner: Box<dyn Allocator> = match method {
+        Method::Milp | Method::MilpBand | Method::MilpTol => {
+            Box::new(milp::MilpAllocator::for_valid_context(method, &scaled)?)
+        }
+        _ => Box::new(lp::LpAllocator::for_valid_context(method, &scaled)?),
+    };
     Ok(Box::new(UnitScaled {
         inner,
         unit,

@@ -307,6 +307,16 @@ impl MilpAllocator {
     /// Allocator for `method` (`milp`, `milp_band` or `milp_tol`) on the dual simplex kernel.
     pub fn new(method: Method, ctx: &AllocContext) -> Result<Self, SettingsError> {
         ctx.validate()?;
+        Self::for_valid_context(method, ctx)
+    }
+
+    /// [`MilpAllocator::new`] for a context checked already: the thrust-unit copy that
+    /// [`crate::alloc::build`] makes of a validated context, whose rescaled weights may lie beyond
+    /// the documented ranges.
+    pub(crate) fn for_valid_context(
+        method: Method,
+        ctx: &AllocContext,
+    ) -> Result<Self, SettingsError> {
         let (rows, columns) = Self::lp_size(method, ctx);
         Self::with_solver(method, ctx, Box::new(DualSimplex::new(rows, columns)))
     }
