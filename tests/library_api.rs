@@ -57,12 +57,21 @@ fn hand_written_context_with_bad_thrust_bounds_is_refused_naming_the_field() {
 #[test]
 fn hand_written_context_with_inconsistent_matrix_is_refused() {
     type Edit = fn(&mut AllocContext);
-    let cases: [(&str, Edit); 5] = [
+    let cases: [(&str, Edit); 8] = [
         ("axes", |c| c.axes.pop().map(drop).unwrap_or(())),
         ("axes", |c| c.axes[0] = 9),
         ("b", |c| c.b = nalgebra::DMatrix::zeros(c.b.nrows(), 0)),
         ("b", |c| c.b[(0, 0)] = f64::NAN),
         ("b_body", |c| c.b_body = c.b_body.rows(0, 3).into_owned()),
+        ("positions_body", |c| {
+            c.positions_body = Some(vec![[0.0; 3]; 3])
+        }),
+        ("positions_body", |c| {
+            if let Some(p) = c.positions_body.as_mut() {
+                p[1][2] = f64::INFINITY
+            }
+        }),
+        ("positions_body", |c| c.center_of_mass[0] = f64::NAN),
     ];
     for method in Method::ALL {
         for (field, edit) in cases {

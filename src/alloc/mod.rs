@@ -143,7 +143,8 @@ impl AllocContext {
     /// Checks what every allocator relies on, so that [`build`] refuses a context written by
     /// hand (its fields are public) instead of an allocator panicking or returning NaN later:
     /// an allocation matrix of 1 to 6 finite rows over at least one thruster, `axes` naming one
-    /// distinct wrench axis per row, a finite 6 x n `b_body`, `u_max` in the range of
+    /// distinct wrench axis per row, a finite 6 x n `b_body`, finite positions (one per thruster,
+    /// if given) and centre of mass, `u_max` in the range of
     /// [`TmfSettings::validate`], finite `u_dead >= 0` and `u_disc > 0`, and allocation settings
     /// in their documented ranges. A context from [`AllocContext::new`] with validated settings
     /// always passes. The error names the offending field.
@@ -192,6 +193,29 @@ impl AllocContext {
             .find(|v| !v.is_finite())
         {
             return shape_error("b", bad, "entries must be finite".into());
+        }
+        if let Some(positions) = &self.positions_body {
+            if positions.len() != n {
+                return shape_error(
+                    "positions_body",
+                    positions.len() as f64,
+                    format!("must hold one position per thruster ({n})"),
+                );
+            }
+        }
+        if let Some(&bad) = self
+            .positions_body
+            .iter()
+            .flatten()
+            .flatten()
+            .chain(&self.center_of_mass)
+            .find(|v| !v.is_finite())
+        {
+            return shape_error(
+                "positions_body",
+                bad,
+                "positions and center_of_mass must be finite".into(),
+            );
         }
         FORCE_RANGE.check("u_max", self.u_max)?;
         non_negative("u_dead", self.u_dead)?;
