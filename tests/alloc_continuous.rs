@@ -250,14 +250,7 @@ fn tiny_thrusters_take_every_documented_weight() {
         .map(|i| if i % 5 == 0 { 0.8e-9 } else { 0.0 })
         .collect();
     let t = b_times(&ctx.b, &generator);
-    for method in [
-        Method::Lp,
-        Method::LpRound,
-        Method::LpCounter,
-        Method::Milp,
-        Method::MilpBand,
-        Method::MilpTol,
-    ] {
+    for method in Method::ALL.into_iter().filter(|m| m.is_optimization()) {
         let out = allocate(method, &ctx, &t, &ALL);
         assert!(
             out.u.iter().all(|&u| (0.0..=1e-9).contains(&u)),
@@ -332,15 +325,9 @@ fn huge_commands_to_tiny_thrusters_get_the_sign_preserving_qp() {
         ..settings(10.0 / 3.0)
     };
     let ctx = AllocContext::new(&ref24(), &s);
-    let methods = [
-        Method::Lp,
-        Method::LpRound,
-        Method::LpCounter,
-        Method::Milp,
-        Method::MilpBand,
-        Method::MilpTol,
-        Method::Qp,
-    ];
+    let methods = Method::ALL
+        .into_iter()
+        .filter(|&m| m.is_optimization() || m == Method::Qp);
     let commands = [
         [1e6, 0.0, 0.0, 0.0, 0.0, 0.0],
         [1e300, 0.0, 0.0, 0.0, 0.0, -1e300],
@@ -348,7 +335,7 @@ fn huge_commands_to_tiny_thrusters_get_the_sign_preserving_qp() {
     ];
     for values in commands {
         let t = wrench(values);
-        for method in methods {
+        for method in methods.clone() {
             let out = allocate(method, &ctx, &t, &ALL);
             let expected = match method {
                 Method::Qp => [AllocStatus::Ok, AllocStatus::DeadZoneCorrected],
