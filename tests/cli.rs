@@ -523,6 +523,30 @@ fn a_row_with_more_values_than_columns_is_refused_trailing_empty_fields_are_not(
 }
 
 #[test]
+fn fmu_names_the_layout_file_whose_geometry_is_invalid() {
+    // A layout that parses but whose geometry is refused (a repeated axis) was reported as
+    // "invalid layout: ..." without the file; `analyze` names it.
+    let layout = write(
+        "repeated_axis.json",
+        br#"{"name": "x", "axes": ["Fx", "Fx"], "thrusters": [
+            {"name": "a", "column": [1, 0, 0, 0, 0, 0]},
+            {"name": "b", "column": [-1, 0, 0, 0, 0, 0]}]}"#,
+    );
+    let fmu = scratch("repeated_axis.fmu");
+    for extra in [
+        &[][..],
+        &["--model-description-only"][..],
+        &["--fmi-version", "3"][..],
+    ] {
+        let mut args = vec!["fmu", "--layout", s(&layout), "--output", s(&fmu)];
+        args.extend_from_slice(extra);
+        let output = tmf(&args);
+        assert_error(&output, &[s(&layout), "repeated wrench axis 'Fx'"]);
+        assert!(!fmu.exists());
+    }
+}
+
+#[test]
 fn fmu_refuses_a_library_that_is_not_the_fmi_cdylib() {
     // Found by an outside audit: `--library` pointing at a text file, the tmf executable or
     // a directory's file gave an FMU (exit 0) that no importer can load.

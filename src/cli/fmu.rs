@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 use tmf::fmi::{model_description, package, EnumerationStyle, ExportOptions, FmiVersion};
-use tmf::Layout;
+use tmf::{Geometry, Layout};
 
 /// Arguments of `tmf fmu`.
 #[derive(Debug, clap::Args)]
@@ -45,6 +45,9 @@ fn parse_style(text: &str) -> Result<EnumerationStyle, String> {
 pub fn run(args: FmuArgs) -> Result<(), String> {
     let layout =
         Layout::load(&args.layout).map_err(|e| format!("layout '{}': {e}", args.layout))?;
+    // The geometry checks (axes, columns, frames) before anything else, naming the file as
+    // `analyze` and `allocate` do.
+    Geometry::from_layout(&layout).map_err(|e| format!("layout '{}': {e}", args.layout))?;
     let version = FmiVersion::from_major(args.fmi_version)
         .ok_or_else(|| format!("--fmi-version {} is not 2 or 3", args.fmi_version))?;
     let options = ExportOptions {
