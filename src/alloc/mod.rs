@@ -320,10 +320,10 @@ pub trait Allocator: Send {
 /// ([`AllocContext::validate`]) or the layout does not support the method (e.g. no antagonistic
 /// pairs for `lp_counter`).
 ///
-/// The LP and MILP methods solve in the power-of-two unit of thrust of [`qp::thrust_unit`]
-/// ([`UnitScaled`]) when `u_max` is below 1/1024 N: their simplex tolerances have absolute parts
-/// of about 1e-9 units, which at `u_max = 1e-9` N are the whole thrust (every command came out
-/// as all thrusters off with status `ok`).
+/// The LP and MILP methods solve in a power-of-two unit of thrust (the QP's thrust unit) when
+/// `u_max` is below 1/1024 N: their simplex tolerances have absolute parts of about 1e-9 units,
+/// which at `u_max = 1e-9` N are the whole thrust (every command came out as all thrusters off
+/// with status `ok`).
 pub fn build(method: Method, ctx: &AllocContext) -> Result<Box<dyn Allocator>, SettingsError> {
     let allocator = build_in_newtons(method, ctx)?;
     let unit = qp::thrust_unit(ctx.u_max);

@@ -1786,7 +1786,7 @@ impl LpSolver for DualSimplex {
     }
 
     /// The rows of the matrix copy combined with the nonzero weights in row order, one
-    /// vectorised pass over the columns per group of rows ([`combine_rows`]).
+    /// vectorised pass over the columns per group of rows (as the pivot rows).
     fn price_columns(&mut self, weights: &[f64], out: &mut [f64]) -> bool {
         let Some((m, n)) = self.matrix_shape else {
             return false;
