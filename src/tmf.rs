@@ -22,6 +22,8 @@
 //!   lets the modulator plan the interval's slots (section 2.4, e.g. eq. 2.54 for the PWM).
 //! - A NaN or infinite command switches all thrusters off for that interval with status
 //!   [`AllocStatus::InvalidInput`]; the step report counts it and the simulation continues.
+//!   Every modulator channel goes back to rest ([`Modulator::release`]), so the next interval
+//!   starts from rest and no pulse shorter than `t_mib` follows the blanked interval.
 //! - Thrust is piecewise constant per slot, so the impulse is exact: per thruster the sum of the
 //!   levels of completed slots (exact integers for on/off valves) plus level x fraction of the
 //!   current slot, times `u_max / f_pwm`. The mean thrust over an interval is eq. 2.46.
@@ -613,11 +615,16 @@ impl Tmf {
             self.allocation.set_zero(AllocStatus::InvalidInput);
         }
         self.solve_time_us = started.elapsed().as_secs_f64() * 1e6;
-        // The modulator also sees the (zero) assignment of an invalid interval, so that its
-        // internal state keeps step with the clock; its plan is then overridden to all-off.
         // An unavailable thruster never fires: its modulator channel rests and its slots are off.
-        for i in unavailable(&self.active_available) {
-            self.modulator.release(i);
+        // An invalid interval is off for every thruster, so every channel rests: a PWPF filter
+        // or sigma-delta integrator that would have fired inside it must not go on to deliver
+        // the rest of that pulse (shorter than t_mib) in the next interval, nor count impulse
+        // the valves never gave. The modulator still sees the interval's (zero) assignment, so
+        // that its clock (the sigma-delta block phase) keeps step; its plan is then all-off.
+        for i in 0..self.active_available.len() {
+            if !command_is_finite || !self.active_available[i] {
+                self.modulator.release(i);
+            }
         }
         self.modulator.plan(&self.allocation.u, &mut self.plan);
         for i in unavailable(&self.active_available) {

@@ -227,6 +227,74 @@ fn an_unavailable_thruster_never_fires_with_any_modulator() {
     }
 }
 
+/// Slot-by-slot valve states of T1 of `line2` (pseudoinverse, u1 = Fx / 2) and whether the
+/// slot's interval had a NaN command: the charging commands of `run_with_outages` with every
+/// third interval's command NaN (the FMU's "invalid input" interval, status 3).
+fn run_with_nan_intervals(s: &TmfSettings, intervals: u64) -> (Vec<bool>, Vec<bool>) {
+    let mut tmf = Tmf::new(
+        Geometry::load("line2").unwrap(),
+        TmfSettings {
+            method: Method::Pinv,
+            ..s.clone()
+        },
+    )
+    .unwrap();
+    let n_disc = s.n_disc();
+    let (mut on, mut blank) = (Vec::new(), Vec::new());
+    for k in 0..intervals {
+        let nan = k % 3 == 2;
+        let force = if nan {
+            f64::NAN
+        } else {
+            [20.0, 3.1, 12.7, 0.9, 7.3, 16.0, 11.0][k as usize % 7]
+        };
+        tmf.set_command(&Wrench::new(force, 0.0, 0.0, 0.0, 0.0, 0.0));
+        for slot in 0..n_disc {
+            tmf.advance_to((k * n_disc + slot + 1) as f64 / s.f_pwm)
+                .unwrap();
+            on.push(tmf.outputs().on[0]);
+            blank.push(nan);
+        }
+    }
+    (on, blank)
+}
+
+#[test]
+fn after_a_nan_interval_no_pulse_is_shorter_than_t_mib() {
+    // A NaN command blanks its interval (all valves off). A PWPF or sigma-delta channel that
+    // "fired" inside the blanked interval (its filter or integrator was charged, or its t_mib
+    // block or interlock started there) must not carry the rest of that phantom pulse into the
+    // next interval: that gave pulses of 1-2 slots at t_mib = 9 slots, and the modulator
+    // counted impulse the valves never delivered.
+    for kind in [ModulatorKind::Pwpf, ModulatorKind::SigmaDelta] {
+        for (n_disc, t_mib_slots) in [(10, 8.5), (7, 4.5), (2, 2.0), (5, 3.5), (100, 5.0)] {
+            let mut s = settings(kind, n_disc, t_mib_slots);
+            s.modulation.r_min = 0.05;
+            let (on, blank) = run_with_nan_intervals(&s, 63);
+            let case = format!("{kind:?}, n_disc {n_disc}, t_mib {t_mib_slots} slots");
+            assert!(on.iter().any(|&on| on), "{case}: never fired at all");
+            let fired_blank = on.iter().zip(&blank).filter(|(&on, &nan)| on && nan);
+            assert_eq!(fired_blank.count(), 0, "{case}: fired in a NaN interval");
+            let mut start = None;
+            for (slot, (&on, &nan)) in on.iter().zip(&blank).enumerate() {
+                match (on, start) {
+                    (true, None) => start = Some(slot),
+                    (false, Some(first)) => {
+                        // Only the NaN tick itself may cut a pulse (documented).
+                        assert!(
+                            nan || (slot - first) as f64 >= t_mib_slots - 1e-9,
+                            "{case}: pulse of {} slots at slot {first}",
+                            slot - first
+                        );
+                        start = None;
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+}
+
 // ------------------------------------------------------------ long runs (library modulators)
 
 /// Levels of thruster 0 over the intervals of `inputs` (one assignment per interval).

@@ -11,7 +11,8 @@
 //! Every modulator guarantees that no on-pulse is shorter than `t_mib`, also across control
 //! intervals, and carries its internal state from one interval to the next. The one exception
 //! is [`Modulator::release`]: a thruster that becomes unavailable stops at the tick, even in the
-//! middle of a PWPF interlock, because an unavailable thruster must never fire.
+//! middle of a PWPF interlock, because an unavailable thruster must never fire (the pipeline
+//! releases every thruster at a tick whose command is NaN or infinite, which is all-off).
 
 pub mod bang_bang;
 pub mod ideal;
@@ -117,7 +118,8 @@ pub trait Modulator: Send {
     /// Back to the state after construction.
     fn reset(&mut self);
 
-    /// Thruster `i` is unavailable for the coming interval: its channel goes back to rest, so
+    /// Thruster `i` is unavailable for the coming interval (or the interval's command is
+    /// invalid, which blanks every thruster): its channel goes back to rest, so
     /// that it does not fire on state charged while it was available (a sigma-delta integrator
     /// or a PWPF filter above its threshold, a PWPF interlock running into the interval) nor
     /// pay that impulse back when it returns, after the allocator has already given its share
