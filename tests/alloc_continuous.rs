@@ -228,6 +228,42 @@ fn lp3_counter_thrust_never_reports_more_than_u_max() {
     }
 }
 
+/// At `f_ctrl = 1/t_mib` (eq. 2.48's limit, far outside eq. 4.16) `u_dead = u_max`: every command
+/// below `u_max` is a dead-zone thrust, and eq. 2.36 clipped to `u_max` gives the pair
+/// (u_max, u_max), a zero net force. LP3 fired it: 20 N s of fuel per second on `line2` for no
+/// wrench, where cutting (LP1) gives the same zero force for nothing. Halfway, at
+/// `f_ctrl t_mib = 3/4`, the clipped pair still nets `u_max - u_dead = 2.5 N` (more than
+/// `u_disc` = 0.5 N) and is kept.
+#[test]
+fn lp3_does_not_fire_a_counter_thrust_pair_with_no_net_thrust() {
+    let line2 = Geometry::load("line2").unwrap();
+    let t_mib = 0.015;
+    for (f_ctrl, force, expected) in [
+        (1.0 / t_mib, 3.0, [0.0, 0.0]),
+        (1.0 / t_mib, 9.0, [0.0, 0.0]),
+        (50.0, 3.0, [10.0, 7.5]),
+        (50.0, 1.0, [8.5, 7.5]),
+    ] {
+        let s = TmfSettings {
+            t_mib,
+            f_ctrl,
+            f_pwm: 20.0 * f_ctrl,
+            ..TmfSettings::default()
+        };
+        let ctx = AllocContext::new(&line2, &s);
+        let t = DVector::from_row_slice(&[force]);
+        let out = allocate(Method::LpCounter, &ctx, &t, &[true, true]);
+        for (u, e) in out.u.iter().zip(expected) {
+            assert!(
+                (u - e).abs() < 1e-9,
+                "f_ctrl {f_ctrl}, F = {force}: {:?}",
+                out.u
+            );
+        }
+        assert_eq!(out.status, AllocStatus::DeadZoneCorrected);
+    }
+}
+
 /// `u_max` down to its documented minimum of 1e-9 N: LP1 (eq. 2.12) and MILP1 (eqs. 2.14-2.32)
 /// still realise a wrench made of semi-continuous thrusts, at no more cost than those thrusts.
 /// At 1e-9 N the simplex tolerances (about 1e-9 in absolute terms) were the whole thrust: LP1

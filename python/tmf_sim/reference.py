@@ -162,12 +162,19 @@ class ReferenceTmf:
 
     def _counter_thrust(self, u_old: np.ndarray) -> np.ndarray:
         """LP3 dead-zone shift (eqs. 2.35-2.37): ``u_new = u_old + B_count u_add``."""
+        u_max = self.config.u_max
         u_add = np.where((u_old > self.u_disc) & (u_old < self.u_dead), self.u_dead, 0.0)
+        for i, j in enumerate(self.antagonist):
+            # Outside eq. 4.16 the pair is clipped to u_max; one whose clipped net thrust is
+            # below u_disc (all of them at f_ctrl = 1/t_mib) is not fired.
+            if u_add[i] and u_old[i] + self.u_dead > u_max and j is not None:
+                if u_max - min(u_old[j] + self.u_dead, u_max) < self.u_disc:
+                    u_add[i] = 0.0
         u_new = u_old + u_add
         for i, j in enumerate(self.antagonist):
             if j is not None:
                 u_new[j] += u_add[i]
-        return np.minimum(u_new, self.config.u_max)
+        return np.minimum(u_new, u_max)
 
     def _milp(self, target: np.ndarray, band: bool) -> np.ndarray | None:
         """MILP1 (eqs. 2.14-2.32) or MILP2 (eq. 2.33) on ``x = [u, z, y, w]``."""

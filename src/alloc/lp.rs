@@ -203,6 +203,10 @@ fn snap_round_off(u: &mut [f64], largest_target: f64, u_dead: f64) {
 /// nothing is added. The sums are clipped to `u_max`: they exceed it only outside eq. 4.16
 /// (`f_ctrl t_mib > 1/2`, so `u_i + u_dead` can pass `u_max`), where the pair then delivers
 /// `u_max - u_dead` along the thruster instead of `u_i` (the thesis' condition for LP3 is not met).
+/// A clipped pair whose net thrust along the thruster is below `u_disc` is not fired (the gate of
+/// eq. 2.37 applied to what the pair delivers): the PWM would floor it to no net impulse, and at
+/// `f_ctrl = 1/t_mib` (`u_dead = u_max`) every dead-zone thrust fired both thrusters at `u_max`
+/// for the whole interval, a zero wrench for `2 u_max` of fuel per second.
 fn add_counter_thrust(
     antagonist: &[usize],
     available: &[bool],
@@ -213,8 +217,14 @@ fn add_counter_thrust(
     for (i, &old) in u_old.iter().enumerate() {
         let partner = antagonist[i];
         if old > u_disc && old < u_dead && available[partner] {
-            u[i] = (u[i] + u_dead).min(u_max);
-            u[partner] = (u[partner] + u_dead).min(u_max);
+            let lifted = (u[i] + u_dead).min(u_max);
+            let partner_lifted = (u[partner] + u_dead).min(u_max);
+            let clipped = lifted < u[i] + u_dead;
+            if clipped && lifted - partner_lifted < u_disc {
+                continue;
+            }
+            u[i] = lifted;
+            u[partner] = partner_lifted;
         }
     }
 }
