@@ -615,23 +615,14 @@ impl Tmf {
             self.allocation.set_zero(AllocStatus::InvalidInput);
         }
         self.solve_time_us = started.elapsed().as_secs_f64() * 1e6;
-        // An unavailable thruster never fires: its modulator channel rests and its slots are off.
-        // An invalid interval is off for every thruster, so every channel rests: a PWPF filter
-        // or sigma-delta integrator that would have fired inside it must not go on to deliver
-        // the rest of that pulse (shorter than t_mib) in the next interval, nor count impulse
-        // the valves never gave. The modulator still sees the interval's (zero) assignment, so
-        // that its clock (the sigma-delta block phase) keeps step; its plan is then all-off.
-        for i in 0..self.active_available.len() {
-            if !command_is_finite || !self.active_available[i] {
-                self.modulator.release(i);
-            }
-        }
-        self.modulator.plan(&self.allocation.u, &mut self.plan);
-        for i in unavailable(&self.active_available) {
-            self.plan.clear_thruster(i);
-        }
+        modulate::plan_interval(
+            self.modulator.as_mut(),
+            &self.allocation.u,
+            &self.active_available,
+            command_is_finite,
+            &mut self.plan,
+        );
         if !command_is_finite {
-            self.plan.clear();
             report.invalid_input_ticks += 1;
             if report.first_invalid_tick_time.is_none() {
                 report.first_invalid_tick_time = Some(self.tick_time(tick));
@@ -891,15 +882,6 @@ impl Tmf {
         }
         Ok(())
     }
-}
-
-/// Indices of the thrusters marked unavailable in `available`.
-fn unavailable(available: &[bool]) -> impl Iterator<Item = usize> + '_ {
-    available
-        .iter()
-        .enumerate()
-        .filter(|(_, &on)| !on)
-        .map(|(i, _)| i)
 }
 
 /// Number of ticks processed once the clock stands at `slots + fraction`: every tick whose

@@ -690,3 +690,51 @@ fn sweep_rows_name_the_thesis_labels_and_refuse_a_weight_on_a_method_without_one
     );
     assert_error(&sweep("lp:0.5"), &["lp:0.5", "only for qp"]);
 }
+
+/// A NaN row is an all-off interval, as in the FMU: `ubar` 0, and the stateful modulators start
+/// the next row from rest. Rows of Fx = 9 N on `line2` (LP1: u1 = 9 N) at 1 Hz with 10 slots and
+/// t_mib = 5 slots (the sigma-delta block clock restarts with every row), so the row after the
+/// NaN row delivers what the first row did. The CLI reported 8 N (sigma-delta) and 6 N (PWPF)
+/// for the NaN row, firing on the charged integrator and filter, where the FMU fires nothing.
+#[test]
+fn a_nan_row_fires_nothing_and_the_next_row_starts_from_rest() {
+    let input = write(
+        "nan_row.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n9,0,0,0,0,0\n9,0,0,0,0,0\nnan,0,0,0,0,0\n9,0,0,0,0,0\n",
+    );
+    for modulator in ["pwpf", "sigma_delta"] {
+        let output = scratch(&format!("nan_row_{modulator}.out.csv"));
+        let run = tmf(&[
+            "allocate",
+            "--layout",
+            "line2",
+            "--method",
+            "lp",
+            "--modulator",
+            modulator,
+            "--r-min",
+            "0.05",
+            "--f-ctrl",
+            "1",
+            "--f-pwm",
+            "10",
+            "--t-mib",
+            "0.5",
+            "--input",
+            s(&input),
+            "--output",
+            s(&output),
+        ]);
+        assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+        let rows = read_rows(&output);
+        let ubar1 = |row: &[String]| row[3].parse::<f64>().unwrap();
+        assert_eq!(rows[2][0], "invalid_input", "{modulator}");
+        assert_eq!(ubar1(&rows[2]), 0.0, "{modulator}: the NaN row fired");
+        assert!(ubar1(&rows[0]) > 0.0, "{modulator}: never fired");
+        assert_eq!(
+            ubar1(&rows[3]),
+            ubar1(&rows[0]),
+            "{modulator}: not from rest"
+        );
+    }
+}

@@ -12,7 +12,9 @@
 //! names the file and the line, and shows a bad field with its control characters escaped.
 //!
 //! `--unavailable` takes thrusters out of the allocation for the whole file (the mask every
-//! allocator takes; an unavailable thruster gets no thrust and never fires).
+//! allocator takes; an unavailable thruster gets no thrust and never fires). A row with a NaN or
+//! infinite component is an all-off interval (status `invalid_input`, `ubar` 0) that puts every
+//! modulator channel back to rest, as the FMU does.
 //!
 //! The output has one row per wrench: `status`, `u1..un` (assignment after dead-zone handling),
 //! `ubar1..ubarn` (mean thrust delivered over the interval after modulation, eq. 2.46), `fuel`
@@ -292,7 +294,15 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
         let start = Instant::now();
         allocator.allocate(&rhs, &available, &mut allocation);
         let solve_us = start.elapsed().as_secs_f64() * 1e6;
-        modulator.plan(&allocation.u, &mut plan);
+        // As the FMU: a NaN/inf row is an all-off interval with every channel at rest.
+        let valid = row.wrench.iter().all(|v| v.is_finite());
+        modulate::plan_interval(
+            modulator.as_mut(),
+            &allocation.u,
+            &available,
+            valid,
+            &mut plan,
+        );
         let ubar: Vec<f64> = (0..n)
             .map(|i| plan.mean_level(i) * settings.u_max)
             .collect();

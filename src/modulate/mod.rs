@@ -133,6 +133,37 @@ pub trait Modulator: Send {
     fn load_state(&mut self, state: &[f64]) -> bool;
 }
 
+/// Plans one control interval the way the pipeline does ([`crate::Tmf`], `tmf allocate`): an
+/// unavailable thruster never fires (its channel rests, [`Modulator::release`], and its slots are
+/// off), and an interval whose command was invalid (NaN or infinite, `valid = false`) is all-off
+/// with every channel at rest, so that nothing a PWPF filter or sigma-delta integrator would have
+/// fired inside it runs on into the next interval as a pulse shorter than `t_mib`. The modulator
+/// still plans the interval's assignment `u` (zero for an invalid one), so that its clock (the
+/// sigma-delta block phase) keeps step. Allocates nothing.
+pub fn plan_interval(
+    modulator: &mut dyn Modulator,
+    u: &[f64],
+    available: &[bool],
+    valid: bool,
+    plan: &mut SlotPlan,
+) {
+    for (i, &up) in available.iter().enumerate() {
+        if !valid || !up {
+            modulator.release(i);
+        }
+    }
+    modulator.plan(u, plan);
+    if !valid {
+        plan.clear();
+        return;
+    }
+    for (i, &up) in available.iter().enumerate() {
+        if !up {
+            plan.clear_thruster(i);
+        }
+    }
+}
+
 /// Builds the modulator `kind` for `n` thrusters. Validates the settings first
 /// ([`TmfSettings::validate`], [`TmfSettings::check_plan_size`]) so that a library caller's
 /// unvalidated settings give an error naming the setting, not a modulator computing with NaN
