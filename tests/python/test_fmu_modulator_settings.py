@@ -7,6 +7,7 @@ count centred in the interval (computed here), and an unavailable thruster never
 from __future__ import annotations
 
 import csv
+import math
 import subprocess
 
 import fmpy
@@ -36,8 +37,8 @@ def line2(request, tmf_built, tmp_path_factory):
     return version, target
 
 
-def run_fmu(line2, timing, modulator, outage=lambda j: False):
-    """Slot-by-slot valve states of T1 and T2; interval j has Fx = FORCES[j]."""
+def run_fmu(line2, timing, modulator, outage=lambda j: False, forces=FORCES):
+    """Slot-by-slot valve states of T1 and T2; interval j has Fx = forces[j]."""
     version, unzip_dir = line2
     f_ctrl, f_pwm, t_mib = timing
     n_disc = round(f_pwm / f_ctrl)
@@ -46,7 +47,7 @@ def run_fmu(line2, timing, modulator, outage=lambda j: False):
     fmu = (Fmu(unzip_dir) if version == 2 else Fmu3(unzip_dir)).instantiate()
     fmu.initialize(**parameters)
     on = []
-    for j, force in enumerate(FORCES):
+    for j, force in enumerate(forces):
         fmu.set_wrench([force, 0, 0, 0, 0, 0])
         if version == 2:
             fmu.set("thruster[1].available", not outage(j))
@@ -59,13 +60,13 @@ def run_fmu(line2, timing, modulator, outage=lambda j: False):
     return on, n_disc
 
 
-def library_slots(tmp_path, timing, modulator):
+def library_slots(tmp_path, timing, modulator, forces=FORCES):
     """On-slots per interval and thruster from `tmf allocate` (ubar * n_disc / u_max)."""
     f_ctrl, f_pwm, t_mib = timing
     wrenches, out = tmp_path / "w.csv", tmp_path / "out.csv"
     with wrenches.open("w") as f:
         f.write("Fx,Fy,Fz,Tx,Ty,Tz\n")
-        for force in FORCES:
+        for force in forces:
             f.write(f"{force},0,0,0,0,0\n")
     subprocess.run([str(TMF), "allocate", "--layout", "line2", "--method", "pinv",
                     "--modulator", modulator, "--f-ctrl", repr(f_ctrl), "--f-pwm", repr(f_pwm),
@@ -120,3 +121,37 @@ def test_fmu_unavailable_thruster_never_fires(line2, timing, modulator):
     for j in range(len(FORCES)):
         if outage(j):
             assert not any(slot[0] for slot in on[j * n_disc:(j + 1) * n_disc]), (timing, j)
+
+
+# Every third interval's command is NaN, between commands that charge the PWPF filter and the
+# sigma-delta integrator; timings where a t_mib block does not divide the interval (10 slots
+# with t_mib = 8.5, 5 with 3.5) or the interlock spans the whole interval (2 with 2).
+_CHARGING = [20.0, 3.1, 12.7, 0.9, 7.3, 16.0, 11.0]
+NAN_FORCES = [math.nan if j % 3 == 2 else _CHARGING[j % 7] for j in range(63)]
+NAN_TIMINGS = [(10.0 / 3.0, 100.0 / 3.0, 0.255), (10.0 / 3.0, 20.0 / 3.0, 0.3),
+               (10.0 / 3.0, 50.0 / 3.0, 0.21)]
+
+
+@pytest.mark.parametrize("timing", NAN_TIMINGS)
+@pytest.mark.parametrize("modulator", ["pwpf", "sigma_delta"])
+def test_fmu_nan_interval_leaves_no_pulse_shorter_than_t_mib(line2, timing, modulator, tmp_path):
+    """A NaN command blanks its interval; the PWPF filter or sigma-delta integrator charged
+    before it must not fire the rest of a pulse it "started" there in the next interval (a
+    1-6 slot pulse at t_mib = 2, 3.5 or 8.5 slots), and `tmf allocate` plans the same trains
+    (it fired on in the NaN rows)."""
+    on, n_disc = run_fmu(line2, timing, modulator, forces=NAN_FORCES)
+    nan_ticks = {j * n_disc for j, force in enumerate(NAN_FORCES) if math.isnan(force)}
+    for j, force in enumerate(NAN_FORCES):
+        if math.isnan(force):
+            assert not any(any(slot) for slot in on[j * n_disc:(j + 1) * n_disc]), (timing, j)
+    t_mib_slots = timing[2] * timing[1]
+    history = [slot[0] for slot in on]
+    assert any(history), (timing, modulator)
+    for first, length in pulses(history):
+        cut_at_nan_tick = first + length in nan_ticks
+        if first + length < len(history) and not cut_at_nan_tick:
+            assert length >= t_mib_slots - 1e-9, (line2[0], timing, modulator, first, length)
+    expected = library_slots(tmp_path, timing, modulator, forces=NAN_FORCES)
+    for j in range(len(NAN_FORCES)):
+        interval = on[j * n_disc:(j + 1) * n_disc]
+        assert [sum(slot[i] for slot in interval) for i in (0, 1)] == expected[j], (timing, j)
