@@ -738,3 +738,30 @@ fn a_nan_row_fires_nothing_and_the_next_row_starts_from_rest() {
         );
     }
 }
+
+/// Thrusters at the small end of the documented `u_max` range keep their digits: LP1 on `line2`
+/// assigns u = (F, 0) (hand derivation, B = [1 -1]) and the ideal modulator delivers it as the
+/// mean thrust. With 9 decimals, F = 0.7 nN at u_max = 1 nN printed as `0.000000001` (43 %
+/// off) and 3.3 uN at u_max = 10 uN as `0.000003300` (2 digits).
+#[test]
+fn tiny_thrusts_are_printed_with_their_digits() {
+    for (u_max, force) in [("1e-9", 7e-10), ("1e-5", 3.3e-6), ("10", 3.3)] {
+        let input = write(
+            "tiny.csv",
+            format!("Fx,Fy,Fz,Tx,Ty,Tz\n{force:e},0,0,0,0,0\n").as_bytes(),
+        );
+        let output = scratch(&format!("tiny_{u_max}.out.csv"));
+        let run = allocate(&input, &output, &["--layout", "line2", "--u-max", u_max]);
+        assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+        let row = &read_rows(&output)[0];
+        // status, u1, u2, ubar1, ubar2, fuel, raw1, raw2 (solve_us dropped by read_rows)
+        for (column, expected) in [(1, force), (2, 0.0), (3, force), (5, force), (6, force)] {
+            let printed: f64 = row[column].parse().unwrap();
+            assert!(
+                (printed - expected).abs() <= 1e-9 * force,
+                "u_max {u_max}: column {column} = {} for {expected:e}",
+                row[column]
+            );
+        }
+    }
+}

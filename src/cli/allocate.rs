@@ -254,6 +254,17 @@ impl Columns {
     }
 }
 
+/// A thrust [N] or impulse rate as the output prints it: 9 decimals (at least 7 significant
+/// digits) from 1e-3 N up, shortest round-trip digits below (`u_max` may be as small as 1e-9 N,
+/// where 9 decimals printed a 0.7 nN thrust as `0.000000001` and smaller ones as 0).
+fn thrust(v: f64) -> String {
+    if v == 0.0 || v.abs() >= 1e-3 {
+        format!("{v:.9}")
+    } else {
+        format!("{v:?}")
+    }
+}
+
 /// Runs `tmf allocate`.
 pub fn run(args: AllocateArgs) -> Result<(), String> {
     let mut geometry = args.layout.geometry()?;
@@ -307,16 +318,16 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
             .map(|i| plan.mean_level(i) * settings.u_max)
             .collect();
         let mut row = vec![allocation.status.name().to_string()];
-        row.extend(allocation.u.iter().map(|v| format!("{v:.9}")));
-        row.extend(ubar.iter().map(|v| format!("{v:.9}")));
-        row.push(format!("{:.9}", ubar.iter().sum::<f64>()));
+        row.extend(allocation.u.iter().map(|&v| thrust(v)));
+        row.extend(ubar.iter().map(|&v| thrust(v)));
+        row.push(thrust(ubar.iter().sum::<f64>()));
         row.push(format!("{solve_us:.2}"));
         if settings.method == Method::ThrForceMapping {
             // The module's thrForce itself: shortest round-trip digits, so that tiny forces
             // (a 1e-10 N m request gives 5e-11 N) are not printed as 0.000000000.
             row.extend(allocation.signed_raw.iter().map(|v| format!("{v:?}")));
         } else {
-            row.extend(allocation.u_raw.iter().map(|v| format!("{v:.9}")));
+            row.extend(allocation.u_raw.iter().map(|&v| thrust(v)));
         }
         writeln!(out, "{}", row.join(",")).map_err(write_err)?;
     }
