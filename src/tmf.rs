@@ -22,6 +22,8 @@
 //!   lets the modulator plan the interval's slots (section 2.4, e.g. eq. 2.54 for the PWM).
 //! - A NaN or infinite command switches all thrusters off for that interval with status
 //!   [`AllocStatus::InvalidInput`]; the step report counts it and the simulation continues.
+//!   Every modulator channel goes back to rest ([`Modulator::release`]), so the next interval
+//!   starts from rest and no pulse shorter than `t_mib` follows the blanked interval.
 //! - Thrust is piecewise constant per slot, so the impulse is exact: per thruster the sum of the
 //!   levels of completed slots (exact integers for on/off valves) plus level x fraction of the
 //!   current slot, times `u_max / f_pwm`. The mean thrust over an interval is eq. 2.46.
@@ -613,18 +615,14 @@ impl Tmf {
             self.allocation.set_zero(AllocStatus::InvalidInput);
         }
         self.solve_time_us = started.elapsed().as_secs_f64() * 1e6;
-        // The modulator also sees the (zero) assignment of an invalid interval, so that its
-        // internal state keeps step with the clock; its plan is then overridden to all-off.
-        // An unavailable thruster never fires: its modulator channel rests and its slots are off.
-        for i in unavailable(&self.active_available) {
-            self.modulator.release(i);
-        }
-        self.modulator.plan(&self.allocation.u, &mut self.plan);
-        for i in unavailable(&self.active_available) {
-            self.plan.clear_thruster(i);
-        }
+        modulate::plan_interval(
+            self.modulator.as_mut(),
+            &self.allocation.u,
+            &self.active_available,
+            command_is_finite,
+            &mut self.plan,
+        );
         if !command_is_finite {
-            self.plan.clear();
             report.invalid_input_ticks += 1;
             if report.first_invalid_tick_time.is_none() {
                 report.first_invalid_tick_time = Some(self.tick_time(tick));
@@ -884,15 +882,6 @@ impl Tmf {
         }
         Ok(())
     }
-}
-
-/// Indices of the thrusters marked unavailable in `available`.
-fn unavailable(available: &[bool]) -> impl Iterator<Item = usize> + '_ {
-    available
-        .iter()
-        .enumerate()
-        .filter(|(_, &on)| !on)
-        .map(|(i, _)| i)
 }
 
 /// Number of ticks processed once the clock stands at `slots + fraction`: every tick whose

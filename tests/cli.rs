@@ -714,3 +714,78 @@ fn sweep_rows_name_the_thesis_labels_and_refuse_a_weight_on_a_method_without_one
     );
     assert_error(&sweep("lp:0.5"), &["lp:0.5", "only for qp"]);
 }
+
+/// A NaN row is an all-off interval, as in the FMU: `ubar` 0, and the stateful modulators start
+/// the next row from rest. Rows of Fx = 9 N on `line2` (LP1: u1 = 9 N) at 1 Hz with 10 slots and
+/// t_mib = 5 slots (the sigma-delta block clock restarts with every row), so the row after the
+/// NaN row delivers what the first row did. The CLI reported 8 N (sigma-delta) and 6 N (PWPF)
+/// for the NaN row, firing on the charged integrator and filter, where the FMU fires nothing.
+#[test]
+fn a_nan_row_fires_nothing_and_the_next_row_starts_from_rest() {
+    let input = write(
+        "nan_row.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n9,0,0,0,0,0\n9,0,0,0,0,0\nnan,0,0,0,0,0\n9,0,0,0,0,0\n",
+    );
+    for modulator in ["pwpf", "sigma_delta"] {
+        let output = scratch(&format!("nan_row_{modulator}.out.csv"));
+        let run = tmf(&[
+            "allocate",
+            "--layout",
+            "line2",
+            "--method",
+            "lp",
+            "--modulator",
+            modulator,
+            "--r-min",
+            "0.05",
+            "--f-ctrl",
+            "1",
+            "--f-pwm",
+            "10",
+            "--t-mib",
+            "0.5",
+            "--input",
+            s(&input),
+            "--output",
+            s(&output),
+        ]);
+        assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+        let rows = read_rows(&output);
+        let ubar1 = |row: &[String]| row[3].parse::<f64>().unwrap();
+        assert_eq!(rows[2][0], "invalid_input", "{modulator}");
+        assert_eq!(ubar1(&rows[2]), 0.0, "{modulator}: the NaN row fired");
+        assert!(ubar1(&rows[0]) > 0.0, "{modulator}: never fired");
+        assert_eq!(
+            ubar1(&rows[3]),
+            ubar1(&rows[0]),
+            "{modulator}: not from rest"
+        );
+    }
+}
+
+/// Thrusters at the small end of the documented `u_max` range keep their digits: LP1 on `line2`
+/// assigns u = (F, 0) (hand derivation, B = [1 -1]) and the ideal modulator delivers it as the
+/// mean thrust. With 9 decimals, F = 0.7 nN at u_max = 1 nN printed as `0.000000001` (43 %
+/// off) and 3.3 uN at u_max = 10 uN as `0.000003300` (2 digits).
+#[test]
+fn tiny_thrusts_are_printed_with_their_digits() {
+    for (u_max, force) in [("1e-9", 7e-10), ("1e-5", 3.3e-6), ("10", 3.3)] {
+        let input = write(
+            "tiny.csv",
+            format!("Fx,Fy,Fz,Tx,Ty,Tz\n{force:e},0,0,0,0,0\n").as_bytes(),
+        );
+        let output = scratch(&format!("tiny_{u_max}.out.csv"));
+        let run = allocate(&input, &output, &["--layout", "line2", "--u-max", u_max]);
+        assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+        let row = &read_rows(&output)[0];
+        // status, u1, u2, ubar1, ubar2, fuel, raw1, raw2 (solve_us dropped by read_rows)
+        for (column, expected) in [(1, force), (2, 0.0), (3, force), (5, force), (6, force)] {
+            let printed: f64 = row[column].parse().unwrap();
+            assert!(
+                (printed - expected).abs() <= 1e-9 * force,
+                "u_max {u_max}: column {column} = {} for {expected:e}",
+                row[column]
+            );
+        }
+    }
+}

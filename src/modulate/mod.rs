@@ -11,7 +11,8 @@
 //! Every modulator guarantees that no on-pulse is shorter than `t_mib`, also across control
 //! intervals, and carries its internal state from one interval to the next. The one exception
 //! is [`Modulator::release`]: a thruster that becomes unavailable stops at the tick, even in the
-//! middle of a PWPF interlock, because an unavailable thruster must never fire.
+//! middle of a PWPF interlock, because an unavailable thruster must never fire (the pipeline
+//! releases every thruster at a tick whose command is NaN or infinite, which is all-off).
 
 pub mod bang_bang;
 pub mod ideal;
@@ -117,7 +118,8 @@ pub trait Modulator: Send {
     /// Back to the state after construction.
     fn reset(&mut self);
 
-    /// Thruster `i` is unavailable for the coming interval: its channel goes back to rest, so
+    /// Thruster `i` is unavailable for the coming interval (or the interval's command is
+    /// invalid, which blanks every thruster): its channel goes back to rest, so
     /// that it does not fire on state charged while it was available (a sigma-delta integrator
     /// or a PWPF filter above its threshold, a PWPF interlock running into the interval) nor
     /// pay that impulse back when it returns, after the allocator has already given its share
@@ -129,6 +131,37 @@ pub trait Modulator: Send {
 
     /// Restores a state written by `save_state`; false when `state` does not fit.
     fn load_state(&mut self, state: &[f64]) -> bool;
+}
+
+/// Plans one control interval the way the pipeline does ([`crate::Tmf`], `tmf allocate`): an
+/// unavailable thruster never fires (its channel rests, [`Modulator::release`], and its slots are
+/// off), and an interval whose command was invalid (NaN or infinite, `valid = false`) is all-off
+/// with every channel at rest, so that nothing a PWPF filter or sigma-delta integrator would have
+/// fired inside it runs on into the next interval as a pulse shorter than `t_mib`. The modulator
+/// still plans the interval's assignment `u` (zero for an invalid one), so that its clock (the
+/// sigma-delta block phase) keeps step. Allocates nothing.
+pub fn plan_interval(
+    modulator: &mut dyn Modulator,
+    u: &[f64],
+    available: &[bool],
+    valid: bool,
+    plan: &mut SlotPlan,
+) {
+    for (i, &up) in available.iter().enumerate() {
+        if !valid || !up {
+            modulator.release(i);
+        }
+    }
+    modulator.plan(u, plan);
+    if !valid {
+        plan.clear();
+        return;
+    }
+    for (i, &up) in available.iter().enumerate() {
+        if !up {
+            plan.clear_thruster(i);
+        }
+    }
 }
 
 /// Builds the modulator `kind` for `n` thrusters. Validates the settings first
