@@ -106,3 +106,51 @@ fn repeated_minimal_layouts_have_the_closed_form_redundancy() {
         }
     }
 }
+
+/// Scales every thruster position of a layout by `factor` (torque rows of `B` times `factor`).
+fn scaled_positions(mut layout: Layout, factor: f64) -> Layout {
+    for thruster in &mut layout.thrusters {
+        if let Some(position) = &mut thruster.position {
+            position.iter_mut().for_each(|v| *v *= factor);
+        }
+    }
+    layout
+}
+
+#[test]
+fn redundancy_does_not_depend_on_the_length_unit_of_the_arms() {
+    // Two random 14-thruster layouts whose closure margins after single failures are small
+    // (I_c down to 8.7e-5). Scaling the positions scales the torque rows of B u = 0, which
+    // changes neither form-closure nor I_r. HiGHS (LP 3.6 per failure, rows scaled to unit
+    // norm, tests/data/closure_margin14*.json's descriptions) gives I_r = 9/14 and 13/14 at
+    // every scale; with arms of 1e4 m and more the enumeration reported 8/14 .. 0 and 12/14 ..
+    // 10/14 before the closure LPs ran on the row-equilibrated matrix.
+    for (file, kept_single_failures) in [("closure_margin14a", 9.0), ("closure_margin14b", 13.0)] {
+        let path = format!("{}/tests/data/{file}.json", env!("CARGO_MANIFEST_DIR"));
+        let layout = Layout::load(&path).unwrap();
+        for factor in [1.0, 1e4, 1e5, 1e6] {
+            let geometry =
+                Geometry::from_layout(&scaled_positions(layout.clone(), factor)).unwrap();
+            let options = AnalysisOptions {
+                samples: 2,
+                exact: false,
+                ..AnalysisOptions::default()
+            };
+            let report = analysis::analyze(&geometry, &options, &ProgressBar::hidden()).unwrap();
+            let r = report
+                .redundancy
+                .expect("the intact layouts have form-closure");
+            assert_eq!(
+                (r.tolerated_failures, r.combinations),
+                (0, 14),
+                "{file} x{factor}"
+            );
+            assert!(
+                (r.level - kept_single_failures / 14.0).abs() < 1e-12,
+                "{file} x{factor}: I_r = {} instead of {kept_single_failures}/14",
+                r.level
+            );
+            assert!(report.closure.positively_spanning, "{file} x{factor}");
+        }
+    }
+}

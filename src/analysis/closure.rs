@@ -56,8 +56,25 @@ pub fn rank(b: &DMatrix<f64>) -> usize {
         .rank(RANK_TOLERANCE * b.amax().max(1.0))
 }
 
+/// `b` with every row divided by its largest magnitude. Form-closure, the positive-span test,
+/// I_c (LP 3.6) and the rank do not change when a row of `B u = 0` is scaled, but the LP
+/// tolerances are absolute: with torque arms of 1e4 m the torque rows dwarf the force rows and
+/// failures whose closure margin is small (I_c ~ 1e-4) were reported as losing form-closure
+/// (I_r too low). Every closure LP therefore runs on the equilibrated matrix.
+fn equilibrated(b: &DMatrix<f64>) -> DMatrix<f64> {
+    let mut scaled = b.clone();
+    for mut row in scaled.row_iter_mut() {
+        let largest = row.amax();
+        if largest > 0.0 {
+            row /= largest;
+        }
+    }
+    scaled
+}
+
 /// I_c (LP 3.6), the rank and the positive-span test of `b`.
 pub fn closure(b: &DMatrix<f64>, backend: LpBackend) -> Closure {
+    let b = &equilibrated(b);
     let rank = rank(b);
     let mut lp_failures = 0;
     let mut value_or_zero = |result: LpResult| match result {
@@ -85,6 +102,7 @@ pub fn closure(b: &DMatrix<f64>, backend: LpBackend) -> Closure {
 
 /// True when `b` has full row rank and a positive I_c.
 pub fn has_form_closure(b: &DMatrix<f64>, backend: LpBackend) -> bool {
+    let b = &equilibrated(b);
     b.ncols() > b.nrows()
         && rank(b) == b.nrows()
         && matches!(lp::form_closure_index(b, backend), LpResult::Value(d) if d > CLOSURE_TOLERANCE)
@@ -123,6 +141,7 @@ fn redundancy_within(
     on_combination: &(dyn Fn() + Sync),
 ) -> Option<Redundancy> {
     let n = b.ncols();
+    let b = &equilibrated(b);
     if !has_form_closure(b, backend) {
         return None;
     }
