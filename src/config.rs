@@ -91,7 +91,9 @@ pub enum ConfigError {
         name: String,
         reason: String,
     },
-    #[error("frame.{field}: {message}")]
+    /// A frame field (`frame.rotation`, `frame.body_origin`) or the top-level `center_of_mass`;
+    /// `field` is the key path as written in the layout file.
+    #[error("{field}: {message}")]
     BadFrame {
         field: &'static str,
         message: String,
@@ -270,7 +272,7 @@ impl Layout {
     pub fn frame_or_default(&self) -> Result<FrameSpec, ConfigError> {
         let frame = self.frame.clone().unwrap_or_default();
         validate_rotation(&frame.rotation)?;
-        check_length("body_origin", &frame.body_origin)?;
+        check_length("frame.body_origin", &frame.body_origin)?;
         if let Some(com) = self.center_of_mass {
             check_length("center_of_mass", &com)?;
         }
@@ -464,8 +466,8 @@ fn check_text(what: &'static str, text: &str, free_text: bool) -> Result<(), Con
     }
 }
 
-/// A point of the frame or the centre of mass: finite and within [`MAX_LENGTH`] per coordinate
-/// (`frame.` is added to the message by [`ConfigError::BadFrame`]).
+/// A point of the frame or the centre of mass: finite and within [`MAX_LENGTH`] per coordinate;
+/// `field` is its key path in the layout file (`frame.body_origin`, `center_of_mass`).
 fn check_length(field: &'static str, point: &[f64; 3]) -> Result<(), ConfigError> {
     if point.iter().any(|v| !v.is_finite()) {
         return Err(ConfigError::BadFrame {
@@ -498,7 +500,7 @@ fn check_finite(values: &[f64], thruster: &str, field: &'static str) -> Result<(
 fn validate_rotation(r: &[[f64; 3]; 3]) -> Result<(), ConfigError> {
     if r.iter().flatten().any(|v| !v.is_finite()) {
         return Err(ConfigError::BadFrame {
-            field: "rotation",
+            field: "frame.rotation",
             message: "is not finite".into(),
         });
     }
@@ -506,13 +508,13 @@ fn validate_rotation(r: &[[f64; 3]; 3]) -> Result<(), ConfigError> {
     let orthogonality = (m * m.transpose() - nalgebra::Matrix3::identity()).amax();
     if orthogonality > UNIT_TOLERANCE {
         return Err(ConfigError::BadFrame {
-            field: "rotation",
+            field: "frame.rotation",
             message: format!("is not orthonormal (|R R^T - I| = {orthogonality:.3e})"),
         });
     }
     if m.determinant() < 0.0 {
         return Err(ConfigError::BadFrame {
-            field: "rotation",
+            field: "frame.rotation",
             message: "is a reflection (det = -1), not a rotation".into(),
         });
     }
@@ -671,6 +673,8 @@ mod tests {
             e.contains("center_of_mass") && e.contains("-2e6") && e.contains("1e6"),
             "{e}"
         );
+        // The centre of mass is a top-level key of the layout, not a field of `frame`.
+        assert!(e.starts_with("center_of_mass: "), "{e}");
         let mut far_origin = Layout::builtin("ref24").unwrap();
         far_origin.frame = Some(FrameSpec {
             body_origin: [1e150, 0.0, 0.0],
