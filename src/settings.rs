@@ -76,6 +76,14 @@ pub enum SettingsError {
         layout: String,
         axes: String,
     },
+    /// `sweep::run`: no drawn wrench of the scenario lies inside the layout's envelope at this
+    /// `u_max`, so there is nothing to average.
+    #[error("none of the {drawn} wrenches drawn for scenario {scenario} lies inside the envelope of layout '{layout}' (u_max too small for the scenario?): nothing to tabulate")]
+    EmptyEnvelope {
+        layout: String,
+        scenario: u32,
+        drawn: usize,
+    },
 }
 
 /// Weights and tolerances of the allocation methods (thesis section 2.5.1 defaults).

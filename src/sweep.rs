@@ -517,7 +517,9 @@ fn check_cells(geometry: &Geometry, config: &SweepConfig) -> Result<(), Settings
 
 /// Runs the sweep over all cells, in parallel over samples. `progress` is called with the
 /// number of evaluated samples as they complete (from worker threads). Refuses `samples`
-/// outside `1..=MAX_SAMPLES` and any cell whose settings do not validate, naming the setting.
+/// outside `1..=MAX_SAMPLES` and any cell whose settings do not validate, naming the setting,
+/// and a scenario none of whose drawn wrenches lies inside the envelope
+/// ([`SettingsError::EmptyEnvelope`]).
 pub fn run(
     geometry: &Geometry,
     config: &SweepConfig,
@@ -531,6 +533,13 @@ pub fn run(
         config.seed,
         config.base.u_max,
     );
+    if wrenches.is_empty() {
+        return Err(SettingsError::EmptyEnvelope {
+            layout: geometry.name.clone(),
+            scenario: config.scenario.number(),
+            drawn,
+        });
+    }
     let mut cells = Vec::new();
     for variant in &config.variants {
         for &f_ctrl in &config.f_ctrl {

@@ -78,3 +78,27 @@ fn a_torque_only_layout_delivers_commanded_torques() {
         assert!(cell.relative_force_error_pct.is_nan(), "{scenario:?}");
     }
 }
+
+#[test]
+fn a_scenario_outside_the_envelope_is_refused_not_tabulated_as_zeros() {
+    // cube8 with u_max = 1 mN reaches torques of a few mN m: none of the 10 N m pure torques of
+    // scenario 4 is inside its envelope. sweep::run returned cells with 0 samples whose means
+    // and standard deviations read 0 (a perfect score); only the CLI refused them.
+    let geometry = Geometry::load("cube8").unwrap();
+    let mut config = continuous_lp1(Scenario::TorqueSphere, 3);
+    config.base.u_max = 1e-3;
+    let error = sweep::run(&geometry, &config, &|_| {}).unwrap_err();
+    assert_eq!(
+        error,
+        tmf::SettingsError::EmptyEnvelope {
+            layout: "cube8".into(),
+            scenario: 4,
+            drawn: 3000
+        }
+    );
+    let text = error.to_string();
+    assert!(
+        text.contains("cube8") && text.contains("scenario 4") && text.contains("3000"),
+        "{text}"
+    );
+}

@@ -117,13 +117,6 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
         }
     })?;
     bar.finish_and_clear();
-    let kept = result.cells.first().map_or(0, |c| c.samples);
-    if kept == 0 {
-        return Err(format!(
-            "none of the {} wrenches drawn for scenario {} lies inside the envelope of layout '{}': nothing to tabulate",
-            result.drawn, args.scenario, geometry.name
-        ));
-    }
     if result
         .cells
         .first()
