@@ -184,6 +184,9 @@ pub struct LayoutReport {
     pub exact: ExactEnvelope,
     /// Exact minimum of I_f1 (`r / max |W b_i|`).
     pub exact_fuel_sphere_min: Option<f64>,
+    /// Whether the thesis' row of Tables 3.3-3.5 applies (same matrix as the built-in layout
+    /// of this name, thesis settings).
+    pub thesis: thesis::ThesisComparison,
 }
 
 impl LayoutReport {
@@ -260,6 +263,7 @@ pub fn analyze(
         ExactEnvelope::default()
     };
     Ok(LayoutReport {
+        thesis: thesis::comparison(geometry, options),
         layout: geometry.name.clone(),
         n_thrusters: geometry.n_thrusters(),
         axes,

@@ -2,7 +2,7 @@
 //! side-by-side text tables laid out like Tables 3.3-3.5 (layouts as rows), optionally with the
 //! thesis' printed row under each tabulated layout.
 
-use super::thesis;
+use super::thesis::ThesisComparison;
 use super::{FuelIndex, LayoutReport, Summary};
 use serde::ser::{Serialize, SerializeMap, Serializer};
 use serde_json::{json, Value};
@@ -253,9 +253,15 @@ pub fn tables(reports: &[LayoutReport], with_thesis: bool) -> String {
             }
             text.push('\n');
             let thesis_row = with_thesis
-                .then(|| thesis::row(&report.layout))
+                .then(|| report.thesis.row())
                 .flatten()
                 .filter(|row| symbols.iter().any(|s| row.printed(s).is_some()));
+            if let (true, ThesisComparison::Differs { row, reason }) = (with_thesis, &report.thesis)
+            {
+                if symbols.iter().any(|s| row.printed(s).is_some()) {
+                    let _ = writeln!(text, "  thesis: not comparable, {reason}");
+                }
+            }
             if let Some(row) = thesis_row {
                 let _ = write!(text, "{:<name_width$}", "  thesis");
                 for (s, w) in symbols.iter().zip(&width) {

@@ -2,6 +2,9 @@
 //! as printed (text) so that comparisons know the printed precision. `/` means "not given".
 //! Used by `tmf analyze --thesis` and by the acceptance tests.
 
+use super::AnalysisOptions;
+use crate::geometry::Geometry;
+
 /// Symbols of the columns of Tables 3.3, 3.4 and 3.5, in print order.
 pub const SYMBOLS: [&str; 22] = [
     "I_c", "I_m", "I_m_f", "I_m_tau", "I_d_min", "I_d_max", "I_d_avg", "I_d_std", "I_v",
@@ -90,6 +93,81 @@ pub const TABLES_3_3_TO_3_5: [ThesisRow; 7] = [
 /// The thesis row of a built-in layout, if the thesis tabulates it.
 pub fn row(layout: &str) -> Option<&'static ThesisRow> {
     TABLES_3_3_TO_3_5.iter().find(|r| r.layout == layout)
+}
+
+/// Whether the thesis' printed row can stand beside an analysis of a layout.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ThesisComparison {
+    /// The thesis tabulates no layout of this name.
+    NotTabulated,
+    /// The same matrix as the built-in layout, analysed with the thesis' settings.
+    Comparable(&'static ThesisRow),
+    /// A layout of a tabulated name, but its matrix or the settings differ from the thesis'.
+    Differs {
+        row: &'static ThesisRow,
+        reason: String,
+    },
+}
+
+impl ThesisComparison {
+    /// The row to print beside the report, when it is comparable.
+    pub fn row(&self) -> Option<&'static ThesisRow> {
+        match self {
+            ThesisComparison::Comparable(row) => Some(row),
+            _ => None,
+        }
+    }
+}
+
+/// The thrust bound of Tables 3.3-3.5 \[N\] (the thesis' nominal thrust; the fuel spheres have
+/// the same radius, the distances are unweighted).
+pub const THESIS_U_MAX: f64 = 10.0;
+
+/// Largest entry difference between a layout's command-frame matrix and the built-in one of the
+/// same name for the two to count as the same layout.
+const SAME_MATRIX_TOLERANCE: f64 = 1e-9;
+
+/// Compares an analysis of `geometry` with `options` to the thesis' tables: the row of a
+/// tabulated name is comparable only when the layout's command-frame matrix (body axes, torques
+/// about the centre of mass, all six axes controlled) is the built-in layout's and the options
+/// are the thesis' (u_max = 10 N, unit weights, fuel radius u_max). A layout file that reuses
+/// the name `cube8` for another geometry, or `--u-max 1`, gets no thesis row.
+pub fn comparison(geometry: &Geometry, options: &AnalysisOptions) -> ThesisComparison {
+    let Some(row) = row(&geometry.name) else {
+        return ThesisComparison::NotTabulated;
+    };
+    let differs = |reason: String| ThesisComparison::Differs { row, reason };
+    let builtin = Geometry::load(row.layout).expect("tabulated layouts are built in");
+    let same_matrix = geometry.axes == builtin.axes
+        && geometry.b_body.shape() == builtin.b_body.shape()
+        && (&geometry.b_body - &builtin.b_body).amax() <= SAME_MATRIX_TOLERANCE;
+    if !same_matrix {
+        return differs(format!(
+            "its matrix is not the built-in {}'s ({})",
+            row.layout, row.label
+        ));
+    }
+    let mut settings = Vec::new();
+    if options.u_max != THESIS_U_MAX {
+        settings.push(format!("u_max = {} N", options.u_max));
+    }
+    if options.radius() != THESIS_U_MAX {
+        settings.push(format!("fuel radius {}", options.radius()));
+    }
+    if options.force_weight != 1.0 || options.torque_weight != 1.0 {
+        settings.push(format!(
+            "weights {} / {}",
+            options.force_weight, options.torque_weight
+        ));
+    }
+    if settings.is_empty() {
+        ThesisComparison::Comparable(row)
+    } else {
+        differs(format!(
+            "the thesis used u_max = 10 N, fuel radius 10, unit weights, not {}",
+            settings.join(", ")
+        ))
+    }
 }
 
 impl ThesisRow {

@@ -56,7 +56,9 @@ pub struct AnalyzeArgs {
     /// LP solver: simplex (default) or clarabel (interior-point reference).
     #[arg(long, default_value = "simplex")]
     pub solver: LpBackend,
-    /// Print the thesis' row (Tables 3.3-3.5) under each layout it tabulates.
+    /// Print the thesis' row (Tables 3.3-3.5) under each layout it tabulates: the built-in matrix
+    /// of that name with the thesis' settings (u_max = 10 N, unit weights, fuel radius u_max);
+    /// otherwise say why the row does not apply.
     #[arg(long)]
     pub thesis: bool,
     /// Skip the redundancy level (it enumerates thruster failure combinations).

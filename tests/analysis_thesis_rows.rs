@@ -1,0 +1,74 @@
+//! `tmf analyze --thesis` prints the thesis' row of Tables 3.3-3.5 beside a layout only when the
+//! two describe the same thing: the built-in matrix of that name, analysed with the thesis'
+//! settings (u_max = 10 N, unit weights, fuel radius u_max). Found by an outside audit: the
+//! row was looked up by name alone, so a layout file named `cube8` with its centre of mass moved
+//! (I_m 0.18) or `--u-max 1` (I_d,max 1.89) was printed above the thesis' 0.33 and 27.17.
+
+use indicatif::ProgressBar;
+use tmf::analysis::thesis::ThesisComparison;
+use tmf::analysis::{self, report, AnalysisOptions};
+use tmf::config::Layout;
+use tmf::Geometry;
+
+fn quick() -> AnalysisOptions {
+    AnalysisOptions {
+        samples: 2,
+        redundancy: false,
+        exact: false,
+        ..AnalysisOptions::default()
+    }
+}
+
+fn tables(geometry: &Geometry, options: &AnalysisOptions) -> (ThesisComparison, String) {
+    let report = analysis::analyze(geometry, options, &ProgressBar::hidden()).unwrap();
+    let text = report::tables(std::slice::from_ref(&report), true);
+    (report.thesis, text)
+}
+
+#[test]
+fn the_thesis_row_stands_only_beside_the_same_layout_and_settings() {
+    // Table 3.3 prints I_d,max = 27.17 for B_8Thr,1.
+    let builtin = Geometry::load("cube8").unwrap();
+    let (comparison, text) = tables(&builtin, &quick());
+    assert!(matches!(comparison, ThesisComparison::Comparable(row) if row.layout == "cube8"));
+    assert!(text.contains("27.17"), "{text}");
+
+    let mut moved = Layout::builtin("cube8").unwrap();
+    moved.center_of_mass = Some([0.5, 0.5, 0.5]);
+    let (comparison, text) = tables(&Geometry::from_layout(&moved).unwrap(), &quick());
+    assert!(
+        matches!(&comparison, ThesisComparison::Differs { reason, .. } if reason.contains("matrix")),
+        "{comparison:?}"
+    );
+    assert!(
+        !text.contains("27.17") && text.contains("not comparable"),
+        "{text}"
+    );
+
+    for options in [
+        AnalysisOptions {
+            u_max: 1.0,
+            ..quick()
+        },
+        AnalysisOptions {
+            torque_weight: 3.0,
+            ..quick()
+        },
+        AnalysisOptions {
+            fuel_radius: Some(5.0),
+            ..quick()
+        },
+    ] {
+        let (comparison, text) = tables(&builtin, &options);
+        assert!(
+            matches!(&comparison, ThesisComparison::Differs { reason, .. } if reason.contains("thesis used")),
+            "{comparison:?}"
+        );
+        assert!(!text.contains("27.17"), "{text}");
+    }
+
+    // A layout the thesis does not tabulate has no row at all.
+    let (comparison, text) = tables(&Geometry::load("ref24").unwrap(), &quick());
+    assert_eq!(comparison, ThesisComparison::NotTabulated);
+    assert!(!text.contains("thesis"), "{text}");
+}
