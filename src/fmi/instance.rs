@@ -232,7 +232,10 @@ pub mod mask {
             Phase::TERMINATED,
             Phase::ERROR,
         ]);
+        /// Instantiated too: "Get variable start values as defined in modelDescription.xml"
+        /// (FMI 3.0 section 2.3.3, modelica/fmi-standard#1278; FMI 2.0 did not allow it).
         pub const GET: Phase = any(&[
+            Phase::INSTANTIATED,
             Phase::CONFIGURATION_MODE,
             Phase::INITIALIZATION_MODE,
             Phase::EVENT_MODE,
@@ -1423,6 +1426,26 @@ mod tests {
         assert_eq!(i.terminate("fmi3Terminate"), Status::Ok);
         assert_eq!(i.reset("fmi3Reset"), Status::Ok);
         assert_eq!(i.phase(), Phase::INSTANTIATED);
+    }
+
+    #[test]
+    fn fmi3_reads_values_in_instantiated_and_fmi2_does_not() {
+        let mut v = [f64::NAN];
+        let mut fmi3 = instance_of(FmiVersion::Fmi3);
+        assert_eq!(
+            fmi3.set_values("fmi3SetFloat64", &[0], &[2.5], set_real),
+            Status::Ok
+        );
+        assert_eq!(
+            fmi3.get_values("fmi3GetFloat64", &[0], &mut v, get_real),
+            Status::Ok
+        );
+        assert_eq!(v, [2.5]);
+        let mut fmi2 = instance();
+        assert_eq!(
+            fmi2.get_values("fmi2GetReal", &[0], &mut v, get_real),
+            Status::Error
+        );
     }
 
     #[test]

@@ -375,3 +375,53 @@ def test_fmi3_states_restore_bit_identically_and_reset(new_fmu3):
     fmu.slave.enterInitializationMode(startTime=0.0)
     assert fmu.get("allocator") == 8 and fmu.get("available") == [True] * 24
     assert fmu.get("fuel") == 0.0
+
+
+def start_values(fmu):
+    """The start value of every variable that has one, parsed from modelDescription.xml by
+    fmpy (arrays as lists), in the Python type its Get function returns."""
+    values = {}
+    for name, v in fmu.variables.items():
+        if v.start is None:
+            continue
+        items = str(v.start).split()
+        if v.type == "Boolean":
+            parsed = [item in ("true", "1") for item in items]
+        elif v.type == "Float64":
+            parsed = [float(item) for item in items]
+        else:
+            parsed = [int(item) for item in items]
+        values[name] = parsed if v.dimensions else parsed[0]
+    return values
+
+
+def test_fmi3_get_reads_the_start_values_in_instantiated_and_configuration_mode(new_fmu3):
+    """FMI 3.0 section 2.3.3 (State: Instantiated, "Get variable start values as defined in
+    modelDescription.xml": fmi3Get{VariableType}); FMI 2.0 did not allow it, FMI 3.0 does
+    (modelica/fmi-standard#1278)."""
+    fmu = new_fmu3()
+    starts = start_values(fmu)
+    assert {"u_max", "allocator", "n_thrusters", "available", "Fx", "com_x"} <= set(starts)
+    for name, start in starts.items():
+        assert fmu.get(name) == start, name
+    assert fmu.errors() == []
+    fmu.set("u_max", 6.5)
+    fmu.set("available", [i % 2 == 0 for i in range(24)])
+    assert fmu.get("u_max") == 6.5 and fmu.get("available") == [i % 2 == 0 for i in range(24)]
+    fmu.slave.enterConfigurationMode()
+    assert fmu.get("n_thrusters") == 24
+    fmu.slave.exitConfigurationMode()
+    with pytest.raises(FMICallException):
+        fmu.slave.getInt32([fmu.vr["u_max"]])
+    assert "'u_max'" in fmu.errors()[-1] and "is a Float64" in fmu.errors()[-1], fmu.errors()
+    fmu.initialize()
+    assert fmu.get("u_max") == 6.5, "a value set in Instantiated is the one initialized"
+
+
+def test_fmi2_get_stays_refused_before_initialization(new_fmu):
+    """FMI 2.0 section 4.2.4: fmi2GetXXX is not allowed in state instantiated."""
+    fmu = new_fmu()
+    with pytest.raises(FMICallException):
+        fmu.get("u_max")
+    assert "not allowed in state Instantiated" in fmu.errors()[-1], fmu.errors()
+
