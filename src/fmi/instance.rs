@@ -602,7 +602,8 @@ pub trait Model {
 }
 
 const INSTANCE_MAGIC: u64 = 0x544d_465f_494e_5354; // "TMF_INST"
-const SERIALIZATION_FORMAT: u32 = 1;
+/// Format 2 added the checksum (format 1 states restored even when a digit was corrupted).
+const SERIALIZATION_FORMAT: u32 = 2;
 
 /// Saved states alive in this process (all instances), for leak tests.
 static LIVE_SAVED_STATES: AtomicUsize = AtomicUsize::new(0);
@@ -637,13 +638,43 @@ impl<S> Drop for SavedState<S> {
 }
 
 /// The serialized form: a versioned, GUID-tagged JSON document (the TMF state stores floats as
-/// bit patterns, so the round trip is exact).
+/// bit patterns, so the round trip is exact) with a checksum of its content: most of the state
+/// is float bit patterns, of which every digit string is a valid value, so a corrupted blob
+/// would otherwise restore silently with other thrust levels, impulses or counters.
 #[derive(Serialize, Deserialize)]
 struct SerializedState<S> {
     format: u32,
     guid: String,
     phase: u32,
     model: S,
+    /// [`content_checksum`] of the fields above.
+    checksum: u64,
+}
+
+/// What the checksum covers: every field of [`SerializedState`] but the checksum.
+#[derive(Serialize)]
+struct SerializedContent<'a, S> {
+    format: u32,
+    guid: &'a str,
+    phase: u32,
+    model: &'a S,
+}
+
+/// A blob as [`Instance::serialize_state`] writes it (the borrowed form of [`SerializedState`]).
+#[derive(Serialize)]
+struct SerializedDocument<'a, S> {
+    #[serde(flatten)]
+    content: SerializedContent<'a, S>,
+    checksum: u64,
+}
+
+/// FNV-1a (64 bit) of the JSON of `content`. serde_json writes a value the same way every
+/// time, so the content parsed back from a blob hashes as it did when it was written.
+fn content_checksum<S: Serialize>(content: &SerializedContent<'_, S>) -> Result<u64, String> {
+    let bytes = serde_json::to_vec(content).map_err(|e| e.to_string())?;
+    Ok(bytes.iter().fold(0xcbf2_9ce4_8422_2325, |hash, &byte| {
+        (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3)
+    }))
 }
 
 /// One FMU instance: version, phase, logger, model and the FMU states it handed out.
@@ -1096,14 +1127,17 @@ impl<M: Model> Instance<M> {
             return Err(self.unknown_state(function));
         };
         let state = &self.states[position];
-        let document = SerializedState {
+        let content = SerializedContent {
             format: SERIALIZATION_FORMAT,
-            guid: self.model.guid().to_string(),
+            guid: self.model.guid(),
             phase: state.phase.bits(),
-            model: state.model.clone(),
+            model: &state.model,
         };
-        serde_json::to_vec(&document)
-            .map_err(|e| self.error(function, &format!("cannot serialize the FMU state: {e}")))
+        let bytes = content_checksum(&content).and_then(|checksum| {
+            let document = SerializedDocument { content, checksum };
+            serde_json::to_vec(&document).map_err(|e| e.to_string())
+        });
+        bytes.map_err(|e| self.error(function, &format!("cannot serialize the FMU state: {e}")))
     }
 
     /// DeserializeFMUState: parses and checks bytes from [`Instance::serialize_state`] into
@@ -1135,6 +1169,25 @@ impl<M: Model> Instance<M> {
                 self.model.guid()
             );
             return Err(self.error(function, &message));
+        }
+        let content = SerializedContent {
+            format: document.format,
+            guid: &document.guid,
+            phase: document.phase,
+            model: &document.model,
+        };
+        match content_checksum(&content) {
+            Ok(checksum) if checksum == document.checksum => {}
+            Ok(checksum) => {
+                let message = format!(
+                    "the serialized state is corrupted: its checksum {:#018x} does not match its content ({checksum:#018x})",
+                    document.checksum
+                );
+                return Err(self.error(function, &message));
+            }
+            Err(e) => {
+                return Err(self.error(function, &format!("cannot check the state: {e}")));
+            }
         }
         let Some(phase) = Phase::from_bits(document.phase).filter(|p| self.chart_has(*p)) else {
             let message = format!("invalid phase {} in state", document.phase);
@@ -1551,6 +1604,34 @@ mod tests {
         );
         i.do_step("fmi2DoStep", 2.0, 1.0);
         assert_eq!(i.logger().records().len(), 3, "all categories off");
+    }
+
+    #[test]
+    fn a_serialized_state_with_a_changed_value_is_refused_as_corrupted() {
+        let mut i = initialized();
+        i.set_values("fmi2SetReal", &[1], &[1.5], set_real);
+        i.do_step("fmi2DoStep", 0.0, 1.0);
+        let saved = i.save_state("fmi2GetFMUstate", 0).unwrap();
+        let text =
+            String::from_utf8(i.serialize_state("fmi2SerializeFMUstate", saved).unwrap()).unwrap();
+        // The output 3.0 is the tuple's third element: change it to 4.0, a valid number.
+        let corrupted = text.replacen("3.0", "4.0", 1);
+        assert_ne!(corrupted, text);
+        let mut other = instance();
+        assert!(other
+            .deserialize_state("fmi2DeSerializeFMUstate", corrupted.as_bytes(), 0)
+            .is_err());
+        let message = &other.logger().records()[0].2;
+        assert!(
+            message.starts_with("fmi2DeSerializeFMUstate: the serialized state is corrupted"),
+            "{message}"
+        );
+        assert_eq!(other.live_states(), 0);
+        let restored = other
+            .deserialize_state("fmi2DeSerializeFMUstate", text.as_bytes(), 0)
+            .unwrap();
+        assert_eq!(other.restore_state("fmi2SetFMUstate", restored), Status::Ok);
+        assert_eq!(other.model().output, 3.0);
     }
 
     #[test]

@@ -425,3 +425,37 @@ def test_fmi2_get_stays_refused_before_initialization(new_fmu):
         fmu.get("u_max")
     assert "not allowed in state Instantiated" in fmu.errors()[-1], fmu.errors()
 
+
+
+def test_a_corrupted_serialized_state_is_refused_not_restored(new_fmu3):
+    """A blob with any one digit changed (a bit flip in storage or transfer) must not restore
+    silently: before the checksum, 1 in 9 such blobs restored and went on with other thrust
+    levels, impulses or counters (the plan levels are float bit patterns, any digit is valid)."""
+    fmu = new_fmu3().initialize(allocator="lp", modulator="pwpf")
+    fmu.set_wrench([5.0, 3.0, -4.0, 1.0, -1.0, 2.0])
+    fmu.step_to(0.45)
+    state = fmu.slave.getFMUState()
+    blob = bytes(fmu.slave.serializeFMUState(state))
+    fmu.slave.freeFMUState(state)
+    other = new_fmu3()
+    text = blob.decode()
+    digits = [i for i, c in enumerate(text) if c.isdigit()]
+    assert len(digits) > 2000
+    refused = 0
+    for i in digits[::23]:
+        corrupted = text[:i] + str((int(text[i]) + 1) % 10) + text[i + 1:]
+        with pytest.raises(FMICallException):
+            other.slave.deserializeFMUState(corrupted.encode())
+        message = other.errors()[-1]
+        assert message.startswith("fmi3DeserializeFMUState: "), message
+        assert any(why in message for why in ("checksum", "format", "instantiation token",
+                                               "GUID", "not a serialized state")), message
+        refused += 1
+    assert refused > 90
+    errors = len(other.errors())
+    restored = other.slave.deserializeFMUState(blob)
+    other.slave.setFMUState(restored)
+    other.time = 0.45
+    fmu.step_to(0.9)
+    other.step_to(0.9)
+    assert other.get("impulse") == fmu.get("impulse") and len(other.errors()) == errors
