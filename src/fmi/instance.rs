@@ -1193,6 +1193,12 @@ impl<M: Model> Instance<M> {
             let message = format!("invalid phase {} in state", document.phase);
             return Err(self.error(function, &message));
         };
+        if phase == Phase::EVENT_MODE && !self.event_mode_used {
+            return Err(self.error(
+                function,
+                "the state was saved in Event Mode, but this instance was created with eventModeUsed = false (fmi3InstantiateCoSimulation) and never is in Event Mode",
+            ));
+        }
         Ok(self.store_state(SavedState::new(phase, document.model), reuse))
     }
 

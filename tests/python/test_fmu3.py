@@ -459,3 +459,30 @@ def test_a_corrupted_serialized_state_is_refused_not_restored(new_fmu3):
     fmu.step_to(0.9)
     other.step_to(0.9)
     assert other.get("impulse") == fmu.get("impulse") and len(other.errors()) == errors
+
+
+def test_a_state_saved_in_event_mode_is_refused_by_an_instance_without_event_mode(new_fmu3,
+                                                                                  fmu3_dir):
+    """FMI 3.0 section 2.3.1: with eventModeUsed = false the FMU never is in Event Mode; a
+    deserialized state of an instance that used it put the instance there, and its next
+    fmi3DoStep failed as an illegal call sequence the importer never made."""
+    events = Fmu3(fmu3_dir).instantiate(event_mode=True)
+    try:
+        events.slave.enterInitializationMode(startTime=0.0)
+        events.slave.exitInitializationMode()
+        in_event_mode = events.slave.getFMUState()
+        event_blob = events.slave.serializeFMUState(in_event_mode)
+        events.slave.enterStepMode()
+        in_step_mode = events.slave.getFMUState()
+        step_blob = events.slave.serializeFMUState(in_step_mode)
+    finally:
+        events.free()
+    plain = new_fmu3()
+    with pytest.raises(FMICallException):
+        plain.slave.deserializeFMUState(event_blob)
+    message = plain.errors()[-1]
+    assert "Event Mode" in message and "eventModeUsed = false" in message, message
+    restored = plain.slave.deserializeFMUState(step_blob)
+    plain.slave.setFMUState(restored)
+    plain.set_wrench([4.0, 0, 0, 0, 0, 0])
+    assert plain.step_to(0.3) == (0, False)
