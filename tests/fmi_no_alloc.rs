@@ -78,7 +78,8 @@ fn stepping_and_reading_outputs_allocates_nothing() {
             "fmi2SetInteger",
             &[vr("allocator")],
             &[1.0],
-            |m, r, k, v, init| m.set(r, k, Access::Int32, v, init)
+            Access::Int32,
+            |v| v
         ),
         Status::Ok
     );
@@ -104,8 +105,7 @@ fn stepping_and_reading_outputs_allocates_nothing() {
             let sign = if (k / 100) % 2 == 0 { 1.0 } else { -1.0 };
             let wrench = [5.0 * sign, 3.0, -4.0, 1.0, -sign, 2.0];
             assert_eq!(
-                fmu.set_values("fmi2SetReal", &wrench_vrs, &wrench, |m, r, k, v, init| m
-                    .set(r, k, Access::Float64, v, init)),
+                fmu.set_values("fmi2SetReal", &wrench_vrs, &wrench, Access::Float64, |v| v),
                 Status::Ok
             );
             // The centre of mass moves every 70 steps (taken at the next tick, pinv refreshes
@@ -113,13 +113,7 @@ fn stepping_and_reading_outputs_allocates_nothing() {
             let phase = (k / 70) as f64;
             let com = [0.02 * phase.sin(), -0.01 * phase.cos(), 0.005 * phase];
             assert_eq!(
-                fmu.set_values("fmi2SetReal", &com_vrs, &com, |m, r, k, v, init| m.set(
-                    r,
-                    k,
-                    Access::Float64,
-                    v,
-                    init
-                )),
+                fmu.set_values("fmi2SetReal", &com_vrs, &com, Access::Float64, |v| v),
                 Status::Ok
             );
             assert_eq!(fmu.do_step("fmi2DoStep", k as f64 * h, h).0, Status::Ok);

@@ -294,9 +294,7 @@ pub fn set_call<T: Copy>(
     with_instance(handle, function, |i| {
         // SAFETY: the FMI caller's guarantee: vr holds nvr and values n_values elements.
         match unsafe { set_arrays(i, function, vr, nvr, values, n_values) } {
-            Ok((vrs, input)) => i.set_values(function, vrs, input, |m, r, k, v, init| {
-                m.set(r, k, access, convert(v), init)
-            }),
+            Ok((vrs, input)) => i.set_values(function, vrs, input, access, convert),
             Err(status) => status,
         }
     })

@@ -591,6 +591,17 @@ pub trait Model {
         value: f64,
         initialized: bool,
     ) -> Result<(), AccessError>;
+    /// Checks, without writing, that [`Model::set`] of the same arguments would succeed: a set
+    /// call validates every value first and then writes them all, so a refused call changes
+    /// nothing.
+    fn check_set(
+        &self,
+        vr: u32,
+        element: usize,
+        access: Access,
+        value: f64,
+        initialized: bool,
+    ) -> Result<(), AccessError>;
     /// Ok when `vr` may be set in FMI 3 Configuration Mode, which exists to set structural
     /// parameters and admits nothing else (FMI 3.0 section 3.2.2, as the Reference FMUs' state
     /// table has it); else the error naming the variable. An unknown `vr` is Ok here: its set
@@ -990,19 +1001,21 @@ impl<M: Model> Instance<M> {
         self.check_value_count(function, index, values.len())
     }
 
-    /// Writes `values` to `vrs` with `set(model, vr, element, value, initialized)`, element by
-    /// element, stopping at the first failure.
+    /// Writes `values` (converted by `convert`) to `vrs` with [`Model::set`] of family
+    /// `access`, element by element. Every value is checked first ([`Model::check_set`]): a
+    /// call refused for any of them writes none of them (no half-applied call).
     pub fn set_values<T: Copy>(
         &mut self,
         function: &str,
         vrs: &[u32],
         values: &[T],
-        set: impl Fn(&mut M, u32, usize, T, bool) -> Result<(), AccessError>,
+        access: Access,
+        convert: impl Fn(T) -> f64,
     ) -> Status {
         if let Err(status) = self.check_phase(function, self.chart.set) {
             return status;
         }
-        // A wrong nValues is refused before anything is written (no half-applied call).
+        // A wrong nValues is refused before anything is written.
         let needed: usize = vrs.iter().map(|&vr| self.model.value_count(vr)).sum();
         if values.len() < needed {
             return self.too_few_values(function, vrs, values.len());
@@ -1020,7 +1033,21 @@ impl<M: Model> Instance<M> {
                 }
             }
             for element in 0..self.model.value_count(vr) {
-                if let Err(e) = set(&mut self.model, vr, element, values[index], initialized) {
+                let value = convert(values[index]);
+                if let Err(e) = self
+                    .model
+                    .check_set(vr, element, access, value, initialized)
+                {
+                    return self.error(function, &e.to_string());
+                }
+                index += 1;
+            }
+        }
+        let mut index = 0;
+        for &vr in vrs {
+            for element in 0..self.model.value_count(vr) {
+                let value = convert(values[index]);
+                if let Err(e) = self.model.set(vr, element, access, value, initialized) {
                     return self.error(function, &e.to_string());
                 }
                 index += 1;
@@ -1308,6 +1335,24 @@ mod tests {
             }
             Ok(())
         }
+        fn check_set(
+            &self,
+            vr: u32,
+            _: usize,
+            _: Access,
+            _: f64,
+            initialized: bool,
+        ) -> Result<(), AccessError> {
+            match (vr, initialized) {
+                (0, false) | (1, _) => Ok(()),
+                (0 | 2 | 3, _) => Err(AccessError::NotSettable {
+                    name: format!("v{vr}"),
+                    vr,
+                    reason: "no",
+                }),
+                _ => Err(AccessError::UnknownValueReference(vr)),
+            }
+        }
         fn settable_in_configuration_mode(&self, vr: u32) -> Result<(), AccessError> {
             Err(AccessError::NotSettable {
                 name: format!("v{vr}"),
@@ -1322,16 +1367,6 @@ mod tests {
             (self.gain, self.input, self.output, self.time) = *s;
             Ok(())
         }
-    }
-
-    fn set_real(
-        m: &mut Integrator,
-        vr: u32,
-        k: usize,
-        v: f64,
-        init: bool,
-    ) -> Result<(), AccessError> {
-        m.set(vr, k, Access::Float64, v, init)
     }
 
     fn get_real(m: &Integrator, vr: u32, k: usize) -> Result<f64, AccessError> {
@@ -1353,7 +1388,7 @@ mod tests {
     fn initialized() -> Instance<Integrator> {
         let mut i = instance();
         assert_eq!(
-            i.set_values("fmi2SetReal", &[0], &[2.0], set_real),
+            i.set_values("fmi2SetReal", &[0], &[2.0], Access::Float64, |v| v),
             Status::Ok
         );
         assert_eq!(
@@ -1492,7 +1527,7 @@ mod tests {
         let mut v = [f64::NAN];
         let mut fmi3 = instance_of(FmiVersion::Fmi3);
         assert_eq!(
-            fmi3.set_values("fmi3SetFloat64", &[0], &[2.5], set_real),
+            fmi3.set_values("fmi3SetFloat64", &[0], &[2.5], Access::Float64, |v| v),
             Status::Ok
         );
         assert_eq!(
@@ -1510,7 +1545,7 @@ mod tests {
     #[test]
     fn arrays_contribute_all_their_elements_and_counts_must_match() {
         let mut i = initialized();
-        i.set_values("fmi2SetReal", &[1], &[1.0], set_real);
+        i.set_values("fmi2SetReal", &[1], &[1.0], Access::Float64, |v| v);
         i.do_step("fmi2DoStep", 0.0, 1.0);
         let mut four = [0.0; 4];
         assert_eq!(
@@ -1549,15 +1584,15 @@ mod tests {
     fn parameters_are_settable_only_before_initialization_ends() {
         let mut i = initialized();
         assert_eq!(
-            i.set_values("fmi2SetReal", &[1], &[1.0], set_real),
+            i.set_values("fmi2SetReal", &[1], &[1.0], Access::Float64, |v| v),
             Status::Ok
         );
         assert_eq!(
-            i.set_values("fmi2SetReal", &[0], &[1.0], set_real),
+            i.set_values("fmi2SetReal", &[0], &[1.0], Access::Float64, |v| v),
             Status::Error
         );
         assert_eq!(
-            i.set_values("fmi2SetReal", &[9], &[1.0], set_real),
+            i.set_values("fmi2SetReal", &[9], &[1.0], Access::Float64, |v| v),
             Status::Error
         );
         let records = i.logger().records();
@@ -1588,7 +1623,7 @@ mod tests {
     #[test]
     fn warnings_pass_and_events_need_their_category() {
         let mut i = initialized();
-        i.set_values("fmi2SetReal", &[1], &[f64::NAN], set_real);
+        i.set_values("fmi2SetReal", &[1], &[f64::NAN], Access::Float64, |v| v);
         assert_eq!(i.do_step("fmi2DoStep", 0.0, 1.0).0, Status::Warning);
         assert_eq!(i.phase(), Phase::STEP_COMPLETE, "the simulation continues");
         assert_eq!(i.logger().records().len(), 1, "events are off by default");
@@ -1600,7 +1635,7 @@ mod tests {
             i.set_debug_logging("fmi2SetDebugLogging", true, &["logNothing"]),
             Status::Error
         );
-        i.set_values("fmi2SetReal", &[1], &[1.0], set_real);
+        i.set_values("fmi2SetReal", &[1], &[1.0], Access::Float64, |v| v);
         assert_eq!(i.do_step("fmi2DoStep", 1.0, 1.0).0, Status::Ok);
         let records = i.logger().records();
         assert_eq!(records[2].1, "logEvents", "{records:?}");
@@ -1615,7 +1650,7 @@ mod tests {
     #[test]
     fn a_serialized_state_with_a_changed_value_is_refused_as_corrupted() {
         let mut i = initialized();
-        i.set_values("fmi2SetReal", &[1], &[1.5], set_real);
+        i.set_values("fmi2SetReal", &[1], &[1.5], Access::Float64, |v| v);
         i.do_step("fmi2DoStep", 0.0, 1.0);
         let saved = i.save_state("fmi2GetFMUstate", 0).unwrap();
         let text =
@@ -1643,7 +1678,7 @@ mod tests {
     #[test]
     fn saved_states_restore_serialize_and_belong_to_their_instance() {
         let mut i = initialized();
-        i.set_values("fmi2SetReal", &[1], &[1.5], set_real);
+        i.set_values("fmi2SetReal", &[1], &[1.5], Access::Float64, |v| v);
         i.do_step("fmi2DoStep", 0.0, 1.0);
         let saved = i.save_state("fmi2GetFMUstate", 0).unwrap();
         i.do_step("fmi2DoStep", 1.0, 1.0);

@@ -235,20 +235,19 @@ impl TmfModel {
         }
     }
 
-    /// Stores a (non-enumeration) parameter value.
-    fn store_setting(&mut self, vr: u32, setting: Setting, value: f64) -> Result<(), AccessError> {
-        if setting.set_value(&mut self.settings, value) {
-            return Ok(());
-        }
-        Err(AccessError::InvalidValue {
-            name: self.variable(vr)?.name.clone(),
+    /// The error for a value the (non-enumeration) parameter `setting` does not take.
+    fn invalid_setting(&self, vr: u32, setting: Setting, value: f64) -> AccessError {
+        AccessError::InvalidValue {
+            name: self
+                .variable(vr)
+                .map_or_else(|_| setting.name().to_string(), |v| v.name.clone()),
             vr,
             value: value.to_string(),
             reason: match setting {
                 Setting::MilpNodeLimit => "must be an integer >= 0 (0 = unlimited)".into(),
                 _ => "is not a value of this parameter's type".into(),
             },
-        })
+        }
     }
 
     /// The error for a value outside the items of the enumeration parameter `v`.
@@ -325,8 +324,8 @@ impl TmfModel {
         }
     }
 
-    /// Stores one centre-of-mass component; a non-finite or far-off value is refused by name.
-    fn set_center_of_mass(&mut self, vr: u32, axis: usize, value: f64) -> Result<(), AccessError> {
+    /// Refuses a non-finite or far-off centre-of-mass component by name.
+    fn check_center_of_mass(&self, vr: u32, axis: usize, value: f64) -> Result<(), AccessError> {
         if !(value.is_finite() && value.abs() <= MAX_CENTER_OF_MASS) {
             let name = self
                 .variable(vr)
@@ -340,10 +339,6 @@ impl TmfModel {
                     self.center_of_mass[axis]
                 ),
             });
-        }
-        self.center_of_mass[axis] = value;
-        if let Some(tmf) = &mut self.tmf {
-            let _ = tmf.set_center_of_mass(self.center_of_mass);
         }
         Ok(())
     }
@@ -506,8 +501,8 @@ impl Model for TmfModel {
         Ok(self.value(v.binding.element(element)))
     }
 
-    fn set(
-        &mut self,
+    fn check_set(
+        &self,
         vr: u32,
         element: usize,
         access: Access,
@@ -516,25 +511,20 @@ impl Model for TmfModel {
     ) -> Result<(), AccessError> {
         let binding = self.settable(vr, access, initialized)?.binding;
         match binding.element(element) {
+            // Parameters are settable only before initialization ends (never on the per-tick
+            // path), so trying the value on a copy of the settings allocates nothing later.
             Binding::Setting(setting) if setting.enumeration().is_some() => {
-                let item = (value.fract() == 0.0 && value.abs() <= f64::from(i32::MAX))
-                    .then_some(value as i32);
-                if !item.is_some_and(|item| setting.set_enumeration(&mut self.settings, item)) {
+                let mut scratch = self.settings.clone();
+                if !enumeration_item(value)
+                    .is_some_and(|item| setting.set_enumeration(&mut scratch, item))
+                {
                     return Err(TmfModel::not_an_item(self.variable(vr)?, setting, value));
                 }
             }
-            Binding::Setting(setting) => self.store_setting(vr, setting, value)?,
-            Binding::Command(axis) => {
-                self.command[axis] = value;
-                if let Some(tmf) = &mut self.tmf {
-                    tmf.set_command(&self.command);
-                }
-            }
-            Binding::Thruster { first: i, .. } => {
-                let available = value != 0.0;
-                self.available[i] = available;
-                if let Some(tmf) = &mut self.tmf {
-                    tmf.set_available(i, available);
+            Binding::Setting(setting) => {
+                let mut scratch = self.settings.clone();
+                if !setting.set_value(&mut scratch, value) {
+                    return Err(self.invalid_setting(vr, setting, value));
                 }
             }
             Binding::NThrusters => {
@@ -551,8 +541,52 @@ impl Model for TmfModel {
                     });
                 }
             }
-            Binding::CenterOfMass(axis) => self.set_center_of_mass(vr, axis, value)?,
-            // `settable` returns only the bindings above.
+            Binding::CenterOfMass(axis) => self.check_center_of_mass(vr, axis, value)?,
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn set(
+        &mut self,
+        vr: u32,
+        element: usize,
+        access: Access,
+        value: f64,
+        initialized: bool,
+    ) -> Result<(), AccessError> {
+        self.check_set(vr, element, access, value, initialized)?;
+        let binding = self.settable(vr, access, initialized)?.binding;
+        match binding.element(element) {
+            Binding::Setting(setting) if setting.enumeration().is_some() => {
+                if let Some(item) = enumeration_item(value) {
+                    setting.set_enumeration(&mut self.settings, item);
+                }
+            }
+            Binding::Setting(setting) => {
+                setting.set_value(&mut self.settings, value);
+            }
+            Binding::Command(axis) => {
+                self.command[axis] = value;
+                if let Some(tmf) = &mut self.tmf {
+                    tmf.set_command(&self.command);
+                }
+            }
+            Binding::Thruster { first: i, .. } => {
+                let available = value != 0.0;
+                self.available[i] = available;
+                if let Some(tmf) = &mut self.tmf {
+                    tmf.set_available(i, available);
+                }
+            }
+            Binding::CenterOfMass(axis) => {
+                self.center_of_mass[axis] = value;
+                if let Some(tmf) = &mut self.tmf {
+                    let _ = tmf.set_center_of_mass(self.center_of_mass);
+                }
+            }
+            // `settable` returns only the bindings above and n_thrusters, which has its one
+            // value (checked).
             _ => {}
         }
         Ok(())
@@ -742,6 +776,11 @@ fn read_options(resources: &Path) -> Result<ExportOptions, ModelError> {
         path: path.display().to_string(),
         message: e.to_string(),
     })
+}
+
+/// The enumeration item a value names, if it is a whole number in the range of Int32.
+fn enumeration_item(value: f64) -> Option<i32> {
+    (value.fract() == 0.0 && value.abs() <= f64::from(i32::MAX)).then_some(value as i32)
 }
 
 /// A time for messages: `0.3` rather than `0.30000000000000004`.

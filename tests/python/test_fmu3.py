@@ -486,3 +486,30 @@ def test_a_state_saved_in_event_mode_is_refused_by_an_instance_without_event_mod
     plain.slave.setFMUState(restored)
     plain.set_wrench([4.0, 0, 0, 0, 0, 0])
     assert plain.step_to(0.3) == (0, False)
+
+
+def test_a_refused_set_call_writes_none_of_its_values(new_fmu3):
+    """A set call refused for one of its variables wrote the ones before it: Fx took effect
+    from fmi3SetFloat64([Fx, u_max]) after initialization, com_x from a call whose com_y was
+    NaN (its message says the previous value stays in effect), allocator from a call with an
+    invalid modulator item."""
+    fmu = new_fmu3()
+    with pytest.raises(FMICallException):
+        fmu.slave.setInt64([fmu.vr["allocator"], fmu.vr["modulator"]], [5, 9])
+    assert "'modulator'" in fmu.errors()[-1]
+    fmu.initialize()
+    assert (fmu.get("allocator"), fmu.get("modulator")) == (8, 3)
+    with pytest.raises(FMICallException):
+        fmu.slave.setFloat64([fmu.vr["Fx"], fmu.vr["u_max"]], [4.0, 5.0])
+    assert "'u_max'" in fmu.errors()[-1] and "fixed parameter" in fmu.errors()[-1]
+    with pytest.raises(FMICallException):
+        fmu.slave.setFloat64([fmu.vr["com_x"], fmu.vr["com_y"]], [0.01, float("nan")])
+    assert "'com_y'" in fmu.errors()[-1]
+    with pytest.raises(FMICallException):
+        fmu.slave.setBoolean([fmu.vr["available"], fmu.vr["on"]], [False] * 48)
+    assert "'on'" in fmu.errors()[-1] and "output" in fmu.errors()[-1]
+    assert fmu.get("Fx") == 0.0 and fmu.get("com_x") == 0.0
+    assert fmu.get("available") == [True] * 24
+    assert fmu.step_to(0.3) == (0, False) and fmu.get("fuel") == 0.0, "no command took effect"
+    fmu.slave.setFloat64([fmu.vr["Fx"], fmu.vr["com_x"]], [4.0, 0.01])
+    assert fmu.get("Fx") == 4.0 and fmu.get("com_x") == 0.01
