@@ -1605,6 +1605,22 @@ mod tests {
     }
 
     #[test]
+    fn a_set_call_refused_for_one_variable_writes_none() {
+        let mut i = initialized();
+        assert_eq!(
+            i.set_values("fmi2SetReal", &[1, 0], &[7.0, 1.0], Access::Float64, |v| v),
+            Status::Error,
+            "the parameter is fixed after initialization"
+        );
+        assert_eq!(i.model().input, 0.0, "the input before it was not written");
+        assert_eq!(
+            i.set_values("fmi2SetReal", &[1, 1], &[7.0, 8.0], Access::Float64, |v| v),
+            Status::Ok
+        );
+        assert_eq!(i.model().input, 8.0);
+    }
+
+    #[test]
     fn failed_initialization_leaves_only_reset() {
         let mut i = instance();
         i.model.fail_init = true;
