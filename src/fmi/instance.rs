@@ -232,7 +232,10 @@ pub mod mask {
             Phase::TERMINATED,
             Phase::ERROR,
         ]);
+        /// Instantiated too: "Get variable start values as defined in modelDescription.xml"
+        /// (FMI 3.0 section 2.3.3, modelica/fmi-standard#1278; FMI 2.0 did not allow it).
         pub const GET: Phase = any(&[
+            Phase::INSTANTIATED,
             Phase::CONFIGURATION_MODE,
             Phase::INITIALIZATION_MODE,
             Phase::EVENT_MODE,
@@ -588,6 +591,17 @@ pub trait Model {
         value: f64,
         initialized: bool,
     ) -> Result<(), AccessError>;
+    /// Checks, without writing, that [`Model::set`] of the same arguments would succeed: a set
+    /// call validates every value first and then writes them all, so a refused call changes
+    /// nothing.
+    fn check_set(
+        &self,
+        vr: u32,
+        element: usize,
+        access: Access,
+        value: f64,
+        initialized: bool,
+    ) -> Result<(), AccessError>;
     /// Ok when `vr` may be set in FMI 3 Configuration Mode, which exists to set structural
     /// parameters and admits nothing else (FMI 3.0 section 3.2.2, as the Reference FMUs' state
     /// table has it); else the error naming the variable. An unknown `vr` is Ok here: its set
@@ -599,7 +613,8 @@ pub trait Model {
 }
 
 const INSTANCE_MAGIC: u64 = 0x544d_465f_494e_5354; // "TMF_INST"
-const SERIALIZATION_FORMAT: u32 = 1;
+/// Format 2 added the checksum (format 1 states restored even when a digit was corrupted).
+const SERIALIZATION_FORMAT: u32 = 2;
 
 /// Saved states alive in this process (all instances), for leak tests.
 static LIVE_SAVED_STATES: AtomicUsize = AtomicUsize::new(0);
@@ -634,13 +649,43 @@ impl<S> Drop for SavedState<S> {
 }
 
 /// The serialized form: a versioned, GUID-tagged JSON document (the TMF state stores floats as
-/// bit patterns, so the round trip is exact).
+/// bit patterns, so the round trip is exact) with a checksum of its content: most of the state
+/// is float bit patterns, of which every digit string is a valid value, so a corrupted blob
+/// would otherwise restore silently with other thrust levels, impulses or counters.
 #[derive(Serialize, Deserialize)]
 struct SerializedState<S> {
     format: u32,
     guid: String,
     phase: u32,
     model: S,
+    /// [`content_checksum`] of the fields above.
+    checksum: u64,
+}
+
+/// What the checksum covers: every field of [`SerializedState`] but the checksum.
+#[derive(Serialize)]
+struct SerializedContent<'a, S> {
+    format: u32,
+    guid: &'a str,
+    phase: u32,
+    model: &'a S,
+}
+
+/// A blob as [`Instance::serialize_state`] writes it (the borrowed form of [`SerializedState`]).
+#[derive(Serialize)]
+struct SerializedDocument<'a, S> {
+    #[serde(flatten)]
+    content: SerializedContent<'a, S>,
+    checksum: u64,
+}
+
+/// FNV-1a (64 bit) of the JSON of `content`. serde_json writes a value the same way every
+/// time, so the content parsed back from a blob hashes as it did when it was written.
+fn content_checksum<S: Serialize>(content: &SerializedContent<'_, S>) -> Result<u64, String> {
+    let bytes = serde_json::to_vec(content).map_err(|e| e.to_string())?;
+    Ok(bytes.iter().fold(0xcbf2_9ce4_8422_2325, |hash, &byte| {
+        (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3)
+    }))
 }
 
 /// One FMU instance: version, phase, logger, model and the FMU states it handed out.
@@ -956,19 +1001,21 @@ impl<M: Model> Instance<M> {
         self.check_value_count(function, index, values.len())
     }
 
-    /// Writes `values` to `vrs` with `set(model, vr, element, value, initialized)`, element by
-    /// element, stopping at the first failure.
+    /// Writes `values` (converted by `convert`) to `vrs` with [`Model::set`] of family
+    /// `access`, element by element. Every value is checked first ([`Model::check_set`]): a
+    /// call refused for any of them writes none of them (no half-applied call).
     pub fn set_values<T: Copy>(
         &mut self,
         function: &str,
         vrs: &[u32],
         values: &[T],
-        set: impl Fn(&mut M, u32, usize, T, bool) -> Result<(), AccessError>,
+        access: Access,
+        convert: impl Fn(T) -> f64,
     ) -> Status {
         if let Err(status) = self.check_phase(function, self.chart.set) {
             return status;
         }
-        // A wrong nValues is refused before anything is written (no half-applied call).
+        // A wrong nValues is refused before anything is written.
         let needed: usize = vrs.iter().map(|&vr| self.model.value_count(vr)).sum();
         if values.len() < needed {
             return self.too_few_values(function, vrs, values.len());
@@ -986,7 +1033,21 @@ impl<M: Model> Instance<M> {
                 }
             }
             for element in 0..self.model.value_count(vr) {
-                if let Err(e) = set(&mut self.model, vr, element, values[index], initialized) {
+                let value = convert(values[index]);
+                if let Err(e) = self
+                    .model
+                    .check_set(vr, element, access, value, initialized)
+                {
+                    return self.error(function, &e.to_string());
+                }
+                index += 1;
+            }
+        }
+        let mut index = 0;
+        for &vr in vrs {
+            for element in 0..self.model.value_count(vr) {
+                let value = convert(values[index]);
+                if let Err(e) = self.model.set(vr, element, access, value, initialized) {
                     return self.error(function, &e.to_string());
                 }
                 index += 1;
@@ -1093,14 +1154,17 @@ impl<M: Model> Instance<M> {
             return Err(self.unknown_state(function));
         };
         let state = &self.states[position];
-        let document = SerializedState {
+        let content = SerializedContent {
             format: SERIALIZATION_FORMAT,
-            guid: self.model.guid().to_string(),
+            guid: self.model.guid(),
             phase: state.phase.bits(),
-            model: state.model.clone(),
+            model: &state.model,
         };
-        serde_json::to_vec(&document)
-            .map_err(|e| self.error(function, &format!("cannot serialize the FMU state: {e}")))
+        let bytes = content_checksum(&content).and_then(|checksum| {
+            let document = SerializedDocument { content, checksum };
+            serde_json::to_vec(&document).map_err(|e| e.to_string())
+        });
+        bytes.map_err(|e| self.error(function, &format!("cannot serialize the FMU state: {e}")))
     }
 
     /// DeserializeFMUState: parses and checks bytes from [`Instance::serialize_state`] into
@@ -1133,10 +1197,35 @@ impl<M: Model> Instance<M> {
             );
             return Err(self.error(function, &message));
         }
+        let content = SerializedContent {
+            format: document.format,
+            guid: &document.guid,
+            phase: document.phase,
+            model: &document.model,
+        };
+        match content_checksum(&content) {
+            Ok(checksum) if checksum == document.checksum => {}
+            Ok(checksum) => {
+                let message = format!(
+                    "the serialized state is corrupted: its checksum {:#018x} does not match its content ({checksum:#018x})",
+                    document.checksum
+                );
+                return Err(self.error(function, &message));
+            }
+            Err(e) => {
+                return Err(self.error(function, &format!("cannot check the state: {e}")));
+            }
+        }
         let Some(phase) = Phase::from_bits(document.phase).filter(|p| self.chart_has(*p)) else {
             let message = format!("invalid phase {} in state", document.phase);
             return Err(self.error(function, &message));
         };
+        if phase == Phase::EVENT_MODE && !self.event_mode_used {
+            return Err(self.error(
+                function,
+                "the state was saved in Event Mode, but this instance was created with eventModeUsed = false (fmi3InstantiateCoSimulation) and never is in Event Mode",
+            ));
+        }
         Ok(self.store_state(SavedState::new(phase, document.model), reuse))
     }
 
@@ -1246,6 +1335,24 @@ mod tests {
             }
             Ok(())
         }
+        fn check_set(
+            &self,
+            vr: u32,
+            _: usize,
+            _: Access,
+            _: f64,
+            initialized: bool,
+        ) -> Result<(), AccessError> {
+            match (vr, initialized) {
+                (0, false) | (1, _) => Ok(()),
+                (0 | 2 | 3, _) => Err(AccessError::NotSettable {
+                    name: format!("v{vr}"),
+                    vr,
+                    reason: "no",
+                }),
+                _ => Err(AccessError::UnknownValueReference(vr)),
+            }
+        }
         fn settable_in_configuration_mode(&self, vr: u32) -> Result<(), AccessError> {
             Err(AccessError::NotSettable {
                 name: format!("v{vr}"),
@@ -1260,16 +1367,6 @@ mod tests {
             (self.gain, self.input, self.output, self.time) = *s;
             Ok(())
         }
-    }
-
-    fn set_real(
-        m: &mut Integrator,
-        vr: u32,
-        k: usize,
-        v: f64,
-        init: bool,
-    ) -> Result<(), AccessError> {
-        m.set(vr, k, Access::Float64, v, init)
     }
 
     fn get_real(m: &Integrator, vr: u32, k: usize) -> Result<f64, AccessError> {
@@ -1291,7 +1388,7 @@ mod tests {
     fn initialized() -> Instance<Integrator> {
         let mut i = instance();
         assert_eq!(
-            i.set_values("fmi2SetReal", &[0], &[2.0], set_real),
+            i.set_values("fmi2SetReal", &[0], &[2.0], Access::Float64, |v| v),
             Status::Ok
         );
         assert_eq!(
@@ -1426,9 +1523,29 @@ mod tests {
     }
 
     #[test]
+    fn fmi3_reads_values_in_instantiated_and_fmi2_does_not() {
+        let mut v = [f64::NAN];
+        let mut fmi3 = instance_of(FmiVersion::Fmi3);
+        assert_eq!(
+            fmi3.set_values("fmi3SetFloat64", &[0], &[2.5], Access::Float64, |v| v),
+            Status::Ok
+        );
+        assert_eq!(
+            fmi3.get_values("fmi3GetFloat64", &[0], &mut v, get_real),
+            Status::Ok
+        );
+        assert_eq!(v, [2.5]);
+        let mut fmi2 = instance();
+        assert_eq!(
+            fmi2.get_values("fmi2GetReal", &[0], &mut v, get_real),
+            Status::Error
+        );
+    }
+
+    #[test]
     fn arrays_contribute_all_their_elements_and_counts_must_match() {
         let mut i = initialized();
-        i.set_values("fmi2SetReal", &[1], &[1.0], set_real);
+        i.set_values("fmi2SetReal", &[1], &[1.0], Access::Float64, |v| v);
         i.do_step("fmi2DoStep", 0.0, 1.0);
         let mut four = [0.0; 4];
         assert_eq!(
@@ -1467,15 +1584,15 @@ mod tests {
     fn parameters_are_settable_only_before_initialization_ends() {
         let mut i = initialized();
         assert_eq!(
-            i.set_values("fmi2SetReal", &[1], &[1.0], set_real),
+            i.set_values("fmi2SetReal", &[1], &[1.0], Access::Float64, |v| v),
             Status::Ok
         );
         assert_eq!(
-            i.set_values("fmi2SetReal", &[0], &[1.0], set_real),
+            i.set_values("fmi2SetReal", &[0], &[1.0], Access::Float64, |v| v),
             Status::Error
         );
         assert_eq!(
-            i.set_values("fmi2SetReal", &[9], &[1.0], set_real),
+            i.set_values("fmi2SetReal", &[9], &[1.0], Access::Float64, |v| v),
             Status::Error
         );
         let records = i.logger().records();
@@ -1485,6 +1602,22 @@ mod tests {
             "{}",
             records[1].2
         );
+    }
+
+    #[test]
+    fn a_set_call_refused_for_one_variable_writes_none() {
+        let mut i = initialized();
+        assert_eq!(
+            i.set_values("fmi2SetReal", &[1, 0], &[7.0, 1.0], Access::Float64, |v| v),
+            Status::Error,
+            "the parameter is fixed after initialization"
+        );
+        assert_eq!(i.model().input, 0.0, "the input before it was not written");
+        assert_eq!(
+            i.set_values("fmi2SetReal", &[1, 1], &[7.0, 8.0], Access::Float64, |v| v),
+            Status::Ok
+        );
+        assert_eq!(i.model().input, 8.0);
     }
 
     #[test]
@@ -1506,7 +1639,7 @@ mod tests {
     #[test]
     fn warnings_pass_and_events_need_their_category() {
         let mut i = initialized();
-        i.set_values("fmi2SetReal", &[1], &[f64::NAN], set_real);
+        i.set_values("fmi2SetReal", &[1], &[f64::NAN], Access::Float64, |v| v);
         assert_eq!(i.do_step("fmi2DoStep", 0.0, 1.0).0, Status::Warning);
         assert_eq!(i.phase(), Phase::STEP_COMPLETE, "the simulation continues");
         assert_eq!(i.logger().records().len(), 1, "events are off by default");
@@ -1518,7 +1651,7 @@ mod tests {
             i.set_debug_logging("fmi2SetDebugLogging", true, &["logNothing"]),
             Status::Error
         );
-        i.set_values("fmi2SetReal", &[1], &[1.0], set_real);
+        i.set_values("fmi2SetReal", &[1], &[1.0], Access::Float64, |v| v);
         assert_eq!(i.do_step("fmi2DoStep", 1.0, 1.0).0, Status::Ok);
         let records = i.logger().records();
         assert_eq!(records[2].1, "logEvents", "{records:?}");
@@ -1531,9 +1664,37 @@ mod tests {
     }
 
     #[test]
+    fn a_serialized_state_with_a_changed_value_is_refused_as_corrupted() {
+        let mut i = initialized();
+        i.set_values("fmi2SetReal", &[1], &[1.5], Access::Float64, |v| v);
+        i.do_step("fmi2DoStep", 0.0, 1.0);
+        let saved = i.save_state("fmi2GetFMUstate", 0).unwrap();
+        let text =
+            String::from_utf8(i.serialize_state("fmi2SerializeFMUstate", saved).unwrap()).unwrap();
+        // The output 3.0 is the tuple's third element: change it to 4.0, a valid number.
+        let corrupted = text.replacen("3.0", "4.0", 1);
+        assert_ne!(corrupted, text);
+        let mut other = instance();
+        assert!(other
+            .deserialize_state("fmi2DeSerializeFMUstate", corrupted.as_bytes(), 0)
+            .is_err());
+        let message = &other.logger().records()[0].2;
+        assert!(
+            message.starts_with("fmi2DeSerializeFMUstate: the serialized state is corrupted"),
+            "{message}"
+        );
+        assert_eq!(other.live_states(), 0);
+        let restored = other
+            .deserialize_state("fmi2DeSerializeFMUstate", text.as_bytes(), 0)
+            .unwrap();
+        assert_eq!(other.restore_state("fmi2SetFMUstate", restored), Status::Ok);
+        assert_eq!(other.model().output, 3.0);
+    }
+
+    #[test]
     fn saved_states_restore_serialize_and_belong_to_their_instance() {
         let mut i = initialized();
-        i.set_values("fmi2SetReal", &[1], &[1.5], set_real);
+        i.set_values("fmi2SetReal", &[1], &[1.5], Access::Float64, |v| v);
         i.do_step("fmi2DoStep", 0.0, 1.0);
         let saved = i.save_state("fmi2GetFMUstate", 0).unwrap();
         i.do_step("fmi2DoStep", 1.0, 1.0);

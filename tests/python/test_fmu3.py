@@ -375,3 +375,141 @@ def test_fmi3_states_restore_bit_identically_and_reset(new_fmu3):
     fmu.slave.enterInitializationMode(startTime=0.0)
     assert fmu.get("allocator") == 8 and fmu.get("available") == [True] * 24
     assert fmu.get("fuel") == 0.0
+
+
+def start_values(fmu):
+    """The start value of every variable that has one, parsed from modelDescription.xml by
+    fmpy (arrays as lists), in the Python type its Get function returns."""
+    values = {}
+    for name, v in fmu.variables.items():
+        if v.start is None:
+            continue
+        items = str(v.start).split()
+        if v.type == "Boolean":
+            parsed = [item in ("true", "1") for item in items]
+        elif v.type == "Float64":
+            parsed = [float(item) for item in items]
+        else:
+            parsed = [int(item) for item in items]
+        values[name] = parsed if v.dimensions else parsed[0]
+    return values
+
+
+def test_fmi3_get_reads_the_start_values_in_instantiated_and_configuration_mode(new_fmu3):
+    """FMI 3.0 section 2.3.3 (State: Instantiated, "Get variable start values as defined in
+    modelDescription.xml": fmi3Get{VariableType}); FMI 2.0 did not allow it, FMI 3.0 does
+    (modelica/fmi-standard#1278)."""
+    fmu = new_fmu3()
+    starts = start_values(fmu)
+    assert {"u_max", "allocator", "n_thrusters", "available", "Fx", "com_x"} <= set(starts)
+    for name, start in starts.items():
+        assert fmu.get(name) == start, name
+    assert fmu.errors() == []
+    fmu.set("u_max", 6.5)
+    fmu.set("available", [i % 2 == 0 for i in range(24)])
+    assert fmu.get("u_max") == 6.5 and fmu.get("available") == [i % 2 == 0 for i in range(24)]
+    fmu.slave.enterConfigurationMode()
+    assert fmu.get("n_thrusters") == 24
+    fmu.slave.exitConfigurationMode()
+    with pytest.raises(FMICallException):
+        fmu.slave.getInt32([fmu.vr["u_max"]])
+    assert "'u_max'" in fmu.errors()[-1] and "is a Float64" in fmu.errors()[-1], fmu.errors()
+    fmu.initialize()
+    assert fmu.get("u_max") == 6.5, "a value set in Instantiated is the one initialized"
+
+
+def test_fmi2_get_stays_refused_before_initialization(new_fmu):
+    """FMI 2.0 section 4.2.4: fmi2GetXXX is not allowed in state instantiated."""
+    fmu = new_fmu()
+    with pytest.raises(FMICallException):
+        fmu.get("u_max")
+    assert "not allowed in state Instantiated" in fmu.errors()[-1], fmu.errors()
+
+
+
+def test_a_corrupted_serialized_state_is_refused_not_restored(new_fmu3):
+    """A blob with any one digit changed (a bit flip in storage or transfer) must not restore
+    silently: before the checksum, 1 in 9 such blobs restored and went on with other thrust
+    levels, impulses or counters (the plan levels are float bit patterns, any digit is valid)."""
+    fmu = new_fmu3().initialize(allocator="lp", modulator="pwpf")
+    fmu.set_wrench([5.0, 3.0, -4.0, 1.0, -1.0, 2.0])
+    fmu.step_to(0.45)
+    state = fmu.slave.getFMUState()
+    blob = bytes(fmu.slave.serializeFMUState(state))
+    fmu.slave.freeFMUState(state)
+    other = new_fmu3()
+    text = blob.decode()
+    digits = [i for i, c in enumerate(text) if c.isdigit()]
+    assert len(digits) > 2000
+    refused = 0
+    for i in digits[::23]:
+        corrupted = text[:i] + str((int(text[i]) + 1) % 10) + text[i + 1:]
+        with pytest.raises(FMICallException):
+            other.slave.deserializeFMUState(corrupted.encode())
+        message = other.errors()[-1]
+        assert message.startswith("fmi3DeserializeFMUState: "), message
+        assert any(why in message for why in ("checksum", "format", "instantiation token",
+                                               "GUID", "not a serialized state")), message
+        refused += 1
+    assert refused > 90
+    errors = len(other.errors())
+    restored = other.slave.deserializeFMUState(blob)
+    other.slave.setFMUState(restored)
+    other.time = 0.45
+    fmu.step_to(0.9)
+    other.step_to(0.9)
+    assert other.get("impulse") == fmu.get("impulse") and len(other.errors()) == errors
+
+
+def test_a_state_saved_in_event_mode_is_refused_by_an_instance_without_event_mode(new_fmu3,
+                                                                                  fmu3_dir):
+    """FMI 3.0 section 2.3.1: with eventModeUsed = false the FMU never is in Event Mode; a
+    deserialized state of an instance that used it put the instance there, and its next
+    fmi3DoStep failed as an illegal call sequence the importer never made."""
+    events = Fmu3(fmu3_dir).instantiate(event_mode=True)
+    try:
+        events.slave.enterInitializationMode(startTime=0.0)
+        events.slave.exitInitializationMode()
+        in_event_mode = events.slave.getFMUState()
+        event_blob = events.slave.serializeFMUState(in_event_mode)
+        events.slave.enterStepMode()
+        in_step_mode = events.slave.getFMUState()
+        step_blob = events.slave.serializeFMUState(in_step_mode)
+    finally:
+        events.free()
+    plain = new_fmu3()
+    with pytest.raises(FMICallException):
+        plain.slave.deserializeFMUState(event_blob)
+    message = plain.errors()[-1]
+    assert "Event Mode" in message and "eventModeUsed = false" in message, message
+    restored = plain.slave.deserializeFMUState(step_blob)
+    plain.slave.setFMUState(restored)
+    plain.set_wrench([4.0, 0, 0, 0, 0, 0])
+    assert plain.step_to(0.3) == (0, False)
+
+
+def test_a_refused_set_call_writes_none_of_its_values(new_fmu3):
+    """A set call refused for one of its variables wrote the ones before it: Fx took effect
+    from fmi3SetFloat64([Fx, u_max]) after initialization, com_x from a call whose com_y was
+    NaN (its message says the previous value stays in effect), allocator from a call with an
+    invalid modulator item."""
+    fmu = new_fmu3()
+    with pytest.raises(FMICallException):
+        fmu.slave.setInt64([fmu.vr["allocator"], fmu.vr["modulator"]], [5, 9])
+    assert "'modulator'" in fmu.errors()[-1]
+    fmu.initialize()
+    assert (fmu.get("allocator"), fmu.get("modulator")) == (8, 3)
+    with pytest.raises(FMICallException):
+        fmu.slave.setFloat64([fmu.vr["Fx"], fmu.vr["u_max"]], [4.0, 5.0])
+    assert "'u_max'" in fmu.errors()[-1] and "fixed parameter" in fmu.errors()[-1]
+    with pytest.raises(FMICallException):
+        fmu.slave.setFloat64([fmu.vr["com_x"], fmu.vr["com_y"]], [0.01, float("nan")])
+    assert "'com_y'" in fmu.errors()[-1]
+    with pytest.raises(FMICallException):
+        fmu.slave.setBoolean([fmu.vr["available"], fmu.vr["on"]], [False] * 48)
+    assert "'on'" in fmu.errors()[-1] and "output" in fmu.errors()[-1]
+    assert fmu.get("Fx") == 0.0 and fmu.get("com_x") == 0.0
+    assert fmu.get("available") == [True] * 24
+    assert fmu.step_to(0.3) == (0, False) and fmu.get("fuel") == 0.0, "no command took effect"
+    fmu.slave.setFloat64([fmu.vr["Fx"], fmu.vr["com_x"]], [4.0, 0.01])
+    assert fmu.get("Fx") == 4.0 and fmu.get("com_x") == 0.01
