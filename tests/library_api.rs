@@ -306,3 +306,40 @@ fn slot_plan_refuses_more_than_the_documented_cells() {
         (24, 100, 0.0)
     );
 }
+
+/// README "Layout format": the example layout, copied from the page, loads and allocates
+/// (it used to declare all six axes for three thrusters of rank 2 and was refused as
+/// rank-deficient). LP1 of `Fx = -2 N` is T1 + T2 at 1 N each (hand computation: their Tz
+/// arms are +0.5 and -0.5 N m per N), `Fx = 1 N, Tz = -0.5 N m` is T3 alone.
+#[test]
+fn readme_layout_example_loads() -> Result<(), Box<dyn std::error::Error>> {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))?;
+    let section = &readme[readme.find("## Layout format").ok_or("no layout section")?..];
+    let start = section.find("```json\n").ok_or("no json block")? + "```json\n".len();
+    let end = start
+        + section[start..]
+            .find("```")
+            .ok_or("unterminated json block")?;
+    let layout = ::tmf::config::Layout::from_json(&section[start..end])?;
+    let geometry = Geometry::from_layout(&layout)?;
+    assert_eq!(geometry.n_thrusters(), 3);
+    assert_eq!(geometry.n_axes(), 2);
+    let settings = TmfSettings {
+        method: Method::Lp,
+        ..TmfSettings::default()
+    };
+    let ctx = AllocContext::new(&geometry, &settings);
+    let mut allocator = alloc::build(Method::Lp, &ctx)?;
+    let mask = vec![true; 3];
+    for (wrench, want) in [
+        ([-2.0, 0.0], [1.0, 1.0, 0.0]),
+        ([1.0, -0.5], [0.0, 0.0, 1.0]),
+    ] {
+        let mut out = Allocation::new(3);
+        allocator.allocate(&DVector::from_row_slice(&wrench), &mask, &mut out);
+        for (got, want) in out.u.iter().zip(want) {
+            assert!((got - want).abs() < 1e-9, "{wrench:?}: {:?}", out.u);
+        }
+    }
+    Ok(())
+}
