@@ -693,6 +693,58 @@ fn comment_lines_are_skipped_and_a_commented_header_is_the_header() {
 }
 
 #[test]
+fn a_commented_header_with_a_mistake_is_named_with_its_line() {
+    // Found by the docs audit: a commented header that does not parse (a missing axis, com_x
+    // without com_y/com_z) was skipped as an ordinary comment, so the first data row was taken
+    // as the header and the error blamed it: "line 2: column '0' appears twice in the header".
+    let out = scratch("commented_mistake_out.csv");
+    let cases: [(&str, &[u8], &[&str]); 3] = [
+        (
+            "commented_missing_tz.csv",
+            b"# Fx,Fy,Fz,Tx,Ty\n1,0,0,0,0.5\n",
+            &["line 1", "missing Tz", "line 2"],
+        ),
+        (
+            "commented_com_x_only.csv",
+            b"# written by a script\n# Fx,Fy,Fz,Tx,Ty,Tz,com_x\n1,0,0,0,0.5,-0.5,0\n",
+            &[
+                "line 2",
+                "com_x,com_y,com_z",
+                "missing com_y, com_z",
+                "line 3",
+            ],
+        ),
+        (
+            "commented_only_mistake.csv",
+            b"# Fx,Fy,Fz,Tx,Ty\n",
+            &["no header line", "line 1", "missing Tz"],
+        ),
+    ];
+    for (name, text, needles) in cases {
+        let input = write(name, text);
+        let mut expected = vec![name];
+        expected.extend_from_slice(needles);
+        assert_error(&allocate(&input, &out, &["--layout", "line2"]), &expected);
+    }
+    // A comment that names a column but is no header attempt stays a comment when the real
+    // header follows (line2: Fx = 1.5 N is u = (1.5, 0)).
+    let input = write(
+        "commented_partial_then_header.csv",
+        b"# Fx,Fy\nFx,Fy,Fz,Tx,Ty,Tz\n1.5,0,0,0,0,0\n",
+    );
+    let output = allocate(&input, &out, &["--layout", "line2"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.lines()
+            .nth(1)
+            .unwrap()
+            .starts_with("ok,1.500000000,0.000000000"),
+        "{text}"
+    );
+}
+
+#[test]
 fn sweep_rows_name_the_thesis_labels_and_refuse_a_weight_on_a_method_without_one() {
     // Found by an outside audit: `--methods PI` listed only the method names although thesis
     // labels are accepted, and `lp:0.5` silently dropped the weight (only QP has k, eq. 2.41).

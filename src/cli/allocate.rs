@@ -111,12 +111,22 @@ pub fn read_wrenches(path: &Path) -> Result<Vec<WrenchRow>, String> {
             })
     });
     // The header is the first line that is neither blank nor a comment; a comment that holds the
-    // header (`# Fx,Fy,Fz,Tx,Ty,Tz`, as numpy.savetxt writes it by default) is the header.
+    // header (`# Fx,Fy,Fz,Tx,Ty,Tz`, as numpy.savetxt writes it by default) is the header. A
+    // comment that names a column but does not parse as a header is remembered: should no header
+    // follow, its mistake is what the error shows (not only the data row taken for the header).
+    let mut near_miss: Option<(usize, String)> = None;
+    let near_miss_note = |near_miss: &Option<(usize, String)>| match near_miss {
+        Some((number, error)) => format!(
+            "; line {number} is a comment that looks like the header but is not one: {error}"
+        ),
+        None => String::new(),
+    };
     let (header_line, header) = loop {
         match lines.next().transpose()? {
             None => {
                 return Err(format!(
-                    "{shown}: no header line (empty file, or only blank and comment lines), expected the header Fx,Fy,Fz,Tx,Ty,Tz"
+                    "{shown}: no header line (empty file, or only blank and comment lines), expected the header Fx,Fy,Fz,Tx,Ty,Tz{}",
+                    near_miss_note(&near_miss)
                 ))
             }
             Some((number, text)) => {
@@ -127,16 +137,23 @@ pub fn read_wrenches(path: &Path) -> Result<Vec<WrenchRow>, String> {
                     ));
                 }
                 match comment(text) {
-                    Some(rest) if Columns::parse(rest).is_ok() => break (number, rest),
-                    Some(_) => {}
+                    Some(rest) => match Columns::parse(rest) {
+                        Ok(_) => break (number, rest),
+                        Err(error) if names_a_column(rest) => near_miss = Some((number, error)),
+                        Err(_) => {}
+                    },
                     None if text.trim().is_empty() => {}
                     None => break (number, text),
                 }
             }
         }
     };
-    let columns =
-        Columns::parse(header).map_err(|e| format!("{shown}: line {header_line}: {e}"))?;
+    let columns = Columns::parse(header).map_err(|e| {
+        format!(
+            "{shown}: line {header_line}: {e}{}",
+            near_miss_note(&near_miss)
+        )
+    })?;
     let mut rows = Vec::new();
     for line in lines {
         let (number, text) = line?;
@@ -150,6 +167,13 @@ pub fn read_wrenches(path: &Path) -> Result<Vec<WrenchRow>, String> {
         );
     }
     Ok(rows)
+}
+
+/// Whether a comma-separated field of `text` is a column name of the input (`Fx`..`Tz`, `com_*`).
+fn names_a_column(text: &str) -> bool {
+    text.split(',')
+        .map(str::trim)
+        .any(|field| WRENCH_AXES.contains(&field) || CENTER_OF_MASS_NAMES.contains(&field))
 }
 
 /// The text after the `#` of a comment line (first non-blank character `#`), else `None`.
