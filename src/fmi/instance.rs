@@ -407,12 +407,14 @@ impl Logger {
         self.enabled[category as usize] || self.enabled[Category::All as usize]
     }
 
-    /// SetDebugLogging: no names means every category.
+    /// SetDebugLogging: no names means every category. An unknown name changes no category
+    /// (the names are all checked before any is switched).
     pub fn set_categories(&mut self, on: bool, names: &[&str]) -> Result<(), String> {
         if names.is_empty() {
             self.enabled = [on; 4];
             return Ok(());
         }
+        let mut enabled = self.enabled;
         for name in names {
             let category = Category::from_name(name).ok_or_else(|| {
                 let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
@@ -421,8 +423,9 @@ impl Logger {
                     known.join(", ")
                 )
             })?;
-            self.enabled[category as usize] = on;
+            enabled[category as usize] = on;
         }
+        self.enabled = enabled;
         Ok(())
     }
 
@@ -1618,6 +1621,21 @@ mod tests {
             Status::Ok
         );
         assert_eq!(i.model().input, 8.0);
+    }
+
+    #[test]
+    fn set_debug_logging_with_an_unknown_category_changes_no_category() {
+        let mut i = initialized();
+        assert!(!i.logger().is_enabled(Category::Events));
+        assert_eq!(
+            i.set_debug_logging("fmi2SetDebugLogging", true, &["logEvents", "logNothing"]),
+            Status::Error
+        );
+        assert!(
+            !i.logger().is_enabled(Category::Events),
+            "the known category before the unknown one stays off"
+        );
+        assert!(i.logger().records()[0].2.contains("'logNothing'"));
     }
 
     #[test]
