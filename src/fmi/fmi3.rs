@@ -1114,15 +1114,16 @@ pub extern "C" fn fmi3SetShiftFraction(
     no_clocks(instance, "fmi3SetShiftFraction")
 }
 
+/// With `providesEvaluateDiscreteStates="false"` the call "is ignored" (FMI 3.0 section 2.3.5,
+/// State: Event Mode): Ok in Event Mode, an illegal call elsewhere.
 #[no_mangle]
 pub extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status {
     const F: &str = "fmi3EvaluateDiscreteStates";
     with_instance(instance, F, |i| {
-        i.unsupported(
-            F,
-            mask::fmi3::UPDATE_DISCRETE_STATES,
-            "providesEvaluateDiscreteStates=\"false\"",
-        )
+        match i.check_phase(F, mask::fmi3::UPDATE_DISCRETE_STATES) {
+            Ok(()) => Status::Ok,
+            Err(status) => status,
+        }
     })
 }
 

@@ -513,3 +513,24 @@ def test_a_refused_set_call_writes_none_of_its_values(new_fmu3):
     assert fmu.step_to(0.3) == (0, False) and fmu.get("fuel") == 0.0, "no command took effect"
     fmu.slave.setFloat64([fmu.vr["Fx"], fmu.vr["com_x"]], [4.0, 0.01])
     assert fmu.get("Fx") == 4.0 and fmu.get("com_x") == 0.01
+
+
+def test_fmi3_evaluate_discrete_states_is_ignored_in_event_mode(fmu3_dir):
+    """FMI 3.0 section 2.3.5 (State: Event Mode): with providesEvaluateDiscreteStates = false
+    fmi3EvaluateDiscreteStates "is ignored"; it returned fmi3Error. Outside Event Mode it is
+    still an illegal call."""
+    fmu = Fmu3(fmu3_dir).instantiate(event_mode=True)
+    try:
+        evaluate = fmu.slave.fmi3EvaluateDiscreteStates
+        with pytest.raises(FMICallException):
+            evaluate(fmu.slave.component)
+        assert "illegal call sequence" in fmu.errors()[-1]
+        fmu.initialize()
+        fmu.set_wrench([4.0, 0, 0, 0, 0, 0])
+        errors = len(fmu.errors())
+        assert evaluate(fmu.slave.component) == 0 and len(fmu.errors()) == errors
+        fmu.slave.updateDiscreteStates()
+        fmu.slave.enterStepMode()
+        assert fmu.step_to(0.3) == (0, False) and fmu.get("fuel") > 0
+    finally:
+        fmu.free()
