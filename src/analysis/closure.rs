@@ -90,9 +90,9 @@ pub fn has_form_closure(b: &DMatrix<f64>, backend: LpBackend) -> bool {
         && matches!(lp::form_closure_index(b, backend), LpResult::Value(d) if d > CLOSURE_TOLERANCE)
 }
 
-/// Most failure combinations [`redundancy`] checks for one failure count (one LP each, all held
-/// in memory): ref24 needs 10,626 (4 failures), cube24 42,504; a layout of 72 thrusters would
-/// need 1.5e13 at 12 failures.
+/// Most failure combinations the redundancy level I_r ([`Redundancy`]) checks for one failure
+/// count (one LP each, all held in memory): ref24 needs 10,626 (4 failures), cube24 42,504; a
+/// layout of 72 thrusters would need 1.5e13 at 12 failures.
 pub const REDUNDANCY_COMBINATION_LIMIT: usize = 1_000_000;
 
 /// I_r of section 3.3.5; `None` when the intact layout has no form-closure, or when a failure
