@@ -17,9 +17,12 @@
 //!   lies inside a slot is never moved by more than the rounding of the times themselves.
 //! - Tick k is processed lazily, when the simulation advances *from* the instant `k / f_ctrl`, so
 //!   it samples the command in effect at that instant (zero-order hold: the master sets inputs,
-//!   then steps). Processing maps the body command to the geometry frame (eq. 2.4), allocates
-//!   with the availability mask (section 2.3, dead-zone handling with `u_dead` of eq. 2.50) and
-//!   lets the modulator plan the interval's slots (section 2.4, e.g. eq. 2.54 for the PWM).
+//!   then steps). Processing takes the controlled components of the body-frame command as the
+//!   right-hand side of the command-frame allocation (torques about the centre of mass; the
+//!   matrix is the geometry-frame `B` mapped by the adjoint of eq. 2.4, see
+//!   [`crate::geometry`]), allocates with the availability mask (section 2.3, dead-zone
+//!   handling with `u_dead` of eq. 2.50) and lets the modulator plan the interval's slots
+//!   (section 2.4, e.g. eq. 2.54 for the PWM).
 //! - A NaN or infinite command switches all thrusters off for that interval with status
 //!   [`AllocStatus::InvalidInput`]; the step report counts it and the simulation continues.
 //! - Thrust is piecewise constant per slot, so the impulse is exact: per thruster the sum of the
