@@ -278,7 +278,8 @@ pub struct SweepResult {
     pub cells: Vec<CellResult>,
 }
 
-/// LP1 feasibility (eq. 2.12b-c) of a geometry-frame wrench: is it inside the envelope?
+/// LP1 feasibility (eq. 2.12b-c) of a wrench over the controlled axes (command frame, the
+/// right-hand side of `Geometry::b`): is it inside the envelope?
 pub struct EnvelopeTest {
     solver: DualSimplex,
     b: nalgebra::DMatrix<f64>,
