@@ -6,7 +6,7 @@
 //! cargo run --release --example bench_solve -- solve --method milp --wrenches W.csv --mode cold --output T.csv
 //! ```
 //!
-//! `generate` writes geometry-frame wrenches over the controlled axes (header `t1..tm`):
+//! `generate` writes command-frame wrenches, the controlled components (header `t1..tm`):
 //! `scenario1` (every body component uniform in +-40 N / N m, kept inside the envelope exactly as
 //! `tmf sweep` draws them), `uniform1` (+-1, likewise) or `closed_loop` (a slowly varying command
 //! sequence: per component a sum of two sinusoids with periods of 40-400 control ticks and
@@ -61,7 +61,7 @@ fn settings(args: &[String], method: Method) -> TmfSettings {
     s
 }
 
-fn to_geometry_frame(geometry: &Geometry, body: &[Wrench]) -> Vec<DVector<f64>> {
+fn to_command_frame(geometry: &Geometry, body: &[Wrench]) -> Vec<DVector<f64>> {
     body.iter()
         .map(|w| {
             let mut g = DVector::zeros(geometry.n_axes());
@@ -161,7 +161,7 @@ fn generate(args: &[String]) {
     let m = geometry.n_axes();
     let header: Vec<String> = (1..=m).map(|i| format!("t{i}")).collect();
     writeln!(out, "{}", header.join(",")).unwrap();
-    for t in to_geometry_frame(&geometry, &body) {
+    for t in to_command_frame(&geometry, &body) {
         let row: Vec<String> = t.iter().map(|v| format!("{v:.17e}")).collect();
         writeln!(out, "{}", row.join(",")).unwrap();
     }
