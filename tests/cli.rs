@@ -693,6 +693,74 @@ fn comment_lines_are_skipped_and_a_commented_header_is_the_header() {
 }
 
 #[test]
+fn thrusts_of_tiny_thrusters_keep_their_digits_in_the_output() {
+    // Found by the docs audit: u_max down to 1e-9 N is valid, but the thrust columns had 9 fixed
+    // decimals, so every thrust of a 1e-9 N thruster came out as 0.000000000 or 0.000000001.
+    // line2 (B = [1 -1]) by hand: LP1 of Fx = 8e-10 N is u = (8e-10, 0), of Fx = -6.66e-10 N
+    // u = (0, 6.66e-10), both above u_dead = f_ctrl t_mib u_max = 5e-10 N, and the `ideal`
+    // modulator delivers them as they are. At the default u_max the format stays.
+    let input = write(
+        "tiny_thrusters.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n8e-10,0,0,0,0,0\n-6.66e-10,0,0,0,0,0\n",
+    );
+    let out = scratch("tiny_thrusters_out.csv");
+    let output = allocate(&input, &out, &["--layout", "line2", "--u-max", "1e-9"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let column = |row: usize, name: &str| -> f64 {
+        let k = header.iter().position(|h| *h == name).unwrap();
+        lines[row].split(',').nth(k).unwrap().parse().unwrap()
+    };
+    let expected = [
+        (
+            1,
+            [
+                ("u1", 8e-10),
+                ("u2", 0.0),
+                ("ubar1", 8e-10),
+                ("fuel", 8e-10),
+                ("raw1", 8e-10),
+            ],
+        ),
+        (
+            2,
+            [
+                ("u1", 0.0),
+                ("u2", 6.66e-10),
+                ("ubar2", 6.66e-10),
+                ("fuel", 6.66e-10),
+                ("raw2", 6.66e-10),
+            ],
+        ),
+    ];
+    for (row, cells) in expected {
+        for (name, want) in cells {
+            let got = column(row, name);
+            assert!(
+                (got - want).abs() <= 1e-8 * 1e-9,
+                "row {row} {name}: {got} vs {want} in {text}"
+            );
+        }
+    }
+    let normal = write(
+        "normal_thrusters.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n1.5,0,0,0,0,0\n",
+    );
+    let output = allocate(&normal, &out, &["--layout", "line2"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.lines()
+            .nth(1)
+            .unwrap()
+            .starts_with("ok,1.500000000,0.000000000,"),
+        "{text}"
+    );
+}
+
+#[test]
 fn a_commented_header_with_a_mistake_is_named_with_its_line() {
     // Found by the docs audit: a commented header that does not parse (a missing axis, com_x
     // without com_y/com_z) was skipped as an ordinary comment, so the first data row was taken

@@ -169,6 +169,18 @@ pub fn read_wrenches(path: &Path) -> Result<Vec<WrenchRow>, String> {
     Ok(rows)
 }
 
+/// Decimals of the thrust columns: 9, plus one per decade of `u_max` below 1 N, so that a thrust
+/// keeps at least 9 digits after the first of `u_max` (`u_max` = 1e-9 N gives 18: 9 fixed
+/// decimals printed every thrust of such thrusters as 0.000000000 or 0.000000001).
+fn thrust_decimals(u_max: f64) -> usize {
+    let decades = (-u_max.log10()).floor();
+    if decades.is_finite() && decades > 0.0 {
+        9 + decades.min(300.0) as usize
+    } else {
+        9
+    }
+}
+
 /// Whether a comma-separated field of `text` is a column name of the input (`Fx`..`Tz`, `com_*`).
 fn names_a_column(text: &str) -> bool {
     text.split(',')
@@ -304,6 +316,7 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
         .collect();
     let write_err = |e: std::io::Error| format!("{}: {e}", args.output.display());
     writeln!(out, "{}", header.join(",")).map_err(write_err)?;
+    let decimals = thrust_decimals(settings.u_max);
     for row in &rows {
         if let Some(c) = row
             .center_of_mass
@@ -321,16 +334,16 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
             .map(|i| plan.mean_level(i) * settings.u_max)
             .collect();
         let mut row = vec![allocation.status.name().to_string()];
-        row.extend(allocation.u.iter().map(|v| format!("{v:.9}")));
-        row.extend(ubar.iter().map(|v| format!("{v:.9}")));
-        row.push(format!("{:.9}", ubar.iter().sum::<f64>()));
+        row.extend(allocation.u.iter().map(|v| format!("{v:.decimals$}")));
+        row.extend(ubar.iter().map(|v| format!("{v:.decimals$}")));
+        row.push(format!("{:.decimals$}", ubar.iter().sum::<f64>()));
         row.push(format!("{solve_us:.2}"));
         if settings.method == Method::ThrForceMapping {
             // The module's thrForce itself: shortest round-trip digits, so that tiny forces
             // (a 1e-10 N m request gives 5e-11 N) are not printed as 0.000000000.
             row.extend(allocation.signed_raw.iter().map(|v| format!("{v:?}")));
         } else {
-            row.extend(allocation.u_raw.iter().map(|v| format!("{v:.9}")));
+            row.extend(allocation.u_raw.iter().map(|v| format!("{v:.decimals$}")));
         }
         writeln!(out, "{}", row.join(",")).map_err(write_err)?;
     }
