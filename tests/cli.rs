@@ -693,6 +693,30 @@ fn comment_lines_are_skipped_and_a_commented_header_is_the_header() {
 }
 
 #[test]
+fn a_non_finite_component_is_invalid_input_also_where_the_layout_does_not_control_it() {
+    // Found by the docs audit: line2 controls only Fx; a NaN or inf Tz was dropped with the
+    // uncontrolled components and the row allocated with status ok, while the FMU and the
+    // library pipeline (Tmf) switch every thruster off with status invalid_input for the same
+    // command (README: "invalid_input (3: NaN/inf wrench, all thrusters off)").
+    let input = write(
+        "uncontrolled_nan.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n1,0,0,0,0,nan\n1,0,0,0,0,inf\n1,0,0,0,0,0\n",
+    );
+    let out = scratch("uncontrolled_nan_out.csv");
+    let output = allocate(&input, &out, &["--layout", "line2"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let rows = read_rows(&out);
+    for row in &rows[..2] {
+        assert_eq!(
+            row[..3],
+            ["invalid_input", "0.000000000", "0.000000000"],
+            "{row:?}"
+        );
+    }
+    assert_eq!(rows[2][..3], ["ok", "1.000000000", "0.000000000"]);
+}
+
+#[test]
 fn thrusts_of_tiny_thrusters_keep_their_digits_in_the_output() {
     // Found by the docs audit: u_max down to 1e-9 N is valid, but the thrust columns had 9 fixed
     // decimals, so every thrust of a 1e-9 N thruster came out as 0.000000000 or 0.000000001.

@@ -26,7 +26,7 @@ use nalgebra::DVector;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use tmf::alloc::{self, AllocContext, Allocation, Method};
+use tmf::alloc::{self, AllocContext, AllocStatus, Allocation, Method};
 use tmf::config::WRENCH_AXES;
 use tmf::modulate::{self, SlotPlan};
 use tmf::tmf::{CENTER_OF_MASS_NAMES, MAX_CENTER_OF_MASS};
@@ -325,9 +325,15 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
             geometry.set_center_of_mass(c);
             allocator.update_geometry(&geometry);
         }
-        geometry.command_to_allocation(&row.wrench, &mut rhs);
         let start = Instant::now();
-        allocator.allocate(&rhs, &available, &mut allocation);
+        // As the pipeline (`Tmf`) and the FMU do: a non-finite component anywhere in the command,
+        // also one the layout does not control, is invalid input and every thruster stays off.
+        if row.wrench.iter().all(|v| v.is_finite()) {
+            geometry.command_to_allocation(&row.wrench, &mut rhs);
+            allocator.allocate(&rhs, &available, &mut allocation);
+        } else {
+            allocation.set_zero(AllocStatus::InvalidInput);
+        }
         let solve_us = start.elapsed().as_secs_f64() * 1e6;
         modulator.plan(&allocation.u, &mut plan);
         let ubar: Vec<f64> = (0..n)
