@@ -693,6 +693,23 @@ fn comment_lines_are_skipped_and_a_commented_header_is_the_header() {
 }
 
 #[test]
+fn fmu_output_paths_are_checked_like_the_other_subcommands() {
+    // Found by the docs audit (README: every subcommand checks its output paths before it
+    // computes anything): `tmf fmu` reported a missing directory only as the operating
+    // system's "No such file or directory (os error 2)" and a directory as "os error 21".
+    for extra in [&[][..], &["--model-description-only"][..]] {
+        let mut args = vec!["fmu", "--layout", "line2", "--output", "/missing/dir/t.fmu"];
+        args.extend_from_slice(extra);
+        assert_error(&tmf(&args), &["/missing/dir", "does not exist"]);
+        let dir = std::env::temp_dir();
+        let shown = dir.display().to_string();
+        let mut args = vec!["fmu", "--layout", "line2", "--output", &shown];
+        args.extend_from_slice(extra);
+        assert_error(&tmf(&args), &[&shown, "is a directory"]);
+    }
+}
+
+#[test]
 fn a_non_finite_component_is_invalid_input_also_where_the_layout_does_not_control_it() {
     // Found by the docs audit: line2 controls only Fx; a NaN or inf Tz was dropped with the
     // uncontrolled components and the row allocated with status ok, while the FMU and the

@@ -2,6 +2,7 @@
 //! `tmf::fmi::package`), or prints only its `modelDescription.xml` (`--model-description-only`,
 //! used to keep the repository's top-level `modelDescription.xml` for `ref24` up to date).
 
+use super::common::check_output_path;
 use std::path::{Path, PathBuf};
 use tmf::fmi::{model_description, package, EnumerationStyle, ExportOptions, FmiVersion};
 use tmf::{Geometry, Layout};
@@ -53,6 +54,9 @@ pub fn run(args: FmuArgs) -> Result<(), String> {
     let options = ExportOptions {
         enumerations: args.enumerations,
     };
+    if let Some(path) = &args.output {
+        check_output_path(path)?;
+    }
     if args.model_description_only {
         return write_model_description(&layout, version, options, args.output.as_deref());
     }
@@ -62,6 +66,7 @@ pub fn run(args: FmuArgs) -> Result<(), String> {
     };
     check_library(&library, version)?;
     let output = args.output.unwrap_or_else(|| PathBuf::from("tmf.fmu"));
+    check_output_path(&output)?;
     let description = package::write_fmu_of(&layout, &library, &output, version, options)
         .map_err(|e| e.to_string())?;
     eprintln!(
