@@ -48,11 +48,17 @@ class DemoError(Exception):
 
 def _arguments(argv):
     parser = argparse.ArgumentParser(prog="python -m tmf_sim.demo", description=__doc__.split("\n")[0])
-    parser.add_argument("--fmu", default="out/tmf_ref24.fmu", help="ref24 FMU (built if missing)")
-    parser.add_argument("--out", default="out/demo", help="directory for figures and data")
-    parser.add_argument("--allocator", default="milp_band", choices=ALLOCATORS)
-    parser.add_argument("--modulator", default="pwm", choices=MODULATORS)
-    parser.add_argument("--duration", type=float, default=40.0, help="simulated time [s]")
+    parser.add_argument("--fmu", default="out/tmf_ref24.fmu",
+                        help="ref24 FMU, built if missing (default out/tmf_ref24.fmu)")
+    parser.add_argument("--out", default="out/demo",
+                        help="directory for figures and data (default out/demo)")
+    parser.add_argument("--allocator", default="milp_band", choices=ALLOCATORS,
+                        help="allocation method (default milp_band; thr_force_mapping ignores "
+                             "the force command and cannot hold a position)")
+    parser.add_argument("--modulator", default="pwm", choices=MODULATORS,
+                        help="modulator (default pwm)")
+    parser.add_argument("--duration", type=float, default=40.0,
+                        help="simulated time [s] (default 40)")
     parser.add_argument("--master-step", type=float, default=None,
                         help="communication step [s] (default 1/f_pwm)")
     parser.add_argument("--all-allocators", action="store_true",
