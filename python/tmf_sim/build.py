@@ -20,9 +20,15 @@ def run_command(command: list[str]) -> None:
 
 
 def build_fmu(layout: str, output: str | Path, cargo_build: bool = True) -> Path:
-    """Builds the FMU of ``layout`` (a built-in name or a layout file) at ``output``."""
-    output = Path(output)
+    """Builds the FMU of ``layout`` (a built-in name or a layout file) at ``output``.
+
+    Relative paths are the caller's (the current directory), not the repository's in which
+    ``cargo`` and ``tmf fmu`` run; the returned path is absolute."""
+    output = Path(output).absolute()
     output.parent.mkdir(parents=True, exist_ok=True)
+    builtin = (REPO_ROOT / "layouts" / f"{layout}.json").is_file()  # a name wins, as in tmf
+    if not builtin and Path(layout).exists():
+        layout = str(Path(layout).absolute())
     if cargo_build:
         run_command(["cargo", "build", "--quiet"])
     run_command([str(TMF_CLI), "fmu", "--layout", str(layout), "--output", str(output)])

@@ -79,3 +79,21 @@ def test_the_allocator_table_counts_the_checks_a_short_run_has(ref24_fmu, monkey
     assert rows[0]["checks passed"] <= 4
     header = demo.table_markdown(rows).splitlines()[0]
     assert header.endswith("checks passed (of 4) |"), header
+
+
+def test_a_missing_fmu_is_built_where_the_user_named_it(ref24_fmu, tmp_path, monkeypatch):  # noqa: F811
+    """``ensure_fmu`` / ``build_fmu`` run ``tmf fmu`` in the repository, so a relative
+    ``--fmu out/x.fmu`` (and a relative layout file) meant the repository's ``out/``: from any
+    other directory (``cd python`` as the campaign's example does) the demo could not build
+    its FMU ("directory 'out' does not exist", or the FMU landed in the repository and the
+    demo then found no file where it looked). Found by the docs audit."""
+    from tmf_sim import build
+
+    layout = tmp_path / "my_line2.json"
+    layout.write_text((build.REPO_ROOT / "layouts" / "line2.json").read_text())
+    monkeypatch.chdir(tmp_path)
+    made = build.build_fmu("my_line2.json", "out/x.fmu", cargo_build=False)
+    assert (tmp_path / "out" / "x.fmu").is_file()
+    assert made.is_file()
+    with zipfile.ZipFile(tmp_path / "out" / "x.fmu") as archive:
+        assert '"line2"' in archive.read("resources/layout.json").decode()
