@@ -693,6 +693,71 @@ fn comment_lines_are_skipped_and_a_commented_header_is_the_header() {
 }
 
 #[test]
+fn analyze_tables_of_tiny_thrusters_show_their_values() {
+    // Found by the docs audit: u_max = 1e-9 N is valid, but the tables printed every distance
+    // and fuel index with 2 fixed decimals: a row of 0.00. Each printed cell must read back as
+    // the value of the same run's --json (the formatting keeps 3 significant digits).
+    let json = scratch("tiny_analyze.json");
+    let output = tmf(&[
+        "analyze",
+        "--layout",
+        "cube8",
+        "--samples",
+        "50",
+        "--u-max",
+        "1e-9",
+        "--no-redundancy",
+        "--json",
+        s(&json),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = String::from_utf8(output.stdout).unwrap();
+    let values: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let mut checked = 0;
+    for (k, line) in lines.iter().enumerate() {
+        if !line.starts_with("layout ") {
+            continue;
+        }
+        let symbols: Vec<&str> = line.split_whitespace().skip(1).collect();
+        let cells: Vec<&str> = lines[k + 1].split_whitespace().skip(1).collect();
+        for (symbol, cell) in symbols.iter().zip(&cells) {
+            let want = values["cube8"][symbol].as_f64();
+            let (Some(want), Ok(got)) = (want, cell.parse::<f64>()) else {
+                continue;
+            };
+            if symbol.starts_with("I_d") || symbol.starts_with("I_f") || symbol.starts_with("I_v") {
+                assert!(want.abs() < 1e-6, "{symbol} = {want} scales with u_max");
+                assert!(
+                    (got - want).abs() <= 1e-2 * want.abs(),
+                    "{symbol}: printed {cell}, is {want}"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 20, "{checked} cells in\n{text}");
+    let bounds = lines
+        .iter()
+        .find(|l| l.trim_start().starts_with("I_b_Tmax"))
+        .unwrap();
+    let printed: Vec<f64> = bounds
+        .split_whitespace()
+        .skip(1)
+        .map(|c| c.parse().unwrap())
+        .collect();
+    let want = values["cube8"]["I_b_Tmax"].as_array().unwrap();
+    for (got, want) in printed.iter().zip(want) {
+        let want = want.as_f64().unwrap();
+        assert!(
+            (got - want).abs() <= 1e-2 * want.abs(),
+            "I_b_Tmax: {bounds} vs {want}"
+        );
+    }
+}
+
+#[test]
 fn fmu_output_paths_are_checked_like_the_other_subcommands() {
     // Found by the docs audit (README: every subcommand checks its output paths before it
     // computes anything): `tmf fmu` reported a missing directory only as the operating

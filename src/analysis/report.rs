@@ -116,6 +116,13 @@ impl LayoutReport {
     pub fn number(&self, symbol: &str) -> Option<f64> {
         self.value(symbol).and_then(|v| v.as_f64())
     }
+
+    /// Thrusts (or the fuel radius) below 1 N: the distances, wrenches and fuel indices scale
+    /// with them, so the tables print small non-zero values in e-notation instead of the 2 fixed
+    /// decimals that would show `u_max = 1e-9` N as a row of 0.00.
+    fn small_units(&self) -> bool {
+        self.options.u_max.min(self.options.radius()) < 1.0
+    }
 }
 
 impl Serialize for LayoutReport {
@@ -240,6 +247,7 @@ pub fn tables(reports: &[LayoutReport], with_thesis: bool) -> String {
         for report in reports {
             let entries = report.entries();
             let lookup = |s: &str| entries.iter().find(|(k, _)| k == s).map(|(_, v)| v);
+            let small = report.small_units();
             let _ = write!(text, "{:<name_width$}", report.layout);
             for (s, w) in symbols.iter().zip(&width) {
                 let cell = if s.ends_with("_outside") {
@@ -247,7 +255,10 @@ pub fn tables(reports: &[LayoutReport], with_thesis: bool) -> String {
                         .and_then(|v| v.as_u64())
                         .map_or("n/a".into(), |v| v.to_string())
                 } else {
-                    format_value(s, lookup(s))
+                    match lookup(s).and_then(|v| v.as_f64()) {
+                        Some(x) if small && x != 0.0 && x.abs() < 0.005 => format!("{x:.3e}"),
+                        _ => format_value(s, lookup(s)),
+                    }
                 };
                 let _ = write!(text, "{cell:>w$}");
             }
@@ -289,6 +300,20 @@ fn vectors(reports: &[LayoutReport]) -> String {
     };
     for report in reports {
         let entries = report.entries();
+        let small = report.small_units();
+        let fmt = |v: &Value| -> String {
+            match v.as_array() {
+                Some(a) if small => a
+                    .iter()
+                    .map(|x| {
+                        x.as_f64()
+                            .map_or("n/a".into(), |x| format!("{:10.3e}", x + 0.0))
+                    })
+                    .collect::<Vec<_>>()
+                    .join(" "),
+                _ => fmt(v),
+            }
+        };
         let _ = writeln!(
             text,
             "{} (axes {}):",
