@@ -693,6 +693,180 @@ fn comment_lines_are_skipped_and_a_commented_header_is_the_header() {
 }
 
 #[test]
+fn analyze_tables_of_tiny_thrusters_show_their_values() {
+    // Found by the docs audit: u_max = 1e-9 N is valid, but the tables printed every distance
+    // and fuel index with 2 fixed decimals: a row of 0.00. Each printed cell must read back as
+    // the value of the same run's --json (the formatting keeps 3 significant digits).
+    let json = scratch("tiny_analyze.json");
+    let output = tmf(&[
+        "analyze",
+        "--layout",
+        "cube8",
+        "--samples",
+        "50",
+        "--u-max",
+        "1e-9",
+        "--no-redundancy",
+        "--json",
+        s(&json),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = String::from_utf8(output.stdout).unwrap();
+    let values: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let mut checked = 0;
+    for (k, line) in lines.iter().enumerate() {
+        if !line.starts_with("layout ") {
+            continue;
+        }
+        let symbols: Vec<&str> = line.split_whitespace().skip(1).collect();
+        let cells: Vec<&str> = lines[k + 1].split_whitespace().skip(1).collect();
+        for (symbol, cell) in symbols.iter().zip(&cells) {
+            let want = values["cube8"][symbol].as_f64();
+            let (Some(want), Ok(got)) = (want, cell.parse::<f64>()) else {
+                continue;
+            };
+            if symbol.starts_with("I_d") || symbol.starts_with("I_f") || symbol.starts_with("I_v") {
+                assert!(want.abs() < 1e-6, "{symbol} = {want} scales with u_max");
+                assert!(
+                    (got - want).abs() <= 1e-2 * want.abs(),
+                    "{symbol}: printed {cell}, is {want}"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 20, "{checked} cells in\n{text}");
+    let bounds = lines
+        .iter()
+        .find(|l| l.trim_start().starts_with("I_b_Tmax"))
+        .unwrap();
+    let printed: Vec<f64> = bounds
+        .split_whitespace()
+        .skip(1)
+        .map(|c| c.parse().unwrap())
+        .collect();
+    let want = values["cube8"]["I_b_Tmax"].as_array().unwrap();
+    for (got, want) in printed.iter().zip(want) {
+        let want = want.as_f64().unwrap();
+        assert!(
+            (got - want).abs() <= 1e-2 * want.abs(),
+            "I_b_Tmax: {bounds} vs {want}"
+        );
+    }
+}
+
+#[test]
+fn fmu_output_paths_are_checked_like_the_other_subcommands() {
+    // Found by the docs audit (README: every subcommand checks its output paths before it
+    // computes anything): `tmf fmu` reported a missing directory only as the operating
+    // system's "No such file or directory (os error 2)" and a directory as "os error 21".
+    for extra in [&[][..], &["--model-description-only"][..]] {
+        let mut args = vec!["fmu", "--layout", "line2", "--output", "/missing/dir/t.fmu"];
+        args.extend_from_slice(extra);
+        assert_error(&tmf(&args), &["/missing/dir", "does not exist"]);
+        let dir = std::env::temp_dir();
+        let shown = dir.display().to_string();
+        let mut args = vec!["fmu", "--layout", "line2", "--output", &shown];
+        args.extend_from_slice(extra);
+        assert_error(&tmf(&args), &[&shown, "is a directory"]);
+    }
+}
+
+#[test]
+fn a_non_finite_component_is_invalid_input_also_where_the_layout_does_not_control_it() {
+    // Found by the docs audit: line2 controls only Fx; a NaN or inf Tz was dropped with the
+    // uncontrolled components and the row allocated with status ok, while the FMU and the
+    // library pipeline (Tmf) switch every thruster off with status invalid_input for the same
+    // command (README: "invalid_input (3: NaN/inf wrench, all thrusters off)").
+    let input = write(
+        "uncontrolled_nan.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n1,0,0,0,0,nan\n1,0,0,0,0,inf\n1,0,0,0,0,0\n",
+    );
+    let out = scratch("uncontrolled_nan_out.csv");
+    let output = allocate(&input, &out, &["--layout", "line2"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let rows = read_rows(&out);
+    for row in &rows[..2] {
+        assert_eq!(
+            row[..3],
+            ["invalid_input", "0.000000000", "0.000000000"],
+            "{row:?}"
+        );
+    }
+    assert_eq!(rows[2][..3], ["ok", "1.000000000", "0.000000000"]);
+}
+
+#[test]
+fn thrusts_of_tiny_thrusters_keep_their_digits_in_the_output() {
+    // Found by the docs audit: u_max down to 1e-9 N is valid, but the thrust columns had 9 fixed
+    // decimals, so every thrust of a 1e-9 N thruster came out as 0.000000000 or 0.000000001.
+    // line2 (B = [1 -1]) by hand: LP1 of Fx = 8e-10 N is u = (8e-10, 0), of Fx = -6.66e-10 N
+    // u = (0, 6.66e-10), both above u_dead = f_ctrl t_mib u_max = 5e-10 N, and the `ideal`
+    // modulator delivers them as they are. At the default u_max the format stays.
+    let input = write(
+        "tiny_thrusters.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n8e-10,0,0,0,0,0\n-6.66e-10,0,0,0,0,0\n",
+    );
+    let out = scratch("tiny_thrusters_out.csv");
+    let output = allocate(&input, &out, &["--layout", "line2", "--u-max", "1e-9"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let column = |row: usize, name: &str| -> f64 {
+        let k = header.iter().position(|h| *h == name).unwrap();
+        lines[row].split(',').nth(k).unwrap().parse().unwrap()
+    };
+    let expected = [
+        (
+            1,
+            [
+                ("u1", 8e-10),
+                ("u2", 0.0),
+                ("ubar1", 8e-10),
+                ("fuel", 8e-10),
+                ("raw1", 8e-10),
+            ],
+        ),
+        (
+            2,
+            [
+                ("u1", 0.0),
+                ("u2", 6.66e-10),
+                ("ubar2", 6.66e-10),
+                ("fuel", 6.66e-10),
+                ("raw2", 6.66e-10),
+            ],
+        ),
+    ];
+    for (row, cells) in expected {
+        for (name, want) in cells {
+            let got = column(row, name);
+            assert!(
+                (got - want).abs() <= 1e-8 * 1e-9,
+                "row {row} {name}: {got} vs {want} in {text}"
+            );
+        }
+    }
+    let normal = write(
+        "normal_thrusters.csv",
+        b"Fx,Fy,Fz,Tx,Ty,Tz\n1.5,0,0,0,0,0\n",
+    );
+    let output = allocate(&normal, &out, &["--layout", "line2"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.lines()
+            .nth(1)
+            .unwrap()
+            .starts_with("ok,1.500000000,0.000000000,"),
+        "{text}"
+    );
+}
+
+#[test]
 fn a_commented_header_with_a_mistake_is_named_with_its_line() {
     // Found by the docs audit: a commented header that does not parse (a missing axis, com_x
     // without com_y/com_z) was skipped as an ordinary comment, so the first data row was taken

@@ -28,7 +28,7 @@ use nalgebra::DVector;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use tmf::alloc::{self, AllocContext, Allocation, Method};
+use tmf::alloc::{self, AllocContext, AllocStatus, Allocation, Method};
 use tmf::config::WRENCH_AXES;
 use tmf::modulate::{self, SlotPlan};
 use tmf::tmf::{CENTER_OF_MASS_NAMES, MAX_CENTER_OF_MASS};
@@ -171,6 +171,18 @@ pub fn read_wrenches(path: &Path) -> Result<Vec<WrenchRow>, String> {
     Ok(rows)
 }
 
+/// Decimals of the thrust columns: 9, plus one per decade of `u_max` below 1 N, so that a thrust
+/// keeps at least 9 digits after the first of `u_max` (`u_max` = 1e-9 N gives 18: 9 fixed
+/// decimals printed every thrust of such thrusters as 0.000000000 or 0.000000001).
+fn thrust_decimals(u_max: f64) -> usize {
+    let decades = (-u_max.log10()).floor();
+    if decades.is_finite() && decades > 0.0 {
+        9 + decades.min(300.0) as usize
+    } else {
+        9
+    }
+}
+
 /// Whether a comma-separated field of `text` is a column name of the input (`Fx`..`Tz`, `com_*`).
 fn names_a_column(text: &str) -> bool {
     text.split(',')
@@ -278,17 +290,6 @@ impl Columns {
     }
 }
 
-/// A thrust [N] or impulse rate as the output prints it: 9 decimals (at least 7 significant
-/// digits) from 1e-3 N up, shortest round-trip digits below (`u_max` may be as small as 1e-9 N,
-/// where 9 decimals printed a 0.7 nN thrust as `0.000000001` and smaller ones as 0).
-fn thrust(v: f64) -> String {
-    if v == 0.0 || v.abs() >= 1e-3 {
-        format!("{v:.9}")
-    } else {
-        format!("{v:?}")
-    }
-}
-
 /// Runs `tmf allocate`.
 pub fn run(args: AllocateArgs) -> Result<(), String> {
     let mut geometry = args.layout.geometry()?;
@@ -317,6 +318,7 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
         .collect();
     let write_err = |e: std::io::Error| format!("{}: {e}", args.output.display());
     writeln!(out, "{}", header.join(",")).map_err(write_err)?;
+    let decimals = thrust_decimals(settings.u_max);
     for row in &rows {
         if let Some(c) = row
             .center_of_mass
@@ -325,12 +327,18 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
             geometry.set_center_of_mass(c);
             allocator.update_geometry(&geometry);
         }
-        geometry.command_to_allocation(&row.wrench, &mut rhs);
         let start = Instant::now();
-        allocator.allocate(&rhs, &available, &mut allocation);
+        // As the pipeline (`Tmf`) and the FMU do: a non-finite component anywhere in the command,
+        // also one the layout does not control, is invalid input and every thruster stays off.
+        let valid = row.wrench.iter().all(|v| v.is_finite());
+        if valid {
+            geometry.command_to_allocation(&row.wrench, &mut rhs);
+            allocator.allocate(&rhs, &available, &mut allocation);
+        } else {
+            allocation.set_zero(AllocStatus::InvalidInput);
+        }
         let solve_us = start.elapsed().as_secs_f64() * 1e6;
         // As the FMU: a NaN/inf row is an all-off interval with every channel at rest.
-        let valid = row.wrench.iter().all(|v| v.is_finite());
         modulate::plan_interval(
             modulator.as_mut(),
             &allocation.u,
@@ -342,16 +350,16 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
             .map(|i| plan.mean_level(i) * settings.u_max)
             .collect();
         let mut row = vec![allocation.status.name().to_string()];
-        row.extend(allocation.u.iter().map(|&v| thrust(v)));
-        row.extend(ubar.iter().map(|&v| thrust(v)));
-        row.push(thrust(ubar.iter().sum::<f64>()));
+        row.extend(allocation.u.iter().map(|v| format!("{v:.decimals$}")));
+        row.extend(ubar.iter().map(|v| format!("{v:.decimals$}")));
+        row.push(format!("{:.decimals$}", ubar.iter().sum::<f64>()));
         row.push(format!("{solve_us:.2}"));
         if settings.method == Method::ThrForceMapping {
             // The module's thrForce itself: shortest round-trip digits, so that tiny forces
             // (a 1e-10 N m request gives 5e-11 N) are not printed as 0.000000000.
             row.extend(allocation.signed_raw.iter().map(|v| format!("{v:?}")));
         } else {
-            row.extend(allocation.u_raw.iter().map(|&v| thrust(v)));
+            row.extend(allocation.u_raw.iter().map(|v| format!("{v:.decimals$}")));
         }
         writeln!(out, "{}", row.join(",")).map_err(write_err)?;
     }
