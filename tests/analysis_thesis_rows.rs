@@ -72,3 +72,28 @@ fn the_thesis_row_stands_only_beside_the_same_layout_and_settings() {
     assert_eq!(comparison, ThesisComparison::NotTabulated);
     assert!(!text.contains("thesis"), "{text}");
 }
+
+#[test]
+fn failed_lp_solves_are_reported_in_the_tables() {
+    // Found by an outside audit: with clarabel on a layout with 1e4 m arms, 382 of 1000 LP 3.12
+    // solves failed and the torque bounds of eq. 3.10 were n/a; the text tables printed I_d
+    // over the other 618 samples without a word (only the JSON had `lp_failures`).
+    let mut report = analysis::analyze(
+        &Geometry::load("cube8").unwrap(),
+        &quick(),
+        &ProgressBar::hidden(),
+    )
+    .unwrap();
+    let clean = report::tables(std::slice::from_ref(&report), false);
+    assert!(!clean.contains("warning"), "{clean}");
+    assert!(clean.contains("lp_failures"), "{clean}");
+    report.capability.lp_failures = 3;
+    report.bounds.lp_failures = 2;
+    let text = report::tables(std::slice::from_ref(&report), false);
+    assert!(
+        text.contains("warning: cube8: 5 LP solve(s) failed numerically")
+            && text.contains("I_d samples 3")
+            && text.contains("wrench bounds 2"),
+        "{text}"
+    );
+}

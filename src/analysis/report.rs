@@ -212,6 +212,7 @@ const PARTS: [(&str, &[&str]); 4] = [
             "I_f1_outside",
             "I_f2_outside",
             "I_f3_outside",
+            "lp_failures",
         ],
     ),
 ];
@@ -242,7 +243,7 @@ pub fn tables(reports: &[LayoutReport], with_thesis: bool) -> String {
             let lookup = |s: &str| entries.iter().find(|(k, _)| k == s).map(|(_, v)| v);
             let _ = write!(text, "{:<name_width$}", report.layout);
             for (s, w) in symbols.iter().zip(&width) {
-                let cell = if s.ends_with("_outside") {
+                let cell = if s.ends_with("_outside") || *s == "lp_failures" {
                     lookup(s)
                         .and_then(|v| v.as_u64())
                         .map_or("n/a".into(), |v| v.to_string())
@@ -273,6 +274,29 @@ pub fn tables(reports: &[LayoutReport], with_thesis: bool) -> String {
         }
         text.push('\n');
     }
+    for report in reports {
+        if let Some(failures) = report.number("lp_failures").filter(|&f| f > 0.0) {
+            let fuel = |f: &Option<FuelIndex>| f.as_ref().map_or(0, |f| f.lp_failures);
+            let fallback = match report.options.backend {
+                super::LpBackend::Clarabel => "",
+                _ => " and its clarabel fallback",
+            };
+            let _ = writeln!(
+                text,
+                "warning: {}: {failures} LP solve(s) failed numerically in the {} backend{fallback} \
+                 and are left out of the results above (I_d samples {}, I_f1/I_f2/I_f3 samples \
+                 {}/{}/{}, wrench bounds {}, closure {})\n",
+                report.layout,
+                report.options.backend,
+                report.capability.lp_failures,
+                fuel(&report.fuel_sphere),
+                fuel(&report.fuel_forces),
+                fuel(&report.fuel_torques),
+                report.bounds.lp_failures,
+                report.closure.lp_failures,
+            );
+        }
+    }
     text.push_str(&vectors(reports));
     text
 }
@@ -286,7 +310,7 @@ fn vectors(reports: &[LayoutReport]) -> String {
                 a.iter()
                     .map(|x| {
                         x.as_f64()
-                            .map_or("n/a".into(), |x| format!("{:8.2}", x + 0.0))
+                            .map_or(format!("{:>8}", "n/a"), |x| format!("{:8.2}", x + 0.0))
                     })
                     .collect::<Vec<_>>()
                     .join(" ")
