@@ -87,6 +87,9 @@ struct OwnedLp {
     lo: Vec<f64>,
     hi: Vec<f64>,
     x: Vec<f64>,
+    /// `a` and `b` with every row divided by its largest magnitude (what is solved).
+    scaled_a: DMatrix<f64>,
+    scaled_b: Vec<f64>,
     solver: Box<dyn LpSolver>,
     backend: LpBackend,
 }
@@ -104,6 +107,8 @@ impl OwnedLp {
             solver: backend.solver(m, n),
             b: vec![0.0; m],
             x: vec![0.0; n],
+            scaled_a: a.clone(),
+            scaled_b: vec![0.0; m],
             a,
             c,
             lo,
@@ -112,10 +117,23 @@ impl OwnedLp {
         }
     }
 
+    /// Solves `A x = b` as `D A x = D b` with `D` scaling every row to a largest magnitude of
+    /// one: the same feasible set and optimum, but the solvers' absolute tolerances then mean
+    /// the same on force rows and on the torque rows of long arms (with 1e4 m arms, clarabel
+    /// failed on 38 % of the LP 3.12 solves and on the torque bounds of eq. 3.10).
     fn solve(&mut self) -> LpOutcome {
+        self.scaled_a.copy_from(&self.a);
+        self.scaled_b.copy_from_slice(&self.b);
+        for (r, mut row) in self.scaled_a.row_iter_mut().enumerate() {
+            let largest = row.amax();
+            if largest > 0.0 {
+                row /= largest;
+                self.scaled_b[r] /= largest;
+            }
+        }
         let problem = LpProblem {
-            a: &self.a,
-            b: &self.b,
+            a: &self.scaled_a,
+            b: &self.scaled_b,
             c: &self.c,
             lo: &self.lo,
             hi: &self.hi,
