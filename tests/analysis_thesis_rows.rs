@@ -97,3 +97,32 @@ fn failed_lp_solves_are_reported_in_the_tables() {
         "{text}"
     );
 }
+
+#[test]
+fn two_layouts_of_one_name_get_their_own_plots() {
+    // Found by an outside audit: `--layout cube8 --layout my/cube8.json` kept both in the JSON
+    // (`cube8`, `cube8#2`) but wrote both sets of plots to cube8_*.png, the second over the
+    // first. The distance histograms differ (cube8's centre of mass moved in the copy).
+    let dir = std::env::temp_dir().join(format!("tmf-plot-names-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut moved = Layout::builtin("cube8").unwrap();
+    moved.center_of_mass = Some([0.5, 0.5, 0.5]);
+    let file = dir.join("cube8_moved.json");
+    std::fs::write(&file, moved.to_json_pretty()).unwrap();
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_tmf"))
+        .args(["analyze", "--layout", "cube8", "--layout"])
+        .arg(&file)
+        .args(["--samples", "200", "--plot-step", "30", "--plot"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let first = std::fs::read(dir.join("cube8_distances.png")).unwrap();
+    let second = std::fs::read(dir.join("cube8_2_distances.png")).unwrap();
+    assert_ne!(first, second);
+    std::fs::remove_dir_all(&dir).ok();
+}

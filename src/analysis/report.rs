@@ -132,13 +132,19 @@ impl Serialize for LayoutReport {
 /// The JSON keys of `reports`: the layout names, the second and later use of a name suffixed
 /// `#2`, `#3`, ... (a repeated key would leave all but one report to a JSON reader).
 pub fn json_keys(reports: &[LayoutReport]) -> Vec<String> {
-    let mut keys: Vec<String> = Vec::with_capacity(reports.len());
-    for report in reports {
-        let mut key = report.layout.clone();
+    unique_names(reports.iter().map(|r| r.layout.as_str()))
+}
+
+/// `names` with the second and later use of a name suffixed `#2`, `#3`, ... (the JSON keys,
+/// and the names the plots of `tmf analyze` are written under).
+pub fn unique_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<String> {
+    let mut keys: Vec<String> = Vec::new();
+    for name in names {
+        let mut key = name.to_string();
         let mut occurrence = 1;
         while keys.contains(&key) {
             occurrence += 1;
-            key = format!("{}#{occurrence}", report.layout);
+            key = format!("{name}#{occurrence}");
         }
         keys.push(key);
     }

@@ -121,12 +121,18 @@ pub fn run(args: AnalyzeArgs) -> Result<(), String> {
         .map(|name| Geometry::load(name).map_err(|e| format!("layout '{name}': {e}")))
         .collect::<Result<Vec<_>, _>>()?;
     let mut reports: Vec<LayoutReport> = Vec::with_capacity(geometries.len());
-    for geometry in &geometries {
+    // Plots go under the JSON keys: two layouts of one name must not overwrite each other.
+    let keys = report::unique_names(geometries.iter().map(|g| g.name.as_str()));
+    for (geometry, key) in geometries.iter().zip(&keys) {
         let bar = progress_bar(&geometry.name);
         let report = analysis::analyze(geometry, &options, &bar).map_err(|e| e.to_string())?;
         if let Some(dir) = &args.plot {
             bar.set_message("plots");
-            let written = analysis::plot::write_plots(geometry, &report, dir, args.plot_step, &bar)
+            let named = LayoutReport {
+                layout: key.clone(),
+                ..report.clone()
+            };
+            let written = analysis::plot::write_plots(geometry, &named, dir, args.plot_step, &bar)
                 .map_err(|e| e.to_string())?;
             for path in written {
                 eprintln!("wrote {}", path.display());
