@@ -78,11 +78,12 @@ pub enum SettingsError {
     },
     /// `sweep::run`: no drawn wrench of the scenario lies inside the layout's envelope at this
     /// `u_max`, so there is nothing to average.
-    #[error("none of the {drawn} wrenches drawn for scenario {scenario} lies inside the envelope of layout '{layout}' (u_max too small for the scenario?): nothing to tabulate")]
+    #[error("none of the {drawn} wrenches drawn for scenario {scenario} lies inside the envelope of layout '{layout}' at u_max = {} N: nothing to tabulate", Shown(*u_max))]
     EmptyEnvelope {
         layout: String,
         scenario: u32,
         drawn: usize,
+        u_max: f64,
     },
 }
 

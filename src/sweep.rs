@@ -538,6 +538,7 @@ pub fn run(
             layout: geometry.name.clone(),
             scenario: config.scenario.number(),
             drawn,
+            u_max: config.base.u_max,
         });
     }
     let mut cells = Vec::new();

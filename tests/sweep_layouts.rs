@@ -93,12 +93,16 @@ fn a_scenario_outside_the_envelope_is_refused_not_tabulated_as_zeros() {
         tmf::SettingsError::EmptyEnvelope {
             layout: "cube8".into(),
             scenario: 4,
-            drawn: 3000
+            drawn: 3000,
+            u_max: 1e-3
         }
     );
     let text = error.to_string();
     assert!(
-        text.contains("cube8") && text.contains("scenario 4") && text.contains("3000"),
+        text.contains("cube8")
+            && text.contains("scenario 4")
+            && text.contains("3000")
+            && text.contains("u_max = 0.001 N"),
         "{text}"
     );
 }
