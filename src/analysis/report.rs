@@ -139,13 +139,19 @@ impl Serialize for LayoutReport {
 /// The JSON keys of `reports`: the layout names, the second and later use of a name suffixed
 /// `#2`, `#3`, ... (a repeated key would leave all but one report to a JSON reader).
 pub fn json_keys(reports: &[LayoutReport]) -> Vec<String> {
-    let mut keys: Vec<String> = Vec::with_capacity(reports.len());
-    for report in reports {
-        let mut key = report.layout.clone();
+    unique_names(reports.iter().map(|r| r.layout.as_str()))
+}
+
+/// `names` with the second and later use of a name suffixed `#2`, `#3`, ... (the JSON keys,
+/// and the names the plots of `tmf analyze` are written under).
+pub fn unique_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<String> {
+    let mut keys: Vec<String> = Vec::new();
+    for name in names {
+        let mut key = name.to_string();
         let mut occurrence = 1;
         while keys.contains(&key) {
             occurrence += 1;
-            key = format!("{}#{occurrence}", report.layout);
+            key = format!("{name}#{occurrence}");
         }
         keys.push(key);
     }
@@ -219,6 +225,7 @@ const PARTS: [(&str, &[&str]); 4] = [
             "I_f1_outside",
             "I_f2_outside",
             "I_f3_outside",
+            "lp_failures",
         ],
     ),
 ];
@@ -250,7 +257,7 @@ pub fn tables(reports: &[LayoutReport], with_thesis: bool) -> String {
             let small = report.small_units();
             let _ = write!(text, "{:<name_width$}", report.layout);
             for (s, w) in symbols.iter().zip(&width) {
-                let cell = if s.ends_with("_outside") {
+                let cell = if s.ends_with("_outside") || *s == "lp_failures" {
                     lookup(s)
                         .and_then(|v| v.as_u64())
                         .map_or("n/a".into(), |v| v.to_string())
@@ -284,6 +291,29 @@ pub fn tables(reports: &[LayoutReport], with_thesis: bool) -> String {
         }
         text.push('\n');
     }
+    for report in reports {
+        if let Some(failures) = report.number("lp_failures").filter(|&f| f > 0.0) {
+            let fuel = |f: &Option<FuelIndex>| f.as_ref().map_or(0, |f| f.lp_failures);
+            let fallback = match report.options.backend {
+                super::LpBackend::Clarabel => "",
+                _ => " and its clarabel fallback",
+            };
+            let _ = writeln!(
+                text,
+                "warning: {}: {failures} LP solve(s) failed numerically in the {} backend{fallback} \
+                 and are left out of the results above (I_d samples {}, I_f1/I_f2/I_f3 samples \
+                 {}/{}/{}, wrench bounds {}, closure {})\n",
+                report.layout,
+                report.options.backend,
+                report.capability.lp_failures,
+                fuel(&report.fuel_sphere),
+                fuel(&report.fuel_forces),
+                fuel(&report.fuel_torques),
+                report.bounds.lp_failures,
+                report.closure.lp_failures,
+            );
+        }
+    }
     text.push_str(&vectors(reports));
     text
 }
@@ -297,7 +327,7 @@ fn vectors(reports: &[LayoutReport]) -> String {
                 a.iter()
                     .map(|x| {
                         x.as_f64()
-                            .map_or("n/a".into(), |x| format!("{:8.2}", x + 0.0))
+                            .map_or(format!("{:>8}", "n/a"), |x| format!("{:8.2}", x + 0.0))
                     })
                     .collect::<Vec<_>>()
                     .join(" ")
