@@ -727,7 +727,13 @@ fn analyze_tables_of_tiny_thrusters_show_their_values() {
             let (Some(want), Ok(got)) = (want, cell.parse::<f64>()) else {
                 continue;
             };
-            if symbol.starts_with("I_d") || symbol.starts_with("I_f") || symbol.starts_with("I_v") {
+            // Counts (outside-envelope samples, failed LPs) do not scale with u_max.
+            let count = symbol.ends_with("_outside") || *symbol == "lp_failures";
+            if !count
+                && (symbol.starts_with("I_d")
+                    || symbol.starts_with("I_f")
+                    || symbol.starts_with("I_v"))
+            {
                 assert!(want.abs() < 1e-6, "{symbol} = {want} scales with u_max");
                 assert!(
                     (got - want).abs() <= 1e-2 * want.abs(),
