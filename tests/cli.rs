@@ -523,6 +523,22 @@ fn a_row_with_more_values_than_columns_is_refused_trailing_empty_fields_are_not(
 }
 
 #[test]
+fn fmu_counts_one_thruster_in_the_singular() {
+    let layout = write(
+        "one_thruster.json",
+        br#"{"name": "one", "axes": ["Fx"], "thrusters": [{"name": "a", "column": [1, 0, 0, 0, 0, 0]}]}"#,
+    );
+    let fmu = scratch("one_thruster.fmu");
+    let output = tmf(&["fmu", "--layout", s(&layout), "--output", s(&fmu)]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("layout 'one', 1 thruster, GUID"),
+        "{}",
+        stderr(&output)
+    );
+}
+
+#[test]
 fn fmu_names_the_layout_file_whose_geometry_is_invalid() {
     // A layout that parses but whose geometry is refused (a repeated axis) was reported as
     // "invalid layout: ..." without the file; `analyze` names it.

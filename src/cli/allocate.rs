@@ -365,12 +365,12 @@ pub fn run(args: AllocateArgs) -> Result<(), String> {
     }
     out.flush().map_err(write_err)?;
     eprintln!(
-        "tmf: {} wrenches allocated with {} + {} on layout {} ({} thrusters) -> {}",
+        "tmf: {} wrenches allocated with {} + {} on layout {} ({}) -> {}",
         rows.len(),
         settings.method,
         settings.modulator,
         geometry.name,
-        n,
+        super::fmu::thrusters(n),
         args.output.display()
     );
     Ok(())

@@ -70,10 +70,10 @@ pub fn run(args: FmuArgs) -> Result<(), String> {
     let description = package::write_fmu_of(&layout, &library, &output, version, options)
         .map_err(|e| e.to_string())?;
     eprintln!(
-        "wrote {} ({version}, layout '{}', {} thrusters, GUID {})",
+        "wrote {} ({version}, layout '{}', {}, GUID {})",
         output.display(),
         layout.name,
-        layout.len(),
+        thrusters(layout.len()),
         description.guid
     );
     Ok(())
@@ -176,4 +176,13 @@ fn elf_dynamic_symbols(bytes: &[u8]) -> Option<Vec<&[u8]>> {
         })
         .collect();
     Some(names)
+}
+
+/// "1 thruster", "24 thrusters".
+pub(crate) fn thrusters(n: usize) -> String {
+    if n == 1 {
+        "1 thruster".to_string()
+    } else {
+        format!("{n} thrusters")
+    }
 }
