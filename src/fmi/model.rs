@@ -203,6 +203,58 @@ impl TmfModel {
         })
     }
 
+    /// The binding of element `element` of `vr` once [`Model::set`] of `value` is known to
+    /// succeed (settable now, a valid value): shared by [`Model::check_set`] and [`Model::set`],
+    /// so a set looks the variable up once.
+    fn checked_binding(
+        &self,
+        vr: u32,
+        element: usize,
+        access: Access,
+        value: f64,
+        initialized: bool,
+    ) -> Result<Binding, AccessError> {
+        let binding = self
+            .settable(vr, access, initialized)?
+            .binding
+            .element(element);
+        match binding {
+            // Parameters are settable only before initialization ends (never on the per-tick
+            // path), so trying the value on a copy of the settings allocates nothing later.
+            Binding::Setting(setting) if setting.enumeration().is_some() => {
+                let mut scratch = self.settings.clone();
+                if !enumeration_item(value)
+                    .is_some_and(|item| setting.set_enumeration(&mut scratch, item))
+                {
+                    return Err(TmfModel::not_an_item(self.variable(vr)?, setting, value));
+                }
+            }
+            Binding::Setting(setting) => {
+                let mut scratch = self.settings.clone();
+                if !setting.set_value(&mut scratch, value) {
+                    return Err(self.invalid_setting(vr, setting, value));
+                }
+            }
+            Binding::NThrusters => {
+                let n = self.available.len();
+                if value != n as f64 {
+                    return Err(AccessError::InvalidValue {
+                        name: self.variable(vr)?.name.clone(),
+                        vr,
+                        value: value.to_string(),
+                        reason: format!(
+                            "the layout '{}' has {n} thrusters and the arrays are sized by it (build the FMU of another layout to change it)",
+                            self.geometry.name
+                        ),
+                    });
+                }
+            }
+            Binding::CenterOfMass(axis) => self.check_center_of_mass(vr, axis, value)?,
+            _ => {}
+        }
+        Ok(binding)
+    }
+
     fn settable(
         &self,
         vr: u32,
@@ -509,42 +561,8 @@ impl Model for TmfModel {
         value: f64,
         initialized: bool,
     ) -> Result<(), AccessError> {
-        let binding = self.settable(vr, access, initialized)?.binding;
-        match binding.element(element) {
-            // Parameters are settable only before initialization ends (never on the per-tick
-            // path), so trying the value on a copy of the settings allocates nothing later.
-            Binding::Setting(setting) if setting.enumeration().is_some() => {
-                let mut scratch = self.settings.clone();
-                if !enumeration_item(value)
-                    .is_some_and(|item| setting.set_enumeration(&mut scratch, item))
-                {
-                    return Err(TmfModel::not_an_item(self.variable(vr)?, setting, value));
-                }
-            }
-            Binding::Setting(setting) => {
-                let mut scratch = self.settings.clone();
-                if !setting.set_value(&mut scratch, value) {
-                    return Err(self.invalid_setting(vr, setting, value));
-                }
-            }
-            Binding::NThrusters => {
-                let n = self.available.len();
-                if value != n as f64 {
-                    return Err(AccessError::InvalidValue {
-                        name: self.variable(vr)?.name.clone(),
-                        vr,
-                        value: value.to_string(),
-                        reason: format!(
-                            "the layout '{}' has {n} thrusters and the arrays are sized by it (build the FMU of another layout to change it)",
-                            self.geometry.name
-                        ),
-                    });
-                }
-            }
-            Binding::CenterOfMass(axis) => self.check_center_of_mass(vr, axis, value)?,
-            _ => {}
-        }
-        Ok(())
+        self.checked_binding(vr, element, access, value, initialized)
+            .map(|_| ())
     }
 
     fn set(
@@ -555,9 +573,7 @@ impl Model for TmfModel {
         value: f64,
         initialized: bool,
     ) -> Result<(), AccessError> {
-        self.check_set(vr, element, access, value, initialized)?;
-        let binding = self.settable(vr, access, initialized)?.binding;
-        match binding.element(element) {
+        match self.checked_binding(vr, element, access, value, initialized)? {
             Binding::Setting(setting) if setting.enumeration().is_some() => {
                 if let Some(item) = enumeration_item(value) {
                     setting.set_enumeration(&mut self.settings, item);
@@ -585,8 +601,8 @@ impl Model for TmfModel {
                     let _ = tmf.set_center_of_mass(self.center_of_mass);
                 }
             }
-            // `settable` returns only the bindings above and n_thrusters, which has its one
-            // value (checked).
+            // `checked_binding` returns only the bindings above and n_thrusters, which has its
+            // one value (checked).
             _ => {}
         }
         Ok(())
