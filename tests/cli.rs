@@ -878,13 +878,9 @@ fn thrusts_of_tiny_thrusters_keep_their_digits_in_the_output() {
     );
     let output = allocate(&normal, &out, &["--layout", "line2"]);
     assert!(output.status.success(), "{}", stderr(&output));
-    let text = std::fs::read_to_string(&out).unwrap();
-    assert!(
-        text.lines()
-            .nth(1)
-            .unwrap()
-            .starts_with("ok,1.500000000,0.000000000,"),
-        "{text}"
+    assert_eq!(
+        read_rows(&out)[0][..3],
+        ["ok", "1.500000000", "0.000000000"]
     );
 }
 
@@ -930,13 +926,9 @@ fn a_commented_header_with_a_mistake_is_named_with_its_line() {
     );
     let output = allocate(&input, &out, &["--layout", "line2"]);
     assert!(output.status.success(), "{}", stderr(&output));
-    let text = std::fs::read_to_string(&out).unwrap();
-    assert!(
-        text.lines()
-            .nth(1)
-            .unwrap()
-            .starts_with("ok,1.500000000,0.000000000"),
-        "{text}"
+    assert_eq!(
+        read_rows(&out)[0][..3],
+        ["ok", "1.500000000", "0.000000000"]
     );
 }
 
