@@ -141,10 +141,11 @@ fn redundancy_within(
     on_combination: &(dyn Fn() + Sync),
 ) -> Option<Redundancy> {
     let n = b.ncols();
-    let b = &equilibrated(b);
     if !has_form_closure(b, backend) {
         return None;
     }
+    // Once for every combination (has_form_closure equilibrates its own copy).
+    let b = &equilibrated(b);
     for failures in 1..=n {
         if combination_count_exceeds(n, failures, limit) {
             return None;
