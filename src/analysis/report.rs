@@ -321,35 +321,9 @@ pub fn tables(reports: &[LayoutReport], with_thesis: bool) -> String {
 /// The 6-vector measures (eqs. 3.10, 3.14), one block per layout.
 fn vectors(reports: &[LayoutReport]) -> String {
     let mut text = String::from("Wrench bounds (eq. 3.10) and extreme wrenches (eq. 3.14)\n");
-    let fmt = |v: &Value| -> String {
-        v.as_array()
-            .map(|a| {
-                a.iter()
-                    .map(|x| {
-                        x.as_f64()
-                            .map_or(format!("{:>8}", "n/a"), |x| format!("{:8.2}", x + 0.0))
-                    })
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            })
-            .unwrap_or_else(|| "n/a".into())
-    };
     for report in reports {
         let entries = report.entries();
         let small = report.small_units();
-        let fmt = |v: &Value| -> String {
-            match v.as_array() {
-                Some(a) if small => a
-                    .iter()
-                    .map(|x| {
-                        x.as_f64()
-                            .map_or("n/a".into(), |x| format!("{:10.3e}", x + 0.0))
-                    })
-                    .collect::<Vec<_>>()
-                    .join(" "),
-                _ => fmt(v),
-            }
-        };
         let _ = writeln!(
             text,
             "{} (axes {}):",
@@ -358,9 +332,26 @@ fn vectors(reports: &[LayoutReport]) -> String {
         );
         for key in ["I_b_Tmax", "I_b_Tmin", "I_T_min", "I_T_max"] {
             if let Some((_, v)) = entries.iter().find(|(k, _)| k == key) {
-                let _ = writeln!(text, "  {key:<9}{}", fmt(v));
+                let _ = writeln!(text, "  {key:<9}{}", vector_cells(v, small));
             }
         }
     }
     text
+}
+
+/// The cells of a wrench vector: 2 decimals in 8 columns, or with [`LayoutReport::small_units`]
+/// e-notation in 10; `n/a` for a missing entry or vector.
+fn vector_cells(v: &Value, small: bool) -> String {
+    let Some(a) = v.as_array() else {
+        return "n/a".into();
+    };
+    a.iter()
+        .map(|x| match (x.as_f64(), small) {
+            (Some(x), true) => format!("{:10.3e}", x + 0.0),
+            (Some(x), false) => format!("{:8.2}", x + 0.0),
+            (None, true) => "n/a".into(),
+            (None, false) => format!("{:>8}", "n/a"),
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
